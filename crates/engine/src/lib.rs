@@ -1,0 +1,32 @@
+//! Refinery's engine: Delaunay refinement after Shewchuk, *Delaunay refinement algorithms for
+//! triangular mesh generation* (2002), as a steppable machine.
+//!
+//! - [`geometry`]: exact predicates, circumcenters, encroachment (circles and lenses).
+//! - [`mesh`]: the engine's own compact triangle mesh and its invariant checks.
+//! - [`build`]: the initial constrained Delaunay triangulation (spade) and the domain.
+//! - [`cdt`]: walking, Bowyer–Watson cavities, insertion, flips, deletion.
+//! - [`refine`]: Ruppert's algorithm (§3, Appendix A) one event at a time.
+//! - [`queue`]: the bad-triangle queue (FIFO, heap, the 64 buckets of Appendix A).
+//! - [`trace`]: the event stream and a timeline that steps back.
+//! - [`poly`]: Triangle's `.poly`/`.node`/`.ele` text formats (parsing and writing strings;
+//!   the engine itself does no I/O).
+//!
+//! The engine never panics on user input: bad input is an [`InputError`] naming its culprit,
+//! and an unfinished refinement is a [`Summary`] that says why.
+#![forbid(unsafe_code)]
+
+pub mod build;
+pub mod cdt;
+pub mod geometry;
+pub mod mesh;
+pub mod poly;
+pub mod pslg;
+pub mod queue;
+pub mod refine;
+pub mod trace;
+
+pub use geometry::{Encroachment, Point};
+pub use pslg::{InputError, InputNote, Pslg, Region};
+pub use queue::QueueOrder;
+pub use refine::{Params, Refiner, VertexInfo, VertexKind};
+pub use trace::{Event, Stop, Summary, Timeline};

@@ -1,0 +1,407 @@
+//! The engine's own triangle mesh: compact, index-based, cheap to clone.
+//!
+//! Half-edge `e` belongs to triangle `e / 3`; its origin is `tri[e / 3][e % 3]` and its
+//! destination the next vertex of that triangle (counterclockwise). `twin[e]` is the opposite
+//! half-edge in the neighbouring triangle, or [`NONE`] on the boundary of the domain. `seg[e]`
+//! is the segment a subsegment belongs to, or [`NONE`] for an ordinary edge; both halves of a
+//! subsegment carry it. Dead triangles (`tri[t][0] == NONE`) sit on a free list and are reused.
+//!
+//! In the vocabulary of Triangle: `org(e)`, `dest(e)`, `apex(e)`, `sym(e) = twin[e]`,
+//! `lnext(e) = next(e)`, `lprev(e) = prev(e)`.
+
+use crate::geometry::{incircle, orient2d, signed_area, Point};
+
+/// The "no such element" index.
+pub const NONE: u32 = u32::MAX;
+
+pub type VertexId = u32;
+pub type TriId = u32;
+pub type EdgeId = u32;
+
+/// The next half-edge counterclockwise in the same triangle.
+#[inline]
+pub fn next(e: EdgeId) -> EdgeId {
+    if e % 3 == 2 {
+        e - 2
+    } else {
+        e + 1
+    }
+}
+
+/// The previous half-edge (the next one clockwise) in the same triangle.
+#[inline]
+pub fn prev(e: EdgeId) -> EdgeId {
+    if e % 3 == 0 {
+        e + 2
+    } else {
+        e - 1
+    }
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    pub points: Vec<Point>,
+    /// A half-edge whose origin is the vertex, or [`NONE`] for a vertex not in the mesh
+    /// (deleted, merged, or outside the domain).
+    pub vert_edge: Vec<EdgeId>,
+    pub tri: Vec<[VertexId; 3]>,
+    pub twin: Vec<EdgeId>,
+    pub seg: Vec<u32>,
+    /// Region index of each triangle (0 when the input has no regions: see [`crate::pslg::Region`]).
+    pub region: Vec<u32>,
+    free: Vec<TriId>,
+    live: usize,
+}
+
+impl Mesh {
+    #[inline]
+    pub fn org(&self, e: EdgeId) -> VertexId {
+        self.tri[(e / 3) as usize][(e % 3) as usize]
+    }
+    #[inline]
+    pub fn dest(&self, e: EdgeId) -> VertexId {
+        self.tri[(e / 3) as usize][((e % 3 + 1) % 3) as usize]
+    }
+    #[inline]
+    pub fn apex(&self, e: EdgeId) -> VertexId {
+        self.tri[(e / 3) as usize][((e % 3 + 2) % 3) as usize]
+    }
+    #[inline]
+    pub fn pt(&self, v: VertexId) -> Point {
+        self.points[v as usize]
+    }
+    #[inline]
+    pub fn is_alive(&self, t: TriId) -> bool {
+        (t as usize) < self.tri.len() && self.tri[t as usize][0] != NONE
+    }
+    #[inline]
+    pub fn is_subsegment(&self, e: EdgeId) -> bool {
+        self.seg[e as usize] != NONE
+    }
+    /// Number of live triangles.
+    pub fn num_triangles(&self) -> usize {
+        self.live
+    }
+    /// Number of triangle slots (live and dead).
+    pub fn num_slots(&self) -> usize {
+        self.tri.len()
+    }
+    /// The corner points of triangle `t`.
+    #[inline]
+    pub fn tri_points(&self, t: TriId) -> [Point; 3] {
+        let [a, b, c] = self.tri[t as usize];
+        [self.pt(a), self.pt(b), self.pt(c)]
+    }
+
+    pub fn add_vertex(&mut self, p: Point) -> VertexId {
+        self.points.push(p);
+        self.vert_edge.push(NONE);
+        (self.points.len() - 1) as VertexId
+    }
+
+    /// Allocates a triangle (reusing a dead slot if any). Its twins and segment flags start
+    /// as [`NONE`]; the caller links them.
+    pub fn alloc_tri(&mut self, v: [VertexId; 3], region: u32) -> TriId {
+        self.live += 1;
+        if let Some(t) = self.free.pop() {
+            let i = t as usize;
+            self.tri[i] = v;
+            self.region[i] = region;
+            for k in 0..3 {
+                self.twin[3 * i + k] = NONE;
+                self.seg[3 * i + k] = NONE;
+            }
+            t
+        } else {
+            self.tri.push(v);
+            self.region.push(region);
+            self.twin.extend_from_slice(&[NONE; 3]);
+            self.seg.extend_from_slice(&[NONE; 3]);
+            (self.tri.len() - 1) as TriId
+        }
+    }
+
+    /// Kills triangle `t`. Neighbours' twin pointers into it are left for the caller to fix.
+    pub fn kill_tri(&mut self, t: TriId) {
+        let i = t as usize;
+        debug_assert!(self.tri[i][0] != NONE);
+        self.tri[i] = [NONE; 3];
+        self.live -= 1;
+        self.free.push(t);
+    }
+
+    #[inline]
+    pub fn link(&mut self, a: EdgeId, b: EdgeId) {
+        self.twin[a as usize] = b;
+        if b != NONE {
+            self.twin[b as usize] = a;
+        }
+    }
+
+    /// Makes `vert_edge` point at a live half-edge for each corner of `t`.
+    pub fn touch_tri(&mut self, t: TriId) {
+        for k in 0..3 {
+            let v = self.tri[t as usize][k];
+            self.vert_edge[v as usize] = 3 * t + k as u32;
+        }
+    }
+
+    /// Rebuilds `vert_edge` from scratch.
+    pub fn rebuild_vert_edges(&mut self) {
+        self.vert_edge.iter_mut().for_each(|e| *e = NONE);
+        for t in 0..self.tri.len() as u32 {
+            if self.is_alive(t) {
+                self.touch_tri(t);
+            }
+        }
+    }
+
+    /// Calls `f` on every half-edge leaving `v` (one per incident triangle), first
+    /// counterclockwise from `vert_edge[v]`, then clockwise if the star is open (at the
+    /// domain boundary). Stops early when `f` returns `false`.
+    pub fn for_each_out_edge(&self, v: VertexId, mut f: impl FnMut(EdgeId) -> bool) {
+        let start = self.vert_edge[v as usize];
+        if start == NONE {
+            return;
+        }
+        let mut e = start;
+        // Counterclockwise: twin(prev(e)) leaves v in the next triangle.
+        loop {
+            if !f(e) {
+                return;
+            }
+            let t = self.twin[prev(e) as usize];
+            if t == NONE {
+                break;
+            }
+            if t == start {
+                return;
+            }
+            e = t;
+        }
+        // Open star: go clockwise from the start: next(twin(e)).
+        let mut e = start;
+        loop {
+            let t = self.twin[e as usize];
+            if t == NONE {
+                return;
+            }
+            e = next(t);
+            if e == start || !f(e) {
+                return;
+            }
+        }
+    }
+
+    /// The half-edge from `a` to `b`, if the mesh has one.
+    pub fn find_edge(&self, a: VertexId, b: VertexId) -> Option<EdgeId> {
+        let mut found = None;
+        self.for_each_out_edge(a, |e| {
+            if self.dest(e) == b {
+                found = Some(e);
+                false
+            } else {
+                true
+            }
+        });
+        found
+    }
+
+    /// A half-edge of the undirected edge `{a, b}` (`a -> b` if it exists, else `b -> a`).
+    pub fn find_undirected(&self, a: VertexId, b: VertexId) -> Option<EdgeId> {
+        let mut found = None;
+        self.for_each_out_edge(a, |e| {
+            if self.dest(e) == b {
+                found = Some(e);
+                return false;
+            }
+            if self.apex(e) == b {
+                // b -> a is prev(e) in this triangle.
+                found = Some(prev(e));
+                return false;
+            }
+            true
+        });
+        found
+    }
+
+    /// Iterates the ids of live triangles.
+    pub fn triangles(&self) -> impl Iterator<Item = TriId> + '_ {
+        (0..self.tri.len() as u32).filter(move |&t| self.tri[t as usize][0] != NONE)
+    }
+
+    /// Sum of triangle areas.
+    pub fn area(&self) -> f64 {
+        self.triangles()
+            .map(|t| {
+                let [a, b, c] = self.tri_points(t);
+                signed_area(a, b, c)
+            })
+            .sum()
+    }
+
+    /// Is the edge `e` locally constrained Delaunay? Subsegments and boundary edges always are.
+    pub fn is_locally_delaunay(&self, e: EdgeId) -> bool {
+        let t = self.twin[e as usize];
+        if t == NONE || self.is_subsegment(e) {
+            return true;
+        }
+        let (a, b, c) = (self.org(e), self.dest(e), self.apex(e));
+        let d = self.apex(t);
+        incircle(self.pt(a), self.pt(b), self.pt(c), self.pt(d)) <= 0.0
+    }
+
+    /// Checks the mesh's own invariants: valid indices, positive orientation (exact), twins
+    /// that agree in both directions with the same subsegment flag, a subsegment on every
+    /// boundary edge (the domain is segment-bounded), no repeated directed edge, valid
+    /// `vert_edge`, and — if `delaunay` — every non-subsegment edge locally Delaunay, which
+    /// makes the whole mesh constrained Delaunay.
+    pub fn check_topology(&self, delaunay: bool) -> Result<(), String> {
+        let nv = self.points.len() as u32;
+        let mut live = 0;
+        let mut directed: Vec<(u32, u32)> = Vec::with_capacity(self.tri.len() * 3);
+        for t in 0..self.tri.len() as u32 {
+            if !self.is_alive(t) {
+                continue;
+            }
+            live += 1;
+            let v = self.tri[t as usize];
+            if v.iter().any(|&x| x >= nv) {
+                return Err(format!("triangle {t} has an invalid vertex {v:?}"));
+            }
+            if v[0] == v[1] || v[1] == v[2] || v[0] == v[2] {
+                return Err(format!("triangle {t} repeats a vertex {v:?}"));
+            }
+            let [a, b, c] = self.tri_points(t);
+            if orient2d(a, b, c) <= 0.0 {
+                return Err(format!(
+                    "triangle {t} ({} {} {}) is not counterclockwise",
+                    v[0], v[1], v[2]
+                ));
+            }
+            for k in 0..3 {
+                let e = 3 * t + k;
+                directed.push((self.org(e), self.dest(e)));
+                let tw = self.twin[e as usize];
+                if tw == NONE {
+                    if !self.is_subsegment(e) {
+                        return Err(format!(
+                            "edge {}-{} of triangle {t} is on the boundary but is not a subsegment",
+                            self.org(e),
+                            self.dest(e)
+                        ));
+                    }
+                    continue;
+                }
+                if !self.is_alive(tw / 3) {
+                    return Err(format!("edge {e} of triangle {t} has a dead twin {tw}"));
+                }
+                if self.twin[tw as usize] != e {
+                    return Err(format!("twin of edge {e} does not point back"));
+                }
+                if self.org(tw) != self.dest(e) || self.dest(tw) != self.org(e) {
+                    return Err(format!(
+                        "edge {}-{} and its twin {}-{} disagree",
+                        self.org(e),
+                        self.dest(e),
+                        self.org(tw),
+                        self.dest(tw)
+                    ));
+                }
+                if self.seg[e as usize] != self.seg[tw as usize] {
+                    return Err(format!(
+                        "edge {}-{}: the two halves disagree on the subsegment flag",
+                        self.org(e),
+                        self.dest(e)
+                    ));
+                }
+                if delaunay && !self.is_locally_delaunay(e) {
+                    return Err(format!(
+                        "edge {}-{} is not locally Delaunay (vertex {} is inside the circumcircle of {} {} {})",
+                        self.org(e),
+                        self.dest(e),
+                        self.apex(tw),
+                        self.org(e),
+                        self.dest(e),
+                        self.apex(e)
+                    ));
+                }
+            }
+        }
+        if live != self.live {
+            return Err(format!(
+                "live triangle count {} differs from the bookkeeping {}",
+                live, self.live
+            ));
+        }
+        directed.sort_unstable();
+        for w in directed.windows(2) {
+            if w[0] == w[1] {
+                return Err(format!(
+                    "directed edge {}-{} appears in two triangles (overlap)",
+                    w[0].0, w[0].1
+                ));
+            }
+        }
+        for (v, &e) in self.vert_edge.iter().enumerate() {
+            if e != NONE && (!self.is_alive(e / 3) || self.org(e) != v as u32) {
+                return Err(format!("vertex {v} points at a half-edge {e} it does not start"));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    /// Two triangles sharing the diagonal of the unit square.
+    pub(crate) fn square() -> Mesh {
+        let mut m = Mesh::default();
+        for p in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
+            m.add_vertex(Point::new(p.0, p.1));
+        }
+        let t0 = m.alloc_tri([0, 1, 2], 0);
+        let t1 = m.alloc_tri([0, 2, 3], 0);
+        // edge 2->0 of t0 is 3*t0+2, edge 0->2 of t1 is 3*t1+0
+        m.link(3 * t0 + 2, 3 * t1);
+        for e in [3 * t0, 3 * t0 + 1, 3 * t1 + 1, 3 * t1 + 2] {
+            m.seg[e as usize] = 0;
+        }
+        m.rebuild_vert_edges();
+        m
+    }
+
+    #[test]
+    fn navigation() {
+        let m = square();
+        assert_eq!(next(0), 1);
+        assert_eq!(next(2), 0);
+        assert_eq!(prev(0), 2);
+        assert_eq!(m.org(2), 2);
+        assert_eq!(m.dest(2), 0);
+        assert_eq!(m.apex(2), 1);
+        assert!(m.find_undirected(0, 2).is_some());
+        assert!(m.find_undirected(1, 3).is_none());
+        let mut around0 = vec![];
+        m.for_each_out_edge(0, |e| {
+            around0.push(m.dest(e));
+            true
+        });
+        around0.sort();
+        assert_eq!(around0, vec![1, 2]);
+        assert_eq!(m.check_topology(true), Ok(()));
+        assert!((m.area() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn check_catches_broken_meshes() {
+        let mut m = square();
+        m.tri[0].swap(0, 1);
+        assert!(m.check_topology(false).is_err());
+        let mut m = square();
+        m.seg[0] = NONE;
+        assert!(m.check_topology(false).is_err());
+    }
+}

@@ -1,0 +1,254 @@
+//! Planar straight line graphs (PSLGs): the input of the mesher, and its validation.
+//!
+//! Conventions follow Triangle's `.poly` files: vertices, segments between them, hole points
+//! (every triangle reachable from a hole point without crossing a segment is removed), and
+//! regions (a point, an attribute and an optional maximum area for the triangles reachable
+//! from it). Indices are 0-based here; the file readers translate.
+
+use crate::geometry::Point;
+use serde::{Deserialize, Serialize};
+
+/// A regional attribute and/or area constraint, attached to the region that contains `at`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Region {
+    pub at: Point,
+    pub attribute: f64,
+    /// Maximum triangle area inside this region; `None` for no regional bound.
+    pub max_area: Option<f64>,
+}
+
+/// A planar straight line graph.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Pslg {
+    pub vertices: Vec<Point>,
+    /// Boundary marker of each vertex (may be empty: all zero).
+    #[serde(default)]
+    pub vertex_markers: Vec<i32>,
+    pub segments: Vec<[usize; 2]>,
+    /// Boundary marker of each segment (may be empty: all zero... or one per segment).
+    #[serde(default)]
+    pub segment_markers: Vec<i32>,
+    #[serde(default)]
+    pub holes: Vec<Point>,
+    #[serde(default)]
+    pub regions: Vec<Region>,
+}
+
+impl Pslg {
+    /// A PSLG whose segments form one closed polygon through `points` in order.
+    pub fn polygon(points: &[Point]) -> Pslg {
+        let n = points.len();
+        Pslg {
+            vertices: points.to_vec(),
+            segments: (0..n).map(|i| [i, (i + 1) % n]).collect(),
+            ..Default::default()
+        }
+    }
+
+    /// Adds a closed polygon; returns the index of its first vertex.
+    pub fn add_polygon(&mut self, points: &[Point]) -> usize {
+        let base = self.vertices.len();
+        let n = points.len();
+        self.vertices.extend_from_slice(points);
+        for i in 0..n {
+            self.segments.push([base + i, base + (i + 1) % n]);
+        }
+        base
+    }
+
+    /// The sample of the foundation slice: a unit square with a square hole.
+    pub fn square_with_hole() -> Pslg {
+        let mut p = Pslg::polygon(&[
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(1.0, 1.0),
+            Point::new(0.0, 1.0),
+        ]);
+        p.add_polygon(&[
+            Point::new(0.35, 0.35),
+            Point::new(0.65, 0.35),
+            Point::new(0.65, 0.65),
+            Point::new(0.35, 0.65),
+        ]);
+        p.holes.push(Point::new(0.5, 0.5));
+        p
+    }
+
+    /// Axis-aligned bounding box of the vertices, `None` if there are none.
+    pub fn bbox(&self) -> Option<(Point, Point)> {
+        let mut it = self.vertices.iter();
+        let first = *it.next()?;
+        let (mut lo, mut hi) = (first, first);
+        for p in it {
+            lo.x = lo.x.min(p.x);
+            lo.y = lo.y.min(p.y);
+            hi.x = hi.x.max(p.x);
+            hi.y = hi.y.max(p.y);
+        }
+        Some((lo, hi))
+    }
+}
+
+/// Input that cannot be meshed. Each variant names its culprit (0-based indices).
+#[derive(Clone, Debug, PartialEq, thiserror::Error, Serialize, Deserialize)]
+pub enum InputError {
+    #[error("vertex {index} has a non-finite coordinate ({x}, {y})")]
+    NonFiniteVertex { index: usize, x: f64, y: f64 },
+    #[error("segment {index} refers to vertex {vertex}, but there are only {count} vertices")]
+    SegmentVertexOutOfRange {
+        index: usize,
+        vertex: usize,
+        count: usize,
+    },
+    #[error("hole {index} has a non-finite coordinate")]
+    NonFiniteHole { index: usize },
+    #[error("region {index} has a non-finite coordinate or attribute")]
+    NonFiniteRegion { index: usize },
+    #[error("region {index} has a maximum area of {area}, which is not a positive number")]
+    BadRegionArea { index: usize, area: f64 },
+    #[error("the input has {count} distinct vertices; at least three are needed")]
+    TooFewVertices { count: usize },
+    #[error("all {count} vertices are collinear: there is nothing to triangulate")]
+    AllCollinear { count: usize },
+    #[error("coordinates span {span:e}, which is beyond what double precision can triangulate")]
+    CoordinateRange { span: f64 },
+    #[error(
+        "the triangulation domain is empty: no triangle is enclosed by segments \
+         (close the outline with segments, or mesh the convex hull with -c)"
+    )]
+    EmptyDomain,
+    #[error("the constrained Delaunay triangulation could not be built: {0}")]
+    Triangulation(String),
+}
+
+/// Something in the input that was repaired, reported so the user knows what was meshed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum InputNote {
+    /// Vertex `index` coincides with vertex `same_as` and was merged into it.
+    DuplicateVertex { index: usize, same_as: usize },
+    /// Segment `index` has coinciding endpoints (after merging duplicates) and was ignored.
+    DegenerateSegment { index: usize, vertex: usize },
+    /// Segment `index` repeats segment `same_as`.
+    DuplicateSegment { index: usize, same_as: usize },
+    /// Input vertex `vertex` lies in the relative interior of segment `segment`, which was
+    /// split there (§1: the PSLG must be closed under intersection).
+    VertexOnSegment { vertex: usize, segment: usize },
+    /// Segments `a` and `b` cross; a vertex was inserted at `at`.
+    SegmentsCross { a: usize, b: usize, at: Point },
+    /// Segments `a` and `b` overlap along a stretch; the overlap is meshed once.
+    SegmentsOverlap { a: usize, b: usize },
+    /// Hole point `index` lies outside the domain (or on a segment) and removed nothing.
+    HoleOutsideDomain { index: usize },
+    /// Region point `index` lies outside the domain (or on a segment) and was ignored.
+    RegionOutsideDomain { index: usize },
+}
+
+impl std::fmt::Display for InputNote {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            InputNote::DuplicateVertex { index, same_as } => {
+                write!(f, "vertex {index} duplicates vertex {same_as}; merged")
+            }
+            InputNote::DegenerateSegment { index, vertex } => write!(
+                f,
+                "segment {index} starts and ends at vertex {vertex}; ignored"
+            ),
+            InputNote::DuplicateSegment { index, same_as } => {
+                write!(f, "segment {index} repeats segment {same_as}")
+            }
+            InputNote::VertexOnSegment { vertex, segment } => write!(
+                f,
+                "vertex {vertex} lies on segment {segment}; the segment was split there"
+            ),
+            InputNote::SegmentsCross { a, b, at } => write!(
+                f,
+                "segments {a} and {b} cross at ({}, {}); a vertex was inserted there",
+                at.x, at.y
+            ),
+            InputNote::SegmentsOverlap { a, b } => {
+                write!(f, "segments {a} and {b} overlap")
+            }
+            InputNote::HoleOutsideDomain { index } => {
+                write!(f, "hole {index} lies outside the domain and removed nothing")
+            }
+            InputNote::RegionOutsideDomain { index } => {
+                write!(f, "region {index} lies outside the domain and was ignored")
+            }
+        }
+    }
+}
+
+/// Checks what can be checked before triangulating: finite numbers and valid indices.
+pub fn validate_basic(p: &Pslg) -> Result<(), InputError> {
+    for (index, v) in p.vertices.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(InputError::NonFiniteVertex {
+                index,
+                x: v.x,
+                y: v.y,
+            });
+        }
+    }
+    let count = p.vertices.len();
+    for (index, s) in p.segments.iter().enumerate() {
+        for &vertex in s {
+            if vertex >= count {
+                return Err(InputError::SegmentVertexOutOfRange {
+                    index,
+                    vertex,
+                    count,
+                });
+            }
+        }
+    }
+    for (index, h) in p.holes.iter().enumerate() {
+        if !h.is_finite() {
+            return Err(InputError::NonFiniteHole { index });
+        }
+    }
+    for (index, r) in p.regions.iter().enumerate() {
+        if !r.at.is_finite() || !r.attribute.is_finite() {
+            return Err(InputError::NonFiniteRegion { index });
+        }
+        if let Some(area) = r.max_area {
+            if !(area > 0.0) || !area.is_finite() {
+                return Err(InputError::BadRegionArea { index, area });
+            }
+        }
+    }
+    if let Some((lo, hi)) = p.bbox() {
+        let span = (hi.x - lo.x).max(hi.y - lo.y);
+        let mag = lo.x.abs().max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
+        // Squared distances and incircle determinants must stay finite.
+        if mag > 1e150 || !span.is_finite() {
+            return Err(InputError::CoordinateRange { span });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn basic_validation_names_the_culprit() {
+        let mut p = Pslg::square_with_hole();
+        assert_eq!(validate_basic(&p), Ok(()));
+        p.vertices[5].y = f64::NAN;
+        match validate_basic(&p) {
+            Err(InputError::NonFiniteVertex { index: 5, .. }) => {}
+            other => panic!("unexpected {other:?}"),
+        }
+        let mut q = Pslg::square_with_hole();
+        q.segments.push([2, 17]);
+        assert_eq!(
+            validate_basic(&q),
+            Err(InputError::SegmentVertexOutOfRange {
+                index: 8,
+                vertex: 17,
+                count: 8
+            })
+        );
+    }
+}

@@ -1,0 +1,245 @@
+//! The queue of bad triangles `Q_t` (Appendix A), in three orders.
+//!
+//! Entries name a triangle by its slot *and* its three vertices: a slot may be reused by a
+//! different triangle before its entry comes up, and such an entry is stale.
+
+use crate::mesh::{TriId, VertexId};
+use serde::{Deserialize, Serialize};
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, VecDeque};
+
+/// The order in which bad triangles are split (Appendix A, Fig. A.5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum QueueOrder {
+    /// First in, first out.
+    Fifo,
+    /// Worst circumradius-to-shortest-edge ratio first (a binary heap).
+    Heap,
+    /// The 64 FIFO buckets of Appendix A: buckets by ratio on a log scale, one extra bucket
+    /// for good-but-too-large triangles, the worst nonempty bucket first.
+    #[default]
+    Buckets,
+}
+
+/// A bad triangle waiting to be split.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BadTri {
+    pub tri: TriId,
+    pub v: [VertexId; 3],
+    /// Circumradius-to-shortest-edge ratio; its priority.
+    pub ratio: f64,
+    /// True if the triangle is queued only for its size.
+    pub too_large_only: bool,
+}
+
+/// An entry of the heap order (worst ratio first, then oldest).
+#[derive(Clone, Debug)]
+pub struct HeapEntry {
+    ratio: f64,
+    seq: u64,
+    item: BadTri,
+}
+impl PartialEq for HeapEntry {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for HeapEntry {}
+impl PartialOrd for HeapEntry {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for HeapEntry {
+    fn cmp(&self, o: &Self) -> Ordering {
+        // Larger ratio first; among equals, older first (smaller seq is "greater").
+        self.ratio
+            .total_cmp(&o.ratio)
+            .then_with(|| o.seq.cmp(&self.seq))
+    }
+}
+
+/// Number of quality buckets (plus one for good-but-too-large triangles).
+pub const BUCKETS: usize = 64;
+
+/// The bucket of a ratio: bucket 63 holds the worst triangles. Ratios at or below
+/// `1/sqrt(3)` (equilateral) map to bucket 0; each bucket spans a factor of 2^(1/4) in the
+/// ratio, so bucket 63 starts at a ratio of about 3e4 (angles below ~1e-3°).
+pub fn bucket_of(ratio: f64) -> usize {
+    let base = 1.0 / 3f64.sqrt();
+    if !(ratio > base) {
+        return 0;
+    }
+    if !ratio.is_finite() {
+        return BUCKETS - 1;
+    }
+    let b = ((ratio / base).log2() * 4.0) as usize;
+    b.min(BUCKETS - 1)
+}
+
+#[derive(Clone, Debug)]
+pub enum TriQueue {
+    Fifo(VecDeque<BadTri>),
+    Heap(BinaryHeap<HeapEntry>, u64),
+    Buckets {
+        skinny: Box<[VecDeque<BadTri>; BUCKETS]>,
+        large: VecDeque<BadTri>,
+        mask: u64,
+    },
+}
+
+impl TriQueue {
+    pub fn new(order: QueueOrder) -> Self {
+        match order {
+            QueueOrder::Fifo => TriQueue::Fifo(VecDeque::new()),
+            QueueOrder::Heap => TriQueue::Heap(BinaryHeap::new(), 0),
+            QueueOrder::Buckets => TriQueue::Buckets {
+                skinny: Box::new(std::array::from_fn(|_| VecDeque::new())),
+                large: VecDeque::new(),
+                mask: 0,
+            },
+        }
+    }
+
+    pub fn push(&mut self, item: BadTri) {
+        match self {
+            TriQueue::Fifo(q) => q.push_back(item),
+            TriQueue::Heap(h, seq) => {
+                *seq += 1;
+                // Size-only triangles go after every skinny one.
+                let ratio = if item.too_large_only { -1.0 } else { item.ratio };
+                h.push(HeapEntry {
+                    ratio,
+                    seq: *seq,
+                    item,
+                })
+            }
+            TriQueue::Buckets {
+                skinny,
+                large,
+                mask,
+            } => {
+                if item.too_large_only {
+                    large.push_back(item);
+                } else {
+                    let b = bucket_of(item.ratio);
+                    skinny[b].push_back(item);
+                    *mask |= 1u64 << b;
+                }
+            }
+        }
+    }
+
+    pub fn pop(&mut self) -> Option<BadTri> {
+        match self {
+            TriQueue::Fifo(q) => q.pop_front(),
+            TriQueue::Heap(h, _) => h.pop().map(|e| e.item),
+            TriQueue::Buckets {
+                skinny,
+                large,
+                mask,
+            } => {
+                if *mask != 0 {
+                    let b = 63 - mask.leading_zeros() as usize;
+                    let item = skinny[b].pop_front();
+                    if skinny[b].is_empty() {
+                        *mask &= !(1u64 << b);
+                    }
+                    item
+                } else {
+                    large.pop_front()
+                }
+            }
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        match self {
+            TriQueue::Fifo(q) => q.len(),
+            TriQueue::Heap(h, _) => h.len(),
+            TriQueue::Buckets { skinny, large, .. } => {
+                skinny.iter().map(|q| q.len()).sum::<usize>() + large.len()
+            }
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The entries in the order they would be popped (for display).
+    pub fn snapshot(&self) -> Vec<BadTri> {
+        match self {
+            TriQueue::Fifo(q) => q.iter().copied().collect(),
+            TriQueue::Heap(h, _) => {
+                let mut v: Vec<HeapEntry> = h.iter().cloned().collect();
+                v.sort_by(|a, b| b.cmp(a));
+                v.into_iter().map(|e| e.item).collect()
+            }
+            TriQueue::Buckets { skinny, large, .. } => skinny
+                .iter()
+                .rev()
+                .flat_map(|q| q.iter().copied())
+                .chain(large.iter().copied())
+                .collect(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    fn bt(ratio: f64, id: u32) -> BadTri {
+        BadTri {
+            tri: id,
+            v: [id, id + 1, id + 2],
+            ratio,
+            too_large_only: false,
+        }
+    }
+
+    #[test]
+    fn buckets_pop_worst_first_and_fifo_within_a_bucket() {
+        let mut q = TriQueue::new(QueueOrder::Buckets);
+        q.push(bt(1.5, 1));
+        q.push(bt(10.0, 2));
+        q.push(bt(1.5, 3));
+        q.push(BadTri {
+            too_large_only: true,
+            ..bt(0.6, 4)
+        });
+        q.push(bt(3.0, 5));
+        let order: Vec<u32> = std::iter::from_fn(|| q.pop()).map(|b| b.tri).collect();
+        assert_eq!(order, vec![2, 5, 1, 3, 4]);
+    }
+
+    #[test]
+    fn heap_and_fifo_orders() {
+        let mut h = TriQueue::new(QueueOrder::Heap);
+        let mut f = TriQueue::new(QueueOrder::Fifo);
+        for (i, r) in [2.0, 5.0, 1.0, 5.0].iter().enumerate() {
+            h.push(bt(*r, i as u32));
+            f.push(bt(*r, i as u32));
+        }
+        assert_eq!(h.snapshot().iter().map(|b| b.tri).collect::<Vec<_>>(), vec![1, 3, 0, 2]);
+        let hp: Vec<u32> = std::iter::from_fn(|| h.pop()).map(|b| b.tri).collect();
+        assert_eq!(hp, vec![1, 3, 0, 2]);
+        let fp: Vec<u32> = std::iter::from_fn(|| f.pop()).map(|b| b.tri).collect();
+        assert_eq!(fp, vec![0, 1, 2, 3]);
+    }
+
+    #[test]
+    fn bucket_index_is_monotone() {
+        let mut last = 0;
+        let mut r = 0.5;
+        while r < 1e6 {
+            let b = bucket_of(r);
+            assert!(b >= last);
+            last = b;
+            r *= 1.1;
+        }
+        assert_eq!(bucket_of(f64::INFINITY), BUCKETS - 1);
+        assert_eq!(bucket_of(0.1), 0);
+    }
+}

@@ -1,0 +1,361 @@
+//! The event stream of a refinement, and a timeline that can step back.
+//!
+//! Every action of [`crate::Refiner::step`] is one [`Event`]; each names the pseudocode line of
+//! Figs. A.1–A.2 it carries out and explains itself in a sentence. The [`Timeline`] records
+//! them and keeps checkpoints (clones of the refiner) so that stepping back is a restore plus
+//! a short deterministic replay.
+
+use crate::geometry::Point;
+use crate::mesh::VertexId;
+use crate::refine::Refiner;
+use serde::{Deserialize, Serialize};
+
+/// The vertex responsible for another's insertion (§3.3): a mesh vertex or a rejected one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Parent {
+    Vertex(VertexId),
+    Rejected(u32),
+}
+
+/// A subsegment named by its segment and its two end vertices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SubsegRef {
+    pub seg: u32,
+    pub ends: [VertexId; 2],
+}
+
+/// Why a subsegment was split.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SplitReason {
+    /// A mesh vertex lies in its diametral circle (or lens).
+    EncroachedByVertex(VertexId),
+    /// A rejected circumcenter would have encroached upon it (Fig. A.1 Lines 18–25).
+    EncroachedByRejected(u32),
+}
+
+/// Something the engine declined to split because doubles cannot do it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Unsplittable {
+    Subsegment(SubsegRef),
+    Triangle([VertexId; 3]),
+}
+
+/// Why a refinement stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Stop {
+    /// Both queues are empty: every triangle meets the bounds.
+    Converged,
+    /// The Steiner-vertex budget ran out.
+    SteinerBudget,
+    /// Both queues are empty, but some elements were declined at the limit of precision.
+    PrecisionLimit,
+    /// The safety limit on steps was reached.
+    StepLimit,
+}
+
+impl Stop {
+    pub fn describe(&self) -> &'static str {
+        match self {
+            Stop::Converged => "refinement completed: every triangle meets the bounds",
+            Stop::SteinerBudget => {
+                "stopped by the Steiner-vertex budget: refinement did not complete \
+                 (raise the budget, or lower the angle bound)"
+            }
+            Stop::PrecisionLimit => {
+                "stopped at the limit of double precision: some elements could not be split"
+            }
+            Stop::StepLimit => "stopped by the step limit: refinement did not complete",
+        }
+    }
+}
+
+/// Statistics of a finished refinement.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// True if refinement converged and no bad triangle remains.
+    pub complete: bool,
+    pub stop: Stop,
+    pub steps: u64,
+    pub vertices: usize,
+    pub triangles: usize,
+    pub steiner: usize,
+    pub rejected: usize,
+    pub deleted: usize,
+    pub unsplittable: usize,
+    pub bad_remaining: usize,
+    pub min_angle: f64,
+    pub max_angle: f64,
+}
+
+/// One action of the refinement.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Event {
+    /// An encroached subsegment was split at its midpoint (Fig. A.2, Lines 39–49).
+    SplitSubsegment {
+        subsegment: SubsegRef,
+        at: Point,
+        vertex: VertexId,
+        reason: SplitReason,
+        /// Insertion radius of the new vertex.
+        radius: f64,
+        /// The triangles the new vertex replaced (its Bowyer–Watson cavity).
+        cavity: Vec<[VertexId; 3]>,
+    },
+    /// A bad triangle's circumcenter was inserted (Fig. A.1, Lines 13–17).
+    InsertCircumcenter {
+        tri: [VertexId; 3],
+        at: Point,
+        vertex: VertexId,
+        ratio: f64,
+        too_large_only: bool,
+        radius: f64,
+        cavity: Vec<[VertexId; 3]>,
+    },
+    /// A bad triangle's circumcenter encroaches upon subsegments, so it was rejected and those
+    /// subsegments queued for splitting (Fig. A.1, Lines 18–25).
+    RejectCircumcenter {
+        tri: [VertexId; 3],
+        at: Point,
+        rejected: u32,
+        ratio: f64,
+        encroached: Vec<SubsegRef>,
+    },
+    /// A free vertex in the diametral circle of a subsegment about to be split was deleted
+    /// (§4.1, §6.4; Fig. A.2, Line 40).
+    DeleteVertex {
+        vertex: VertexId,
+        at: Point,
+        subsegment: SubsegRef,
+    },
+    /// An element could not be split in double precision; it stays as it is.
+    Unsplittable { what: Unsplittable, why: String },
+    /// Refinement ended (Fig. A.1, Line 26).
+    Finished(Summary),
+}
+
+fn tri_name(t: &[VertexId; 3]) -> String {
+    format!("{}–{}–{}", t[0], t[1], t[2])
+}
+
+fn seg_name(s: &SubsegRef) -> String {
+    format!("{}–{}", s.ends[0], s.ends[1])
+}
+
+impl Event {
+    /// The line of the pseudocode (Figs. A.1–A.2) this event carries out.
+    pub fn pseudocode_line(&self) -> &'static str {
+        match self {
+            Event::SplitSubsegment { .. } => "Fig. A.2, lines 39–49",
+            Event::InsertCircumcenter { .. } => "Fig. A.1, lines 13–17",
+            Event::RejectCircumcenter { .. } => "Fig. A.1, lines 18–25",
+            Event::DeleteVertex { .. } => "Fig. A.2, line 40",
+            Event::Unsplittable { .. } => "(precision limit; not in the pseudocode)",
+            Event::Finished(_) => "Fig. A.1, line 26",
+        }
+    }
+
+    /// A short name of the kind of event.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Event::SplitSubsegment { .. } => "split",
+            Event::InsertCircumcenter { .. } => "insert",
+            Event::RejectCircumcenter { .. } => "reject",
+            Event::DeleteVertex { .. } => "delete",
+            Event::Unsplittable { .. } => "unsplittable",
+            Event::Finished(_) => "finished",
+        }
+    }
+
+    /// One sentence explaining the event.
+    pub fn describe(&self) -> String {
+        match self {
+            Event::SplitSubsegment {
+                subsegment,
+                vertex,
+                reason,
+                ..
+            } => {
+                let why = match reason {
+                    SplitReason::EncroachedByVertex(v) => {
+                        format!("vertex {v} encroaches upon it")
+                    }
+                    SplitReason::EncroachedByRejected(r) => {
+                        format!("rejected circumcenter r{r} would encroach upon it")
+                    }
+                };
+                format!(
+                    "Subsegment {} split at its midpoint (new vertex {vertex}): {why}.",
+                    seg_name(subsegment)
+                )
+            }
+            Event::InsertCircumcenter {
+                tri,
+                vertex,
+                ratio,
+                too_large_only,
+                cavity,
+                ..
+            } => {
+                let why = if *too_large_only {
+                    "it is too large".to_string()
+                } else {
+                    format!("its radius-edge ratio is {ratio:.3}")
+                };
+                format!(
+                    "Circumcenter of triangle {} inserted as vertex {vertex} ({why}); \
+                     its cavity had {} triangles.",
+                    tri_name(tri),
+                    cavity.len()
+                )
+            }
+            Event::RejectCircumcenter {
+                tri, encroached, ..
+            } => {
+                let list: Vec<String> = encroached.iter().map(seg_name).collect();
+                format!(
+                    "Circumcenter of triangle {} rejected: it encroaches upon subsegment{} {}, \
+                     which {} split at the midpoint instead.",
+                    tri_name(tri),
+                    if list.len() == 1 { "" } else { "s" },
+                    list.join(", "),
+                    if list.len() == 1 { "is" } else { "are" }
+                )
+            }
+            Event::DeleteVertex {
+                vertex, subsegment, ..
+            } => format!(
+                "Free vertex {vertex} deleted: it lies in the diametral circle of subsegment {}, \
+                 which is about to be split.",
+                seg_name(subsegment)
+            ),
+            Event::Unsplittable { what, why } => match what {
+                Unsplittable::Subsegment(s) => {
+                    format!("Subsegment {} left unsplit: {why}.", seg_name(s))
+                }
+                Unsplittable::Triangle(t) => {
+                    format!("Triangle {} left unsplit: {why}.", tri_name(t))
+                }
+            },
+            Event::Finished(s) => format!(
+                "Finished after {} steps: {} triangles, {} Steiner vertices, angles {:.2}°–{:.2}°; {}.",
+                s.steps,
+                s.triangles,
+                s.steiner,
+                s.min_angle,
+                s.max_angle,
+                s.stop.describe()
+            ),
+        }
+    }
+}
+
+/// A recorded refinement that can move to any step, forward or back.
+///
+/// Checkpoints are clones of the refiner every `interval` steps. When there are more than
+/// [`Timeline::MAX_CHECKPOINTS`], every other one is dropped and the interval doubles, so
+/// memory stays bounded while a step back costs at most one restore and `interval` replays.
+/// Replay is exact because refinement is deterministic (no hashing, no clocks).
+#[derive(Clone, Debug)]
+pub struct Timeline {
+    current: Refiner,
+    checkpoints: Vec<Refiner>,
+    interval: u64,
+    events: Vec<Event>,
+}
+
+impl Timeline {
+    pub const MAX_CHECKPOINTS: usize = 32;
+
+    pub fn new(start: Refiner) -> Timeline {
+        Timeline {
+            checkpoints: vec![start.clone()],
+            current: start,
+            interval: 256,
+            events: Vec::new(),
+        }
+    }
+
+    pub fn current(&self) -> &Refiner {
+        &self.current
+    }
+
+    /// The number of steps taken so far.
+    pub fn position(&self) -> u64 {
+        self.current.steps()
+    }
+
+    /// Every event recorded (the furthest point reached, not only up to the position).
+    pub fn events(&self) -> &[Event] {
+        &self.events
+    }
+
+    /// The event that led to the current state, if any.
+    pub fn last_event(&self) -> Option<&Event> {
+        let p = self.position() as usize;
+        if p == 0 {
+            None
+        } else {
+            self.events.get(p - 1)
+        }
+    }
+
+    /// Total steps known (recorded so far).
+    pub fn known_steps(&self) -> u64 {
+        self.events
+            .iter()
+            .filter(|e| !matches!(e, Event::Finished(_)))
+            .count() as u64
+    }
+
+    /// One step forward. Returns the event.
+    pub fn step(&mut self) -> Event {
+        let p = self.position() as usize;
+        let ev = self.current.step();
+        if !matches!(ev, Event::Finished(_)) || self.events.len() == p {
+            if self.events.len() > p {
+                // Replaying a known step: it must repeat exactly.
+                debug_assert_eq!(self.events[p], ev);
+            } else {
+                self.events.push(ev.clone());
+            }
+        }
+        let pos = self.position();
+        if pos % self.interval == 0 && pos / self.interval == self.checkpoints.len() as u64 {
+            self.checkpoints.push(self.current.clone());
+            if self.checkpoints.len() > Self::MAX_CHECKPOINTS {
+                let kept: Vec<Refiner> = self.checkpoints.drain(..).step_by(2).collect();
+                self.checkpoints = kept;
+                self.interval *= 2;
+            }
+        }
+        ev
+    }
+
+    /// Moves to step `n` (clamped to the end of the refinement when going forward).
+    pub fn seek(&mut self, n: u64) {
+        if n < self.position() {
+            let k = ((n / self.interval) as usize).min(self.checkpoints.len() - 1);
+            self.current = self.checkpoints[k].clone();
+        }
+        while self.position() < n && !self.current.is_done() {
+            self.step();
+        }
+    }
+
+    /// One step back.
+    pub fn back(&mut self) {
+        let p = self.position();
+        if p > 0 {
+            self.seek(p - 1);
+        }
+    }
+
+    /// Runs to the end.
+    pub fn run(&mut self) -> Summary {
+        loop {
+            if let Event::Finished(s) = self.step() {
+                return s;
+            }
+        }
+    }
+}
