@@ -1,1 +1,305 @@
-fn main() {}
+//! `refinery`: a command-line mesher invoked the way Triangle is.
+//!
+//! ```text
+//! refinery -pq30a0.01 [--lens] [--queue=fifo|heap|buckets] FILE.poly
+//! ```
+//! reads `FILE.poly` (or `FILE.node`) and writes `FILE.1.node` and `FILE.1.ele`. A trailing
+//! iteration number is honoured as Triangle does: `box.1.poly` gives `box.2.*`.
+
+use refinery_engine::poly::{output_mesh, parse_node, parse_poly, write_ele, write_node, PolyFile};
+use refinery_engine::{Encroachment, Params, QueueOrder, Refiner};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+const USAGE: &str = "usage: refinery -[pq[angle]a[area]cQCVzS[n]] [--lens] [--queue=fifo|heap|buckets] FILE[.poly|.node]
+
+  -p           read a PSLG (.poly): segments, holes, regions
+  -q[angle]    quality mesh with no angle below [angle] degrees (default 20)
+  -a[area]     maximum triangle area (regional bounds from the .poly apply with -a alone)
+  -c           mesh the convex hull (its edges become segments)
+  -S[n]        at most n Steiner vertices (default 5000000)
+  -z           number items from zero (the input's numbering wins, as in Triangle)
+  -A           write regional attributes into the .ele file
+  -C           check the final mesh (conformity, orientation, constrained Delaunay, area)
+  -V           verbose: statistics
+  -Q           quiet
+  --lens       diametral lenses instead of circles (Shewchuk 2002, section 6.4)
+  --queue=Q    order of bad triangles: fifo, heap, buckets (default)
+";
+
+#[derive(Debug, Default)]
+struct Options {
+    poly: bool,
+    quality: Option<f64>,
+    area: Option<Option<f64>>,
+    convex_hull: bool,
+    steiner: Option<usize>,
+    zero: bool,
+    attributes: bool,
+    check: bool,
+    verbose: bool,
+    quiet: bool,
+    lens: bool,
+    queue: QueueOrder,
+    file: Option<String>,
+}
+
+/// Reads a number at the start of `s` (digits, '.', and an exponent when one follows: Triangle
+/// reads only digits and '.', so `-a1.5e-05` would be `-a1.5 -e`; we accept the exponent when
+/// it is followed by digits). Returns the number and the bytes used.
+fn take_number(s: &str) -> (Option<f64>, usize) {
+    let b = s.as_bytes();
+    let mut i = 0;
+    while i < b.len() && (b[i].is_ascii_digit() || b[i] == b'.') {
+        i += 1;
+    }
+    if i > 0 && i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+        let mut j = i + 1;
+        if j < b.len() && (b[j] == b'-' || b[j] == b'+') {
+            j += 1;
+        }
+        if j < b.len() && b[j].is_ascii_digit() {
+            while j < b.len() && b[j].is_ascii_digit() {
+                j += 1;
+            }
+            i = j;
+        }
+    }
+    if i == 0 {
+        (None, 0)
+    } else {
+        (s[..i].parse().ok(), i)
+    }
+}
+
+fn parse_args(args: &[String]) -> Result<Options, String> {
+    let mut o = Options::default();
+    for a in args {
+        if let Some(long) = a.strip_prefix("--") {
+            match long.split_once('=') {
+                None if long == "lens" => o.lens = true,
+                None if long == "help" => return Err(String::new()),
+                Some(("queue", q)) => {
+                    o.queue = match q {
+                        "fifo" => QueueOrder::Fifo,
+                        "heap" => QueueOrder::Heap,
+                        "buckets" => QueueOrder::Buckets,
+                        _ => return Err(format!("unknown queue order '{q}' (fifo, heap, buckets)")),
+                    }
+                }
+                _ => return Err(format!("unknown option --{long}")),
+            }
+        } else if let Some(sw) = a.strip_prefix('-') {
+            let mut rest = sw;
+            while let Some(c) = rest.chars().next() {
+                rest = &rest[c.len_utf8()..];
+                match c {
+                    'p' => o.poly = true,
+                    'q' => {
+                        let (n, used) = take_number(rest);
+                        rest = &rest[used..];
+                        o.quality = Some(n.unwrap_or(20.0));
+                    }
+                    'a' => {
+                        let (n, used) = take_number(rest);
+                        rest = &rest[used..];
+                        o.area = Some(n);
+                    }
+                    'S' => {
+                        let (n, used) = take_number(rest);
+                        rest = &rest[used..];
+                        o.steiner = Some(n.map_or(0, |x| x as usize));
+                    }
+                    'c' => o.convex_hull = true,
+                    'z' => o.zero = true,
+                    'A' => o.attributes = true,
+                    'C' => o.check = true,
+                    'V' => o.verbose = true,
+                    'Q' => o.quiet = true,
+                    // Switches of Triangle's we accept and that change nothing here.
+                    'D' | 'Y' | 'e' | 'n' | 'j' => {}
+                    _ => return Err(format!("unknown switch -{c}")),
+                }
+            }
+        } else if o.file.is_none() {
+            o.file = Some(a.clone());
+        } else {
+            return Err(format!("more than one input file ('{a}')"));
+        }
+    }
+    Ok(o)
+}
+
+/// Splits `box.1.poly` into (`box`, 1): outputs are numbered one higher.
+fn output_stem(input: &Path) -> PathBuf {
+    let stem = input.with_extension("");
+    let s = stem.to_string_lossy().to_string();
+    if let Some((base, n)) = s.rsplit_once('.') {
+        if let Ok(k) = n.parse::<u64>() {
+            return PathBuf::from(format!("{base}.{}", k + 1));
+        }
+    }
+    PathBuf::from(format!("{s}.1"))
+}
+
+fn read(path: &Path) -> Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn run(o: &Options) -> Result<(), String> {
+    let file = o.file.as_ref().ok_or("no input file")?;
+    let mut path = PathBuf::from(file);
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if ext != "poly" && ext != "node" {
+        path = PathBuf::from(format!("{file}.{}", if o.poly { "poly" } else { "node" }));
+    }
+    let is_poly = path.extension().and_then(|e| e.to_str()) == Some("poly");
+    let text = read(&path)?;
+    let name = path.display().to_string();
+    let parsed: PolyFile = if is_poly {
+        let f = parse_poly(&text, None).map_err(|e| format!("{name}: {e}"))?;
+        if f.needs_node_file {
+            let node_path = path.with_extension("node");
+            let node = read(&node_path)?;
+            parse_poly(&text, Some(&node)).map_err(|e| format!("{name}: {e}"))?
+        } else {
+            f
+        }
+    } else {
+        parse_node(&text).map_err(|e| format!("{name}: {e}"))?
+    };
+    let mut pslg = parsed.pslg.clone();
+    if !(o.poly && is_poly) {
+        pslg.segments.clear();
+        pslg.holes.clear();
+        pslg.regions.clear();
+    }
+    let params = Params {
+        min_angle: o.quality.unwrap_or(0.0),
+        max_area: o.area.flatten(),
+        encroachment: if o.lens {
+            Encroachment::DiametralLens
+        } else {
+            Encroachment::DiametralCircle
+        },
+        queue: o.queue,
+        max_steiner: Some(o.steiner.unwrap_or(5_000_000)),
+        // Without segments there is no boundary: mesh the hull as Triangle does for .node.
+        convex_hull: o.convex_hull || pslg.segments.is_empty(),
+        keep_exterior: false,
+    };
+    if o.area.is_none() {
+        for r in &mut pslg.regions {
+            r.max_area = None; // regional area bounds apply only with -a (Triangle)
+        }
+    }
+    let mut r = Refiner::new(&pslg, params).map_err(|e| {
+        // Name the line of the culprit where the error names a vertex or a segment.
+        let msg = e.to_string();
+        let line = match &e {
+            refinery_engine::InputError::NonFiniteVertex { index, .. } => {
+                parsed.vertex_lines.get(*index).copied()
+            }
+            refinery_engine::InputError::SegmentVertexOutOfRange { index, .. } => {
+                parsed.segment_lines.get(*index).copied()
+            }
+            _ => None,
+        };
+        match line {
+            Some(l) => format!("{name}: line {l}: {msg}"),
+            None => format!("{name}: {msg}"),
+        }
+    })?;
+    if !o.quiet {
+        for n in r.notes() {
+            eprintln!("refinery: {name}: note: {n}");
+        }
+    }
+    let summary = r.run();
+    if o.check {
+        r.check().map_err(|e| format!("{name}: the mesh failed its check: {e}"))?;
+    }
+    let out = output_mesh(&r, &pslg);
+    let base = if o.zero { 0 } else { parsed.base };
+    let stem = output_stem(&path);
+    let node_path = PathBuf::from(format!("{}.node", stem.display()));
+    let ele_path = PathBuf::from(format!("{}.ele", stem.display()));
+    std::fs::write(&node_path, write_node(&out, base))
+        .map_err(|e| format!("{}: {e}", node_path.display()))?;
+    std::fs::write(&ele_path, write_ele(&out, base, o.attributes))
+        .map_err(|e| format!("{}: {e}", ele_path.display()))?;
+    if !o.quiet {
+        println!(
+            "{name}: {} vertices, {} triangles; {}",
+            out.points.len(),
+            out.triangles.len(),
+            summary.stop.describe()
+        );
+        if o.verbose {
+            println!(
+                "  steps {}, Steiner vertices {}, rejected circumcenters {}, deleted {}, \
+                 angles {:.3}..{:.3} degrees, bad triangles left {}",
+                summary.steps,
+                summary.steiner,
+                summary.rejected,
+                summary.deleted,
+                summary.min_angle,
+                summary.max_angle,
+                summary.bad_remaining
+            );
+        }
+        println!("  wrote {} and {}", node_path.display(), ele_path.display());
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let o = match parse_args(&args) {
+        Ok(o) => o,
+        Err(e) => {
+            if !e.is_empty() {
+                eprintln!("refinery: {e}");
+            }
+            eprint!("{USAGE}");
+            return ExitCode::from(2);
+        }
+    };
+    if o.file.is_none() {
+        eprint!("{USAGE}");
+        return ExitCode::from(2);
+    }
+    match run(&o) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("refinery: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn switches_parse_like_triangle() {
+        let o = parse_args(&["-pq30a0.01Q".into(), "box.poly".into()]).expect("valid");
+        assert!(o.poly && o.quiet);
+        assert_eq!(o.quality, Some(30.0));
+        assert_eq!(o.area, Some(Some(0.01)));
+        let o = parse_args(&["-pa1.5e-05q".into(), "x".into()]).expect("valid");
+        assert_eq!(o.area, Some(Some(1.5e-5)));
+        assert_eq!(o.quality, Some(20.0));
+        // 'e' followed by a non-digit is Triangle's -e switch.
+        let o = parse_args(&["-pq25e".into(), "x".into()]).expect("valid");
+        assert_eq!(o.quality, Some(25.0));
+        assert!(parse_args(&["-pk".into()]).is_err());
+    }
+
+    #[test]
+    fn iteration_numbers() {
+        assert_eq!(output_stem(Path::new("box.poly")), PathBuf::from("box.1"));
+        assert_eq!(output_stem(Path::new("dir/box.1.poly")), PathBuf::from("dir/box.2"));
+    }
+}

@@ -251,7 +251,8 @@ impl Mesh {
     }
 
     /// Computes the cavity and repairs it if a non-seed triangle makes it non-star-shaped
-    /// (by leaving that triangle out). Errors if a seed itself is the problem.
+    /// (by leaving that triangle out). Errors if a seed itself is the problem. Returns
+    /// whether a repair was needed (the caller then restores the Delaunay property by flips).
     pub fn valid_cavity(
         &self,
         scratch: &mut Scratch,
@@ -259,12 +260,12 @@ impl Mesh {
         p: Point,
         split: Option<EdgeId>,
         out: &mut Cavity,
-    ) -> Result<(), CavityError> {
+    ) -> Result<bool, CavityError> {
         let mut banned: Vec<TriId> = Vec::new();
         loop {
             self.cavity(scratch, seeds, p, split, &banned, out);
             match self.check_cavity(scratch, out, p) {
-                Ok(()) => return Ok(()),
+                Ok(()) => return Ok(!banned.is_empty()),
                 Err(CavityError::NotStarShaped(e)) => {
                     let t = e / 3;
                     if seeds.contains(&t) || banned.len() > out.tris.len() + 8 {

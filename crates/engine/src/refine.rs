@@ -22,7 +22,12 @@ use crate::pslg::{InputError, InputNote, Pslg};
 use crate::queue::{BadTri, QueueOrder, TriQueue};
 use crate::trace::{Event, Parent, Stop, SplitReason, SubsegRef, Summary, Unsplittable};
 use serde::{Deserialize, Serialize};
-use std::collections::VecDeque;
+use std::collections::{BTreeSet, VecDeque};
+
+/// Edges shorter than this fraction of the largest coordinate magnitude are not split: the
+/// midpoint of such an edge is only a few thousand units in the last place from its ends, and
+/// rounding could invert triangles (about 70,000 ulps; 1.5e-11 relative).
+pub const FLOOR_RELATIVE: f64 = 1.0 / (1u64 << 36) as f64;
 
 /// Parameters of one refinement run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -130,6 +135,8 @@ pub struct Refiner {
     steiner: usize,
     deleted: usize,
     unsplittable: usize,
+    /// Subsegments (by sorted ends) that could not be split; never queued again.
+    declined: BTreeSet<(VertexId, VertexId)>,
     step_limit: u64,
     last: Option<Summary>,
     stop: Option<Stop>,
@@ -199,7 +206,8 @@ impl Refiner {
             region_area,
             ratio_bound,
             // Below this length a split would need more precision than doubles give.
-            floor: (mag * f64::EPSILON * 256.0).max(f64::MIN_POSITIVE),
+            floor: (mag * FLOOR_RELATIVE).max(f64::MIN_POSITIVE),
+            declined: BTreeSet::new(),
             seg_queue: VecDeque::new(),
             phase: Phase::Initial,
             steps: 0,
@@ -379,8 +387,21 @@ impl Refiner {
         }
     }
 
+    /// Can this subsegment be split in double precision (and was it never declined)?
+    fn splittable(&self, s: &SubsegRef) -> bool {
+        if self.declined.contains(&sorted(s.ends)) {
+            return false;
+        }
+        let (x, y) = (self.mesh.pt(s.ends[0]), self.mesh.pt(s.ends[1]));
+        let m = x.midpoint(y);
+        x.dist(y) / 2.0 >= self.floor && m != x && m != y
+    }
+
     /// Queues the subsegment `e` if a vertex beside it encroaches upon it (Lines 4, 46–48, 52).
     fn check_subsegment(&mut self, e: EdgeId) -> bool {
+        if self.declined.contains(&sorted([self.mesh.org(e), self.mesh.dest(e)])) {
+            return false;
+        }
         if let Some(w) = self.encroacher(e) {
             self.seg_queue.push_back(SegEntry {
                 ends: [self.mesh.org(e), self.mesh.dest(e)],
@@ -408,6 +429,7 @@ impl Refiner {
             debug_assert_eq!(self.mesh.apex(e), v);
             let pv = self.mesh.pt(v);
             if self.mesh.is_subsegment(e)
+                && !self.declined.contains(&sorted([self.mesh.org(e), self.mesh.dest(e)]))
                 && encroaches(
                     self.params.encroachment,
                     self.mesh.pt(self.mesh.org(e)),
@@ -424,6 +446,25 @@ impl Refiner {
             }
         }
         self.new_tris = tris;
+    }
+
+    /// After a cavity that had to leave a triangle out (a point within rounding of a cavity
+    /// edge), restore the constrained Delaunay property around the new triangles by flips.
+    fn relegalize(&mut self) {
+        let mut stack: Vec<EdgeId> = self
+            .new_tris
+            .iter()
+            .flat_map(|&t| [3 * t, 3 * t + 1, 3 * t + 2])
+            .collect();
+        let mut changed = Vec::new();
+        self.mesh.legalize(&mut stack, &mut changed);
+        changed.sort_unstable();
+        changed.dedup();
+        for t in changed {
+            if self.mesh.is_alive(t) && self.phase == Phase::Refining {
+                self.enqueue_if_bad(t);
+            }
+        }
     }
 
     /// The subsegment with ends `a`, `b`, if it is still an edge of the mesh (Line 38).
@@ -614,9 +655,10 @@ impl Refiner {
         let (x, y) = (self.mesh.pt(sub.ends[0]), self.mesh.pt(sub.ends[1]));
         let len = x.dist(y);
         let m = x.midpoint(y);
-        if len / 2.0 < self.floor || m == x || m == y {
+        if !self.splittable(&sub) {
             self.seg_queue.pop_front();
             self.unsplittable += 1;
+            self.declined.insert(sorted(sub.ends));
             return Some(Event::Unsplittable {
                 what: Unsplittable::Subsegment(sub),
                 why: "it is too short to split in double precision".into(),
@@ -666,9 +708,11 @@ impl Refiner {
         let mut cav = std::mem::take(&mut self.cavity);
         let ok = self.mesh.valid_cavity(&mut self.scratch, &seeds, m, Some(e), &mut cav);
         self.cavity = cav;
+        let repaired = ok == Ok(true);
         if ok.is_err() {
             self.seg_queue.pop_front();
             self.unsplittable += 1;
+            self.declined.insert(sorted(sub.ends));
             return Some(Event::Unsplittable {
                 what: Unsplittable::Subsegment(sub),
                 why: "its midpoint cannot be inserted without inverting a triangle (precision)"
@@ -702,6 +746,9 @@ impl Refiner {
         self.cavity = cav;
         self.new_tris = nt;
         self.new_vertex(v);
+        if repaired {
+            self.relegalize();
+        }
         // Lines 46–49: the two halves may be encroached by their other apices.
         for end in sub.ends {
             if let Some(h) = self.mesh.find_undirected(end, v) {
@@ -750,6 +797,7 @@ impl Refiner {
         // way is encroached.
         let centroid = Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
         let mut encroached: Vec<EdgeId> = Vec::new();
+        let mut repaired = false;
         match self.mesh.walk(t, centroid, cc) {
             Walk::Blocked(e) => encroached.push(e),
             Walk::Lost => {
@@ -763,6 +811,7 @@ impl Refiner {
                 let mut cav = std::mem::take(&mut self.cavity);
                 let ok = self.mesh.valid_cavity(&mut self.scratch, &[t0], cc, None, &mut cav);
                 self.cavity = cav;
+                repaired = ok == Ok(true);
                 if ok.is_err() {
                     // The circumcenter coincides with a vertex or lies on an edge to double
                     // precision: it encroaches if that edge is a subsegment.
@@ -816,6 +865,9 @@ impl Refiner {
             self.cavity = cav;
             self.new_tris = nt;
             self.new_vertex(v);
+            if repaired {
+                self.relegalize();
+            }
             return Event::InsertCircumcenter {
                 tri: bad.v,
                 at: cc,
@@ -843,6 +895,9 @@ impl Refiner {
                 continue;
             }
             subs.push(s);
+            if !self.splittable(&s) {
+                continue; // declined for precision: do not put t back for it
+            }
             self.seg_queue.push_back(SegEntry {
                 ends: s.ends,
                 by: Parent::Rejected(rid),
@@ -850,6 +905,8 @@ impl Refiner {
         }
         if !self.seg_queue.is_empty() {
             self.tri_queue.push(bad); // Line 24
+        } else {
+            self.unsplittable += 1;
         }
         Event::RejectCircumcenter {
             tri: bad.v,
@@ -965,6 +1022,10 @@ impl Refiner {
     pub fn in_diametral_circle(&self, s: &SubsegRef, w: Point) -> bool {
         in_diametral_circle(self.mesh.pt(s.ends[0]), self.mesh.pt(s.ends[1]), w)
     }
+}
+
+fn sorted(e: [VertexId; 2]) -> (VertexId, VertexId) {
+    (e[0].min(e[1]), e[0].max(e[1]))
 }
 
 fn seg_point_dist2(a: Point, b: Point, p: Point) -> f64 {
