@@ -1,0 +1,14 @@
+//! The Refinery app: an egui front end over the engine's event stream. It runs natively
+//! (`cargo run -p refinery-app`) and in the browser (wasm, started by [`web::WebHandle`]).
+//!
+//! Architecture invariant: the app never decides where a vertex goes. It asks the engine's
+//! [`refinery_engine::Timeline`] to step and draws what the engine reports.
+
+pub mod app;
+pub mod canvas;
+pub mod export;
+
+#[cfg(target_arch = "wasm32")]
+pub mod web;
+
+pub use app::{Document, RefineryApp};

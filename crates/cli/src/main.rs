@@ -25,6 +25,7 @@ const USAGE: &str = "usage: refinery -[pq[angle]a[area]cQCVzS[n]] [--lens] [--qu
   -Q           quiet
   --lens       diametral lenses instead of circles (Shewchuk 2002, section 6.4)
   --queue=Q    order of bad triangles: fifo, heap, buckets (default)
+  --trace=FILE write every refinement event to FILE as JSON lines
 ";
 
 #[derive(Debug, Default)]
@@ -41,6 +42,7 @@ struct Options {
     quiet: bool,
     lens: bool,
     queue: QueueOrder,
+    trace: Option<String>,
     file: Option<String>,
 }
 
@@ -79,12 +81,15 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
             match long.split_once('=') {
                 None if long == "lens" => o.lens = true,
                 None if long == "help" => return Err(String::new()),
+                Some(("trace", f)) => o.trace = Some(f.to_string()),
                 Some(("queue", q)) => {
                     o.queue = match q {
                         "fifo" => QueueOrder::Fifo,
                         "heap" => QueueOrder::Heap,
                         "buckets" => QueueOrder::Buckets,
-                        _ => return Err(format!("unknown queue order '{q}' (fifo, heap, buckets)")),
+                        _ => {
+                            return Err(format!("unknown queue order '{q}' (fifo, heap, buckets)"))
+                        }
                     }
                 }
                 _ => return Err(format!("unknown option --{long}")),
@@ -215,9 +220,26 @@ fn run(o: &Options) -> Result<(), String> {
             eprintln!("refinery: {name}: note: {n}");
         }
     }
-    let summary = r.run();
+    let summary = match &o.trace {
+        None => r.run(),
+        Some(t) => {
+            // The event trace as JSON lines, one event per line.
+            let mut out = String::new();
+            let s = loop {
+                let ev = r.step();
+                out.push_str(&serde_json::to_string(&ev).map_err(|e| e.to_string())?);
+                out.push('\n');
+                if let refinery_engine::Event::Finished(s) = ev {
+                    break s;
+                }
+            };
+            std::fs::write(t, out).map_err(|e| format!("{t}: {e}"))?;
+            s
+        }
+    };
     if o.check {
-        r.check().map_err(|e| format!("{name}: the mesh failed its check: {e}"))?;
+        r.check()
+            .map_err(|e| format!("{name}: the mesh failed its check: {e}"))?;
     }
     let out = output_mesh(&r, &pslg);
     let base = if o.zero { 0 } else { parsed.base };
@@ -300,6 +322,9 @@ mod test {
     #[test]
     fn iteration_numbers() {
         assert_eq!(output_stem(Path::new("box.poly")), PathBuf::from("box.1"));
-        assert_eq!(output_stem(Path::new("dir/box.1.poly")), PathBuf::from("dir/box.2"));
+        assert_eq!(
+            output_stem(Path::new("dir/box.1.poly")),
+            PathBuf::from("dir/box.2")
+        );
     }
 }

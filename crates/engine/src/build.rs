@@ -67,7 +67,9 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
     let mut order: Vec<usize> = (0..n_in).collect();
     order.sort_by(|&i, &j| {
         let (p, q) = (pslg.vertices[i], pslg.vertices[j]);
-        p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y)).then(i.cmp(&j))
+        p.x.total_cmp(&q.x)
+            .then(p.y.total_cmp(&q.y))
+            .then(i.cmp(&j))
     });
     let mut survivor = vec![usize::MAX; n_in];
     for w in 0..n_in {
@@ -214,7 +216,9 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
         let [a, b, c] = v.map(|i| mesh.pt(i));
         let o = orient2d(a, b, c);
         if o == 0.0 {
-            return Err(InputError::Triangulation("spade produced a flat triangle".into()));
+            return Err(InputError::Triangulation(
+                "spade produced a flat triangle".into(),
+            ));
         }
         if o < 0.0 {
             v.swap(1, 2);
@@ -232,8 +236,11 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
             mesh.twin[e as usize] = directed[i].1;
         }
     }
-    let is_constraint =
-        |a: u32, b: u32| constraint_keys.binary_search(&key(a.min(b), a.max(b))).is_ok();
+    let is_constraint = |a: u32, b: u32| {
+        constraint_keys
+            .binary_search(&key(a.min(b), a.max(b)))
+            .is_ok()
+    };
     let full_triangles = mesh.num_triangles();
 
     // Insertion radii of input vertices: the shortest incident edge of the full CDT.
@@ -277,7 +284,16 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
             }
         }
     }
-    trace_input_segments(pslg, &segs, &seg_src, &mesh, &mut segments, &seg_keys, &vertex_input, &mut notes);
+    trace_input_segments(
+        pslg,
+        &segs,
+        &seg_src,
+        &mesh,
+        &mut segments,
+        &seg_keys,
+        &vertex_input,
+        &mut notes,
+    );
     let _ = is_constraint;
 
     // 6. The domain: flood fill from the hull (unless kept) and from each hole point,
@@ -433,7 +449,8 @@ fn trace_input_segments(
                 let pw = mesh.pt(w);
                 let d = pw.sub(pu);
                 let cos = d.dot(dir) / (d.norm2().sqrt() * dl);
-                if pw.dist2(pb) < pu.dist2(pb) && cos > 1.0 - 1e-9 && best.is_none_or(|b| cos > b.0) {
+                if pw.dist2(pb) < pu.dist2(pb) && cos > 1.0 - 1e-9 && best.is_none_or(|b| cos > b.0)
+                {
                     best = Some((cos, w, si));
                 }
             }

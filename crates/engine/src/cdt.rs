@@ -290,10 +290,7 @@ impl Mesh {
     ) {
         new_tris.clear();
         let (split_ends, split_seg) = match cav.split {
-            Some(e) => (
-                [self.org(e), self.dest(e)],
-                self.seg[e as usize],
-            ),
+            Some(e) => ([self.org(e), self.dest(e)], self.seg[e as usize]),
             None => ([NONE, NONE], NONE),
         };
         // Gather what the new triangles inherit before the cavity dies.
@@ -508,7 +505,10 @@ impl Mesh {
                         continue;
                     }
                     let q = self.pt(w);
-                    if orient2d(a, b, q) >= 0.0 && orient2d(b, c, q) >= 0.0 && orient2d(c, a, q) >= 0.0 {
+                    if orient2d(a, b, q) >= 0.0
+                        && orient2d(b, c, q) >= 0.0
+                        && orient2d(c, a, q) >= 0.0
+                    {
                         continue 'find;
                     }
                 }

@@ -16,10 +16,12 @@ impl Point {
         Point { x, y }
     }
     #[inline]
+    #[allow(clippy::should_implement_trait)]
     pub fn sub(self, o: Point) -> Point {
         Point::new(self.x - o.x, self.y - o.y)
     }
     #[inline]
+    #[allow(clippy::should_implement_trait)]
     pub fn add(self, o: Point) -> Point {
         Point::new(self.x + o.x, self.y + o.y)
     }

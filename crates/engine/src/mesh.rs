@@ -31,7 +31,7 @@ pub fn next(e: EdgeId) -> EdgeId {
 /// The previous half-edge (the next one clockwise) in the same triangle.
 #[inline]
 pub fn prev(e: EdgeId) -> EdgeId {
-    if e % 3 == 0 {
+    if e.is_multiple_of(3) {
         e + 2
     } else {
         e - 1
@@ -49,6 +49,10 @@ pub struct Mesh {
     pub seg: Vec<u32>,
     /// Region index of each triangle (0 when the input has no regions: see [`crate::pslg::Region`]).
     pub region: Vec<u32>,
+    /// Vertices where the domain touches itself (several fans of triangles meet at a vertex,
+    /// e.g. a hole touching the outer boundary). Their stars cannot be walked from one
+    /// half-edge; the few of them are searched by a scan. Input vertices only.
+    pub pinched: Vec<bool>,
     free: Vec<TriId>,
     live: usize,
 }
@@ -96,6 +100,7 @@ impl Mesh {
     pub fn add_vertex(&mut self, p: Point) -> VertexId {
         self.points.push(p);
         self.vert_edge.push(NONE);
+        self.pinched.push(false);
         (self.points.len() - 1) as VertexId
     }
 
@@ -146,13 +151,24 @@ impl Mesh {
         }
     }
 
-    /// Rebuilds `vert_edge` from scratch.
+    /// Rebuilds `vert_edge` and `pinched` from scratch.
     pub fn rebuild_vert_edges(&mut self) {
         self.vert_edge.iter_mut().for_each(|e| *e = NONE);
+        let mut boundary_out = vec![0u8; self.points.len()];
         for t in 0..self.tri.len() as u32 {
             if self.is_alive(t) {
                 self.touch_tri(t);
+                for k in 0..3 {
+                    let e = 3 * t + k;
+                    if self.twin[e as usize] == NONE {
+                        let o = self.org(e) as usize;
+                        boundary_out[o] = boundary_out[o].saturating_add(1);
+                    }
+                }
             }
+        }
+        for (v, &n) in boundary_out.iter().enumerate() {
+            self.pinched[v] = n > 1;
         }
     }
 
@@ -162,6 +178,21 @@ impl Mesh {
     pub fn for_each_out_edge(&self, v: VertexId, mut f: impl FnMut(EdgeId) -> bool) {
         let start = self.vert_edge[v as usize];
         if start == NONE {
+            return;
+        }
+        if self.pinched[v as usize] {
+            // Several fans: scan (pinched vertices are rare input vertices).
+            for t in 0..self.tri.len() as u32 {
+                if !self.is_alive(t) {
+                    continue;
+                }
+                for k in 0..3 {
+                    let e = 3 * t + k;
+                    if self.org(e) == v && !f(e) {
+                        return;
+                    }
+                }
+            }
             return;
         }
         let mut e = start;
@@ -209,6 +240,21 @@ impl Mesh {
 
     /// A half-edge of the undirected edge `{a, b}` (`a -> b` if it exists, else `b -> a`).
     pub fn find_undirected(&self, a: VertexId, b: VertexId) -> Option<EdgeId> {
+        if self.pinched[a as usize] && !self.pinched[b as usize] {
+            return self.find_undirected(b, a).map(|e| {
+                // Prefer the half-edge a -> b, as documented.
+                if self.org(e) == a {
+                    e
+                } else {
+                    let t = self.twin[e as usize];
+                    if t != NONE {
+                        t
+                    } else {
+                        e
+                    }
+                }
+            });
+        }
         let mut found = None;
         self.for_each_out_edge(a, |e| {
             if self.dest(e) == b {
@@ -345,7 +391,9 @@ impl Mesh {
         }
         for (v, &e) in self.vert_edge.iter().enumerate() {
             if e != NONE && (!self.is_alive(e / 3) || self.org(e) != v as u32) {
-                return Err(format!("vertex {v} points at a half-edge {e} it does not start"));
+                return Err(format!(
+                    "vertex {v} points at a half-edge {e} it does not start"
+                ));
             }
         }
         Ok(())

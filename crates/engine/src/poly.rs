@@ -111,7 +111,12 @@ fn read_vertices(
     header_line: usize,
     header: &[&str],
 ) -> Result<(), ParseError> {
-    let n = count(header.first(), header_line, "the number of vertices", MAX_ITEMS)?;
+    let n = count(
+        header.first(),
+        header_line,
+        "the number of vertices",
+        MAX_ITEMS,
+    )?;
     if let Some(d) = header.get(1) {
         if *d != "2" {
             return Err(ParseError {
@@ -125,7 +130,12 @@ fn read_vertices(
         None => 0,
     };
     let nm = match header.get(3) {
-        Some(_) => count(header.get(3), header_line, "the number of boundary markers", 1)?,
+        Some(_) => count(
+            header.get(3),
+            header_line,
+            "the number of boundary markers",
+            1,
+        )?,
         None => 0,
     };
     out.n_attributes = na;
@@ -143,7 +153,10 @@ fn read_vertices(
         } else if id != i + out.base {
             return Err(ParseError {
                 line: ln,
-                message: format!("vertex number {id} out of sequence (expected {})", i + out.base),
+                message: format!(
+                    "vertex number {id} out of sequence (expected {})",
+                    i + out.base
+                ),
             });
         }
         let x = num(t.get(1), ln, "the x coordinate")?;
@@ -228,9 +241,14 @@ pub fn parse_poly(text: &str, node: Option<&str>) -> Result<PolyFile, ParseError
         count(t.first(), ln, "the segment number", usize::MAX / 2)?;
         let mut ends = [0usize; 2];
         for (k, end) in ends.iter_mut().enumerate() {
-            let what = if k == 0 { "the first endpoint" } else { "the second endpoint" };
+            let what = if k == 0 {
+                "the first endpoint"
+            } else {
+                "the second endpoint"
+            };
             let v = count(t.get(1 + k), ln, what, usize::MAX / 2)?;
-            if v < out.base || v - out.base >= nv.max(usize::from(out.needs_node_file) * usize::MAX) {
+            if v < out.base || v - out.base >= nv.max(usize::from(out.needs_node_file) * usize::MAX)
+            {
                 return Err(ParseError {
                     line: ln,
                     message: format!(
@@ -304,7 +322,14 @@ pub fn write_poly(p: &Pslg, base: usize) -> String {
     let _ = writeln!(s, "{} 2 0 {nm}", p.vertices.len());
     for (i, v) in p.vertices.iter().enumerate() {
         if nm == 1 {
-            let _ = writeln!(s, "{} {} {} {}", i + base, v.x, v.y, p.vertex_markers.get(i).copied().unwrap_or(0));
+            let _ = writeln!(
+                s,
+                "{} {} {} {}",
+                i + base,
+                v.x,
+                v.y,
+                p.vertex_markers.get(i).copied().unwrap_or(0)
+            );
         } else {
             let _ = writeln!(s, "{} {} {}", i + base, v.x, v.y);
         }
@@ -313,7 +338,14 @@ pub fn write_poly(p: &Pslg, base: usize) -> String {
     let _ = writeln!(s, "{} {sm}", p.segments.len());
     for (i, g) in p.segments.iter().enumerate() {
         if sm == 1 {
-            let _ = writeln!(s, "{} {} {} {}", i + base, g[0] + base, g[1] + base, p.segment_markers.get(i).copied().unwrap_or(0));
+            let _ = writeln!(
+                s,
+                "{} {} {} {}",
+                i + base,
+                g[0] + base,
+                g[1] + base,
+                p.segment_markers.get(i).copied().unwrap_or(0)
+            );
         } else {
             let _ = writeln!(s, "{} {} {}", i + base, g[0] + base, g[1] + base);
         }
@@ -325,7 +357,15 @@ pub fn write_poly(p: &Pslg, base: usize) -> String {
     if !p.regions.is_empty() {
         let _ = writeln!(s, "{}", p.regions.len());
         for (i, r) in p.regions.iter().enumerate() {
-            let _ = writeln!(s, "{} {} {} {} {}", i + base, r.at.x, r.at.y, r.attribute, r.max_area.unwrap_or(-1.0));
+            let _ = writeln!(
+                s,
+                "{} {} {} {} {}",
+                i + base,
+                r.at.x,
+                r.at.y,
+                r.attribute,
+                r.max_area.unwrap_or(-1.0)
+            );
         }
     }
     s
@@ -355,7 +395,11 @@ pub fn output_mesh(r: &Refiner, input: &Pslg) -> OutputMesh {
         if seg.input == NONE {
             1
         } else {
-            let mk = input.segment_markers.get(seg.input as usize).copied().unwrap_or(0);
+            let mk = input
+                .segment_markers
+                .get(seg.input as usize)
+                .copied()
+                .unwrap_or(0);
             if mk == 0 {
                 1
             } else {
@@ -412,7 +456,10 @@ pub fn output_mesh(r: &Refiner, input: &Pslg) -> OutputMesh {
         attributes.push(if reg == 0 {
             0.0
         } else {
-            input.regions.get(reg as usize - 1).map_or(0.0, |r| r.attribute)
+            input
+                .regions
+                .get(reg as usize - 1)
+                .map_or(0.0, |r| r.attribute)
         });
     }
     OutputMesh {
@@ -434,7 +481,14 @@ pub fn write_node(m: &OutputMesh, base: usize) -> String {
     let mut s = String::with_capacity(m.points.len() * 40);
     let _ = writeln!(s, "{} 2 0 1", m.points.len());
     for (i, p) in m.points.iter().enumerate() {
-        let _ = writeln!(s, "{} {} {} {}", i + base, fmt_f(p.x), fmt_f(p.y), m.markers[i]);
+        let _ = writeln!(
+            s,
+            "{} {} {} {}",
+            i + base,
+            fmt_f(p.x),
+            fmt_f(p.y),
+            m.markers[i]
+        );
     }
     let _ = writeln!(s, "# Generated by refinery");
     s
@@ -443,12 +497,32 @@ pub fn write_node(m: &OutputMesh, base: usize) -> String {
 /// Writes a `.ele` file (with the regional attribute if `with_attributes`).
 pub fn write_ele(m: &OutputMesh, base: usize, with_attributes: bool) -> String {
     let mut s = String::with_capacity(m.triangles.len() * 32);
-    let _ = writeln!(s, "{} 3 {}", m.triangles.len(), usize::from(with_attributes));
+    let _ = writeln!(
+        s,
+        "{} 3 {}",
+        m.triangles.len(),
+        usize::from(with_attributes)
+    );
     for (i, t) in m.triangles.iter().enumerate() {
         if with_attributes {
-            let _ = writeln!(s, "{} {} {} {} {}", i + base, t[0] + base, t[1] + base, t[2] + base, fmt_f(m.attributes[i]));
+            let _ = writeln!(
+                s,
+                "{} {} {} {} {}",
+                i + base,
+                t[0] + base,
+                t[1] + base,
+                t[2] + base,
+                fmt_f(m.attributes[i])
+            );
         } else {
-            let _ = writeln!(s, "{} {} {} {}", i + base, t[0] + base, t[1] + base, t[2] + base);
+            let _ = writeln!(
+                s,
+                "{} {} {} {}",
+                i + base,
+                t[0] + base,
+                t[1] + base,
+                t[2] + base
+            );
         }
     }
     let _ = writeln!(s, "# Generated by refinery");
@@ -488,8 +562,12 @@ mod test {
 
     #[test]
     fn crlf_and_comments() {
-        let f = parse_poly(&BOX.replace('\n', "\r\n").replace("0\r\n", "0 # no holes\r\n"), None)
-            .expect("valid");
+        let f = parse_poly(
+            &BOX.replace('\n', "\r\n")
+                .replace("0\r\n", "0 # no holes\r\n"),
+            None,
+        )
+        .expect("valid");
         assert_eq!(f.pslg.segments.len(), 4);
     }
 

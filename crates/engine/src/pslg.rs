@@ -169,7 +169,10 @@ impl std::fmt::Display for InputNote {
                 write!(f, "segments {a} and {b} overlap")
             }
             InputNote::HoleOutsideDomain { index } => {
-                write!(f, "hole {index} lies outside the domain and removed nothing")
+                write!(
+                    f,
+                    "hole {index} lies outside the domain and removed nothing"
+                )
             }
             InputNote::RegionOutsideDomain { index } => {
                 write!(f, "region {index} lies outside the domain and was ignored")
@@ -211,7 +214,7 @@ pub fn validate_basic(p: &Pslg) -> Result<(), InputError> {
             return Err(InputError::NonFiniteRegion { index });
         }
         if let Some(area) = r.max_area {
-            if !(area > 0.0) || !area.is_finite() {
+            if area.is_nan() || area <= 0.0 || !area.is_finite() {
                 return Err(InputError::BadRegionArea { index, area });
             }
         }

@@ -67,7 +67,7 @@ pub const BUCKETS: usize = 64;
 /// ratio, so bucket 63 starts at a ratio of about 3e4 (angles below ~1e-3°).
 pub fn bucket_of(ratio: f64) -> usize {
     let base = 1.0 / 3f64.sqrt();
-    if !(ratio > base) {
+    if ratio.is_nan() || ratio <= base {
         return 0;
     }
     if !ratio.is_finite() {
@@ -107,7 +107,11 @@ impl TriQueue {
             TriQueue::Heap(h, seq) => {
                 *seq += 1;
                 // Size-only triangles go after every skinny one.
-                let ratio = if item.too_large_only { -1.0 } else { item.ratio };
+                let ratio = if item.too_large_only {
+                    -1.0
+                } else {
+                    item.ratio
+                };
                 h.push(HeapEntry {
                     ratio,
                     seq: *seq,
@@ -222,7 +226,10 @@ mod test {
             h.push(bt(*r, i as u32));
             f.push(bt(*r, i as u32));
         }
-        assert_eq!(h.snapshot().iter().map(|b| b.tri).collect::<Vec<_>>(), vec![1, 3, 0, 2]);
+        assert_eq!(
+            h.snapshot().iter().map(|b| b.tri).collect::<Vec<_>>(),
+            vec![1, 3, 0, 2]
+        );
         let hp: Vec<u32> = std::iter::from_fn(|| h.pop()).map(|b| b.tri).collect();
         assert_eq!(hp, vec![1, 3, 0, 2]);
         let fp: Vec<u32> = std::iter::from_fn(|| f.pop()).map(|b| b.tri).collect();

@@ -20,13 +20,14 @@ use crate::geometry::{
 use crate::mesh::{EdgeId, Mesh, TriId, VertexId, NONE};
 use crate::pslg::{InputError, InputNote, Pslg};
 use crate::queue::{BadTri, QueueOrder, TriQueue};
-use crate::trace::{Event, Parent, Stop, SplitReason, SubsegRef, Summary, Unsplittable};
+use crate::trace::{Event, Parent, SplitReason, Stop, SubsegRef, Summary, Unsplittable};
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeSet, VecDeque};
 
-/// Edges shorter than this fraction of the largest coordinate magnitude are not split: the
-/// midpoint of such an edge is only a few thousand units in the last place from its ends, and
-/// rounding could invert triangles (about 70,000 ulps; 1.5e-11 relative).
+/// Edges shorter than this fraction of the largest coordinate magnitude are not split (unless
+/// the input itself has smaller features, then the floor is an eighth of the smallest): the
+/// midpoint of such an edge is only some 70,000 units in the last place from its ends. This
+/// is what stops a cascade toward ever-shorter edges (Fig. 24) when nothing else does.
 pub const FLOOR_RELATIVE: f64 = 1.0 / (1u64 << 36) as f64;
 
 /// Parameters of one refinement run.
@@ -154,7 +155,7 @@ impl Refiner {
             keep_exterior: params.keep_exterior,
         };
         if let Some(a) = params.max_area {
-            if !(a > 0.0) || !a.is_finite() {
+            if a.is_nan() || a <= 0.0 || !a.is_finite() {
                 return Err(InputError::BadRegionArea {
                     index: usize::MAX,
                     area: a,
@@ -184,6 +185,12 @@ impl Refiner {
             .points
             .iter()
             .fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()));
+        // The smallest input feature: the floor must not stop refinement from resolving it.
+        let min_feature = input_radius
+            .iter()
+            .copied()
+            .filter(|r| r.is_finite() && *r > 0.0)
+            .fold(f64::INFINITY, f64::min);
         let ratio_bound = if params.min_angle > 0.0 {
             ratio_bound_for_angle(params.min_angle.min(60.0))
         } else {
@@ -206,7 +213,9 @@ impl Refiner {
             region_area,
             ratio_bound,
             // Below this length a split would need more precision than doubles give.
-            floor: (mag * FLOOR_RELATIVE).max(f64::MIN_POSITIVE),
+            floor: (mag * FLOOR_RELATIVE)
+                .min(min_feature / 8.0)
+                .max(f64::MIN_POSITIVE),
             declined: BTreeSet::new(),
             seg_queue: VecDeque::new(),
             phase: Phase::Initial,
@@ -377,7 +386,10 @@ impl Refiner {
 
     /// The triangles that are bad right now.
     pub fn bad_triangles(&self) -> Vec<BadTri> {
-        self.mesh.triangles().filter_map(|t| self.assess(t)).collect()
+        self.mesh
+            .triangles()
+            .filter_map(|t| self.assess(t))
+            .collect()
     }
 
     fn subseg_ref(&self, e: EdgeId) -> SubsegRef {
@@ -399,7 +411,10 @@ impl Refiner {
 
     /// Queues the subsegment `e` if a vertex beside it encroaches upon it (Lines 4, 46–48, 52).
     fn check_subsegment(&mut self, e: EdgeId) -> bool {
-        if self.declined.contains(&sorted([self.mesh.org(e), self.mesh.dest(e)])) {
+        if self
+            .declined
+            .contains(&sorted([self.mesh.org(e), self.mesh.dest(e)]))
+        {
             return false;
         }
         if let Some(w) = self.encroacher(e) {
@@ -429,7 +444,9 @@ impl Refiner {
             debug_assert_eq!(self.mesh.apex(e), v);
             let pv = self.mesh.pt(v);
             if self.mesh.is_subsegment(e)
-                && !self.declined.contains(&sorted([self.mesh.org(e), self.mesh.dest(e)]))
+                && !self
+                    .declined
+                    .contains(&sorted([self.mesh.org(e), self.mesh.dest(e)]))
                 && encroaches(
                     self.params.encroachment,
                     self.mesh.pt(self.mesh.org(e)),
@@ -469,7 +486,12 @@ impl Refiner {
 
     /// The subsegment with ends `a`, `b`, if it is still an edge of the mesh (Line 38).
     fn find_subsegment(&self, a: VertexId, b: VertexId) -> Option<EdgeId> {
-        if self.mesh.vert_edge.get(a as usize).is_none_or(|&e| e == NONE) {
+        if self
+            .mesh
+            .vert_edge
+            .get(a as usize)
+            .is_none_or(|&e| e == NONE)
+        {
             return None;
         }
         self.mesh
@@ -480,7 +502,10 @@ impl Refiner {
     /// Free vertices strictly inside the diametral circle of subsegment `e` and visible from
     /// its midpoint (§4.1, §6.4, Fig. A.2 Line 40), in increasing id order.
     pub fn free_vertices_to_delete(&self, e: EdgeId) -> Vec<VertexId> {
-        let (x, y) = (self.mesh.pt(self.mesh.org(e)), self.mesh.pt(self.mesh.dest(e)));
+        let (x, y) = (
+            self.mesh.pt(self.mesh.org(e)),
+            self.mesh.pt(self.mesh.dest(e)),
+        );
         let m = x.midpoint(y);
         let r2 = x.dist2(y) / 4.0;
         let mut seen: Vec<TriId> = Vec::new();
@@ -507,7 +532,10 @@ impl Refiner {
                     continue;
                 }
                 // Cross only edges that reach into the disk.
-                let (a, b) = (self.mesh.pt(self.mesh.org(h)), self.mesh.pt(self.mesh.dest(h)));
+                let (a, b) = (
+                    self.mesh.pt(self.mesh.org(h)),
+                    self.mesh.pt(self.mesh.dest(h)),
+                );
                 if seg_point_dist2(a, b, m) < r2 {
                     seen.push(tw / 3);
                     stack.push(tw / 3);
@@ -516,7 +544,10 @@ impl Refiner {
         }
         found.sort_unstable();
         let tw = self.mesh.twin[e as usize];
-        let (ex, ey) = (self.mesh.pt(self.mesh.org(e)), self.mesh.pt(self.mesh.dest(e)));
+        let (ex, ey) = (
+            self.mesh.pt(self.mesh.org(e)),
+            self.mesh.pt(self.mesh.dest(e)),
+        );
         found.retain(|&w| {
             let pw = self.mesh.pt(w);
             // Start on w's side of the subsegment.
@@ -580,7 +611,11 @@ impl Refiner {
             deleted: self.deleted,
             unsplittable: self.unsplittable,
             bad_remaining: bad,
-            min_angle: if min_angle.is_finite() { min_angle } else { 0.0 },
+            min_angle: if min_angle.is_finite() {
+                min_angle
+            } else {
+                0.0
+            },
             max_angle,
         }
     }
@@ -598,7 +633,10 @@ impl Refiner {
     /// further calls return it again.
     pub fn step(&mut self) -> Event {
         if self.phase == Phase::Done {
-            let s = self.last.clone().unwrap_or_else(|| self.compute_summary(Stop::Converged));
+            let s = self
+                .last
+                .clone()
+                .unwrap_or_else(|| self.compute_summary(Stop::Converged));
             return Event::Finished(s);
         }
         if self.steps >= self.step_limit {
@@ -684,8 +722,10 @@ impl Refiner {
                         for k in 0..3 {
                             let h = 3 * t + k;
                             if self.mesh.is_subsegment(h)
-                                && !(self.mesh.org(h) == sub.ends[0] && self.mesh.dest(h) == sub.ends[1])
-                                && !(self.mesh.org(h) == sub.ends[1] && self.mesh.dest(h) == sub.ends[0])
+                                && !(self.mesh.org(h) == sub.ends[0]
+                                    && self.mesh.dest(h) == sub.ends[1])
+                                && !(self.mesh.org(h) == sub.ends[1]
+                                    && self.mesh.dest(h) == sub.ends[0])
                             {
                                 self.check_subsegment(h);
                             }
@@ -704,9 +744,15 @@ impl Refiner {
             return Some(self.finish(Stop::SteinerBudget));
         }
         let tw = self.mesh.twin[e as usize];
-        let seeds: Vec<TriId> = if tw == NONE { vec![e / 3] } else { vec![e / 3, tw / 3] };
+        let seeds: Vec<TriId> = if tw == NONE {
+            vec![e / 3]
+        } else {
+            vec![e / 3, tw / 3]
+        };
         let mut cav = std::mem::take(&mut self.cavity);
-        let ok = self.mesh.valid_cavity(&mut self.scratch, &seeds, m, Some(e), &mut cav);
+        let ok = self
+            .mesh
+            .valid_cavity(&mut self.scratch, &seeds, m, Some(e), &mut cav);
         self.cavity = cav;
         let repaired = ok == Ok(true);
         if ok.is_err() {
@@ -728,8 +774,16 @@ impl Refiner {
                 m.dist(self.mesh.pt(p)),
                 SplitReason::EncroachedByVertex(p),
             ),
-            Parent::Vertex(p) => (Some(Parent::Vertex(p)), len / 2.0, SplitReason::EncroachedByVertex(p)),
-            Parent::Rejected(r) => (Some(Parent::Rejected(r)), len / 2.0, SplitReason::EncroachedByRejected(r)),
+            Parent::Vertex(p) => (
+                Some(Parent::Vertex(p)),
+                len / 2.0,
+                SplitReason::EncroachedByVertex(p),
+            ),
+            Parent::Rejected(r) => (
+                Some(Parent::Rejected(r)),
+                len / 2.0,
+                SplitReason::EncroachedByRejected(r),
+            ),
         };
         self.info.push(VertexInfo {
             kind: VertexKind::Segment,
@@ -809,7 +863,9 @@ impl Refiner {
             }
             Walk::Found(t0) => {
                 let mut cav = std::mem::take(&mut self.cavity);
-                let ok = self.mesh.valid_cavity(&mut self.scratch, &[t0], cc, None, &mut cav);
+                let ok = self
+                    .mesh
+                    .valid_cavity(&mut self.scratch, &[t0], cc, None, &mut cav);
                 self.cavity = cav;
                 repaired = ok == Ok(true);
                 if ok.is_err() {
@@ -817,8 +873,11 @@ impl Refiner {
                     // precision: it encroaches if that edge is a subsegment.
                     let on_sub = self.cavity.boundary.iter().copied().find(|&e| {
                         self.mesh.is_subsegment(e)
-                            && orient2d(self.mesh.pt(self.mesh.org(e)), self.mesh.pt(self.mesh.dest(e)), cc)
-                                <= 0.0
+                            && orient2d(
+                                self.mesh.pt(self.mesh.org(e)),
+                                self.mesh.pt(self.mesh.dest(e)),
+                                cc,
+                            ) <= 0.0
                     });
                     match on_sub {
                         Some(e) => encroached.push(e),
@@ -959,7 +1018,10 @@ impl Refiner {
                 if count[i] == 0 {
                     continue; // a segment outside the domain (in a hole)
                 }
-                return Err(format!("segment {i} has subsegments but its end {} is gone", s.a));
+                return Err(format!(
+                    "segment {i} has subsegments but its end {} is gone",
+                    s.a
+                ));
             }
             let mut prev = NONE;
             let mut u = s.a;
@@ -967,7 +1029,10 @@ impl Refiner {
             while u != s.b {
                 let mut nextv = NONE;
                 self.mesh.for_each_out_edge(u, |e| {
-                    for (h, w) in [(e, self.mesh.dest(e)), (crate::mesh::prev(e), self.mesh.org(crate::mesh::prev(e)))] {
+                    for (h, w) in [
+                        (e, self.mesh.dest(e)),
+                        (crate::mesh::prev(e), self.mesh.org(crate::mesh::prev(e))),
+                    ] {
                         if self.mesh.seg[h as usize] == i as u32 && w != prev {
                             nextv = w;
                             return false;
@@ -986,7 +1051,10 @@ impl Refiner {
                 }
                 n += 1;
                 if n > count[i] {
-                    return Err(format!("segment {i} ({}-{}) does not reach its end", s.a, s.b));
+                    return Err(format!(
+                        "segment {i} ({}-{}) does not reach its end",
+                        s.a, s.b
+                    ));
                 }
                 prev = u;
                 u = nextv;

@@ -320,7 +320,8 @@ impl Timeline {
             }
         }
         let pos = self.position();
-        if pos % self.interval == 0 && pos / self.interval == self.checkpoints.len() as u64 {
+        if pos.is_multiple_of(self.interval) && pos / self.interval == self.checkpoints.len() as u64
+        {
             self.checkpoints.push(self.current.clone());
             if self.checkpoints.len() > Self::MAX_CHECKPOINTS {
                 let kept: Vec<Refiner> = self.checkpoints.drain(..).step_by(2).collect();
@@ -338,6 +339,12 @@ impl Timeline {
             self.current = self.checkpoints[k].clone();
         }
         while self.position() < n && !self.current.is_done() {
+            self.step();
+        }
+        // At the last step of a finished run, also take the final event (it is no step of
+        // its own), so the state is "done" again.
+        let p = self.position() as usize;
+        if matches!(self.events.get(p), Some(Event::Finished(_))) && !self.current.is_done() {
             self.step();
         }
     }

@@ -18,7 +18,15 @@ fn run_checked(p: &Pslg, params: Params) -> Summary {
 fn square_with_hole_refines() {
     let p = Pslg::square_with_hole();
     for enc in [Encroachment::DiametralCircle, Encroachment::DiametralLens] {
-        let s = run_checked(&p, Params { min_angle: 30.0, max_area: Some(0.01), encroachment: enc, ..Default::default() });
+        let s = run_checked(
+            &p,
+            Params {
+                min_angle: 30.0,
+                max_area: Some(0.01),
+                encroachment: enc,
+                ..Default::default()
+            },
+        );
         println!("{s:?}");
         assert!(s.complete);
     }

@@ -1,0 +1,11 @@
+# The two commands of the README. Both install what is missing and skip what is there.
+.PHONY: run test web bench
+
+run:        ## build the web app and serve it on 127.0.0.1 (prints the URL)
+	scripts/run.sh
+
+test:       ## every suite: fmt, clippy (native + wasm32), native, wasm-in-Chromium, browser e2e
+	scripts/test.sh
+
+web:        ## only build the web bundle into web/pkg
+	scripts/build-web.sh

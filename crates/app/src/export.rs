@@ -1,0 +1,78 @@
+//! The state the page can read through `window.refinery.state()`: a small JSON snapshot
+//! published by the app every frame. Tests read it instead of scraping pixels.
+//!
+//! Stable fields (relied on by the browser tests): `started`, `panicked`, `vertices`,
+//! `triangles`, `step`. Others may be added.
+
+use serde::Serialize;
+use std::sync::{Mutex, OnceLock};
+
+/// What the app shows right now.
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct StateSnapshot {
+    pub started: bool,
+    pub panicked: bool,
+    /// Vertices in the mesh shown.
+    pub vertices: usize,
+    /// Triangles in the mesh shown.
+    pub triangles: usize,
+    /// Current step of the refinement (0 = the constrained Delaunay triangulation).
+    pub step: u64,
+    /// Steps known so far (the end, once run).
+    pub known_steps: u64,
+    pub done: bool,
+    /// The view: world point at the centre of the canvas and pixels per unit.
+    pub view: ViewSnapshot,
+    /// Input error shown to the user, if any.
+    pub error: Option<String>,
+    /// Kind and sentence of the last event.
+    pub last_event_kind: Option<String>,
+    pub last_event: Option<String>,
+    /// PSLG size.
+    pub input_vertices: usize,
+    pub input_segments: usize,
+    pub min_angle_param: f64,
+    pub frames: u64,
+}
+
+#[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
+pub struct ViewSnapshot {
+    pub center_x: f64,
+    pub center_y: f64,
+    pub scale: f64,
+}
+
+fn cell() -> &'static Mutex<StateSnapshot> {
+    static CELL: OnceLock<Mutex<StateSnapshot>> = OnceLock::new();
+    CELL.get_or_init(|| Mutex::new(StateSnapshot::default()))
+}
+
+/// Publishes the snapshot of this frame.
+pub fn publish(s: StateSnapshot) {
+    if let Ok(mut g) = cell().lock() {
+        *g = s;
+    }
+}
+
+/// The latest snapshot.
+pub fn snapshot() -> StateSnapshot {
+    cell().lock().map(|g| g.clone()).unwrap_or_default()
+}
+
+/// The latest snapshot as JSON.
+pub fn snapshot_json() -> String {
+    serde_json::to_string(&snapshot()).unwrap_or_else(|_| "{}".into())
+}
+
+/// The egui context, kept so calls from JavaScript can wake an idle app.
+pub fn context() -> &'static OnceLock<egui::Context> {
+    static CTX: OnceLock<egui::Context> = OnceLock::new();
+    &CTX
+}
+
+/// Asks for a repaint (after a change made from outside the frame loop).
+pub fn request_repaint() {
+    if let Some(c) = context().get() {
+        c.request_repaint();
+    }
+}

@@ -1,0 +1,172 @@
+//! Every PSLG of `../shared/cases/` through the `refinery` binary, the way a user runs it:
+//! the engine checks its own mesh (`-C`), and `shared/tools/check_mesh.py` checks the written
+//! `.node`/`.ele` independently (orientation, coverage, conformity, constrained Delaunay).
+//! Cases whose input angles are all 60° or more must also complete (Theorem 4).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn shared() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared")
+}
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("refinery-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d
+}
+
+struct Case {
+    name: String,
+    /// The smallest angle between two segments sharing a vertex is below 60°: Ruppert's
+    /// algorithm is not guaranteed to terminate (Theorem 4), so only validity is required.
+    small_angle: bool,
+}
+
+/// Smallest angle between two input segments that share a vertex, in degrees.
+fn min_input_angle(name: &str) -> f64 {
+    let text = std::fs::read_to_string(shared().join(format!("cases/{name}.poly"))).expect("case");
+    let f = refinery_engine::poly::parse_poly(&text, None).expect("cases parse");
+    let p = &f.pslg;
+    let mut at: Vec<Vec<refinery_engine::Point>> = vec![Vec::new(); p.vertices.len()];
+    for s in &p.segments {
+        let (a, b) = (p.vertices[s[0]], p.vertices[s[1]]);
+        if a != b {
+            at[s[0]].push(b.sub(a));
+            at[s[1]].push(a.sub(b));
+        }
+    }
+    let mut best = 180.0f64;
+    for dirs in &at {
+        for i in 0..dirs.len() {
+            for j in i + 1..dirs.len() {
+                let (u, v) = (dirs[i], dirs[j]);
+                let ang = (u.x * v.y - u.y * v.x).abs().atan2(u.dot(v)).to_degrees();
+                best = best.min(ang);
+            }
+        }
+    }
+    best
+}
+
+fn cases() -> Vec<Case> {
+    let index = std::fs::read_to_string(shared().join("cases/index.json")).expect("index.json");
+    // A tiny reader for the fields we need (no JSON dependency for one file).
+    let mut out = Vec::new();
+    for chunk in index.split('{').skip(1) {
+        let field = |k: &str| -> Option<String> {
+            let i = chunk.find(&format!("\"{k}\""))?;
+            let rest = &chunk[i + k.len() + 2..];
+            let rest = &rest[rest.find('"')? + 1..];
+            Some(rest[..rest.find('"')?].to_string())
+        };
+        if let Some(name) = field("name") {
+            let tags = chunk.split("\"tags\"").nth(1).unwrap_or("");
+            let tags = &tags[..tags.find(']').unwrap_or(tags.len())];
+            let small_angle = tags.contains("\"small_angle\"") || min_input_angle(&name) < 60.0;
+            out.push(Case { name, small_angle });
+        }
+    }
+    assert!(
+        out.len() >= 50,
+        "expected the 52 shared cases, found {}",
+        out.len()
+    );
+    out
+}
+
+fn run_case(dir: &Path, c: &Case, switches: &str, extra: &[&str]) -> Result<(), String> {
+    let poly = dir.join(format!("{}.poly", c.name));
+    std::fs::copy(shared().join(format!("cases/{}.poly", c.name)), &poly)
+        .map_err(|e| e.to_string())?;
+    let out = Command::new(env!("CARGO_BIN_EXE_refinery"))
+        .arg(switches)
+        .args(extra)
+        .arg(&poly)
+        .output()
+        .map_err(|e| e.to_string())?;
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    if !out.status.success() {
+        return Err(format!("{}: refinery failed: {stderr}", c.name));
+    }
+    if !c.small_angle && !stdout.contains("refinement completed") {
+        return Err(format!("{}: did not complete: {stdout}", c.name));
+    }
+    let check = Command::new("python3")
+        .arg(shared().join("tools/check_mesh.py"))
+        .arg(&poly)
+        .arg(dir.join(format!("{}.1", c.name)))
+        .arg("--quiet")
+        .output()
+        .map_err(|e| format!("python3: {e}"))?;
+    if !check.status.success() {
+        return Err(format!(
+            "{}: check_mesh.py failed: {}{}",
+            c.name,
+            String::from_utf8_lossy(&check.stdout),
+            String::from_utf8_lossy(&check.stderr)
+        ));
+    }
+    Ok(())
+}
+
+fn run_all(tag: &str, switches: &str, extra: &[&str]) {
+    let dir = tmpdir(tag);
+    let all = cases();
+    let (tx, rx) = std::sync::mpsc::channel();
+    let chunks: Vec<&[Case]> = all.chunks(all.len().div_ceil(2)).collect();
+    std::thread::scope(|s| {
+        for chunk in chunks {
+            let tx = tx.clone();
+            let dir = &dir;
+            s.spawn(move || {
+                for c in chunk {
+                    if let Err(e) = run_case(dir, c, switches, extra) {
+                        let _ = tx.send(e);
+                    }
+                }
+            });
+        }
+    });
+    drop(tx);
+    let failures: Vec<String> = rx.into_iter().collect();
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(
+        failures.is_empty(),
+        "{} case(s) failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn all_cases_ruppert_circles_20_7() {
+    run_all("circles", "-pq20.7CS150000", &[]);
+}
+
+#[test]
+fn all_cases_ruppert_lenses_25() {
+    run_all("lenses", "-pq25CS150000", &["--lens"]);
+}
+
+#[test]
+fn errors_name_the_file_and_line() {
+    let dir = tmpdir("errors");
+    let p = dir.join("bad.poly");
+    std::fs::write(
+        &p,
+        "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 7\n3 3 1\n0\n",
+    )
+    .expect("write");
+    let out = Command::new(env!("CARGO_BIN_EXE_refinery"))
+        .arg("-pq")
+        .arg(&p)
+        .output()
+        .expect("runs");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.poly") && err.contains("line 7"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,0 +1,192 @@
+//! Stepping: one action per step, events that explain themselves, queries between steps,
+//! step back by deterministic replay, budgets that stop any input.
+
+mod common;
+use common::run_checked;
+use refinery_engine::trace::{Parent, SplitReason};
+use refinery_engine::{Encroachment, Event, Params, Point, Pslg, Refiner, Stop, Timeline};
+
+fn sample_params() -> Params {
+    Params {
+        min_angle: 28.0,
+        max_area: Some(0.004),
+        ..Params::default()
+    }
+}
+
+#[test]
+fn every_kind_of_event_is_explained_and_consistent() {
+    let mut r = Refiner::new(&Pslg::square_with_hole(), sample_params()).expect("valid");
+    let (mut splits, mut inserts, mut rejects) = (0, 0, 0);
+    loop {
+        let before_tris = r.mesh().num_triangles();
+        let ev = r.step();
+        assert!(!ev.describe().is_empty());
+        assert!(
+            ev.pseudocode_line().starts_with("Fig. A.") || matches!(ev, Event::Unsplittable { .. })
+        );
+        match &ev {
+            Event::SplitSubsegment {
+                vertex,
+                at,
+                cavity,
+                reason,
+                radius,
+                ..
+            } => {
+                splits += 1;
+                assert_eq!(r.mesh().pt(*vertex), *at);
+                assert!(!cavity.is_empty());
+                assert!(*radius > 0.0);
+                let info = r.vertex_info(*vertex);
+                match reason {
+                    SplitReason::EncroachedByVertex(p) => {
+                        assert_eq!(info.parent, Some(Parent::Vertex(*p)))
+                    }
+                    SplitReason::EncroachedByRejected(q) => {
+                        assert_eq!(info.parent, Some(Parent::Rejected(*q)))
+                    }
+                }
+            }
+            Event::InsertCircumcenter {
+                vertex,
+                cavity,
+                radius,
+                ..
+            } => {
+                inserts += 1;
+                // Bowyer–Watson: k cavity triangles become k + 2.
+                assert_eq!(r.mesh().num_triangles(), before_tris + 2);
+                assert!(!cavity.is_empty());
+                assert_eq!(r.vertex_info(*vertex).radius, *radius);
+            }
+            Event::RejectCircumcenter {
+                encroached,
+                rejected,
+                ..
+            } => {
+                rejects += 1;
+                assert!(!encroached.is_empty());
+                assert_eq!(
+                    r.mesh().num_triangles(),
+                    before_tris,
+                    "a rejection changes nothing"
+                );
+                // The encroached subsegments are queued next, with the rejected vertex as parent.
+                let q: Vec<_> = r.seg_queue().collect();
+                assert!(q.iter().any(|e| e.by == Parent::Rejected(*rejected)));
+                assert!(!r.rejected().is_empty());
+            }
+            Event::Finished(s) => {
+                assert!(s.complete);
+                break;
+            }
+            _ => {}
+        }
+    }
+    assert!(
+        splits > 0 && inserts > 0 && rejects > 0,
+        "{splits} {inserts} {rejects}"
+    );
+    assert!(r.tri_queue().is_empty());
+    assert!(r.encroached_subsegments().is_empty());
+}
+
+#[test]
+fn step_back_replays_exactly() {
+    let r = Refiner::new(&Pslg::square_with_hole(), sample_params()).expect("valid");
+    let mut t = Timeline::new(r);
+    let s = t.run();
+    let n = t.position();
+    assert!(n > 50);
+    let all: Vec<Event> = t.events().to_vec();
+    let final_tris = t.current().mesh().num_triangles();
+    assert_eq!(s.triangles, final_tris);
+    for target in [n - 1, n / 2, 1, 0, n / 3] {
+        t.seek(target);
+        assert_eq!(t.position(), target);
+        let replay: Vec<Event> = (target..n).map(|_| t.step()).collect();
+        assert_eq!(
+            &all[target as usize..n as usize],
+            &replay[..],
+            "from step {target}"
+        );
+        assert_eq!(t.current().mesh().num_triangles(), final_tris);
+    }
+    t.back();
+    assert_eq!(t.position(), n - 1);
+}
+
+#[test]
+fn timeline_thins_checkpoints_on_long_runs() {
+    let p = Params {
+        min_angle: 25.0,
+        max_area: Some(2e-5),
+        ..Params::default()
+    };
+    let r = Refiner::new(&Pslg::square_with_hole(), p).expect("valid");
+    let mut t = Timeline::new(r);
+    t.run();
+    assert!(t.position() > 20_000);
+    let end = t.position();
+    t.seek(end - 3);
+    t.current().check().expect("restored state is valid");
+    t.seek(end);
+    assert!(t.current().is_done());
+}
+
+#[test]
+fn budget_stops_a_run_that_cannot_finish_and_says_so() {
+    // A 1° wedge with Ruppert's algorithm at 30°: the subsegments at the apex encroach upon
+    // each other without end (§6.2, Fig. 24); only a budget or precision stops it.
+    let p = Pslg::polygon(&[
+        Point::new(0.0, 0.0),
+        Point::new(1.0, 0.0),
+        Point::new(1f64.to_radians().cos(), 1f64.to_radians().sin()),
+    ]);
+    let params = Params {
+        min_angle: 30.0,
+        max_steiner: Some(300),
+        ..Params::default()
+    };
+    let (r, s) = run_checked(&p, params);
+    assert!(!s.complete);
+    assert_eq!(s.stop, Stop::SteinerBudget);
+    assert_eq!(r.steiner_count(), 300);
+    assert!(s.stop.describe().contains("budget"));
+}
+
+#[test]
+fn lenses_delete_free_vertices_and_say_so() {
+    let p = Pslg::polygon(&[
+        Point::new(0.0, 0.0),
+        Point::new(3.0, 0.0),
+        Point::new(3.0, 0.4),
+        Point::new(1.6, 0.4),
+        Point::new(1.5, 2.0),
+        Point::new(1.4, 0.4),
+        Point::new(0.0, 0.4),
+    ]);
+    let params = Params {
+        min_angle: 30.0,
+        max_area: Some(0.01),
+        encroachment: Encroachment::DiametralLens,
+        ..Params::default()
+    };
+    let mut r = Refiner::new(&p, params).expect("valid");
+    let mut deletions = 0;
+    loop {
+        let ev = r.step();
+        r.check().expect("valid after each step");
+        if let Event::DeleteVertex { vertex, .. } = ev {
+            deletions += 1;
+            assert!(r.vertex_info(vertex).deleted.is_some());
+            assert_eq!(r.mesh().vert_edge[vertex as usize], u32::MAX);
+        }
+        if let Event::Finished(s) = ev {
+            assert_eq!(s.deleted, deletions);
+            break;
+        }
+    }
+    assert!(deletions > 0, "this input makes lenses delete vertices");
+}

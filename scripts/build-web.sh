@@ -1,0 +1,5 @@
+#!/usr/bin/env bash
+# Builds the web bundle into web/pkg (release; wasm-opt is off, see TOOLCHAIN.md).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+wasm-pack --log-level warn build crates/app --target web --out-dir ../../web/pkg --release --no-pack

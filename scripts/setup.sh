@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Installs what Refinery needs, skipping whatever is already there (idempotent).
+#   scripts/setup.sh run    the wasm toolchain (for building and serving the web app)
+#   scripts/setup.sh test   that, plus Chromium, chromedriver, npm packages, rustfmt/clippy,
+#                           and Python's numpy + shapely for the independent mesh checker
+# Versions follow ../shared/TOOLCHAIN.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+what="${1:-run}"
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+say() { echo "setup: $*"; }
+
+# The wasm-bindgen version pinned in Cargo.lock (wasm-bindgen-cli must match it exactly).
+bindgen_version() {
+  awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock
+}
+
+setup_run() {
+  if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
+    say "adding the wasm32-unknown-unknown target"
+    rustup target add wasm32-unknown-unknown
+  fi
+  if ! command -v wasm-pack >/dev/null || ! wasm-pack --version 2>/dev/null | grep -q "0.15.1"; then
+    say "installing wasm-pack 0.15.1 (about 2 minutes)"
+    cargo install --locked wasm-pack@0.15.1
+  fi
+  local v; v="$(bindgen_version)"
+  if ! command -v wasm-bindgen >/dev/null || ! wasm-bindgen --version | grep -q "$v"; then
+    say "installing wasm-bindgen-cli $v (about 3 minutes)"
+    # Not --locked: its lockfile pins a crate version the registry index lacks.
+    cargo install wasm-bindgen-cli@"$v"
+  fi
+}
+
+setup_test() {
+  setup_run
+  for c in rustfmt clippy; do
+    if ! rustup component list --installed | grep -q "^$c"; then
+      say "adding rustup component $c"
+      rustup component add "$c"
+    fi
+  done
+  if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then
+    say "installing Debian's chromium and chromium-driver"
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq chromium chromium-driver
+  fi
+  if [ ! -d node_modules/playwright-core ]; then
+    say "installing npm packages (playwright-core, no browser download)"
+    PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund
+  fi
+  if ! python3 -c "import numpy, shapely" 2>/dev/null; then
+    say "installing numpy and shapely for shared/tools/check_mesh.py"
+    python3 -m pip install --quiet numpy shapely 2>/dev/null \
+      || python3 -m pip install --quiet --break-system-packages numpy shapely 2>/dev/null \
+      || { $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
+           $SUDO apt-get install -y -qq python3-numpy python3-shapely; }
+  fi
+}
+
+case "$what" in
+  run) setup_run ;;
+  test) setup_test ;;
+  *) echo "usage: $0 run|test" >&2; exit 2 ;;
+esac

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# `make test`: installs what the tests need, then runs every suite and ends with one line
+# "total: N passed, M failed" (N and M count individual tests; a lint suite counts as one).
+set -uo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh test || { echo "total: 0 passed, 1 failed"; exit 1; }
+
+LOGS=tests/artifacts/logs
+mkdir -p "$LOGS"
+export CARGO_TERM_COLOR=never
+# Debug info makes the test wasm huge (137 MB); it is not needed (TOOLCHAIN.md).
+export CARGO_PROFILE_DEV_DEBUG=false
+passed=0
+failed=0
+failed_suites=()
+
+# Adds the counts a test runner printed in log $1 (cargo/wasm-bindgen "test result" lines,
+# node's "# pass"/"# fail" lines); prints "P F".
+count() {
+  awk '
+    /^test result:/ { for (i = 1; i <= NF; i++) { if ($(i+1) ~ /^passed/) p += $i; if ($(i+1) ~ /^failed/) f += $i } }
+    /^# pass / { p += $3 }
+    /^# fail / { f += $3 }
+    END { print p + 0, f + 0 }' "$1"
+}
+
+# suite NAME KIND COMMAND...   KIND is "lint" (counts as one) or "tests" (counts its tests)
+suite() {
+  local name="$1" kind="$2"; shift 2
+  local log="$LOGS/$name.log" start=$SECONDS
+  echo "==> $name: $*"
+  "$@" >"$log" 2>&1
+  local rc=$?
+  local p f
+  if [ "$kind" = lint ]; then
+    if [ $rc -eq 0 ]; then p=1; f=0; else p=0; f=1; fi
+  else
+    read -r p f < <(count "$log")
+    if [ $rc -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi   # a build failure counts as a failure
+  fi
+  passed=$((passed + p)); failed=$((failed + f))
+  if [ $rc -ne 0 ]; then
+    failed_suites+=("$name")
+    echo "    FAILED ($p passed, $f failed, $((SECONDS - start)) s); last lines of $log:"
+    tail -n 40 "$log" | sed 's/^/    | /'
+  else
+    echo "    ok ($p passed, $((SECONDS - start)) s)"
+  fi
+}
+
+suite fmt lint cargo fmt --all -- --check
+suite clippy-native lint cargo clippy --workspace --all-targets -- -D warnings
+suite clippy-wasm lint cargo clippy --target wasm32-unknown-unknown -p refinery-engine -p refinery-app -- -D warnings
+suite native tests cargo test --workspace
+suite web-bundle lint scripts/build-web.sh
+suite wasm tests wasm-pack --log-level warn test --headless --chrome crates/app
+suite browser tests node --test tests/e2e/
+
+echo
+if [ ${#failed_suites[@]} -gt 0 ]; then
+  echo "failed suites: ${failed_suites[*]}"
+fi
+echo "total: $passed passed, $failed failed"
+[ "$failed" -eq 0 ] && [ ${#failed_suites[@]} -eq 0 ]
