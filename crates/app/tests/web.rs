@@ -28,12 +28,18 @@ fn engine_refines_and_checks_in_wasm() {
 
 #[wasm_bindgen_test]
 fn stepping_back_replays_exactly_in_wasm() {
-    let r = Refiner::new(&Pslg::square_with_hole(), Params::default()).expect("valid input");
+    let params = Params {
+        min_angle: 28.0,
+        max_area: Some(0.004),
+        ..Params::default()
+    };
+    let r = Refiner::new(&Pslg::square_with_hole(), params).expect("valid input");
     let mut t = Timeline::new(r);
     let mut events = Vec::new();
     for _ in 0..40 {
         events.push(t.step());
     }
+    assert_eq!(t.position(), 40, "the run is longer than 40 steps");
     t.seek(10);
     assert_eq!(t.position(), 10);
     let again: Vec<Event> = (0..30).map(|_| t.step()).collect();
