@@ -51,7 +51,7 @@ suite() {
 suite fmt lint cargo fmt --all -- --check
 suite clippy-native lint cargo clippy --workspace --all-targets -- -D warnings
 suite clippy-wasm lint cargo clippy --target wasm32-unknown-unknown -p refinery-engine -p refinery-app -- -D warnings
-suite native tests cargo test --workspace
+suite native tests cargo test --workspace --no-fail-fast
 suite web-bundle lint scripts/build-web.sh
 suite wasm tests wasm-pack --log-level warn test --headless --chrome crates/app
 suite browser tests node --test tests/e2e/

@@ -90,5 +90,33 @@ fn bench_cdt(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_cdt, bench_refine);
+/// One step back on a timeline of an area-bounded square refined to about 1e5 triangles:
+/// a checkpoint restore plus a short replay.
+fn bench_step_back(c: &mut Criterion) {
+    let params = Params {
+        min_angle: 30.0,
+        max_area: Some(1.58e-5),
+        max_steiner: None,
+        ..Params::default()
+    };
+    let r = Refiner::new(&unit_square(), params).expect("valid");
+    let mut t = refinery_engine::Timeline::new(r);
+    t.run();
+    let end = t.position();
+    let mut g = c.benchmark_group("timeline");
+    g.sample_size(20);
+    g.bench_function(
+        BenchmarkId::new("step_back_at_triangles", t.current().mesh().num_triangles()),
+        |b| {
+            b.iter(|| {
+                t.seek(end);
+                t.back();
+                black_box(t.position())
+            })
+        },
+    );
+    g.finish();
+}
+
+criterion_group!(benches, bench_cdt, bench_refine, bench_step_back);
 criterion_main!(benches);

@@ -166,12 +166,21 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
             });
         }
     }
-    let mut conflicts: Vec<[usize; 2]> = Vec::new();
+    // Vertices go in one at a time in a biased randomized insertion order (BRIO: random
+    // rounds of doubling size, each sorted along a Hilbert curve), each located from the last
+    // (spade's default hint). spade's bulk loader sweeps radially and degrades badly on
+    // vertices along a closed curve, i.e. on every polygon (measured: 3.3 s for a smooth
+    // 30,000-gon), and a plain Hilbert order is slow there too (every new vertex lands
+    // outside the hull of the previous ones); randomized rounds keep insertion O(n log n).
+    let order = brio_order(&points);
     let mut cdt: ConstrainedDelaunayTriangulation<Point2<f64>> =
-        ConstrainedDelaunayTriangulation::try_bulk_load_cdt(verts, segs.clone(), |e| {
-            conflicts.push(e)
-        })
-        .map_err(|e| InputError::Triangulation(format!("{e:?}")))?;
+        ConstrainedDelaunayTriangulation::new();
+    let mut handle = vec![FixedVertexHandle::from_index(0); points.len()];
+    for &i in &order {
+        handle[i] = cdt
+            .insert(verts[i])
+            .map_err(|e| InputError::Triangulation(format!("{e:?}")))?;
+    }
     if cdt.num_vertices() != points.len() {
         return Err(InputError::Triangulation(format!(
             "spade merged vertices ({} of {})",
@@ -179,12 +188,16 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
             points.len()
         )));
     }
+    // Segments: those that cross nothing first; the others split where they cross.
+    let mut conflicts: Vec<[usize; 2]> = Vec::new();
+    for &[a, b] in &segs {
+        let added = cdt.try_add_constraint(handle[a], handle[b]);
+        if added.is_empty() && !cdt.exists_constraint(handle[a], handle[b]) {
+            conflicts.push([a, b]);
+        }
+    }
     for [a, b] in conflicts {
-        cdt.add_constraint_and_split(
-            FixedVertexHandle::from_index(a),
-            FixedVertexHandle::from_index(b),
-            |p| p,
-        );
+        cdt.add_constraint_and_split(handle[a], handle[b], |p| p);
     }
     if cdt.num_inner_faces() == 0 {
         return Err(InputError::AllCollinear {
@@ -193,10 +206,22 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
     }
 
     // 4. Copy into the engine's mesh.
+    // Mesh numbering: our vertices first (in input order), then those spade made at
+    // crossings, in spade's order.
     let mut mesh = Mesh::default();
+    let mut to_mesh = vec![NONE; cdt.num_vertices()];
+    for (i, h) in handle.iter().enumerate() {
+        to_mesh[h.index()] = i as u32;
+    }
+    for p in &points {
+        mesh.add_vertex(*p);
+    }
     for v in cdt.vertices() {
-        let p = v.position();
-        mesh.add_vertex(Point::new(p.x, p.y));
+        let i = v.fix().index();
+        if to_mesh[i] == NONE {
+            let p = v.position();
+            to_mesh[i] = mesh.add_vertex(Point::new(p.x, p.y));
+        }
     }
     while vertex_input.len() < mesh.points.len() {
         vertex_input.push(NONE);
@@ -205,14 +230,14 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
         .undirected_edges()
         .filter(|e| e.is_constraint_edge())
         .map(|e| {
-            let [a, b] = e.vertices().map(|v| v.fix().index() as u32);
+            let [a, b] = e.vertices().map(|v| to_mesh[v.fix().index()]);
             key(a.min(b), a.max(b))
         })
         .collect();
     constraint_keys.sort_unstable();
     let mut directed: Vec<(u64, EdgeId)> = Vec::with_capacity(cdt.num_inner_faces() * 3);
     for f in cdt.inner_faces() {
-        let mut v = f.vertices().map(|v| v.fix().index() as u32);
+        let mut v = f.vertices().map(|v| to_mesh[v.fix().index()]);
         let [a, b, c] = v.map(|i| mesh.pt(i));
         let o = orient2d(a, b, c);
         if o == 0.0 {
@@ -394,6 +419,73 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
         full_triangles,
         input_radius,
     })
+}
+
+/// BRIO (Amenta, Choi, Rote): a deterministic shuffle split into rounds of doubling size, each
+/// round sorted along the Hilbert curve.
+fn brio_order(points: &[Point]) -> Vec<usize> {
+    let n = points.len();
+    let mut idx: Vec<usize> = (0..n).collect();
+    // Fisher–Yates with SplitMix64, seeded by the size: deterministic for replay.
+    let mut state = 0x9E37_79B9_7F4A_7C15u64 ^ n as u64;
+    let mut next = || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    for i in (1..n).rev() {
+        let j = (next() % (i as u64 + 1)) as usize;
+        idx.swap(i, j);
+    }
+    let keys = hilbert_keys(points);
+    let mut out = Vec::with_capacity(n);
+    let mut start = 0;
+    let mut size = 64.min(n);
+    while start < n {
+        let end = (start + size).min(n);
+        let mut round: Vec<usize> = idx[start..end].to_vec();
+        round.sort_unstable_by_key(|&i| (keys[i], i));
+        out.extend(round);
+        start = end;
+        size *= 2;
+    }
+    out
+}
+
+/// Hilbert-curve keys of the points over their bounding box.
+fn hilbert_keys(points: &[Point]) -> Vec<u64> {
+    let (mut lo, mut hi) = (points[0], points[0]);
+    for p in points {
+        lo.x = lo.x.min(p.x);
+        lo.y = lo.y.min(p.y);
+        hi.x = hi.x.max(p.x);
+        hi.y = hi.y.max(p.y);
+    }
+    let span = (hi.x - lo.x).max(hi.y - lo.y).max(f64::MIN_POSITIVE);
+    const N: u32 = 1 << 16;
+    let key = |p: &Point| -> u64 {
+        let mut x = (((p.x - lo.x) / span) * (N - 1) as f64) as u32;
+        let mut y = (((p.y - lo.y) / span) * (N - 1) as f64) as u32;
+        let mut d: u64 = 0;
+        let mut s = N / 2;
+        while s > 0 {
+            let rx = u32::from(x & s > 0);
+            let ry = u32::from(y & s > 0);
+            d += s as u64 * s as u64 * ((3 * rx) ^ ry) as u64;
+            if ry == 0 {
+                if rx == 1 {
+                    x = N - 1 - x;
+                    y = N - 1 - y;
+                }
+                std::mem::swap(&mut x, &mut y);
+            }
+            s /= 2;
+        }
+        d
+    };
+    points.iter().map(key).collect()
 }
 
 /// Follows each input segment along the constraint edges from one end to the other, to map

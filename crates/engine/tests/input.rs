@@ -195,3 +195,24 @@ fn holes_and_regions() {
         .notes()
         .contains(&InputNote::HoleOutsideDomain { index: 0 }));
 }
+
+#[test]
+fn exterior_vertices_do_not_encroach() {
+    // A vertex just outside the bottom edge, inside its diametral circle: it is removed with
+    // the exterior triangles (Appendix A, Line 2), so the square needs no refinement.
+    let mut p = square();
+    p.vertices.push(Point::new(0.5, -0.1));
+    let (r, s) = run_checked(&p, Params::default());
+    assert!(s.complete);
+    assert_eq!(s.triangles, 2, "{s:?}");
+    assert_eq!(r.steiner_count(), 0);
+    // Kept exterior (the hull as boundary), the same vertex does encroach.
+    let (r, _) = run_checked(
+        &p,
+        Params {
+            keep_exterior: true,
+            ..Params::default()
+        },
+    );
+    assert!(r.steiner_count() > 0);
+}
