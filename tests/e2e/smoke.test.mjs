@@ -59,6 +59,26 @@ test("dragging pans and the wheel zooms the canvas", async () => {
   await page.close();
 });
 
+test("keyboard shortcuts step forward and back through the refinement", async () => {
+  const { page } = await openApp();
+  await page.mouse.click(640, 360); // focus the canvas
+  for (let i = 0; i < 3; i++) {
+    await page.keyboard.press("ArrowRight");
+  }
+  const s3 = await waitState(page, (t) => t.step === 3, "three steps");
+  assert.ok(s3.last_event_kind, JSON.stringify(s3));
+  assert.ok(s3.triangles > 8, "steps insert vertices");
+  await page.keyboard.press("ArrowLeft");
+  const s2 = await waitState(page, (t) => t.step === 2, "one step back");
+  await page.keyboard.press("End");
+  const done = await waitState(page, (t) => t.done, "run to the end");
+  assert.ok(done.triangles > s2.triangles);
+  assert.equal(done.error, null);
+  await page.keyboard.press("Home");
+  await waitState(page, (t) => t.step === 0 && t.triangles === 8, "reset to the CDT");
+  await page.close();
+});
+
 test("a panic shows a readable message instead of a frozen canvas", async () => {
   const { page } = await openApp();
   await page.evaluate(() => window.refinery.panicForTest());

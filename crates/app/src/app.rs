@@ -142,10 +142,14 @@ impl RefineryApp {
             {
                 t.seek(0);
             }
-            if ui.button("Back").clicked() {
+            if ui
+                .button("Back")
+                .on_hover_text("One step back (←)")
+                .clicked()
+            {
                 t.back();
             }
-            if ui.button("Step").clicked() {
+            if ui.button("Step").on_hover_text("One step (→)").clicked() {
                 t.step();
             }
             if ui.button("Step ×10").clicked() {
@@ -153,7 +157,7 @@ impl RefineryApp {
                     t.step();
                 }
             }
-            if ui.button("Run to end").clicked() {
+            if ui.button("Run to end").on_hover_text("End").clicked() {
                 t.run();
             }
             ui.separator();
@@ -213,6 +217,19 @@ impl RefineryApp {
         }
         if changed {
             self.rebuild();
+        }
+        if let Ok(t) = &self.timeline {
+            let notes = t.current().notes();
+            if !notes.is_empty() {
+                ui.separator();
+                ui.label(RichText::new("Input repairs").strong());
+                for n in notes.iter().take(20) {
+                    ui.label(RichText::new(n.to_string()).small());
+                }
+                if notes.len() > 20 {
+                    ui.label(format!("… and {} more", notes.len() - 20));
+                }
+            }
         }
         ui.separator();
         if ui.button("Sample: square with a hole").clicked() {
@@ -300,12 +317,42 @@ impl RefineryApp {
         }
     }
 
+    /// Keyboard shortcuts: → or N step, ← or B back, Home reset, End run to the end.
+    fn shortcuts(&mut self, ui: &egui::Ui) {
+        let Ok(t) = &mut self.timeline else {
+            return;
+        };
+        let (step, back, reset, end) = ui.input(|i| {
+            (
+                i.key_pressed(egui::Key::ArrowRight) || i.key_pressed(egui::Key::N),
+                i.key_pressed(egui::Key::ArrowLeft) || i.key_pressed(egui::Key::B),
+                i.key_pressed(egui::Key::Home),
+                i.key_pressed(egui::Key::End),
+            )
+        });
+        if step {
+            t.step();
+        }
+        if back {
+            t.back();
+        }
+        if reset {
+            t.seek(0);
+        }
+        if end {
+            t.run();
+        }
+    }
+
     /// The whole UI (also driven by tests).
     pub fn ui_root(&mut self, ui: &mut egui::Ui) {
         if self.panic_requested {
             panic!("refinery: panic requested for testing");
         }
         self.frames += 1;
+        if !ui.ctx().egui_wants_keyboard_input() {
+            self.shortcuts(ui);
+        }
         egui::Panel::top("controls").show(ui, |ui| self.controls(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
         egui::Panel::left("parameters")

@@ -6,7 +6,10 @@
 //! reads `FILE.poly` (or `FILE.node`) and writes `FILE.1.node` and `FILE.1.ele`. A trailing
 //! iteration number is honoured as Triangle does: `box.1.poly` gives `box.2.*`.
 
-use refinery_engine::poly::{output_mesh, parse_node, parse_poly, write_ele, write_node, PolyFile};
+use refinery_engine::poly::{
+    output_mesh, parse_node, parse_poly, write_edge, write_ele, write_neigh, write_node,
+    write_output_poly, write_svg, OutputMesh, PolyFile,
+};
 use refinery_engine::{Encroachment, Params, QueueOrder, Refiner};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -20,12 +23,16 @@ const USAGE: &str = "usage: refinery -[pq[angle]a[area]cQCVzS[n]] [--lens] [--qu
   -S[n]        at most n Steiner vertices (default 5000000)
   -z           number items from zero (the input's numbering wins, as in Triangle)
   -A           write regional attributes into the .ele file
+  -e           also write the edges (.edge)
+  -n           also write the neighbours of each triangle (.neigh)
+  -P           do not write the output .poly (written by default with -p)
   -C           check the final mesh (conformity, orientation, constrained Delaunay, area)
   -V           verbose: statistics
   -Q           quiet
   --lens       diametral lenses instead of circles (Shewchuk 2002, section 6.4)
   --queue=Q    order of bad triangles: fifo, heap, buckets (default)
   --trace=FILE write every refinement event to FILE as JSON lines
+  --svg[=FILE] draw the mesh as SVG (default FILE: the output name with .svg)
 ";
 
 #[derive(Debug, Default)]
@@ -43,6 +50,10 @@ struct Options {
     lens: bool,
     queue: QueueOrder,
     trace: Option<String>,
+    svg: Option<Option<String>>,
+    edges: bool,
+    neighbors: bool,
+    no_poly: bool,
     file: Option<String>,
 }
 
@@ -82,6 +93,8 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                 None if long == "lens" => o.lens = true,
                 None if long == "help" => return Err(String::new()),
                 Some(("trace", f)) => o.trace = Some(f.to_string()),
+                None if long == "svg" => o.svg = Some(None),
+                Some(("svg", f)) => o.svg = Some(Some(f.to_string())),
                 Some(("queue", q)) => {
                     o.queue = match q {
                         "fifo" => QueueOrder::Fifo,
@@ -122,7 +135,11 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                     'V' => o.verbose = true,
                     'Q' => o.quiet = true,
                     // Switches of Triangle's we accept and that change nothing here.
-                    'D' | 'Y' | 'e' | 'n' | 'j' => {}
+                    'e' => o.edges = true,
+                    'n' => o.neighbors = true,
+                    'P' => o.no_poly = true,
+                    // Switches of Triangle's we accept and that change nothing here.
+                    'D' | 'Y' | 'j' => {}
                     _ => return Err(format!("unknown switch -{c}")),
                 }
             }
@@ -244,12 +261,33 @@ fn run(o: &Options) -> Result<(), String> {
     let out = output_mesh(&r, &pslg);
     let base = if o.zero { 0 } else { parsed.base };
     let stem = output_stem(&path);
-    let node_path = PathBuf::from(format!("{}.node", stem.display()));
-    let ele_path = PathBuf::from(format!("{}.ele", stem.display()));
-    std::fs::write(&node_path, write_node(&out, base))
-        .map_err(|e| format!("{}: {e}", node_path.display()))?;
-    std::fs::write(&ele_path, write_ele(&out, base, o.attributes))
-        .map_err(|e| format!("{}: {e}", ele_path.display()))?;
+    let mut written: Vec<String> = Vec::new();
+    let mut write = |ext: &str, text: String| -> Result<(), String> {
+        let path = PathBuf::from(format!("{}.{ext}", stem.display()));
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        written.push(path.display().to_string());
+        Ok(())
+    };
+    write("node", write_node(&out, base))?;
+    write("ele", write_ele(&out, base, o.attributes))?;
+    if o.poly && is_poly && !o.no_poly {
+        write("poly", write_output_poly(&out, &pslg, base))?;
+    }
+    if o.edges {
+        write("edge", write_edge(&out, base))?;
+    }
+    if o.neighbors {
+        write("neigh", write_neigh(&out, base))?;
+    }
+    if let Some(svg) = &o.svg {
+        match svg {
+            None => write("svg", write_svg(&out, 800.0))?,
+            Some(f) => {
+                std::fs::write(f, write_svg(&out, 800.0)).map_err(|e| format!("{f}: {e}"))?;
+                written.push(f.clone());
+            }
+        }
+    }
     if !o.quiet {
         println!(
             "{name}: {} vertices, {} triangles; {}",
@@ -270,9 +308,36 @@ fn run(o: &Options) -> Result<(), String> {
                 summary.bad_remaining
             );
         }
-        println!("  wrote {} and {}", node_path.display(), ele_path.display());
+        if o.verbose {
+            print!("{}", angle_histogram(&out));
+        }
+        println!("  wrote {}", written.join(", "));
     }
     Ok(())
+}
+
+/// The angles of all triangles in 10° bins, as Triangle's `-V` prints them.
+fn angle_histogram(m: &OutputMesh) -> String {
+    let mut bins = [0usize; 18];
+    for t in &m.triangles {
+        let [a, b, c] = t.map(|i| m.points[i]);
+        for x in refinery_engine::geometry::angles_deg(a, b, c) {
+            bins[((x / 10.0) as usize).min(17)] += 1;
+        }
+    }
+    let mut s = String::from("  Angle histogram:\n");
+    for i in 0..9 {
+        s.push_str(&format!(
+            "    {:3} - {:3} degrees: {:9}    |  {:3} - {:3} degrees: {:9}\n",
+            10 * i,
+            10 * i + 10,
+            bins[i],
+            10 * i + 90,
+            10 * i + 100,
+            bins[i + 9]
+        ));
+    }
+    s
 }
 
 fn main() -> ExitCode {

@@ -170,3 +170,59 @@ fn errors_name_the_file_and_line() {
     assert!(err.contains("bad.poly") && err.contains("line 7"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn writes_every_triangle_format() {
+    let dir = tmpdir("formats");
+    let p = dir.join("box.1.poly");
+    std::fs::copy(shared().join("cases/square_with_square_hole.poly"), &p).expect("copy");
+    let svg = dir.join("pic.svg");
+    let out = Command::new(env!("CARGO_BIN_EXE_refinery"))
+        .arg("-pq28a0.01enCV")
+        .arg(format!("--svg={}", svg.display()))
+        .arg(format!("--trace={}", dir.join("trace.jsonl").display()))
+        .arg(&p)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("Angle histogram"), "{stdout}");
+    // The iteration number goes up: box.1.poly -> box.2.*
+    let read = |ext: &str| std::fs::read_to_string(dir.join(format!("box.2.{ext}"))).expect(ext);
+    let node = read("node");
+    let ele = read("ele");
+    let edge = read("edge");
+    let neigh = read("neigh");
+    let poly = read("poly");
+    let nv: usize = node
+        .split_whitespace()
+        .next()
+        .and_then(|s| s.parse().ok())
+        .expect("count");
+    let nt: usize = ele
+        .split_whitespace()
+        .next()
+        .and_then(|s| s.parse().ok())
+        .expect("count");
+    let ne: usize = edge
+        .split_whitespace()
+        .next()
+        .and_then(|s| s.parse().ok())
+        .expect("count");
+    // Euler's formula for a domain with one hole: V - E + T = 0.
+    assert_eq!(nv + nt, ne, "V {nv} E {ne} T {nt}");
+    assert!(neigh.starts_with(&format!("{nt} 3")));
+    // The output .poly reads back with the .node and has the hole.
+    let f = refinery_engine::poly::parse_poly(&poly, Some(&node)).expect("output .poly parses");
+    assert_eq!(f.pslg.holes.len(), 1);
+    assert!(std::fs::read_to_string(&svg)
+        .expect("svg")
+        .contains("<polygon"));
+    let trace = std::fs::read_to_string(dir.join("trace.jsonl")).expect("trace");
+    assert!(trace.lines().last().is_some_and(|l| l.contains("Finished")));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -5,29 +5,8 @@
 //! `cargo bench -p refinery-engine` (add `-- square` etc. to filter).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use refinery_engine::{Params, Point, Pslg, Refiner};
+use refinery_engine::{Params, Pslg, Refiner};
 use std::hint::black_box;
-
-fn unit_square() -> Pslg {
-    Pslg::polygon(&[
-        Point::new(0.0, 0.0),
-        Point::new(1.0, 0.0),
-        Point::new(1.0, 1.0),
-        Point::new(0.0, 1.0),
-    ])
-}
-
-/// A smooth star-shaped polygon with `n` nearly uniformly spaced vertices.
-fn smooth_polygon(n: usize) -> Pslg {
-    let pts: Vec<Point> = (0..n)
-        .map(|i| {
-            let t = std::f64::consts::TAU * i as f64 / n as f64;
-            let r = 1.0 + 0.15 * (3.0 * t).sin() + 0.08 * (7.0 * t + 1.0).cos();
-            Point::new(r * t.cos(), r * t.sin())
-        })
-        .collect();
-    Pslg::polygon(&pts)
-}
 
 fn triangles_of(p: &Pslg, params: &Params) -> usize {
     let mut r = Refiner::new(p, params.clone()).expect("valid");
@@ -44,7 +23,7 @@ fn bench_refine(c: &mut Criterion) {
             max_steiner: None,
             ..Params::default()
         };
-        let p = unit_square();
+        let p = Pslg::unit_square();
         let tris = triangles_of(&p, &params);
         g.throughput(Throughput::Elements(tris as u64));
         g.bench_with_input(BenchmarkId::from_parameter(tris), &params, |b, params| {
@@ -59,7 +38,7 @@ fn bench_refine(c: &mut Criterion) {
     let mut g = c.benchmark_group("refine_smooth_polygon_q25");
     g.sample_size(10);
     for n in [1_000usize, 10_000] {
-        let p = smooth_polygon(n);
+        let p = Pslg::smooth_polygon(n);
         let params = Params {
             min_angle: 25.0,
             max_steiner: None,
@@ -81,7 +60,7 @@ fn bench_cdt(c: &mut Criterion) {
     let mut g = c.benchmark_group("initial_cdt_polygon");
     g.sample_size(10);
     for n in [10_000usize, 100_000] {
-        let p = smooth_polygon(n);
+        let p = Pslg::smooth_polygon(n);
         g.throughput(Throughput::Elements(n as u64));
         g.bench_with_input(BenchmarkId::new("vertices", n), &p, |b, p| {
             b.iter(|| black_box(Refiner::new(black_box(p), Params::default()).expect("valid")))
@@ -99,7 +78,7 @@ fn bench_step_back(c: &mut Criterion) {
         max_steiner: None,
         ..Params::default()
     };
-    let r = Refiner::new(&unit_square(), params).expect("valid");
+    let r = Refiner::new(&Pslg::unit_square(), params).expect("valid");
     let mut t = refinery_engine::Timeline::new(r);
     t.run();
     let end = t.position();

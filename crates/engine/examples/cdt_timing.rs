@@ -1,6 +1,6 @@
 //! Times the initial CDT of a smooth polygon: spade alone against the engine's build.
 //! `cargo run --release -p refinery-engine --example cdt_timing -- 100000`
-use refinery_engine::{Params, Point, Pslg, Refiner};
+use refinery_engine::{Params, Pslg, Refiner};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 use std::time::Instant;
 
@@ -9,14 +9,8 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(10_000);
-    let pts: Vec<Point> = (0..n)
-        .map(|i| {
-            let t = std::f64::consts::TAU * i as f64 / n as f64;
-            let r = 1.0 + 0.15 * (3.0 * t).sin() + 0.08 * (7.0 * t + 1.0).cos();
-            Point::new(r * t.cos(), r * t.sin())
-        })
-        .collect();
-    let p = Pslg::polygon(&pts);
+    let p = Pslg::smooth_polygon(n);
+    let pts = p.vertices.clone();
     if std::env::args().nth(2).as_deref() == Some("spade") {
         let t0 = Instant::now();
         let verts: Vec<Point2<f64>> = pts.iter().map(|p| Point2::new(p.x, p.y)).collect();

@@ -65,34 +65,34 @@ pub enum CavityError {
 }
 
 impl Mesh {
+    /// The edge of triangle `t` through which the straight path from `from` to `target`
+    /// leaves it (`target` strictly beyond the edge, the line between the edge's ends), or
+    /// any edge with `target` beyond it as a fallback; `None` if `t` contains `target`.
+    fn exit_edge(&self, t: TriId, from: Point, target: Point) -> Option<EdgeId> {
+        let mut fallback = None;
+        for k in 0..3 {
+            let e = 3 * t + k;
+            let a = self.pt(self.org(e));
+            let b = self.pt(self.dest(e));
+            if orient2d(a, b, target) < 0.0 {
+                if orient2d(from, target, a) <= 0.0 && orient2d(from, target, b) >= 0.0 {
+                    return Some(e);
+                }
+                fallback = fallback.or(Some(e));
+            }
+        }
+        fallback
+    }
+
     /// Walks from `from` (a point inside triangle `start`) straight toward `target`.
     /// Stops at the triangle containing `target` or at the first subsegment crossed.
     pub fn walk(&self, start: TriId, from: Point, target: Point) -> Walk {
         let mut t = start;
         let limit = self.num_slots() + 16;
         for _ in 0..limit {
-            let mut exit = NONE;
-            let mut fallback = NONE;
-            for k in 0..3 {
-                let e = 3 * t + k;
-                let a = self.pt(self.org(e));
-                let b = self.pt(self.dest(e));
-                if orient2d(a, b, target) < 0.0 {
-                    if fallback == NONE {
-                        fallback = e;
-                    }
-                    if orient2d(from, target, a) <= 0.0 && orient2d(from, target, b) >= 0.0 {
-                        exit = e;
-                        break;
-                    }
-                }
-            }
-            if exit == NONE {
-                exit = fallback;
-            }
-            if exit == NONE {
+            let Some(exit) = self.exit_edge(t, from, target) else {
                 return Walk::Found(t);
-            }
+            };
             let tw = self.twin[exit as usize];
             if tw == NONE || self.is_subsegment(exit) {
                 return Walk::Blocked(exit);
@@ -114,28 +114,9 @@ impl Mesh {
         let mut t = start;
         let limit = self.num_slots() + 16;
         for _ in 0..limit {
-            let mut exit = NONE;
-            let mut fallback = NONE;
-            for k in 0..3 {
-                let e = 3 * t + k;
-                let a = self.pt(self.org(e));
-                let b = self.pt(self.dest(e));
-                if orient2d(a, b, target) < 0.0 {
-                    if fallback == NONE {
-                        fallback = e;
-                    }
-                    if orient2d(from, target, a) <= 0.0 && orient2d(from, target, b) >= 0.0 {
-                        exit = e;
-                        break;
-                    }
-                }
-            }
-            if exit == NONE {
-                exit = fallback;
-            }
-            if exit == NONE {
+            let Some(exit) = self.exit_edge(t, from, target) else {
                 return Some(t);
-            }
+            };
             let tw = self.twin[exit as usize];
             if tw == NONE {
                 return None;

@@ -74,6 +74,29 @@ impl Pslg {
         p
     }
 
+    /// The unit square `[0, 1]²`.
+    pub fn unit_square() -> Pslg {
+        Pslg::polygon(&[
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(1.0, 1.0),
+            Point::new(0.0, 1.0),
+        ])
+    }
+
+    /// A smooth star-shaped polygon with `n` nearly uniformly spaced vertices (radius about 1;
+    /// for benchmarks and large-input tests).
+    pub fn smooth_polygon(n: usize) -> Pslg {
+        let pts: Vec<Point> = (0..n)
+            .map(|i| {
+                let t = std::f64::consts::TAU * i as f64 / n as f64;
+                let r = 1.0 + 0.15 * (3.0 * t).sin() + 0.08 * (7.0 * t + 1.0).cos();
+                Point::new(r * t.cos(), r * t.sin())
+            })
+            .collect();
+        Pslg::polygon(&pts)
+    }
+
     /// Axis-aligned bounding box of the vertices, `None` if there are none.
     pub fn bbox(&self) -> Option<(Point, Point)> {
         let mut it = self.vertices.iter();
@@ -106,6 +129,10 @@ pub enum InputError {
     NonFiniteRegion { index: usize },
     #[error("region {index} has a maximum area of {area}, which is not a positive number")]
     BadRegionArea { index: usize, area: f64 },
+    #[error("the maximum triangle area {area} is not a positive number")]
+    BadMaxArea { area: f64 },
+    #[error("the minimum angle {angle}° is not a number between 0 and 60")]
+    BadMinAngle { angle: f64 },
     #[error("the input has {count} distinct vertices; at least three are needed")]
     TooFewVertices { count: usize },
     #[error("all {count} vertices are collinear: there is nothing to triangulate")]

@@ -156,11 +156,13 @@ impl Refiner {
         };
         if let Some(a) = params.max_area {
             if a.is_nan() || a <= 0.0 || !a.is_finite() {
-                return Err(InputError::BadRegionArea {
-                    index: usize::MAX,
-                    area: a,
-                });
+                return Err(InputError::BadMaxArea { area: a });
             }
+        }
+        if !(0.0..=60.0).contains(&params.min_angle) {
+            return Err(InputError::BadMinAngle {
+                angle: params.min_angle,
+            });
         }
         let InitialMesh {
             mesh,
@@ -463,6 +465,36 @@ impl Refiner {
             }
         }
         self.new_tris = tris;
+    }
+
+    /// Records the new vertex `v` (already added at its point), replaces the current cavity
+    /// by its fan (Line 16 / Line 44), and runs NEWVERTEX (Line 17 / Line 45).
+    fn commit_vertex(
+        &mut self,
+        v: VertexId,
+        kind: VertexKind,
+        parent: Option<Parent>,
+        radius: f64,
+        repaired: bool,
+    ) {
+        self.info.push(VertexInfo {
+            kind,
+            parent,
+            radius,
+            step: self.steps + 1,
+            deleted: None,
+        });
+        self.vertex_input.push(NONE);
+        self.steiner += 1;
+        let mut nt = std::mem::take(&mut self.new_tris);
+        let cav = std::mem::take(&mut self.cavity);
+        self.mesh.commit_cavity(&mut self.scratch, &cav, v, &mut nt);
+        self.cavity = cav;
+        self.new_tris = nt;
+        self.new_vertex(v);
+        if repaired {
+            self.relegalize();
+        }
     }
 
     /// After a cavity that had to leave a triangle out (a point within rounding of a cavity
@@ -785,24 +817,7 @@ impl Refiner {
                 SplitReason::EncroachedByRejected(r),
             ),
         };
-        self.info.push(VertexInfo {
-            kind: VertexKind::Segment,
-            parent,
-            radius,
-            step: self.steps + 1,
-            deleted: None,
-        });
-        self.vertex_input.push(NONE);
-        self.steiner += 1;
-        let mut nt = std::mem::take(&mut self.new_tris);
-        let cav = std::mem::take(&mut self.cavity);
-        self.mesh.commit_cavity(&mut self.scratch, &cav, v, &mut nt);
-        self.cavity = cav;
-        self.new_tris = nt;
-        self.new_vertex(v);
-        if repaired {
-            self.relegalize();
-        }
+        self.commit_vertex(v, VertexKind::Segment, parent, radius, repaired);
         // Lines 46–49: the two halves may be encroached by their other apices.
         for end in sub.ends {
             if let Some(h) = self.mesh.find_undirected(end, v) {
@@ -909,24 +924,7 @@ impl Refiner {
             // Line 16–17.
             let cavity = self.record_cavity();
             let v = self.mesh.add_vertex(cc);
-            self.info.push(VertexInfo {
-                kind: VertexKind::Free,
-                parent,
-                radius,
-                step: self.steps + 1,
-                deleted: None,
-            });
-            self.vertex_input.push(NONE);
-            self.steiner += 1;
-            let mut nt = std::mem::take(&mut self.new_tris);
-            let cav = std::mem::take(&mut self.cavity);
-            self.mesh.commit_cavity(&mut self.scratch, &cav, v, &mut nt);
-            self.cavity = cav;
-            self.new_tris = nt;
-            self.new_vertex(v);
-            if repaired {
-                self.relegalize();
-            }
+            self.commit_vertex(v, VertexKind::Free, parent, radius, repaired);
             return Event::InsertCircumcenter {
                 tri: bad.v,
                 at: cc,

@@ -5,12 +5,7 @@ use common::run_checked;
 use refinery_engine::{InputError, InputNote, Params, Point, Pslg, Refiner};
 
 fn square() -> Pslg {
-    Pslg::polygon(&[
-        Point::new(0.0, 0.0),
-        Point::new(1.0, 0.0),
-        Point::new(1.0, 1.0),
-        Point::new(0.0, 1.0),
-    ])
+    Pslg::unit_square()
 }
 
 #[test]
@@ -215,4 +210,35 @@ fn exterior_vertices_do_not_encroach() {
         },
     );
     assert!(r.steiner_count() > 0);
+}
+
+#[test]
+fn bad_parameters_are_named() {
+    let p = square();
+    let e = Refiner::new(
+        &p,
+        Params {
+            max_area: Some(-1.0),
+            ..Params::default()
+        },
+    )
+    .expect_err("negative area");
+    assert_eq!(e, InputError::BadMaxArea { area: -1.0 });
+    let e = Refiner::new(
+        &p,
+        Params {
+            min_angle: f64::NAN,
+            ..Params::default()
+        },
+    )
+    .expect_err("NaN angle");
+    assert!(matches!(e, InputError::BadMinAngle { .. }), "{e}");
+    assert!(Refiner::new(
+        &p,
+        Params {
+            min_angle: 61.0,
+            ..Params::default()
+        }
+    )
+    .is_err());
 }
