@@ -322,18 +322,22 @@ impl RefineryApp {
         let Ok(t) = &mut self.timeline else {
             return;
         };
-        let (step, back, reset, end) = ui.input(|i| {
+        // Count every press: several can arrive within one frame.
+        let (step, back, reset, end) = ui.input_mut(|i| {
+            let m = egui::Modifiers::NONE;
             (
-                i.key_pressed(egui::Key::ArrowRight) || i.key_pressed(egui::Key::N),
-                i.key_pressed(egui::Key::ArrowLeft) || i.key_pressed(egui::Key::B),
-                i.key_pressed(egui::Key::Home),
-                i.key_pressed(egui::Key::End),
+                i.count_and_consume_key(m, egui::Key::ArrowRight)
+                    + i.count_and_consume_key(m, egui::Key::N),
+                i.count_and_consume_key(m, egui::Key::ArrowLeft)
+                    + i.count_and_consume_key(m, egui::Key::B),
+                i.count_and_consume_key(m, egui::Key::Home) > 0,
+                i.count_and_consume_key(m, egui::Key::End) > 0,
             )
         });
-        if step {
+        for _ in 0..step {
             t.step();
         }
-        if back {
+        for _ in 0..back {
             t.back();
         }
         if reset {

@@ -35,20 +35,23 @@ fn bench_refine(c: &mut Criterion) {
     }
     g.finish();
 
-    let mut g = c.benchmark_group("refine_smooth_polygon_q25");
+    // A smooth random-like polygon of 1,000 vertices (area about 3.2), area-bounded to about
+    // 1e4, 1e5 and 1e6 triangles.
+    let mut g = c.benchmark_group("refine_smooth_polygon_1000_q25");
     g.sample_size(10);
-    for n in [1_000usize, 10_000] {
-        let p = Pslg::smooth_polygon(n);
+    let p = Pslg::smooth_polygon(1000);
+    for n in [1e4, 1e5, 1e6] {
         let params = Params {
             min_angle: 25.0,
+            max_area: Some(5.0 / n),
             max_steiner: None,
             ..Params::default()
         };
         let tris = triangles_of(&p, &params);
         g.throughput(Throughput::Elements(tris as u64));
-        g.bench_with_input(BenchmarkId::new("vertices", n), &p, |b, p| {
+        g.bench_with_input(BenchmarkId::from_parameter(tris), &params, |b, params| {
             b.iter(|| {
-                let mut r = Refiner::new(black_box(p), params.clone()).expect("valid");
+                let mut r = Refiner::new(black_box(&p), params.clone()).expect("valid");
                 black_box(r.run())
             })
         });
