@@ -68,6 +68,7 @@ test("keyboard shortcuts step forward and back through the refinement", async ()
   const s3 = await waitState(page, (t) => t.step === 3, "three steps");
   assert.ok(s3.last_event_kind, JSON.stringify(s3));
   assert.ok(s3.triangles > 8, "steps insert vertices");
+  await page.screenshot({ path: artifact("smoke-stepped.png") });
   await page.keyboard.press("ArrowLeft");
   const s2 = await waitState(page, (t) => t.step === 2, "one step back");
   await page.keyboard.press("End");

@@ -8,7 +8,7 @@
 
 use refinery_engine::poly::{
     output_mesh, parse_node, parse_poly, write_edge, write_ele, write_neigh, write_node,
-    write_output_poly, write_svg, OutputMesh, PolyFile,
+    write_output_poly, write_svg, OutputMesh, OutputParts, PolyFile,
 };
 use refinery_engine::{Encroachment, Params, QueueOrder, Refiner};
 use std::path::{Path, PathBuf};
@@ -258,7 +258,14 @@ fn run(o: &Options) -> Result<(), String> {
         r.check()
             .map_err(|e| format!("{name}: the mesh failed its check: {e}"))?;
     }
-    let out = output_mesh(&r, &pslg);
+    let out = output_mesh(
+        &r,
+        &pslg,
+        OutputParts {
+            edges: o.edges,
+            neighbors: o.neighbors,
+        },
+    );
     let base = if o.zero { 0 } else { parsed.base };
     let stem = output_stem(&path);
     let mut written: Vec<String> = Vec::new();
