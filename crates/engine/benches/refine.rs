@@ -13,50 +13,46 @@ fn triangles_of(p: &Pslg, params: &Params) -> usize {
     r.run().triangles
 }
 
-fn bench_refine(c: &mut Criterion) {
-    let mut g = c.benchmark_group("refine_unit_square_q30");
+/// Refines `p` at `angle` with area bounds giving about 1e4, 1e5 and 1e6 triangles
+/// (`area_scale / n`), reporting output triangles per second.
+fn area_series(c: &mut Criterion, name: &str, p: &Pslg, angle: f64, area_scale: f64) {
+    let mut g = c.benchmark_group(name);
     g.sample_size(10);
     for n in [1e4, 1e5, 1e6] {
         let params = Params {
-            min_angle: 30.0,
-            max_area: Some(1.58 / n),
+            min_angle: angle,
+            max_area: Some(area_scale / n),
             max_steiner: None,
             ..Params::default()
         };
-        let p = Pslg::unit_square();
-        let tris = triangles_of(&p, &params);
+        let tris = triangles_of(p, &params);
         g.throughput(Throughput::Elements(tris as u64));
         g.bench_with_input(BenchmarkId::from_parameter(tris), &params, |b, params| {
             b.iter(|| {
-                let mut r = Refiner::new(black_box(&p), params.clone()).expect("valid");
+                let mut r = Refiner::new(black_box(p), params.clone()).expect("valid");
                 black_box(r.run())
             })
         });
     }
     g.finish();
+}
 
-    // A smooth random-like polygon of 1,000 vertices (area about 3.2), area-bounded to about
-    // 1e4, 1e5 and 1e6 triangles.
-    let mut g = c.benchmark_group("refine_smooth_polygon_1000_q25");
-    g.sample_size(10);
-    let p = Pslg::smooth_polygon(1000);
-    for n in [1e4, 1e5, 1e6] {
-        let params = Params {
-            min_angle: 25.0,
-            max_area: Some(5.0 / n),
-            max_steiner: None,
-            ..Params::default()
-        };
-        let tris = triangles_of(&p, &params);
-        g.throughput(Throughput::Elements(tris as u64));
-        g.bench_with_input(BenchmarkId::from_parameter(tris), &params, |b, params| {
-            b.iter(|| {
-                let mut r = Refiner::new(black_box(&p), params.clone()).expect("valid");
-                black_box(r.run())
-            })
-        });
-    }
-    g.finish();
+fn bench_refine(c: &mut Criterion) {
+    area_series(
+        c,
+        "refine_unit_square_q30",
+        &Pslg::unit_square(),
+        30.0,
+        1.58,
+    );
+    // A smooth random-like polygon of 1,000 vertices (area about 3.2).
+    area_series(
+        c,
+        "refine_smooth_polygon_1000_q25",
+        &Pslg::smooth_polygon(1000),
+        25.0,
+        5.0,
+    );
 }
 
 fn bench_cdt(c: &mut Criterion) {
