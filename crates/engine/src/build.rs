@@ -251,21 +251,24 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
         let t = mesh.alloc_tri(v, 0);
         for k in 0..3 {
             let e = 3 * t + k;
-            directed.push((key(mesh.org(e), mesh.dest(e)), e));
+            let (a, b) = (mesh.org(e), mesh.dest(e));
+            directed.push((key(a.min(b), a.max(b)), e));
         }
     }
+    // Keyed by the undirected edge: the two halves of an edge sort next to each other (one
+    // sort and a linear pass; a binary search per half-edge was most of the build's time).
     directed.sort_unstable();
-    for &(k, e) in &directed {
-        let (a, b) = ((k >> 32) as u32, k as u32);
-        if let Ok(i) = directed.binary_search_by_key(&key(b, a), |x| x.0) {
-            mesh.twin[e as usize] = directed[i].1;
+    let mut i = 0;
+    while i + 1 < directed.len() {
+        if directed[i].0 == directed[i + 1].0 {
+            let (e, f) = (directed[i].1, directed[i + 1].1);
+            mesh.twin[e as usize] = f;
+            mesh.twin[f as usize] = e;
+            i += 2;
+        } else {
+            i += 1;
         }
     }
-    let is_constraint = |a: u32, b: u32| {
-        constraint_keys
-            .binary_search(&key(a.min(b), a.max(b)))
-            .is_ok()
-    };
     let full_triangles = mesh.num_triangles();
 
     // Insertion radii of input vertices: the shortest incident edge of the full CDT.
@@ -319,7 +322,6 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
         &vertex_input,
         &mut notes,
     );
-    let _ = is_constraint;
 
     // 6. The domain: flood fill from the hull (unless kept) and from each hole point,
     // never crossing a segment (§7.1, Fig. A.3).
