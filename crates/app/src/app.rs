@@ -207,6 +207,13 @@ impl RefineryApp {
                 "diametral lenses",
             )
             .changed();
+        changed |= ui
+            .checkbox(&mut p.shells, "concentric shells (§6.2)")
+            .on_hover_text(
+                "Split subsegments at small input angles on power-of-two shells, and leave \
+                 triangles whose small angle is an input angle alone",
+            )
+            .changed();
         ui.label("Queue order");
         for (q, name) in [
             (QueueOrder::Buckets, "64 buckets"),

@@ -30,6 +30,8 @@ const USAGE: &str = "usage: refinery -[pq[angle]a[area]cQCVzS[n]] [--lens] [--qu
   -V           verbose: statistics
   -Q           quiet
   --lens       diametral lenses instead of circles (Shewchuk 2002, section 6.4)
+  --shells     split subsegments at small input angles on concentric shells and leave
+               triangles with small input angles alone (section 6.2)
   --queue=Q    order of bad triangles: fifo, heap, buckets (default)
   --trace=FILE write every refinement event to FILE as JSON lines
   --svg[=FILE] draw the mesh as SVG (default FILE: the output name with .svg)
@@ -48,6 +50,7 @@ struct Options {
     verbose: bool,
     quiet: bool,
     lens: bool,
+    shells: bool,
     queue: QueueOrder,
     trace: Option<String>,
     svg: Option<Option<String>>,
@@ -91,6 +94,7 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
         if let Some(long) = a.strip_prefix("--") {
             match long.split_once('=') {
                 None if long == "lens" => o.lens = true,
+                None if long == "shells" => o.shells = true,
                 None if long == "help" => return Err(String::new()),
                 Some(("trace", f)) => o.trace = Some(f.to_string()),
                 None if long == "svg" => o.svg = Some(None),
@@ -209,6 +213,7 @@ fn run(o: &Options) -> Result<(), String> {
         // Without segments there is no boundary: mesh the hull as Triangle does for .node.
         convex_hull: o.convex_hull || pslg.segments.is_empty(),
         keep_exterior: false,
+        shells: o.shells,
     };
     if o.area.is_none() {
         for r in &mut pslg.regions {

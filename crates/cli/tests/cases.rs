@@ -152,6 +152,11 @@ fn all_cases_ruppert_lenses_25() {
 }
 
 #[test]
+fn all_cases_with_concentric_shells_20_7() {
+    run_all("shells", "-pq20.7CS150000", &["--shells"]);
+}
+
+#[test]
 fn errors_name_the_file_and_line() {
     let dir = tmpdir("errors");
     let p = dir.join("bad.poly");

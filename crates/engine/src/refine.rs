@@ -50,6 +50,11 @@ pub struct Params {
     pub convex_hull: bool,
     /// Keep triangles outside the segments (the hull becomes a segment boundary).
     pub keep_exterior: bool,
+    /// §6.2: split a subsegment that ends at an input vertex shared with another segment on
+    /// a concentric circular shell (a power-of-two distance from that vertex, Fig. 25), and
+    /// leave alone skinny triangles whose small angle is an input angle between two segments.
+    /// Off: Ruppert's algorithm as §3 states it (midpoints, every skinny triangle split).
+    pub shells: bool,
 }
 
 impl Default for Params {
@@ -62,6 +67,7 @@ impl Default for Params {
             max_steiner: Some(5_000_000),
             convex_hull: false,
             keep_exterior: false,
+            shells: false,
         }
     }
 }
@@ -121,6 +127,8 @@ pub struct Refiner {
     mesh: Mesh,
     segments: Vec<Segment>,
     info: Vec<VertexInfo>,
+    /// Input vertices where two or more segments meet (the apices of §6.2).
+    apex: Vec<bool>,
     rejected: Vec<RejectedVertex>,
     notes: Vec<InputNote>,
     vertex_input: Vec<u32>,
@@ -199,6 +207,13 @@ impl Refiner {
             f64::INFINITY
         };
         let region_area = pslg.regions.iter().map(|r| r.max_area).collect();
+        let mut seg_count = vec![0u8; mesh.points.len()];
+        for sg in &segments {
+            for v in [sg.a, sg.b] {
+                seg_count[v as usize] = seg_count[v as usize].saturating_add(1);
+            }
+        }
+        let apex = seg_count.iter().map(|&c| c >= 2).collect();
         let budget = params.max_steiner.unwrap_or(usize::MAX) as u64;
         let initial = mesh.num_triangles() as u64;
         let mut r = Refiner {
@@ -207,6 +222,7 @@ impl Refiner {
             mesh,
             segments,
             info,
+            apex,
             rejected: Vec::new(),
             notes,
             vertex_input,
@@ -333,6 +349,7 @@ impl Refiner {
             }
         }
         let large = limit.is_some_and(|m| s.area > m);
+        let skinny = skinny && !(self.params.shells && self.bears_small_input_angle(t));
         if skinny || large {
             Some(BadTri {
                 tri: t,
@@ -343,6 +360,54 @@ impl Refiner {
         } else {
             None
         }
+    }
+
+    /// Does triangle `t` have a corner below 60° between two subsegments, i.e. an input angle
+    /// between two segments? Such a triangle cannot be improved by splitting it (§6.2).
+    pub fn bears_small_input_angle(&self, t: TriId) -> bool {
+        let m = &self.mesh;
+        let pts = m.tri_points(t);
+        (0..3u32).any(|k| {
+            let (e_out, e_in) = (3 * t + k, 3 * t + (k + 2) % 3);
+            if !(m.is_subsegment(e_out) && m.is_subsegment(e_in)) {
+                return false;
+            }
+            let k = k as usize;
+            let ang = angles_deg(pts[k], pts[(k + 1) % 3], pts[(k + 2) % 3])[0];
+            ang < 60.0
+        })
+    }
+
+    /// Where subsegment `s` is split: its midpoint, or with [`Params::shells`] and one end an
+    /// apex, the point at the power of two from the apex that splits it most evenly (between
+    /// a third and two thirds of its length; §6.2, Fig. 25). Returns the point and whether it
+    /// lies on a shell.
+    pub fn split_point(&self, s: &SubsegRef) -> (Point, bool) {
+        let (x, y) = (self.mesh.pt(s.ends[0]), self.mesh.pt(s.ends[1]));
+        let m = x.midpoint(y);
+        if !self.params.shells {
+            return (m, false);
+        }
+        let is_apex = |v: VertexId| self.apex.get(v as usize).copied().unwrap_or(false);
+        let (ax, ay) = (is_apex(s.ends[0]), is_apex(s.ends[1]));
+        let (a, b) = match (ax, ay) {
+            (true, false) => (x, y),
+            (false, true) => (y, x),
+            _ => return (m, false),
+        };
+        let len = a.dist(b);
+        let mut r = 2f64.powi(len.log2().floor() as i32);
+        while r > len * (2.0 / 3.0) {
+            r /= 2.0;
+        }
+        while r < len / 3.0 {
+            r *= 2.0;
+        }
+        let p = a.add(b.sub(a).scale(r / len));
+        if p == a || p == b || !p.is_finite() {
+            return (m, false);
+        }
+        (p, true)
     }
 
     /// Which vertex, if any, encroaches upon the subsegment of half-edge `e`: the apex of
@@ -724,7 +789,7 @@ impl Refiner {
         let sub = self.subseg_ref(e);
         let (x, y) = (self.mesh.pt(sub.ends[0]), self.mesh.pt(sub.ends[1]));
         let len = x.dist(y);
-        let m = x.midpoint(y);
+        let (m, on_shell) = self.split_point(&sub);
         if !self.splittable(&sub) {
             self.seg_queue.pop_front();
             self.unsplittable += 1;
@@ -828,6 +893,7 @@ impl Refiner {
             subsegment: sub,
             at: m,
             vertex: v,
+            on_shell,
             reason,
             radius,
             cavity,

@@ -95,6 +95,9 @@ pub enum Event {
         subsegment: SubsegRef,
         at: Point,
         vertex: VertexId,
+        /// Split on a concentric shell around an apex (§6.2) rather than at the midpoint.
+        #[serde(default)]
+        on_shell: bool,
         reason: SplitReason,
         /// Insertion radius of the new vertex.
         radius: f64,
@@ -173,8 +176,14 @@ impl Event {
                 subsegment,
                 vertex,
                 reason,
+                on_shell,
                 ..
             } => {
+                let place = if *on_shell {
+                    "on a concentric shell around its apex"
+                } else {
+                    "at its midpoint"
+                };
                 let why = match reason {
                     SplitReason::EncroachedByVertex(v) => {
                         format!("vertex {v} encroaches upon it")
@@ -184,7 +193,7 @@ impl Event {
                     }
                 };
                 format!(
-                    "Subsegment {} split at its midpoint (new vertex {vertex}): {why}.",
+                    "Subsegment {} split {place} (new vertex {vertex}): {why}.",
                     seg_name(subsegment)
                 )
             }
