@@ -41,6 +41,9 @@ pub struct RefineryApp {
     version: u64,
     frames: u64,
     panic_requested: bool,
+    /// Live vertex count of the mesh shown, for (document version, step): counting is O(n),
+    /// so it is redone only when either changes, not every frame.
+    vertex_count: Option<((u64, u64), usize)>,
 }
 
 impl RefineryApp {
@@ -64,6 +67,7 @@ impl RefineryApp {
             version: 0,
             frames: 0,
             panic_requested: false,
+            vertex_count: None,
         };
         app.rebuild();
         app
@@ -90,7 +94,7 @@ impl RefineryApp {
         self.panic_requested = true;
     }
 
-    fn snapshot(&self) -> StateSnapshot {
+    fn snapshot(&mut self) -> StateSnapshot {
         let mut s = StateSnapshot {
             started: true,
             panicked: false,
@@ -108,12 +112,20 @@ impl RefineryApp {
         match &self.timeline {
             Ok(t) => {
                 let r = t.current();
-                s.vertices = r
-                    .mesh()
-                    .vert_edge
-                    .iter()
-                    .filter(|&&e| e != u32::MAX)
-                    .count();
+                let key = (self.version, t.position());
+                s.vertices = match self.vertex_count {
+                    Some((k, n)) if k == key => n,
+                    _ => {
+                        let n = r
+                            .mesh()
+                            .vert_edge
+                            .iter()
+                            .filter(|&&e| e != u32::MAX)
+                            .count();
+                        self.vertex_count = Some((key, n));
+                        n
+                    }
+                };
                 s.triangles = r.mesh().num_triangles();
                 s.step = t.position();
                 s.known_steps = t.known_steps();

@@ -28,26 +28,7 @@ struct Case {
 fn min_input_angle(name: &str) -> f64 {
     let text = std::fs::read_to_string(shared().join(format!("cases/{name}.poly"))).expect("case");
     let f = refinery_engine::poly::parse_poly(&text, None).expect("cases parse");
-    let p = &f.pslg;
-    let mut at: Vec<Vec<refinery_engine::Point>> = vec![Vec::new(); p.vertices.len()];
-    for s in &p.segments {
-        let (a, b) = (p.vertices[s[0]], p.vertices[s[1]]);
-        if a != b {
-            at[s[0]].push(b.sub(a));
-            at[s[1]].push(a.sub(b));
-        }
-    }
-    let mut best = 180.0f64;
-    for dirs in &at {
-        for i in 0..dirs.len() {
-            for j in i + 1..dirs.len() {
-                let (u, v) = (dirs[i], dirs[j]);
-                let ang = (u.x * v.y - u.y * v.x).abs().atan2(u.dot(v)).to_degrees();
-                best = best.min(ang);
-            }
-        }
-    }
-    best
+    f.pslg.min_input_angle()
 }
 
 fn cases() -> Vec<Case> {

@@ -37,8 +37,8 @@ pub struct BuildOptions {
 pub struct InitialMesh {
     pub mesh: Mesh,
     pub segments: Vec<Segment>,
-    /// For each mesh vertex below `input_map.len()`... the input vertex it was made from;
-    /// vertices created at crossings map to `NONE`.
+    /// For each mesh vertex, the input vertex it was made from; vertices created at crossings
+    /// map to `NONE`.
     pub vertex_input: Vec<u32>,
     /// For each input vertex, the mesh vertex it became (duplicates map to the survivor).
     pub input_map: Vec<VertexId>,
@@ -46,8 +46,6 @@ pub struct InitialMesh {
     pub notes: Vec<InputNote>,
     /// Area of the domain (sum of the initial triangles).
     pub domain_area: f64,
-    /// The CDT of all vertices before exterior removal has this many triangles.
-    pub full_triangles: usize,
     /// Shortest edge at each vertex in the full CDT (the insertion radius of input vertices,
     /// §3.3: distance to the nearest visible input vertex).
     pub input_radius: Vec<f64>,
@@ -269,7 +267,6 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
             i += 1;
         }
     }
-    let full_triangles = mesh.num_triangles();
 
     // Insertion radii of input vertices: the shortest incident edge of the full CDT.
     let mut input_radius = vec![f64::INFINITY; mesh.points.len()];
@@ -281,7 +278,7 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
     }
 
     // 5. Segments: constraint edges, plus the hull when asked.
-    let mut seg_keys = constraint_keys.clone();
+    let mut seg_keys = constraint_keys;
     if opts.convex_hull || opts.keep_exterior {
         for t in 0..mesh.num_slots() as u32 {
             for k in 0..3 {
@@ -313,12 +310,10 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
         }
     }
     trace_input_segments(
-        pslg,
         &segs,
         &seg_src,
         &mesh,
         &mut segments,
-        &seg_keys,
         &vertex_input,
         &mut notes,
     );
@@ -418,7 +413,6 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
         input_map,
         notes,
         domain_area,
-        full_triangles,
         input_radius,
     })
 }
@@ -493,14 +487,11 @@ fn hilbert_keys(points: &[Point]) -> Vec<u64> {
 /// Follows each input segment along the constraint edges from one end to the other, to map
 /// segments back to input segments and to report crossings, vertices on segments and
 /// overlaps.
-#[allow(clippy::too_many_arguments)]
 fn trace_input_segments(
-    pslg: &Pslg,
     segs: &[[usize; 2]],
     seg_src: &[usize],
     mesh: &Mesh,
     segments: &mut [Segment],
-    seg_keys: &[u64],
     vertex_input: &[u32],
     notes: &mut Vec<InputNote>,
 ) {
@@ -522,7 +513,6 @@ fn trace_input_segments(
         adj[fill[s.b as usize] as usize] = i as u32;
         fill[s.b as usize] += 1;
     }
-    let _ = seg_keys;
     // For crossing vertices: which input segments pass through them.
     let mut through: Vec<(u32, u32)> = Vec::new(); // (vertex, input segment)
     for (k, &[a, b]) in segs.iter().enumerate() {
@@ -597,7 +587,5 @@ fn trace_input_segments(
         }
         i = j;
     }
-    // Segments no input segment claimed (hull edges, or a trace that failed) keep NONE,
-    // except crossing pieces: give them the nearest claimed neighbour's input if any.
-    let _ = pslg;
+    // Segments no input segment claimed (hull edges, or a trace that failed) keep NONE.
 }

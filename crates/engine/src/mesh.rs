@@ -224,36 +224,11 @@ impl Mesh {
         }
     }
 
-    /// The half-edge from `a` to `b`, if the mesh has one.
-    pub fn find_edge(&self, a: VertexId, b: VertexId) -> Option<EdgeId> {
-        let mut found = None;
-        self.for_each_out_edge(a, |e| {
-            if self.dest(e) == b {
-                found = Some(e);
-                false
-            } else {
-                true
-            }
-        });
-        found
-    }
-
-    /// A half-edge of the undirected edge `{a, b}` (`a -> b` if it exists, else `b -> a`).
+    /// A half-edge of the undirected edge `{a, b}` (either direction), if the mesh has it.
     pub fn find_undirected(&self, a: VertexId, b: VertexId) -> Option<EdgeId> {
         if self.pinched[a as usize] && !self.pinched[b as usize] {
-            return self.find_undirected(b, a).map(|e| {
-                // Prefer the half-edge a -> b, as documented.
-                if self.org(e) == a {
-                    e
-                } else {
-                    let t = self.twin[e as usize];
-                    if t != NONE {
-                        t
-                    } else {
-                        e
-                    }
-                }
-            });
+            // A pinched star is scanned; the other end's star is walked.
+            return self.find_undirected(b, a);
         }
         let mut found = None;
         self.for_each_out_edge(a, |e| {

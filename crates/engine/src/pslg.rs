@@ -97,6 +97,31 @@ impl Pslg {
         Pslg::polygon(&pts)
     }
 
+    /// The smallest angle between two segments that share a vertex, in degrees (180 if no
+    /// two segments meet). Theorem 4 needs it at 60° or more; Table 1's bounds depend on it.
+    pub fn min_input_angle(&self) -> f64 {
+        let mut dirs: Vec<Vec<Point>> = vec![Vec::new(); self.vertices.len()];
+        for s in &self.segments {
+            let (Some(&a), Some(&b)) = (self.vertices.get(s[0]), self.vertices.get(s[1])) else {
+                continue;
+            };
+            if a != b {
+                dirs[s[0]].push(b.sub(a));
+                dirs[s[1]].push(a.sub(b));
+            }
+        }
+        let mut best = 180.0f64;
+        for d in &dirs {
+            for i in 0..d.len() {
+                for j in i + 1..d.len() {
+                    let (u, v) = (d[i], d[j]);
+                    best = best.min((u.x * v.y - u.y * v.x).abs().atan2(u.dot(v)).to_degrees());
+                }
+            }
+        }
+        best
+    }
+
     /// Axis-aligned bounding box of the vertices, `None` if there are none.
     pub fn bbox(&self) -> Option<(Point, Point)> {
         let mut it = self.vertices.iter();

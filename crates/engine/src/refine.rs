@@ -466,6 +466,12 @@ impl Refiner {
         }
     }
 
+    /// Was the subsegment of half-edge `e` declined for precision?
+    fn is_declined(&self, e: EdgeId) -> bool {
+        self.declined
+            .contains(&sorted([self.mesh.org(e), self.mesh.dest(e)]))
+    }
+
     /// Can this subsegment be split in double precision (and was it never declined)?
     fn splittable(&self, s: &SubsegRef) -> bool {
         if self.declined.contains(&sorted(s.ends)) {
@@ -478,10 +484,7 @@ impl Refiner {
 
     /// Queues the subsegment `e` if a vertex beside it encroaches upon it (Lines 4, 46–48, 52).
     fn check_subsegment(&mut self, e: EdgeId) -> bool {
-        if self
-            .declined
-            .contains(&sorted([self.mesh.org(e), self.mesh.dest(e)]))
-        {
+        if self.is_declined(e) {
             return false;
         }
         if let Some(w) = self.encroacher(e) {
@@ -511,9 +514,7 @@ impl Refiner {
             debug_assert_eq!(self.mesh.apex(e), v);
             let pv = self.mesh.pt(v);
             if self.mesh.is_subsegment(e)
-                && !self
-                    .declined
-                    .contains(&sorted([self.mesh.org(e), self.mesh.dest(e)]))
+                && !self.is_declined(e)
                 && encroaches(
                     self.params.encroachment,
                     self.mesh.pt(self.mesh.org(e)),
@@ -619,7 +620,7 @@ impl Refiner {
                 let h = 3 * t + k;
                 let w = self.mesh.org(h);
                 if self.info[w as usize].kind == VertexKind::Free
-                    && self.mesh.pt(w).dist2(m) < r2
+                    && in_diametral_circle(x, y, self.mesh.pt(w))
                     && !found.contains(&w)
                 {
                     found.push(w);
@@ -641,14 +642,10 @@ impl Refiner {
         }
         found.sort_unstable();
         let tw = self.mesh.twin[e as usize];
-        let (ex, ey) = (
-            self.mesh.pt(self.mesh.org(e)),
-            self.mesh.pt(self.mesh.dest(e)),
-        );
         found.retain(|&w| {
             let pw = self.mesh.pt(w);
             // Start on w's side of the subsegment.
-            let start = if orient2d(ex, ey, pw) > 0.0 {
+            let start = if orient2d(x, y, pw) > 0.0 {
                 e / 3
             } else if tw != NONE {
                 tw / 3
@@ -812,22 +809,15 @@ impl Refiner {
                         if self.phase == Phase::Refining {
                             self.enqueue_if_bad(t);
                         }
-                    }
-                    let cs = changed.clone();
-                    self.new_tris = changed;
-                    for t in cs {
                         for k in 0..3 {
                             let h = 3 * t + k;
-                            if self.mesh.is_subsegment(h)
-                                && !(self.mesh.org(h) == sub.ends[0]
-                                    && self.mesh.dest(h) == sub.ends[1])
-                                && !(self.mesh.org(h) == sub.ends[1]
-                                    && self.mesh.dest(h) == sub.ends[0])
-                            {
+                            let ends = [self.mesh.org(h), self.mesh.dest(h)];
+                            if self.mesh.is_subsegment(h) && sorted(ends) != sorted(sub.ends) {
                                 self.check_subsegment(h);
                             }
                         }
                     }
+                    self.new_tris = changed;
                     return Some(Event::DeleteVertex {
                         vertex: w,
                         at,
@@ -1148,11 +1138,6 @@ impl Refiner {
             return Err(format!("subsegment {:?} is still encroached", s.ends));
         }
         Ok(())
-    }
-
-    /// Is `w` strictly inside the diametral circle of subsegment `s`? (For displays.)
-    pub fn in_diametral_circle(&self, s: &SubsegRef, w: Point) -> bool {
-        in_diametral_circle(self.mesh.pt(s.ends[0]), self.mesh.pt(s.ends[1]), w)
     }
 }
 

@@ -120,7 +120,7 @@ fn assert_lemma3_free_vertices(r: &Refiner) {
 fn property_run(seed: u64, kind: Kind, enc: Encroachment) {
     let mut rng = Rng(seed.wrapping_mul(0x2545_F491_4F6C_DD1D) ^ kind as u64);
     let p = random_pslg(&mut rng, kind);
-    assert!(min_input_angle(&p) >= 60.0, "generator broke its promise");
+    assert!(p.min_input_angle() >= 60.0, "generator broke its promise");
     let min_angle = rng.range(15.0, 30.0);
     let area = p
         .bbox()

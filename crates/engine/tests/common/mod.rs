@@ -33,24 +33,6 @@ pub fn angle_at(a: Point, b: Point, c: Point) -> f64 {
     (u.x * v.y - u.y * v.x).abs().atan2(u.dot(v)).to_degrees()
 }
 
-/// Smallest angle between two segments sharing a vertex, over the whole PSLG.
-pub fn min_input_angle(p: &Pslg) -> f64 {
-    let mut best = 180.0f64;
-    for (i, s) in p.segments.iter().enumerate() {
-        for t in &p.segments[i + 1..] {
-            for (a, b) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
-                if s[a] == t[b] {
-                    let apex = p.vertices[s[a]];
-                    let x = p.vertices[s[1 - a]];
-                    let y = p.vertices[t[1 - b]];
-                    best = best.min(angle_at(x, apex, y));
-                }
-            }
-        }
-    }
-    best
-}
-
 /// A polygon around `c` with `n` vertices at sorted random angles and radii in
 /// `[r*(1-wobble), r]`, retried until every corner is at least 60° (reflex corners count by
 /// their exterior angle).
