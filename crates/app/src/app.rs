@@ -4,7 +4,10 @@
 use crate::canvas::{event_shapes, MeshCache, View};
 use crate::export::{self, StateSnapshot, ViewSnapshot};
 use egui::{Color32, RichText, Sense};
-use refinery_engine::{Encroachment, Params, Pslg, QueueOrder, Refiner, Timeline};
+use refinery_engine::{
+    Encroachment, InteriorBound, Params, Pslg, QueueOrder, RadiusRule, Refiner, TerminatorOptions,
+    Timeline,
+};
 use serde::{Deserialize, Serialize};
 
 /// What the user made and what is saved: the PSLG and the parameters.
@@ -220,12 +223,96 @@ impl RefineryApp {
             )
             .changed();
         changed |= ui
-            .checkbox(&mut p.shells, "concentric shells (§6.2)")
+            .radio_value(&mut p.encroachment, Encroachment::Chew, "Chew's rule (§4)")
             .on_hover_text(
-                "Split subsegments at small input angles on power-of-two shells, and leave \
-                 triangles whose small angle is an input angle alone",
+                "A subsegment is encroached only when a skinny triangle's circumcenter lies \
+                 beyond it; free vertices in its diametral circle are deleted first",
             )
             .changed();
+        ui.label("Small angles");
+        let mut term = p.terminator.is_some();
+        if ui
+            .checkbox(&mut term, "the Terminator (§6.3)")
+            .on_hover_text(
+                "Concentric shells plus SPLITPERMITTED: splits at small input angles that \
+                 would create shorter edges are declined",
+            )
+            .changed()
+        {
+            p.terminator = term.then(TerminatorOptions::default);
+            changed = true;
+        }
+        if let Some(o) = &mut p.terminator {
+            ui.horizontal_wrapped(|ui| {
+                for (flag, name, tip) in [
+                    (
+                        &mut o.a,
+                        "A",
+                        "r_min ≥ d: no edge shorter than an existing one",
+                    ),
+                    (&mut o.b, "B", "the triangle is too large"),
+                    (&mut o.c, "C", "the length is not a power of two"),
+                    (&mut o.d, "D", "a cluster at each end"),
+                    (&mut o.e, "E", "a shorter subsegment in the cluster"),
+                    (&mut o.f, "F", "no ancestor on the same segment"),
+                ] {
+                    changed |= ui.checkbox(flag, name).on_hover_text(tip).changed();
+                }
+            });
+            let mut edge = o.radius == RadiusRule::ShortestEdge;
+            if ui
+                .checkbox(&mut edge, "d = shortest edge (§6.5)")
+                .on_hover_text("Compare r_min with the triangle's shortest edge instead of r_g")
+                .changed()
+            {
+                o.radius = if edge {
+                    RadiusRule::ShortestEdge
+                } else {
+                    RadiusRule::Grandparent
+                };
+                changed = true;
+            }
+        } else {
+            changed |= ui
+                .checkbox(&mut p.shells, "concentric shells (§6.2)")
+                .on_hover_text(
+                    "Split subsegments at small input angles on power-of-two shells, and \
+                     leave triangles whose small angle is an input angle alone",
+                )
+                .changed();
+        }
+        changed |= ui
+            .checkbox(&mut p.corner_lop, "corner-lopping (§6.1)")
+            .on_hover_text(
+                "Cut small input angles off with shields of radius lfs/3, fill with fans",
+            )
+            .changed();
+        ui.label("Splitting");
+        changed |= ui
+            .checkbox(&mut p.range_restricted, "range-restricted lengths (§7.3)")
+            .changed();
+        changed |= ui
+            .checkbox(&mut p.offcenter, "off-centers (Üngör)")
+            .on_hover_text("Insert the off-center when it is nearer the shortest edge")
+            .changed();
+        ui.horizontal(|ui| {
+            ui.label("interior bound (§7.2)");
+            egui::ComboBox::from_id_salt("interior")
+                .selected_text(match p.interior {
+                    None => "off",
+                    Some(InteriorBound::SegmentFree) => "B = 1 away from segments",
+                    Some(InteriorBound::RadiusGuarded) => "guarded splits",
+                })
+                .show_ui(ui, |ui| {
+                    for (v, name) in [
+                        (None, "off"),
+                        (Some(InteriorBound::SegmentFree), "B = 1 away from segments"),
+                        (Some(InteriorBound::RadiusGuarded), "guarded splits"),
+                    ] {
+                        changed |= ui.selectable_value(&mut p.interior, v, name).changed();
+                    }
+                });
+        });
         ui.label("Queue order");
         for (q, name) in [
             (QueueOrder::Buckets, "64 buckets"),

@@ -91,6 +91,8 @@ pub mod colors {
     pub const CAVITY: Color32 = Color32::from_rgba_premultiplied(120, 200, 120, 90);
     pub const BAD: Color32 = Color32::from_rgba_premultiplied(230, 150, 40, 110);
     pub const DELETED: Color32 = Color32::from_rgb(150, 60, 200);
+    /// A subsegment whose split the Terminator declined.
+    pub const DECLINED: Color32 = Color32::from_rgb(40, 110, 220);
 }
 
 /// A cached tessellation of the mesh for one view.
@@ -280,6 +282,25 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> Vec<Sha
                 5.0,
                 Stroke::new(2.0, colors::DELETED),
             ));
+        }
+        Event::DeclineSplit {
+            tri: t,
+            at,
+            declined,
+            ..
+        } => {
+            out.extend(tri_shape(t, colors::BAD));
+            for d in declined {
+                out.extend(seg_shape(&d.subsegment.ends, colors::DECLINED));
+            }
+            out.push(Shape::circle_stroke(
+                s(*at),
+                4.5,
+                Stroke::new(2.0, colors::REJECTED),
+            ));
+        }
+        Event::FillCorner { at, .. } => {
+            out.push(Shape::circle_filled(s(*at), 4.0, colors::NEW_VERTEX));
         }
         Event::Unsplittable { .. } | Event::Finished(_) => {}
     }

@@ -14,7 +14,7 @@ use refinery_engine::{Encroachment, Params, QueueOrder, Refiner};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: refinery -[pq[angle]a[area]cQCVzS[n]] [--lens] [--queue=fifo|heap|buckets] FILE[.poly|.node]
+const USAGE: &str = "usage: refinery -[pq[angle]a[area]cQCVzS[n]] [--lens|--chew] [--terminator[=CONDS]] [...] FILE[.poly|.node]
 
   -p           read a PSLG (.poly): segments, holes, regions
   -q[angle]    quality mesh with no angle below [angle] degrees (default 20)
@@ -32,6 +32,23 @@ const USAGE: &str = "usage: refinery -[pq[angle]a[area]cQCVzS[n]] [--lens] [--qu
   --lens       diametral lenses instead of circles (Shewchuk 2002, section 6.4)
   --shells     split subsegments at small input angles on concentric shells and leave
                triangles with small input angles alone (section 6.2)
+  --chew       Chew's second algorithm: a subsegment is encroached only when a skinny
+               triangle's circumcenter lies beyond it; free vertices in its diametral
+               circle are deleted before it is split (section 4)
+  --terminator[=CONDS]
+               the Terminator (section 6.3): concentric shells, and subsegment splits at
+               small input angles declined unless one of the conditions CONDS holds
+               (letters A-F, default ABCDEF; append +edge to compare with the shortest
+               edge instead of the grandparent's insertion radius, section 6.5)
+  --range-restricted
+               keep subsegment lengths in legal ranges c*2^x (section 7.3)
+  --interior-bound[=segfree|radius]
+               a 30-degree bound away from segments (section 7.2): B=1 for triangles
+               without segment vertices (segfree, default), or guarded splits (radius)
+  --corner-lop lop off small input angles by shields of radius lfs/3 and fill them with
+               fans afterwards (section 6.1; a comparison mode)
+  --offcenter  insert off-centers (Ungor; as Triangle 1.6) instead of circumcenters when
+               nearer to the shortest edge
   --queue=Q    order of bad triangles: fifo, heap, buckets (default)
   --trace=FILE write every refinement event to FILE as JSON lines
   --svg[=FILE] draw the mesh as SVG (default FILE: the output name with .svg)
@@ -51,6 +68,12 @@ struct Options {
     quiet: bool,
     lens: bool,
     shells: bool,
+    chew: bool,
+    terminator: Option<refinery_engine::TerminatorOptions>,
+    range_restricted: bool,
+    interior: Option<refinery_engine::InteriorBound>,
+    corner_lop: bool,
+    offcenter: bool,
     queue: QueueOrder,
     trace: Option<String>,
     svg: Option<Option<String>>,
@@ -95,6 +118,29 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
             match long.split_once('=') {
                 None if long == "lens" => o.lens = true,
                 None if long == "shells" => o.shells = true,
+                None if long == "chew" => o.chew = true,
+                None if long == "terminator" => o.terminator = Some(Default::default()),
+                Some(("terminator", c)) => {
+                    o.terminator = Some(
+                        refinery_engine::TerminatorOptions::parse(c)
+                            .map_err(|e| format!("--terminator={c}: {e}"))?,
+                    )
+                }
+                None if long == "range-restricted" => o.range_restricted = true,
+                None if long == "interior-bound" => {
+                    o.interior = Some(refinery_engine::InteriorBound::SegmentFree)
+                }
+                Some(("interior-bound", k)) => {
+                    o.interior = Some(match k {
+                        "segfree" | "1" => refinery_engine::InteriorBound::SegmentFree,
+                        "radius" | "2" => refinery_engine::InteriorBound::RadiusGuarded,
+                        _ => {
+                            return Err(format!("unknown interior bound '{k}' (segfree or radius)"))
+                        }
+                    })
+                }
+                None if long == "corner-lop" => o.corner_lop = true,
+                None if long == "offcenter" => o.offcenter = true,
                 None if long == "help" => return Err(String::new()),
                 Some(("trace", f)) => o.trace = Some(f.to_string()),
                 None if long == "svg" => o.svg = Some(None),
@@ -153,6 +199,9 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
             return Err(format!("more than one input file ('{a}')"));
         }
     }
+    if o.lens && o.chew {
+        return Err("--lens and --chew are two encroachment rules: choose one".into());
+    }
     Ok(o)
 }
 
@@ -203,7 +252,9 @@ fn run(o: &Options) -> Result<(), String> {
     let params = Params {
         min_angle: o.quality.unwrap_or(0.0),
         max_area: o.area.flatten(),
-        encroachment: if o.lens {
+        encroachment: if o.chew {
+            Encroachment::Chew
+        } else if o.lens {
             Encroachment::DiametralLens
         } else {
             Encroachment::DiametralCircle
@@ -214,6 +265,11 @@ fn run(o: &Options) -> Result<(), String> {
         convex_hull: o.convex_hull || pslg.segments.is_empty(),
         keep_exterior: false,
         shells: o.shells,
+        terminator: o.terminator,
+        range_restricted: o.range_restricted,
+        interior: o.interior,
+        corner_lop: o.corner_lop,
+        offcenter: o.offcenter,
     };
     if o.area.is_none() {
         for r in &mut pslg.regions {
@@ -305,7 +361,7 @@ fn run(o: &Options) -> Result<(), String> {
             "{name}: {} vertices, {} triangles; {}",
             out.points.len(),
             out.triangles.len(),
-            summary.stop.describe()
+            summary.outcome()
         );
         if o.verbose {
             println!(

@@ -57,7 +57,13 @@ fn cases() -> Vec<Case> {
     out
 }
 
-fn run_case(dir: &Path, c: &Case, switches: &str, extra: &[&str]) -> Result<(), String> {
+fn run_case(
+    dir: &Path,
+    c: &Case,
+    switches: &str,
+    extra: &[&str],
+    converge: bool,
+) -> Result<(), String> {
     let poly = dir.join(format!("{}.poly", c.name));
     std::fs::copy(shared().join(format!("cases/{}.poly", c.name)), &poly)
         .map_err(|e| e.to_string())?;
@@ -72,7 +78,7 @@ fn run_case(dir: &Path, c: &Case, switches: &str, extra: &[&str]) -> Result<(), 
     if !out.status.success() {
         return Err(format!("{}: refinery failed: {stderr}", c.name));
     }
-    if !c.small_angle && !stdout.contains("refinement completed") {
+    if (converge || !c.small_angle) && !stdout.contains("refinement completed") {
         return Err(format!("{}: did not complete: {stdout}", c.name));
     }
     let check = Command::new("python3")
@@ -93,7 +99,9 @@ fn run_case(dir: &Path, c: &Case, switches: &str, extra: &[&str]) -> Result<(), 
     Ok(())
 }
 
-fn run_all(tag: &str, switches: &str, extra: &[&str]) {
+/// Runs every case; with `converge`, every one must end with empty queues (not by the
+/// budget), small input angles or not.
+fn run_all(tag: &str, switches: &str, extra: &[&str], converge: bool) {
     let dir = tmpdir(tag);
     let all = cases();
     let (tx, rx) = std::sync::mpsc::channel();
@@ -104,7 +112,7 @@ fn run_all(tag: &str, switches: &str, extra: &[&str]) {
             let dir = &dir;
             s.spawn(move || {
                 for c in chunk {
-                    if let Err(e) = run_case(dir, c, switches, extra) {
+                    if let Err(e) = run_case(dir, c, switches, extra, converge) {
                         let _ = tx.send(e);
                     }
                 }
@@ -124,17 +132,55 @@ fn run_all(tag: &str, switches: &str, extra: &[&str]) {
 
 #[test]
 fn all_cases_ruppert_circles_20_7() {
-    run_all("circles", "-pq20.7CS150000", &[]);
+    run_all("circles", "-pq20.7CS150000", &[], false);
 }
 
 #[test]
 fn all_cases_ruppert_lenses_25() {
-    run_all("lenses", "-pq25CS150000", &["--lens"]);
+    run_all("lenses", "-pq25CS150000", &["--lens"], false);
 }
 
 #[test]
 fn all_cases_with_concentric_shells_20_7() {
-    run_all("shells", "-pq20.7CS150000", &["--shells"]);
+    run_all("shells", "-pq20.7CS150000", &["--shells"], false);
+}
+
+#[test]
+fn all_cases_terminator_circles_33_converge() {
+    run_all("term-circles", "-pq33CS400000", &["--terminator"], true);
+}
+
+#[test]
+fn all_cases_terminator_lenses_33_converge() {
+    run_all(
+        "term-lenses",
+        "-pq33CS400000",
+        &["--terminator", "--lens"],
+        true,
+    );
+}
+
+#[test]
+fn all_cases_chew_25() {
+    // Chew's rule alone: every case without small input angles must complete. (Chew with
+    // the Terminator is the combination §6.4 calls unsatisfactory; on fan_uneven_24 it ends
+    // at the precision floor, so it is not required to converge here.)
+    run_all("chew", "-pq25CS150000", &["--chew"], false);
+}
+
+#[test]
+fn all_cases_corner_lopping_20_7_converge() {
+    run_all("lop", "-pq20.7CS400000", &["--corner-lop"], true);
+}
+
+#[test]
+fn all_cases_range_restricted_offcenter_terminator_30_converge() {
+    run_all(
+        "rr",
+        "-pq30CS400000",
+        &["--terminator", "--range-restricted", "--offcenter"],
+        true,
+    );
 }
 
 #[test]

@@ -186,6 +186,18 @@ pub enum Encroachment {
     /// (`(x - w)·(y - w) ≤ -|xw||yw|/2`). Free vertices in the diametral circle are deleted
     /// before the split.
     DiametralLens,
+    /// Chew's second algorithm (§4.1): no vertex encroaches by lying near a subsegment; a
+    /// subsegment is encroached only when a skinny triangle and its circumcenter lie on
+    /// opposite sides of it (found by the walk toward the circumcenter), or the circumcenter
+    /// lies on it. Free vertices in the diametral circle are deleted before the split.
+    Chew,
+}
+
+impl Encroachment {
+    /// Free vertices in the diametral circle are deleted before a split (§4.1, §6.4).
+    pub fn deletes(self) -> bool {
+        self != Encroachment::DiametralCircle
+    }
 }
 
 /// Does `w` encroach upon the subsegment `x y` under the given rule? (Appendix A, Fig. A.4.)
@@ -204,6 +216,8 @@ pub fn encroaches(rule: Encroachment, x: Point, y: Point, w: Point) -> bool {
             // d ≤ -|u||v|/2  <=>  4 d² ≥ |u|²|v|²  (d ≤ 0)
             4.0 * d * d >= u.norm2() * v.norm2()
         }
+        // Only a point on the open subsegment itself.
+        Encroachment::Chew => d < 0.0 && orient2d(x, y, w) == 0.0,
     }
 }
 

@@ -5,7 +5,11 @@
 //! - [`mesh`]: the engine's own compact triangle mesh and its invariant checks.
 //! - [`build`]: the initial constrained Delaunay triangulation (spade) and the domain.
 //! - [`cdt`]: walking, Bowyer–Watson cavities, insertion, flips, deletion.
-//! - [`refine`]: Ruppert's algorithm (§3, Appendix A) one event at a time.
+//! - [`refine`]: Ruppert's algorithm (§3, Appendix A) one event at a time, with Chew's rule
+//!   (§4), concentric shells and the Terminator (§6), range-restricted splitting and the
+//!   interior bound (§7), corner-lopping (§6.1) and off-centers.
+//! - [`cluster`]: subsegment clusters (§6.3). [`split`]: shells and legal lengths.
+//! - [`lfs`]: the local feature size of a PSLG (§3.2).
 //! - [`queue`]: the bad-triangle queue (FIFO, heap, the 64 buckets of Appendix A).
 //! - [`trace`]: the event stream and a timeline that steps back.
 //! - [`poly`]: Triangle's `.poly`/`.node`/`.ele` text formats (parsing and writing strings;
@@ -17,16 +21,22 @@
 
 pub mod build;
 pub mod cdt;
+pub mod cluster;
 pub mod geometry;
+pub mod lfs;
+pub mod lop;
 pub mod mesh;
 pub mod poly;
 pub mod pslg;
 pub mod queue;
 pub mod refine;
+pub mod split;
 pub mod trace;
 
 pub use geometry::{Encroachment, Point};
 pub use pslg::{InputError, InputNote, Pslg, Region};
 pub use queue::QueueOrder;
-pub use refine::{Params, Refiner, VertexInfo, VertexKind};
+pub use refine::{
+    InteriorBound, Params, RadiusRule, Refiner, TerminatorOptions, VertexInfo, VertexKind,
+};
 pub use trace::{Event, Stop, Summary, Timeline};

@@ -30,6 +30,9 @@ pub struct BadTri {
     pub ratio: f64,
     /// True if the triangle is queued only for its size.
     pub too_large_only: bool,
+    /// True if the triangle meets the chosen bound and is queued only for the stronger
+    /// interior bound of §7.2 (its splits are guarded).
+    pub soft: bool,
 }
 
 /// An entry of the heap order (worst ratio first, then oldest).
@@ -200,6 +203,7 @@ mod test {
             v: [id, id + 1, id + 2],
             ratio,
             too_large_only: false,
+            soft: false,
         }
     }
 
@@ -211,6 +215,7 @@ mod test {
         q.push(bt(1.5, 3));
         q.push(BadTri {
             too_large_only: true,
+            soft: false,
             ..bt(0.6, 4)
         });
         q.push(bt(3.0, 5));

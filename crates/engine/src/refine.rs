@@ -13,6 +13,7 @@
 
 use crate::build::{build, BuildOptions, InitialMesh, Segment};
 use crate::cdt::{Cavity, Scratch, Walk};
+use crate::cluster::{cluster_at, is_power_of_two, Cluster};
 use crate::geometry::{
     angles_deg, circumcenter, encroaches, in_diametral_circle, orient2d, ratio_bound_for_angle,
     tri_shape, Encroachment, Point,
@@ -20,7 +21,10 @@ use crate::geometry::{
 use crate::mesh::{EdgeId, Mesh, TriId, VertexId, NONE};
 use crate::pslg::{InputError, InputNote, Pslg};
 use crate::queue::{BadTri, QueueOrder, TriQueue};
-use crate::trace::{Event, Parent, SplitReason, Stop, SubsegRef, Summary, Unsplittable};
+use crate::trace::{
+    DeclineWhy, DeclinedSplit, Event, Parent, SplitKind, SplitReason, Stop, SubsegRef, Summary,
+    Unsplittable,
+};
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeSet, VecDeque};
 
@@ -55,6 +59,139 @@ pub struct Params {
     /// leave alone skinny triangles whose small angle is an input angle between two segments.
     /// Off: Ruppert's algorithm as §3 states it (midpoints, every skinny triangle split).
     pub shells: bool,
+    /// The Terminator (§6.3, Figs. A.1–A.2): concentric shells plus SPLITPERMITTED, which
+    /// declines subsegment splits that would create an edge shorter than an existing one at a
+    /// small input angle. Implies [`Params::shells`]; triangles are judged by their
+    /// non-input angles only (Fig. A.1, Line 8).
+    pub terminator: Option<TerminatorOptions>,
+    /// Range-restricted segment splitting (§7.3, Fig. 36): subsegment lengths kept of the
+    /// form `c·2^x`, `c` in `[1, √2)` for circles or `[1, √3)` for lenses and Chew; shells
+    /// take priority at apices.
+    pub range_restricted: bool,
+    /// A stronger quality bound away from segments (§7.2).
+    pub interior: Option<InteriorBound>,
+    /// Corner-lopping (§6.1, Fig. 22) as a comparison mode: small input angles are cut off by
+    /// shields of radius lfs(a)/3 before refinement and filled with fans afterwards.
+    pub corner_lop: bool,
+    /// Off-centers (Üngör; Triangle 1.6): insert the point on the bisector of the shortest
+    /// edge that makes a triangle of exactly the angle bound with it, when that point is
+    /// nearer the edge than the circumcenter. Beyond the paper.
+    pub offcenter: bool,
+}
+
+/// The Terminator's options (§6.3): which of SPLITPERMITTED's conditions may permit a split,
+/// and how `d` of Line 19 is measured.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TerminatorOptions {
+    /// A: `r_min ≥ d` — no new edge shorter than an existing one.
+    pub a: bool,
+    /// B: the triangle is too large (area bound).
+    pub b: bool,
+    /// C: the subsegment's length is not a power of two.
+    pub c: bool,
+    /// D: the subsegment has a cluster at each end.
+    pub d: bool,
+    /// E: the cluster has a shorter subsegment.
+    pub e: bool,
+    /// F: no ancestor of the new vertex lies in the relative interior of the segment.
+    pub f: bool,
+    /// `d` of Fig. A.1 Line 19.
+    pub radius: RadiusRule,
+}
+
+impl Default for TerminatorOptions {
+    fn default() -> Self {
+        TerminatorOptions {
+            a: true,
+            b: true,
+            c: true,
+            d: true,
+            e: true,
+            f: true,
+            radius: RadiusRule::Grandparent,
+        }
+    }
+}
+
+impl TerminatorOptions {
+    /// Parses a set of condition letters, e.g. `"ABCDE"` (F off) or `"ACE"`; a `d`-rule
+    /// suffix `+edge` selects the shortest-edge substitute of §6.5.
+    pub fn parse(s: &str) -> Result<TerminatorOptions, String> {
+        let (letters, rule) = match s.split_once('+') {
+            Some((l, r)) => (l, Some(r)),
+            None => (s, None),
+        };
+        let mut o = TerminatorOptions {
+            a: false,
+            b: false,
+            c: false,
+            d: false,
+            e: false,
+            f: false,
+            radius: RadiusRule::Grandparent,
+        };
+        for ch in letters.chars() {
+            match ch.to_ascii_uppercase() {
+                'A' => o.a = true,
+                'B' => o.b = true,
+                'C' => o.c = true,
+                'D' => o.d = true,
+                'E' => o.e = true,
+                'F' => o.f = true,
+                _ => {
+                    return Err(format!(
+                        "unknown Terminator condition '{ch}' (the conditions are A–F)"
+                    ))
+                }
+            }
+        }
+        match rule {
+            None | Some("rg") | Some("grandparent") => {}
+            Some("edge") | Some("shortest") => o.radius = RadiusRule::ShortestEdge,
+            Some(r) => return Err(format!("unknown rule '{r}' for d (use +rg or +edge)")),
+        }
+        Ok(o)
+    }
+
+    /// The enabled conditions as letters.
+    pub fn letters(&self) -> String {
+        [
+            (self.a, 'A'),
+            (self.b, 'B'),
+            (self.c, 'C'),
+            (self.d, 'D'),
+            (self.e, 'E'),
+            (self.f, 'F'),
+        ]
+        .iter()
+        .filter(|x| x.0)
+        .map(|x| x.1)
+        .collect()
+    }
+}
+
+/// How the Terminator measures `d` (Fig. A.1, Line 19).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum RadiusRule {
+    /// `d = r_g`, the insertion radius of the youngest endpoint of the triangle's shortest
+    /// edge (the rejected circumcenter's parent, the new vertex's grandparent).
+    #[default]
+    Grandparent,
+    /// `d` = the length of the triangle's shortest edge (§6.5's substitute).
+    ShortestEdge,
+}
+
+/// The two strategies of §7.2 for a better bound away from segments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum InteriorBound {
+    /// B = 1 (30°) for triangles with no vertex in a segment's interior; the chosen bound
+    /// for the others.
+    SegmentFree,
+    /// Try every triangle with ratio above 1; when its circumcenter encroaches, split only
+    /// subsegments whose midpoint's insertion radius (half the length) is at least the
+    /// triangle's shortest edge. Triangles above the chosen bound are split as usual.
+    RadiusGuarded,
 }
 
 impl Default for Params {
@@ -68,7 +205,19 @@ impl Default for Params {
             convex_hull: false,
             keep_exterior: false,
             shells: false,
+            terminator: None,
+            range_restricted: false,
+            interior: None,
+            corner_lop: false,
+            offcenter: false,
         }
+    }
+}
+
+impl Params {
+    /// Concentric-shell splitting is on (by itself or as part of the Terminator).
+    pub fn uses_shells(&self) -> bool {
+        self.shells || self.terminator.is_some()
     }
 }
 
@@ -91,6 +240,13 @@ pub struct VertexInfo {
     pub step: u64,
     /// Deleted at this step (Chew, lenses), if so.
     pub deleted: Option<u64>,
+    /// For a segment vertex, the segment whose interior it lies in ([`NONE`] otherwise).
+    #[serde(default = "none_u32")]
+    pub seg: u32,
+}
+
+fn none_u32() -> u32 {
+    NONE
 }
 
 /// A vertex considered for insertion and rejected because it encroaches (§3.3: it has an
@@ -144,6 +300,7 @@ pub struct Refiner {
     steiner: usize,
     deleted: usize,
     unsplittable: usize,
+    declined_splits: usize,
     /// Subsegments (by sorted ends) that could not be split; never queued again.
     declined: BTreeSet<(VertexId, VertexId)>,
     step_limit: u64,
@@ -152,6 +309,18 @@ pub struct Refiner {
     scratch: Scratch,
     cavity: Cavity,
     new_tris: Vec<TriId>,
+    /// Corners still to fill (corner-lopping, §6.1), and the area they will give back.
+    lops: VecDeque<LopCorner>,
+    lopped_pending: f64,
+}
+
+/// A lopped corner waiting for its fan (§6.1), in the refiner's vertex numbering.
+#[derive(Clone, Debug)]
+struct LopCorner {
+    apex: VertexId,
+    chords: Vec<(VertexId, VertexId)>,
+    spokes: Vec<(VertexId, u32)>,
+    area: f64,
 }
 
 impl Refiner {
@@ -172,6 +341,59 @@ impl Refiner {
                 angle: params.min_angle,
             });
         }
+        // Corner-lopping (§6.1) refines a modified PSLG X' and fills the corners at the end.
+        let (built, lop) = if params.corner_lop {
+            let orig = build(pslg, &opts)?;
+            let plan = crate::lop::plan(&orig, pslg, &opts);
+            let mut im = build(&plan.pslg, &opts)?;
+            let n0 = orig.mesh.points.len();
+            let xmap = im.input_map.clone();
+            // X' keeps the original mesh's vertices first: compose the vertex maps.
+            for vi in im.vertex_input.iter_mut() {
+                *vi = if (*vi as usize) < n0 {
+                    orig.vertex_input[*vi as usize]
+                } else {
+                    NONE
+                };
+            }
+            im.input_map = orig
+                .input_map
+                .iter()
+                .map(|&v| im.input_map.get(v as usize).copied().unwrap_or(NONE))
+                .collect();
+            for sg in im.segments.iter_mut() {
+                sg.input = plan
+                    .segment_input
+                    .get(sg.input as usize)
+                    .copied()
+                    .unwrap_or(NONE);
+            }
+            let lopped: f64 = plan.corners.iter().map(|c| c.area).sum();
+            let corners: Vec<LopCorner> = plan
+                .corners
+                .iter()
+                .map(|c| {
+                    let xm = |v: usize| xmap.get(v).copied().unwrap_or(NONE);
+                    LopCorner {
+                        apex: xm(c.apex),
+                        chords: c
+                            .chords
+                            .iter()
+                            .map(|ch| sorted([xm(ch[0]), xm(ch[1])]))
+                            .collect(),
+                        spokes: c.spokes.iter().map(|&(v, inp)| (xm(v), inp)).collect(),
+                        area: c.area,
+                    }
+                })
+                .collect();
+            im.notes = orig.notes;
+            im.domain_area = orig.domain_area;
+            // X' numbers its input like the original: its input map is the composed one.
+            (im, Some((corners, lopped)))
+        } else {
+            (build(pslg, &opts)?, None)
+        };
+        let (lops, lopped_pending) = lop.unwrap_or_default();
         let InitialMesh {
             mesh,
             segments,
@@ -181,7 +403,7 @@ impl Refiner {
             domain_area,
             input_radius,
             ..
-        } = build(pslg, &opts)?;
+        } = built;
         let info = (0..mesh.points.len())
             .map(|v| VertexInfo {
                 kind: VertexKind::Input,
@@ -189,6 +411,7 @@ impl Refiner {
                 radius: input_radius[v],
                 step: 0,
                 deleted: None,
+                seg: NONE,
             })
             .collect();
         let mag = mesh
@@ -241,6 +464,7 @@ impl Refiner {
             steiner: 0,
             deleted: 0,
             unsplittable: 0,
+            declined_splits: 0,
             step_limit: budget
                 .saturating_mul(8)
                 .saturating_add(initial.saturating_mul(8))
@@ -250,6 +474,8 @@ impl Refiner {
             scratch: Scratch::default(),
             cavity: Cavity::default(),
             new_tris: Vec::new(),
+            lops: lops.into(),
+            lopped_pending,
         };
         // Lines 3–5: test each subsegment of the initial triangulation for encroachment.
         for t in 0..r.mesh.num_slots() as u32 {
@@ -337,10 +563,16 @@ impl Refiner {
     }
 
     /// Is triangle `t` bad: skinny (ratio above B) or too large? Returns its queue entry.
+    ///
+    /// With the Terminator only non-input angles count (Fig. A.1, Line 8): a corner between
+    /// two subsegments is the input's angle and cannot be improved. With concentric shells
+    /// alone, a triangle bearing a small input angle is left alone entirely (§6.2). With
+    /// [`InteriorBound::SegmentFree`] the bound is B = 1 for triangles without segment
+    /// vertices; with [`InteriorBound::RadiusGuarded`] triangles between 1 and B are queued
+    /// as `soft` (§7.2).
     pub fn assess(&self, t: TriId) -> Option<BadTri> {
         let [a, b, c] = self.mesh.tri_points(t);
         let s = tri_shape(a, b, c);
-        let skinny = s.ratio > self.ratio_bound;
         let mut limit = self.params.max_area;
         let reg = self.mesh.region[t as usize];
         if reg != 0 {
@@ -349,13 +581,31 @@ impl Refiner {
             }
         }
         let large = limit.is_some_and(|m| s.area > m);
-        let skinny = skinny && !(self.params.shells && self.bears_small_input_angle(t));
-        if skinny || large {
+        let ratio = if self.params.terminator.is_some() {
+            self.non_input_ratio(t, &s)
+        } else if self.params.shells && self.bears_small_input_angle(t) {
+            0.0
+        } else {
+            s.ratio
+        };
+        let bound = match self.params.interior {
+            Some(InteriorBound::SegmentFree) if !self.touches_segment_interior(t) => {
+                self.ratio_bound.min(1.0)
+            }
+            _ => self.ratio_bound,
+        };
+        let skinny = ratio > bound;
+        let soft = !skinny
+            && !large
+            && self.params.interior == Some(InteriorBound::RadiusGuarded)
+            && ratio > 1.0;
+        if skinny || large || soft {
             Some(BadTri {
                 tri: t,
                 v: self.mesh.tri[t as usize],
-                ratio: s.ratio,
-                too_large_only: !skinny,
+                ratio,
+                too_large_only: !skinny && !soft,
+                soft,
             })
         } else {
             None
@@ -378,36 +628,89 @@ impl Refiner {
         })
     }
 
-    /// Where subsegment `s` is split: its midpoint, or with [`Params::shells`] and one end an
-    /// apex, the point at the power of two from the apex that splits it most evenly (between
-    /// a third and two thirds of its length; §6.2, Fig. 25). Returns the point and whether it
-    /// lies on a shell.
-    pub fn split_point(&self, s: &SubsegRef) -> (Point, bool) {
+    /// Does triangle `t` have a vertex in the interior of a segment (§7.2)?
+    fn touches_segment_interior(&self, t: TriId) -> bool {
+        self.mesh.tri[t as usize]
+            .iter()
+            .any(|&v| self.info[v as usize].kind == VertexKind::Segment)
+    }
+
+    /// The circumradius over the opposite edge, largest over the corners that are not input
+    /// angles (not between two subsegments): `R/|opp| > B` iff that corner's angle is below θ.
+    pub fn non_input_ratio(&self, t: TriId, s: &crate::geometry::TriShape) -> f64 {
+        let m = &self.mesh;
+        let [a, b, c] = m.tri_points(t);
+        let l = crate::geometry::edge_lengths2(a, b, c);
+        let r = s.ratio * s.shortest;
+        let mut worst: f64 = 0.0;
+        for k in 0..3u32 {
+            let (e_out, e_in) = (3 * t + k, 3 * t + (k + 2) % 3);
+            if m.is_subsegment(e_out) && m.is_subsegment(e_in) {
+                continue;
+            }
+            let opp = l[((k + 1) % 3) as usize].sqrt();
+            worst = worst.max(if opp > 0.0 { r / opp } else { f64::INFINITY });
+        }
+        if s.ratio.is_infinite() {
+            return f64::INFINITY;
+        }
+        worst
+    }
+
+    /// Where subsegment `s` is split, and how:
+    /// - with concentric shells (§6.2, Fig. 25; part of the Terminator) and an end that is an
+    ///   apex (an input vertex shared with another segment), at the power of two from that
+    ///   apex that splits it most evenly (if both ends are apices, the lower-numbered one's
+    ///   shells are used, as §6.2 allows either);
+    /// - else with range-restricted splitting (§7.3), a subsegment of illegal length is split
+    ///   so that both pieces are legal;
+    /// - else at its midpoint.
+    pub fn split_point(&self, s: &SubsegRef) -> (Point, SplitKind) {
         let (x, y) = (self.mesh.pt(s.ends[0]), self.mesh.pt(s.ends[1]));
         let m = x.midpoint(y);
-        if !self.params.shells {
-            return (m, false);
-        }
         let is_apex = |v: VertexId| self.apex.get(v as usize).copied().unwrap_or(false);
-        let (ax, ay) = (is_apex(s.ends[0]), is_apex(s.ends[1]));
-        let (a, b) = match (ax, ay) {
-            (true, false) => (x, y),
-            (false, true) => (y, x),
-            _ => return (m, false),
-        };
-        let len = a.dist(b);
-        let mut r = 2f64.powi(len.log2().floor() as i32);
-        while r > len * (2.0 / 3.0) {
-            r /= 2.0;
+        // A deterministic choice of the "first" end, independent of the edge's direction.
+        let lo_first = s.ends[0] < s.ends[1];
+        if self.params.uses_shells() {
+            let (ax, ay) = (is_apex(s.ends[0]), is_apex(s.ends[1]));
+            let from_x = match (ax, ay) {
+                (true, false) => Some(true),
+                (false, true) => Some(false),
+                (true, true) => Some(lo_first),
+                (false, false) => None,
+            };
+            if let Some(from_x) = from_x {
+                let (a, b) = if from_x { (x, y) } else { (y, x) };
+                let len = a.dist(b);
+                let r = crate::split::shell_distance(len);
+                let p = a.add(b.sub(a).scale(r / len));
+                if p != a && p != b && p.is_finite() {
+                    let kind = if (r / len - 0.5).abs() < 1e-12 {
+                        SplitKind::Midpoint
+                    } else {
+                        SplitKind::Shell
+                    };
+                    return (p, kind);
+                }
+                return (m, SplitKind::Midpoint);
+            }
         }
-        while r < len / 3.0 {
-            r *= 2.0;
+        if self.params.range_restricted {
+            let range = if self.params.encroachment == Encroachment::DiametralCircle {
+                crate::split::LegalRange::Sqrt2
+            } else {
+                crate::split::LegalRange::Sqrt3
+            };
+            let len = x.dist(y);
+            if let Some(piece) = crate::split::range_restricted_piece(len, range) {
+                let (a, b) = if lo_first { (x, y) } else { (y, x) };
+                let p = a.add(b.sub(a).scale(piece / len));
+                if p != a && p != b && p.is_finite() {
+                    return (p, SplitKind::RangeRestricted);
+                }
+            }
         }
-        let p = a.add(b.sub(a).scale(r / len));
-        if p == a || p == b || !p.is_finite() {
-            return (m, false);
-        }
-        (p, true)
+        (m, SplitKind::Midpoint)
     }
 
     /// Which vertex, if any, encroaches upon the subsegment of half-edge `e`: the apex of
@@ -549,6 +852,7 @@ impl Refiner {
             radius,
             step: self.steps + 1,
             deleted: None,
+            seg: NONE,
         });
         self.vertex_input.push(NONE);
         self.steiner += 1;
@@ -689,7 +993,7 @@ impl Refiner {
                 min_angle = min_angle.min(x);
                 max_angle = max_angle.max(x);
             }
-            if self.assess(t).is_some() {
+            if self.assess(t).is_some_and(|b| !b.soft) {
                 bad += 1;
             }
         }
@@ -704,6 +1008,7 @@ impl Refiner {
             rejected: self.rejected.len(),
             deleted: self.deleted,
             unsplittable: self.unsplittable,
+            declined: self.declined_splits,
             bad_remaining: bad,
             min_angle: if min_angle.is_finite() {
                 min_angle
@@ -766,6 +1071,9 @@ impl Refiner {
             }
             // Lines 10–25.
             let Some(bad) = self.tri_queue.pop() else {
+                if let Some(c) = self.lops.pop_front() {
+                    return self.fill_corner(c);
+                }
                 let stop = if self.unsplittable > 0 {
                     Stop::PrecisionLimit
                 } else {
@@ -784,9 +1092,7 @@ impl Refiner {
     /// was consumed without an event.
     fn split_subsegment(&mut self, e: EdgeId, entry: SegEntry) -> Option<Event> {
         let sub = self.subseg_ref(e);
-        let (x, y) = (self.mesh.pt(sub.ends[0]), self.mesh.pt(sub.ends[1]));
-        let len = x.dist(y);
-        let (m, on_shell) = self.split_point(&sub);
+        let (m, how) = self.split_point(&sub);
         if !self.splittable(&sub) {
             self.seg_queue.pop_front();
             self.unsplittable += 1;
@@ -796,8 +1102,9 @@ impl Refiner {
                 why: "it is too short to split in double precision".into(),
             });
         }
-        // Line 40 (lenses): delete free vertices in the diametral circle, one per step.
-        if self.params.encroachment == Encroachment::DiametralLens {
+        // Line 40 (lenses, Chew): delete the free vertices in the diametral circle that are
+        // visible from the split point, one per step (§4.1, §6.4).
+        if self.params.encroachment.deletes() {
             if let Some(&w) = self.free_vertices_to_delete(e).first() {
                 let at = self.mesh.pt(w);
                 let mut changed = std::mem::take(&mut self.new_tris);
@@ -848,31 +1155,22 @@ impl Refiner {
             self.declined.insert(sorted(sub.ends));
             return Some(Event::Unsplittable {
                 what: Unsplittable::Subsegment(sub),
-                why: "its midpoint cannot be inserted without inverting a triangle (precision)"
+                why: "its split point cannot be inserted without inverting a triangle (precision)"
                     .into(),
             });
         }
         self.seg_queue.pop_front();
         let cavity = self.record_cavity();
+        // The insertion radius is the shortest edge the new vertex gets (Fig. 10): the
+        // nearest vertex of its cavity's boundary.
+        let radius = self.cavity_radius(m);
         let v = self.mesh.add_vertex(m);
-        let (parent, radius, reason) = match entry.by {
-            Parent::Vertex(p) if self.info[p as usize].deleted.is_none() => (
-                Some(Parent::Vertex(p)),
-                m.dist(self.mesh.pt(p)),
-                SplitReason::EncroachedByVertex(p),
-            ),
-            Parent::Vertex(p) => (
-                Some(Parent::Vertex(p)),
-                len / 2.0,
-                SplitReason::EncroachedByVertex(p),
-            ),
-            Parent::Rejected(r) => (
-                Some(Parent::Rejected(r)),
-                len / 2.0,
-                SplitReason::EncroachedByRejected(r),
-            ),
+        let reason = match entry.by {
+            Parent::Vertex(p) => SplitReason::EncroachedByVertex(p),
+            Parent::Rejected(r) => SplitReason::EncroachedByRejected(r),
         };
-        self.commit_vertex(v, VertexKind::Segment, parent, radius, repaired);
+        self.commit_vertex(v, VertexKind::Segment, Some(entry.by), radius, repaired);
+        self.info[v as usize].seg = sub.seg;
         // Lines 46–49: the two halves may be encroached by their other apices.
         for end in sub.ends {
             if let Some(h) = self.mesh.find_undirected(end, v) {
@@ -883,11 +1181,121 @@ impl Refiner {
             subsegment: sub,
             at: m,
             vertex: v,
-            on_shell,
+            how,
             reason,
             radius,
             cavity,
         })
+    }
+
+    /// Fills a lopped corner with a fan of triangles around its apex (§6.1, Fig. 22), makes
+    /// the spokes along input segments subsegments, and restores the constrained Delaunay
+    /// property inside the corner by flips (the shield edges are subsegments, so no flip
+    /// leaves it).
+    fn fill_corner(&mut self, c: LopCorner) -> Event {
+        let a = c.apex;
+        let at = self.mesh.pt(a);
+        let mut border: Vec<EdgeId> = Vec::new();
+        for t in self.mesh.triangles() {
+            for k in 0..3 {
+                let h = 3 * t + k;
+                if self.mesh.twin[h as usize] == NONE && self.mesh.is_subsegment(h) {
+                    let sg = &self.segments[self.mesh.seg[h as usize] as usize];
+                    if c.chords.contains(&sorted([sg.a, sg.b])) {
+                        border.push(h);
+                    }
+                }
+            }
+        }
+        let mut spokes: Vec<(VertexId, VertexId, EdgeId)> = Vec::new();
+        let mut fan: Vec<TriId> = Vec::new();
+        for &h in &border {
+            let (u, w) = (self.mesh.org(h), self.mesh.dest(h));
+            let region = self.mesh.region[(h / 3) as usize];
+            let t = self.mesh.alloc_tri([w, u, a], region);
+            self.mesh.link(3 * t, h);
+            self.mesh.seg[(3 * t) as usize] = self.mesh.seg[h as usize];
+            spokes.push((u, a, 3 * t + 1));
+            spokes.push((a, w, 3 * t + 2));
+            self.mesh.touch_tri(t);
+            fan.push(t);
+        }
+        // Pair the spokes: u -> a with a -> u.
+        let mut keyed: Vec<((VertexId, VertexId), EdgeId)> = spokes
+            .iter()
+            .map(|&(x, y, e)| (sorted([x, y]), e))
+            .collect();
+        keyed.sort_unstable();
+        for pair in keyed.windows(2) {
+            if pair[0].0 == pair[1].0 {
+                self.mesh.link(pair[0].1, pair[1].1);
+            }
+        }
+        // Spokes along input segments are subsegments of new segments (apex to the circle).
+        for &(p, input) in &c.spokes {
+            if let Some(e) = self.mesh.find_undirected(a, p) {
+                let id = self.segments.len() as u32;
+                self.segments.push(Segment { a, b: p, input });
+                self.mesh.seg[e as usize] = id;
+                let tw = self.mesh.twin[e as usize];
+                if tw != NONE {
+                    self.mesh.seg[tw as usize] = id;
+                }
+            }
+        }
+        let mut stack: Vec<EdgeId> = fan.iter().flat_map(|&t| [3 * t + 1, 3 * t + 2]).collect();
+        let mut changed = Vec::new();
+        self.mesh.legalize(&mut stack, &mut changed);
+        for &t in changed.iter().chain(fan.iter()) {
+            if self.mesh.is_alive(t) {
+                self.mesh.touch_tri(t);
+            }
+        }
+        self.lopped_pending -= c.area;
+        if self.lops.is_empty() {
+            self.lopped_pending = 0.0;
+        }
+        Event::FillCorner {
+            apex: a,
+            at,
+            triangles: fan.len(),
+        }
+    }
+
+    /// The distance from `p` to the nearest vertex of the current cavity's boundary: the
+    /// insertion radius `p` gets (Fig. 10).
+    fn cavity_radius(&self, p: Point) -> f64 {
+        self.cavity
+            .boundary
+            .iter()
+            .map(|&e| self.mesh.pt(self.mesh.org(e)).dist(p))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The point inserted to split a bad triangle: its circumcenter, or with
+    /// [`Params::offcenter`] Üngör's off-center as Triangle 1.6 computes it — on the bisector
+    /// of the shortest edge `pq`, at `0.475·sqrt((1+cos²θ)/(1−cos²θ))·|pq|` from its
+    /// midpoint, when that is nearer than the circumcenter. Returns the point and whether it
+    /// is the off-center.
+    pub fn insertion_point(&self, t: TriId) -> Option<(Point, bool)> {
+        let pts = self.mesh.tri_points(t);
+        let cc = circumcenter(pts[0], pts[1], pts[2])?;
+        if !self.params.offcenter || self.params.min_angle <= 0.0 {
+            return Some((cc, false));
+        }
+        let s = tri_shape(pts[0], pts[1], pts[2]);
+        let k = s.shortest_edge;
+        let (p, q) = (pts[k], pts[(k + 1) % 3]);
+        let cos2 = self.params.min_angle.to_radians().cos().powi(2);
+        let off = 0.475 * ((1.0 + cos2) / (1.0 - cos2)).sqrt();
+        let d = q.sub(p);
+        // The triangle is counterclockwise, so its third vertex is left of p -> q.
+        let o = Point::new(p.x + 0.5 * d.x - off * d.y, p.y + 0.5 * d.y + off * d.x);
+        if o.dist2(p) < cc.dist2(p) && o.is_finite() {
+            Some((o, true))
+        } else {
+            Some((cc, false))
+        }
     }
 
     /// Lines 11–25 for the bad triangle `bad`.
@@ -895,7 +1303,7 @@ impl Refiner {
         let t = bad.tri;
         let [a, b, c] = self.mesh.tri_points(t);
         let shape = tri_shape(a, b, c);
-        let Some(cc) = circumcenter(a, b, c) else {
+        let Some((cc, offcenter)) = self.insertion_point(t) else {
             self.unsplittable += 1;
             return Event::Unsplittable {
                 what: Unsplittable::Triangle(bad.v),
@@ -916,10 +1324,11 @@ impl Refiner {
         // Parent: the most recently inserted endpoint of the shortest edge (§3.3).
         let k = shape.shortest_edge;
         let (u, w) = (bad.v[k], bad.v[(k + 1) % 3]);
-        let parent = Some(Parent::Vertex(u.max(w)));
-        let radius = cc.dist(a);
+        let g = u.max(w);
+        let parent = Some(Parent::Vertex(g));
+        let circumradius = shape.ratio * shape.shortest;
         // Line 14: locate c by walking from the centroid (Appendix A); a subsegment in the
-        // way is encroached.
+        // way is encroached (for Chew's rule, the one nearest the triangle, §4.1).
         let centroid = Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
         let mut encroached: Vec<EdgeId> = Vec::new();
         let mut repaired = false;
@@ -940,7 +1349,7 @@ impl Refiner {
                 self.cavity = cav;
                 repaired = ok == Ok(true);
                 if ok.is_err() {
-                    // The circumcenter coincides with a vertex or lies on an edge to double
+                    // The point coincides with a vertex or lies on an edge to double
                     // precision: it encroaches if that edge is a subsegment.
                     let on_sub = self.cavity.boundary.iter().copied().find(|&e| {
                         self.mesh.is_subsegment(e)
@@ -977,8 +1386,9 @@ impl Refiner {
             }
         }
         if encroached.is_empty() {
-            // Line 16–17.
+            // Lines 16–17.
             let cavity = self.record_cavity();
+            let radius = self.cavity_radius(cc);
             let v = self.mesh.add_vertex(cc);
             self.commit_vertex(v, VertexKind::Free, parent, radius, repaired);
             return Event::InsertCircumcenter {
@@ -989,35 +1399,77 @@ impl Refiner {
                 too_large_only: bad.too_large_only,
                 radius,
                 cavity,
+                offcenter,
             };
         }
-        // Lines 18–25: reject c; queue what it encroaches; put t back.
+        // Lines 18–25: reject c; queue what it encroaches (if permitted); put t back.
         let rid = self.rejected.len() as u32;
         self.rejected.push(RejectedVertex {
             at: cc,
             parent,
-            radius,
+            radius: circumradius,
             step: self.steps + 1,
             tri: bad.v,
         });
+        // Line 19: d for SPLITPERMITTED.
+        let d = match self.params.terminator.map(|o| o.radius) {
+            Some(RadiusRule::ShortestEdge) => shape.shortest,
+            _ => self.info[g as usize].radius,
+        };
         let mut subs: Vec<SubsegRef> = Vec::new();
+        let mut declined: Vec<DeclinedSplit> = Vec::new();
+        let mut queued = 0;
         for &e in &encroached {
             let s = self.subseg_ref(e);
-            let key = |r: &SubsegRef| (r.ends[0].min(r.ends[1]), r.ends[0].max(r.ends[1]));
-            if subs.iter().any(|x| key(x) == key(&s)) {
+            if subs.iter().any(|x| sorted(x.ends) == sorted(s.ends)) {
                 continue;
             }
             subs.push(s);
             if !self.splittable(&s) {
                 continue; // declined for precision: do not put t back for it
             }
+            // §7.2, second strategy: a triangle that meets the chosen bound may only split
+            // subsegments whose midpoint's insertion radius is at least its shortest edge.
+            if bad.soft {
+                let (x, y) = (self.mesh.pt(s.ends[0]), self.mesh.pt(s.ends[1]));
+                let radius = x.dist(y) / 2.0;
+                if radius < shape.shortest {
+                    declined.push(DeclinedSplit {
+                        subsegment: s,
+                        why: DeclineWhy::InteriorRadius {
+                            radius,
+                            shortest: shape.shortest,
+                        },
+                    });
+                    continue;
+                }
+            }
+            // Lines 20–22.
+            if let Some(opts) = self.params.terminator {
+                let large = bad.too_large_only || self.is_too_large(t);
+                if let Err(why) = self.split_permitted(&s, d, large, rid, &opts) {
+                    declined.push(DeclinedSplit { subsegment: s, why });
+                    continue;
+                }
+            }
             self.seg_queue.push_back(SegEntry {
                 ends: s.ends,
                 by: Parent::Rejected(rid),
             });
+            queued += 1;
         }
-        if !self.seg_queue.is_empty() {
+        self.declined_splits += declined.len();
+        if queued > 0 {
             self.tri_queue.push(bad); // Line 24
+        } else if !declined.is_empty() {
+            // Appendix A: a triangle whose splits were all declined is not tried again.
+            return Event::DeclineSplit {
+                tri: bad.v,
+                at: cc,
+                rejected: rid,
+                ratio: bad.ratio,
+                declined,
+            };
         } else {
             self.unsplittable += 1;
         }
@@ -1027,7 +1479,111 @@ impl Refiner {
             rejected: rid,
             ratio: bad.ratio,
             encroached: subs,
+            declined,
         }
+    }
+
+    /// Is triangle `t` larger than its area bound (δ(t) of Fig. A.1)?
+    fn is_too_large(&self, t: TriId) -> bool {
+        let [a, b, c] = self.mesh.tri_points(t);
+        let area = crate::geometry::signed_area(a, b, c);
+        let mut limit = self.params.max_area;
+        let reg = self.mesh.region[t as usize];
+        if reg != 0 {
+            if let Some(Some(r)) = self.region_area.get(reg as usize - 1) {
+                limit = Some(limit.map_or(*r, |g| g.min(*r)));
+            }
+        }
+        limit.is_some_and(|m| area > m)
+    }
+
+    /// The subsegment clusters (§6.3) of subsegment `s` at its two ends.
+    pub fn clusters_of(&self, s: &SubsegRef) -> [Option<Cluster>; 2] {
+        let [x, y] = s.ends;
+        [
+            cluster_at(&self.mesh, x, y).filter(|c| c.is_cluster()),
+            cluster_at(&self.mesh, y, x).filter(|c| c.is_cluster()),
+        ]
+    }
+
+    /// SPLITPERMITTED (Fig. A.2, Lines 27–35, with conditions A–F of §6.3) for subsegment
+    /// `s`, encroached upon by rejected circumcenter `rid` of a triangle that is too large
+    /// (`large`, condition B) or not. `Ok` if the split may go ahead; otherwise the failed
+    /// conditions.
+    fn split_permitted(
+        &self,
+        s: &SubsegRef,
+        d: f64,
+        large: bool,
+        rid: u32,
+        o: &TerminatorOptions,
+    ) -> Result<(), DeclineWhy> {
+        let [cx, cy] = self.clusters_of(s);
+        let len = self.mesh.pt(s.ends[0]).dist(self.mesh.pt(s.ends[1]));
+        let two = cx.is_some() && cy.is_some();
+        let cluster = match (cx, cy) {
+            (None, None) => return Ok(()), // Line 27: no cluster
+            (Some(c), None) | (None, Some(c)) => c,
+            // Two clusters: judge by the one with the smaller angle (if D is off).
+            (Some(a), Some(b)) => {
+                if a.min_angle <= b.min_angle {
+                    a
+                } else {
+                    b
+                }
+            }
+        };
+        let tol = 1e-3;
+        // C: the length is not a power of two (within a tolerance).
+        let c_holds = !is_power_of_two(len, tol);
+        // E: the cluster has a shorter subsegment.
+        let e_holds = cluster.shortest < len * (1.0 - tol);
+        // A: r_min = |s| sin(φ_min / 2) ≥ d (Lines 32–34).
+        let r_min = len * (cluster.min_angle.to_radians() / 2.0).sin();
+        let a_holds = r_min >= d;
+        // F: no ancestor of the new vertex lies in the relative interior of s's segment.
+        let f_holds = o.f && !self.has_ancestor_on_segment(Parent::Rejected(rid), s.seg);
+        let checks = [
+            (o.a, a_holds, 'A'),
+            (o.b, large, 'B'),
+            (o.c, c_holds, 'C'),
+            (o.d, two, 'D'),
+            (o.e, e_holds, 'E'),
+            (o.f, f_holds, 'F'),
+        ];
+        if checks.iter().any(|&(on, holds, _)| on && holds) {
+            return Ok(());
+        }
+        let failed: String = checks.iter().filter(|c| c.0).map(|c| c.2).collect();
+        Err(DeclineWhy::Terminator {
+            failed,
+            r_min,
+            d,
+            apex: cluster.apex,
+            cluster_angle: cluster.min_angle,
+        })
+    }
+
+    /// Does the ancestry of `p` (§3.3: parents back to an input vertex) contain a segment
+    /// vertex in the interior of segment `seg` (condition F, §6.3)?
+    fn has_ancestor_on_segment(&self, p: Parent, seg: u32) -> bool {
+        let mut cur = Some(p);
+        // Parents are always older, so the chain ends; the bound is a guard only.
+        for _ in 0..self.info.len() + self.rejected.len() + 1 {
+            let next = match cur {
+                None => return false,
+                Some(Parent::Rejected(r)) => self.rejected.get(r as usize).and_then(|x| x.parent),
+                Some(Parent::Vertex(v)) => {
+                    let i = &self.info[v as usize];
+                    if i.kind == VertexKind::Segment && i.seg == seg {
+                        return true;
+                    }
+                    i.parent
+                }
+            };
+            cur = next;
+        }
+        false
     }
 
     /// The full invariant check: the mesh's own (conformity, orientation, constrained
@@ -1036,11 +1592,11 @@ impl Refiner {
         self.mesh.check_topology(true)?;
         self.check_segments()?;
         let area = self.mesh.area();
+        let expected = self.domain_area - self.lopped_pending;
         let tol = 1e-9 * self.domain_area.abs() + 1e-300;
-        if (area - self.domain_area).abs() > tol {
+        if (area - expected).abs() > tol {
             return Err(format!(
-                "the mesh covers an area of {area}, the domain {}",
-                self.domain_area
+                "the mesh covers an area of {area}, the domain {expected}"
             ));
         }
         for (v, &e) in self.mesh.vert_edge.iter().enumerate() {
@@ -1127,7 +1683,7 @@ impl Refiner {
     /// with diametral circles, no encroached subsegment, so the mesh is Delaunay.
     pub fn check_quality(&self) -> Result<(), String> {
         for t in self.mesh.triangles() {
-            if let Some(b) = self.assess(t) {
+            if let Some(b) = self.assess(t).filter(|b| !b.soft) {
                 return Err(format!(
                     "triangle {:?} is still bad (ratio {:.4}, bound {:.4}, too large only: {})",
                     b.v, b.ratio, self.ratio_bound, b.too_large_only

@@ -33,6 +33,43 @@ pub enum SplitReason {
     EncroachedByRejected(u32),
 }
 
+/// Where a subsegment was split.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum SplitKind {
+    /// At its midpoint (bisection).
+    #[default]
+    Midpoint,
+    /// On a concentric shell around an apex (§6.2, Fig. 25).
+    Shell,
+    /// Unevenly, so both pieces have legal lengths (§7.3, Fig. 36).
+    RangeRestricted,
+}
+
+/// Why a subsegment split was declined.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum DeclineWhy {
+    /// SPLITPERMITTED (Fig. A.2, Lines 27–35) returned false: `failed` lists the conditions
+    /// A–F (§6.3) that were checked and did not hold; `r_min` is the shortest edge the split
+    /// of the cluster would create (Line 32) and `d` what it was compared with (Line 19).
+    Terminator {
+        failed: String,
+        r_min: f64,
+        d: f64,
+        apex: VertexId,
+        cluster_angle: f64,
+    },
+    /// §7.2's second strategy: the midpoint's insertion radius `radius` (half the length)
+    /// would be below the triangle's shortest edge `shortest`.
+    InteriorRadius { radius: f64, shortest: f64 },
+}
+
+/// A subsegment a rejected circumcenter encroaches upon, left unsplit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DeclinedSplit {
+    pub subsegment: SubsegRef,
+    pub why: DeclineWhy,
+}
+
 /// Something the engine declined to split because doubles cannot do it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Unsplittable {
@@ -56,7 +93,7 @@ pub enum Stop {
 impl Stop {
     pub fn describe(&self) -> &'static str {
         match self {
-            Stop::Converged => "refinement completed: every triangle meets the bounds",
+            Stop::Converged => "refinement completed: both queues are empty",
             Stop::SteinerBudget => {
                 "stopped by the Steiner-vertex budget: refinement did not complete \
                  (raise the budget, or lower the angle bound)"
@@ -82,9 +119,38 @@ pub struct Summary {
     pub rejected: usize,
     pub deleted: usize,
     pub unsplittable: usize,
+    /// Subsegment splits declined by the Terminator or the interior bound (§6.3, §7.2).
+    #[serde(default)]
+    pub declined: usize,
     pub bad_remaining: usize,
     pub min_angle: f64,
     pub max_angle: f64,
+}
+
+impl Summary {
+    /// One line: how refinement ended and what is left.
+    pub fn outcome(&self) -> String {
+        let mut s = self.stop.describe().to_string();
+        if self.bad_remaining == 0 {
+            if self.stop == Stop::Converged {
+                s.push_str("; every triangle meets the bounds");
+            }
+        } else {
+            s.push_str(&format!(
+                "; {} triangle{} below the bound remain",
+                self.bad_remaining,
+                if self.bad_remaining == 1 { "" } else { "s" }
+            ));
+            if self.declined > 0 {
+                s.push_str(&format!(
+                    " ({} subsegment split{} declined near small input angles)",
+                    self.declined,
+                    if self.declined == 1 { "" } else { "s" }
+                ));
+            }
+        }
+        s
+    }
 }
 
 /// One action of the refinement.
@@ -95,9 +161,9 @@ pub enum Event {
         subsegment: SubsegRef,
         at: Point,
         vertex: VertexId,
-        /// Split on a concentric shell around an apex (§6.2) rather than at the midpoint.
+        /// Where on the subsegment: midpoint, concentric shell (§6.2), range-restricted (§7.3).
         #[serde(default)]
-        on_shell: bool,
+        how: SplitKind,
         reason: SplitReason,
         /// Insertion radius of the new vertex.
         radius: f64,
@@ -113,6 +179,9 @@ pub enum Event {
         too_large_only: bool,
         radius: f64,
         cavity: Vec<[VertexId; 3]>,
+        /// The point is Üngör's off-center rather than the circumcenter.
+        #[serde(default)]
+        offcenter: bool,
     },
     /// A bad triangle's circumcenter encroaches upon subsegments, so it was rejected and those
     /// subsegments queued for splitting (Fig. A.1, Lines 18–25).
@@ -122,6 +191,26 @@ pub enum Event {
         rejected: u32,
         ratio: f64,
         encroached: Vec<SubsegRef>,
+        /// Encroached subsegments whose split was declined (the others are queued).
+        #[serde(default)]
+        declined: Vec<DeclinedSplit>,
+    },
+    /// A bad triangle's circumcenter encroaches, but every split it asks for was declined
+    /// (the Terminator's SPLITPERMITTED, Fig. A.1 Lines 19–24, or §7.2's radius guard): the
+    /// circumcenter is rejected, nothing is split, and the triangle is not tried again.
+    DeclineSplit {
+        tri: [VertexId; 3],
+        at: Point,
+        rejected: u32,
+        ratio: f64,
+        declined: Vec<DeclinedSplit>,
+    },
+    /// Corner-lopping (§6.1, Fig. 22): the lopped corner at input vertex `apex` is filled
+    /// with a fan of triangles around it.
+    FillCorner {
+        apex: VertexId,
+        at: Point,
+        triangles: usize,
     },
     /// A free vertex in the diametral circle of a subsegment about to be split was deleted
     /// (§4.1, §6.4; Fig. A.2, Line 40).
@@ -152,6 +241,10 @@ impl Event {
             Event::InsertCircumcenter { .. } => "Fig. A.1, lines 13–17",
             Event::RejectCircumcenter { .. } => "Fig. A.1, lines 18–25",
             Event::DeleteVertex { .. } => "Fig. A.2, line 40",
+            Event::DeclineSplit { .. } => {
+                "Fig. A.1, lines 19–22 (SPLITPERMITTED, Fig. A.2 lines 27–35)"
+            }
+            Event::FillCorner { .. } => "§6.1 (corner-lopping; not in the pseudocode)",
             Event::Unsplittable { .. } => "(precision limit; not in the pseudocode)",
             Event::Finished(_) => "Fig. A.1, line 26",
         }
@@ -164,6 +257,8 @@ impl Event {
             Event::InsertCircumcenter { .. } => "insert",
             Event::RejectCircumcenter { .. } => "reject",
             Event::DeleteVertex { .. } => "delete",
+            Event::DeclineSplit { .. } => "decline",
+            Event::FillCorner { .. } => "fill",
             Event::Unsplittable { .. } => "unsplittable",
             Event::Finished(_) => "finished",
         }
@@ -176,13 +271,13 @@ impl Event {
                 subsegment,
                 vertex,
                 reason,
-                on_shell,
+                how,
                 ..
             } => {
-                let place = if *on_shell {
-                    "on a concentric shell around its apex"
-                } else {
-                    "at its midpoint"
+                let place = match how {
+                    SplitKind::Shell => "on a concentric shell around its apex",
+                    SplitKind::RangeRestricted => "unevenly, to keep both lengths legal (§7.3)",
+                    SplitKind::Midpoint => "at its midpoint",
                 };
                 let why = match reason {
                     SplitReason::EncroachedByVertex(v) => {
@@ -218,18 +313,47 @@ impl Event {
                 )
             }
             Event::RejectCircumcenter {
-                tri, encroached, ..
+                tri,
+                encroached,
+                declined,
+                ..
             } => {
-                let list: Vec<String> = encroached.iter().map(seg_name).collect();
-                format!(
+                let split: Vec<String> = encroached
+                    .iter()
+                    .filter(|s| !declined.iter().any(|d| d.subsegment == **s))
+                    .map(seg_name)
+                    .collect();
+                let mut text = format!(
                     "Circumcenter of triangle {} rejected: it encroaches upon subsegment{} {}, \
-                     which {} split at the midpoint instead.",
+                     which {} split instead.",
                     tri_name(tri),
-                    if list.len() == 1 { "" } else { "s" },
-                    list.join(", "),
-                    if list.len() == 1 { "is" } else { "are" }
-                )
+                    if split.len() == 1 { "" } else { "s" },
+                    split.join(", "),
+                    if split.len() == 1 { "is" } else { "are" }
+                );
+                for d in declined {
+                    text.push(' ');
+                    text.push_str(&describe_decline(d));
+                }
+                text
             }
+            Event::DeclineSplit { tri, declined, .. } => {
+                let mut text = format!(
+                    "Circumcenter of triangle {} rejected, and the split it asks for declined; \
+                     the triangle is not tried again.",
+                    tri_name(tri)
+                );
+                for d in declined {
+                    text.push(' ');
+                    text.push_str(&describe_decline(d));
+                }
+                text
+            }
+            Event::FillCorner {
+                apex, triangles, ..
+            } => format!(
+                "Lopped corner at input vertex {apex} filled with a fan of {triangles} triangles (§6.1)."
+            ),
             Event::DeleteVertex {
                 vertex, subsegment, ..
             } => format!(
@@ -252,9 +376,36 @@ impl Event {
                 s.steiner,
                 s.min_angle,
                 s.max_angle,
-                s.stop.describe()
+                s.outcome()
             ),
         }
+    }
+}
+
+fn describe_decline(d: &DeclinedSplit) -> String {
+    match &d.why {
+        DeclineWhy::Terminator {
+            failed,
+            r_min,
+            d: dd,
+            apex,
+            cluster_angle,
+        } => format!(
+            "Subsegment {} not split: it is in the cluster at vertex {apex} (smallest angle \
+             {cluster_angle:.2}°), splitting it would make an edge of {r_min:.4} < d = {dd:.4}, \
+             and conditions {} fail (SPLITPERMITTED).",
+            seg_name(&d.subsegment),
+            failed
+                .chars()
+                .map(String::from)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        DeclineWhy::InteriorRadius { radius, shortest } => format!(
+            "Subsegment {} not split: its midpoint's insertion radius {radius:.4} would be \
+             below the triangle's shortest edge {shortest:.4} (§7.2).",
+            seg_name(&d.subsegment)
+        ),
     }
 }
 

@@ -71,7 +71,7 @@ fn shell_splits_sit_at_powers_of_two_from_the_apex() {
         if let Event::SplitSubsegment {
             subsegment,
             at,
-            on_shell: true,
+            how: refinery_engine::trace::SplitKind::Shell,
             ..
         } = &ev
         {

@@ -180,3 +180,27 @@ pub fn run_checked(p: &Pslg, params: Params) -> (Refiner, Summary) {
         }
     }
 }
+
+/// `../shared/cases/` beside the checkout.
+pub fn cases_dir() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/cases")
+}
+
+/// One shared case by name (without `.poly`).
+pub fn case(name: &str) -> Pslg {
+    let path = cases_dir().join(format!("{name}.poly"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    refinery_engine::poly::parse_poly(&text, None)
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
+        .pslg
+}
+
+/// Refines to the end and checks the final mesh; returns the refiner and its summary.
+pub fn refine(p: &Pslg, params: Params) -> (Refiner, Summary) {
+    let mut r = Refiner::new(p, params).expect("valid input");
+    let s = r.run();
+    if let Err(e) = r.check() {
+        panic!("final mesh invalid: {e}");
+    }
+    (r, s)
+}
