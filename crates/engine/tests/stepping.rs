@@ -190,3 +190,63 @@ fn lenses_delete_free_vertices_and_say_so() {
     }
     assert!(deletions > 0, "this input makes lenses delete vertices");
 }
+
+/// Step back and forward again reproduces the same events for every algorithm variant
+/// (refinement is deterministic), and the state after a seek is the state of a fresh run.
+#[test]
+fn every_variant_replays_exactly() {
+    use refinery_engine::{InteriorBound, TerminatorOptions};
+    let text =
+        std::fs::read_to_string(common::cases_dir().join("star_random_20.poly")).expect("case");
+    let pslg = refinery_engine::poly::parse_poly(&text, None)
+        .expect("parse")
+        .pslg;
+    let base = Params {
+        min_angle: 28.0,
+        ..Params::default()
+    };
+    let variants = [
+        Params {
+            encroachment: Encroachment::Chew,
+            ..base.clone()
+        },
+        Params {
+            terminator: Some(TerminatorOptions::default()),
+            encroachment: Encroachment::DiametralLens,
+            ..base.clone()
+        },
+        Params {
+            terminator: Some(TerminatorOptions::default()),
+            range_restricted: true,
+            offcenter: true,
+            ..base.clone()
+        },
+        Params {
+            interior: Some(InteriorBound::RadiusGuarded),
+            terminator: Some(TerminatorOptions::default()),
+            ..base.clone()
+        },
+        Params {
+            corner_lop: true,
+            ..base.clone()
+        },
+    ];
+    for p in variants {
+        let mut t = Timeline::new(Refiner::new(&pslg, p.clone()).expect("valid"));
+        let s = t.run();
+        let n = t.position();
+        assert!(n > 10, "{p:?}");
+        let all: Vec<Event> = t.events().to_vec();
+        t.seek(n / 2);
+        assert_eq!(t.position(), n / 2);
+        t.current().check().expect("valid after seek");
+        let mut fresh = Refiner::new(&pslg, p.clone()).expect("valid");
+        for _ in 0..n / 2 {
+            fresh.step();
+        }
+        assert_eq!(fresh.mesh().tri, t.current().mesh().tri, "{p:?}");
+        let s2 = t.run();
+        assert_eq!(s, s2);
+        assert_eq!(all, t.events());
+    }
+}

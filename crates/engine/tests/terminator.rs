@@ -196,3 +196,71 @@ fn declined_splits_are_reported_and_not_retried() {
         "a declined triangle was retried"
     );
 }
+
+/// §6.4: with lenses, a declined split deletes no vertices — every deletion is followed by
+/// the split of the subsegment it was made for.
+#[test]
+fn lens_deletions_happen_only_before_a_split() {
+    let (mut total_deletions, mut total_declines) = (0, 0);
+    for name in ["star_random_200", "fan_uneven_24", "interior_angle_1"] {
+        let text = std::fs::read_to_string(cases_dir().join(format!("{name}.poly"))).expect("case");
+        let pslg = parse_poly(&text, None).expect("parse").pslg;
+        let params = Params {
+            min_angle: 30.0,
+            encroachment: Encroachment::DiametralLens,
+            terminator: Some(TerminatorOptions::default()),
+            ..Params::default()
+        };
+        let mut r = Refiner::new(&pslg, params).expect("valid");
+        let mut pending: Option<[u32; 2]> = None;
+        let (mut deletions, mut declines) = (0, 0);
+        loop {
+            let ev = r.step();
+            match &ev {
+                refinery_engine::Event::DeleteVertex { subsegment, .. } => {
+                    let mut ends = subsegment.ends;
+                    ends.sort_unstable();
+                    if let Some(p) = pending {
+                        assert_eq!(p, ends, "{name}: deletions for two subsegments");
+                    }
+                    pending = Some(ends);
+                    deletions += 1;
+                }
+                refinery_engine::Event::RejectCircumcenter { declined, .. }
+                    if pending.is_none() =>
+                {
+                    declines += declined.len();
+                }
+                refinery_engine::Event::SplitSubsegment { subsegment, .. } => {
+                    let mut ends = subsegment.ends;
+                    ends.sort_unstable();
+                    if let Some(p) = pending.take() {
+                        assert_eq!(p, ends, "{name}: split of another subsegment");
+                    }
+                }
+                refinery_engine::Event::Finished(s) => {
+                    assert_eq!(s.stop, Stop::Converged, "{name}");
+                    assert!(pending.is_none(), "{name}: a deletion without its split");
+                    break;
+                }
+                other => {
+                    if matches!(other, refinery_engine::Event::DeclineSplit { .. }) {
+                        declines += 1;
+                    }
+                    assert!(
+                        pending.is_none(),
+                        "{name}: {} after a deletion",
+                        other.kind()
+                    );
+                }
+            }
+        }
+        total_deletions += deletions;
+        total_declines += declines;
+        r.check().expect("valid mesh");
+    }
+    assert!(
+        total_deletions > 0 && total_declines > 0,
+        "{total_deletions} deletions, {total_declines} declines"
+    );
+}
