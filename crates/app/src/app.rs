@@ -1,42 +1,74 @@
-//! The main window: parameters on the left, step controls on top, the canvas in the middle,
-//! the explanation of the current step at the bottom.
+//! The main window: tools and step controls on top, parameters on the left, the event log and
+//! statistics on the right, the canvas in the middle, the explanation of the current step at
+//! the bottom.
 
-use crate::canvas::{event_shapes, MeshCache, View};
+use crate::canvas::{
+    colors, event_shapes, grid_shapes, grid_spacing, overlay_shapes, snap, Highlight, MeshCache,
+    Overlays, Shading, View,
+};
+pub use crate::doc::Document;
+use crate::doc::{self, History, Selection};
 use crate::export::{self, StateSnapshot, ViewSnapshot};
-use egui::{Color32, RichText, Sense};
+use crate::stats::{self, Stats};
+use egui::{Color32, Key, Modifiers, Pos2, Rect, RichText, Sense, Stroke};
+use refinery_engine::cluster::smallest_domain_angle;
+use refinery_engine::lfs::LocalFeatureSize;
 use refinery_engine::{
-    Encroachment, InteriorBound, Params, Pslg, QueueOrder, RadiusRule, Refiner, TerminatorOptions,
+    Encroachment, InteriorBound, Point, Pslg, QueueOrder, RadiusRule, Refiner, TerminatorOptions,
     Timeline,
 };
-use serde::{Deserialize, Serialize};
-
-/// What the user made and what is saved: the PSLG and the parameters.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct Document {
-    pub pslg: Pslg,
-    pub params: Params,
-}
-
-impl Default for Document {
-    fn default() -> Self {
-        Document {
-            pslg: Pslg::square_with_hole(),
-            params: Params {
-                min_angle: 25.0,
-                max_area: Some(0.01),
-                max_steiner: Some(200_000),
-                ..Params::default()
-            },
-        }
-    }
-}
+use std::collections::BTreeMap;
 
 const STORAGE_KEY: &str = "refinery.document";
+
+/// The drawing tools.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum Tool {
+    Select,
+    Vertex,
+    Polyline,
+    Polygon,
+    Hole,
+}
+
+impl Tool {
+    pub const ALL: [(Tool, &'static str, &'static str); 5] = [
+        (
+            Tool::Select,
+            "Select",
+            "Select, move (drag) and delete vertices, segments, holes (1)",
+        ),
+        (Tool::Vertex, "Vertex", "Add vertices (2)"),
+        (
+            Tool::Polyline,
+            "Polyline",
+            "Click to add points; double-click or Enter to finish, Esc to cancel (3)",
+        ),
+        (
+            Tool::Polygon,
+            "Polygon",
+            "Click to add corners; double-click or Enter to close, Esc to cancel (4)",
+        ),
+        (
+            Tool::Hole,
+            "Hole",
+            "Place a hole marker: the region around it is not meshed (5)",
+        ),
+    ];
+}
+
+/// Which side panel shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum SideTab {
+    Log,
+    Stats,
+    Legend,
+}
 
 /// The app.
 pub struct RefineryApp {
     pub doc: Document,
+    history: History,
     timeline: Result<Timeline, String>,
     view: View,
     fitted: bool,
@@ -44,9 +76,34 @@ pub struct RefineryApp {
     version: u64,
     frames: u64,
     panic_requested: bool,
-    /// Live vertex count of the mesh shown, for (document version, step): counting is O(n),
-    /// so it is redone only when either changes, not every frame.
+    /// Live vertex count of the mesh shown, for (document version, step).
     vertex_count: Option<((u64, u64), usize)>,
+    // Drawing.
+    tool: Tool,
+    drawing: Vec<Point>,
+    selection: Option<Selection>,
+    dragging: Option<usize>,
+    snap_to_grid: bool,
+    overlays: Overlays,
+    shading: Shading,
+    // Stepping.
+    playing: bool,
+    speed: f64,
+    play_acc: f64,
+    running: bool,
+    step_n: u32,
+    // Panels.
+    side: SideTab,
+    lfs: Option<(u64, LocalFeatureSize)>,
+    phi: Option<(u64, f64)>,
+    stats: Option<((u64, u64), Stats)>,
+    message: Option<String>,
+    /// The document changed and must be saved (before the next refinement run).
+    dirty: bool,
+    widgets: BTreeMap<String, [f32; 4]>,
+    highlight: Highlight,
+    canvas_rect: Rect,
+    pointer_world: Option<Point>,
 }
 
 impl RefineryApp {
@@ -63,6 +120,7 @@ impl RefineryApp {
     pub fn with_document(doc: Document) -> Self {
         let mut app = RefineryApp {
             doc,
+            history: History::default(),
             timeline: Err(String::new()),
             view: View::default(),
             fitted: false,
@@ -71,17 +129,77 @@ impl RefineryApp {
             frames: 0,
             panic_requested: false,
             vertex_count: None,
+            tool: Tool::Select,
+            drawing: Vec::new(),
+            selection: None,
+            dragging: None,
+            snap_to_grid: false,
+            overlays: Overlays::default(),
+            shading: Shading::Plain,
+            playing: false,
+            speed: 20.0,
+            play_acc: 0.0,
+            running: false,
+            step_n: 10,
+            side: SideTab::Log,
+            lfs: None,
+            phi: None,
+            stats: None,
+            message: None,
+            dirty: false,
+            widgets: BTreeMap::new(),
+            highlight: Highlight::default(),
+            canvas_rect: Rect::NOTHING,
+            pointer_world: None,
         };
         app.rebuild();
         app
     }
 
-    /// Recomputes the CDT from the document (after any change of input or parameters).
+    /// Recomputes the CDT from the document (after any change of input or parameters); the
+    /// view is kept.
     pub fn rebuild(&mut self) {
         self.version += 1;
+        self.running = false;
+        self.playing = false;
         self.timeline = Refiner::new(&self.doc.pslg, self.doc.params.clone())
             .map(Timeline::new)
             .map_err(|e| e.to_string());
+    }
+
+    /// Applies an edit of the document: recorded for undo, saved, and refinement restarts.
+    pub fn edit(&mut self, f: impl FnOnce(&mut Document)) {
+        let before = self.doc.clone();
+        f(&mut self.doc);
+        if self.doc != before {
+            self.history.record(before);
+            self.dirty = true;
+            self.rebuild();
+        }
+    }
+
+    /// Replaces the document (an example, an import): undoable, and the view is fitted.
+    pub fn load(&mut self, doc: Document) {
+        self.edit(|d| *d = doc);
+        self.selection = None;
+        self.drawing.clear();
+        self.fitted = false;
+    }
+
+    pub fn undo(&mut self) {
+        if self.history.undo(&mut self.doc) {
+            self.dirty = true;
+            self.selection = None;
+            self.rebuild();
+        }
+    }
+
+    pub fn redo(&mut self) {
+        if self.history.redo(&mut self.doc) {
+            self.dirty = true;
+            self.selection = None;
+            self.rebuild();
+        }
     }
 
     pub fn timeline(&self) -> Option<&Timeline> {
@@ -92,12 +210,87 @@ impl RefineryApp {
         self.view
     }
 
+    pub fn tool(&self) -> Tool {
+        self.tool
+    }
+
+    pub fn set_tool(&mut self, t: Tool) {
+        self.tool = t;
+        self.drawing.clear();
+    }
+
+    /// Imports a Triangle `.poly` (or `.node`) text; errors name the line and leave the
+    /// drawing as it was.
+    pub fn import(&mut self, name: &str, text: &str) {
+        if let Some(e) = text.strip_prefix('\u{0}') {
+            self.message = Some(format!("{name}: could not be read: {e}"));
+            return;
+        }
+        let parsed = if name.to_ascii_lowercase().ends_with(".node") {
+            refinery_engine::poly::parse_node(text)
+        } else {
+            refinery_engine::poly::parse_poly(text, None)
+        };
+        match parsed {
+            Ok(f) => {
+                let params = self.doc.params.clone();
+                self.load(Document {
+                    pslg: f.pslg,
+                    params,
+                });
+                self.message = Some(format!("Imported {name}."));
+            }
+            Err(e) => self.message = Some(format!("{name}: {e} (the drawing is unchanged)")),
+        }
+    }
+
     /// Makes the next frame panic (to test the page's panic display).
     pub fn request_panic(&mut self) {
         self.panic_requested = true;
     }
 
+    fn stats(&mut self) -> Option<&Stats> {
+        let t = self.timeline.as_ref().ok()?;
+        let key = (self.version, t.position());
+        if self.stats.as_ref().is_none_or(|s| s.0 != key) {
+            self.stats = Some((key, stats::compute(t)));
+        }
+        self.stats.as_ref().map(|s| &s.1)
+    }
+
+    /// φ, the smallest input angle of this input inside the domain (Table 1).
+    fn phi(&mut self) -> Option<f64> {
+        if self.phi.as_ref().is_none_or(|p| p.0 != self.version) {
+            let r = Refiner::new(
+                &self.doc.pslg,
+                refinery_engine::Params {
+                    corner_lop: false,
+                    ..self.doc.params.clone()
+                },
+            )
+            .ok()?;
+            self.phi = Some((self.version, smallest_domain_angle(r.mesh())));
+        }
+        self.phi.map(|p| p.1)
+    }
+
+    fn lfs(&mut self) -> Option<&LocalFeatureSize> {
+        if self.lfs.as_ref().is_none_or(|l| l.0 != self.version) {
+            self.lfs = Some((self.version, LocalFeatureSize::new(&self.doc.pslg)));
+        }
+        self.lfs.as_ref().map(|l| &l.1)
+    }
+
+    fn remember(&mut self, name: &str, r: &egui::Response) {
+        let rc = r.rect;
+        self.widgets.insert(
+            name.to_string(),
+            [rc.min.x, rc.min.y, rc.width(), rc.height()],
+        );
+    }
+
     fn snapshot(&mut self) -> StateSnapshot {
+        let stats = self.stats().cloned();
         let mut s = StateSnapshot {
             started: true,
             panicked: false,
@@ -106,10 +299,28 @@ impl RefineryApp {
                 center_y: self.view.center[1],
                 scale: self.view.scale,
             },
+            canvas: [
+                self.canvas_rect.min.x,
+                self.canvas_rect.min.y,
+                self.canvas_rect.width(),
+                self.canvas_rect.height(),
+            ],
             input_vertices: self.doc.pslg.vertices.len(),
             input_segments: self.doc.pslg.segments.len(),
+            input_holes: self.doc.pslg.holes.len(),
+            drawing: self.doc.pslg.clone(),
             min_angle_param: self.doc.params.min_angle,
+            encroachment: format!("{:?}", self.doc.params.encroachment),
+            terminator: self.doc.params.terminator.map(|o| o.letters()),
             frames: self.frames,
+            tool: format!("{:?}", self.tool),
+            undo: self.history.undo_len(),
+            playing: self.playing,
+            running: self.running,
+            highlight: self.highlight.clone(),
+            widgets: self.widgets.clone(),
+            stats,
+            message: self.message.clone(),
             ..Default::default()
         };
         match &self.timeline {
@@ -136,111 +347,247 @@ impl RefineryApp {
                 if let Some(ev) = t.last_event() {
                     s.last_event_kind = Some(ev.kind().to_string());
                     s.last_event = Some(ev.describe());
+                    s.last_event_data = serde_json::to_value(ev).ok();
                 }
+                s.notes = r.notes().iter().map(|n| n.to_string()).collect();
             }
             Err(e) => s.error = Some(e.clone()),
         }
         s
     }
 
+    // ----- panels -----
+
     fn controls(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             ui.heading("Refinery");
             ui.separator();
+            let undo = ui
+                .add_enabled(self.history.can_undo(), egui::Button::new("Undo"))
+                .on_hover_text("Ctrl+Z");
+            self.remember("Undo", &undo);
+            if undo.clicked() {
+                self.undo();
+            }
+            let redo = ui
+                .add_enabled(self.history.can_redo(), egui::Button::new("Redo"))
+                .on_hover_text("Ctrl+Shift+Z");
+            self.remember("Redo", &redo);
+            if redo.clicked() {
+                self.redo();
+            }
+            ui.separator();
+            for (t, name, tip) in Tool::ALL {
+                let r = ui.selectable_label(self.tool == t, name).on_hover_text(tip);
+                self.remember(name, &r);
+                if r.clicked() {
+                    self.set_tool(t);
+                }
+            }
+            ui.separator();
+            let r = ui.checkbox(&mut self.snap_to_grid, "Snap");
+            self.remember("Snap", &r);
+            if r.changed() && self.snap_to_grid {
+                self.overlays.grid = true;
+            }
+            ui.checkbox(&mut self.overlays.grid, "Grid");
+            if ui
+                .button("Fit")
+                .on_hover_text("Fit the drawing to the view")
+                .clicked()
+            {
+                self.fitted = false;
+            }
+        });
+        ui.horizontal_wrapped(|ui| {
             let Ok(t) = &mut self.timeline else {
+                ui.label(RichText::new("Fix the input to refine it.").color(colors::ERROR));
                 return;
             };
-            if ui
-                .button("Reset")
-                .on_hover_text("Back to the CDT")
-                .clicked()
-            {
+            let clicked =
+                |ui: &mut egui::Ui, name: &str, tip: &str, w: &mut BTreeMap<String, [f32; 4]>| {
+                    let r = ui.button(name).on_hover_text(tip);
+                    let rc = r.rect;
+                    w.insert(
+                        name.to_string(),
+                        [rc.min.x, rc.min.y, rc.width(), rc.height()],
+                    );
+                    r.clicked()
+                };
+            if clicked(ui, "Reset", "Back to the CDT (Home)", &mut self.widgets) {
                 t.seek(0);
+                self.playing = false;
             }
-            if ui
-                .button("Back")
-                .on_hover_text("One step back (←)")
-                .clicked()
-            {
+            if clicked(ui, "Back", "One step back (←)", &mut self.widgets) {
                 t.back();
             }
-            if ui.button("Step").on_hover_text("One step (→)").clicked() {
+            if clicked(ui, "Step", "One step (→)", &mut self.widgets) {
                 t.step();
             }
-            if ui.button("Step ×10").clicked() {
-                for _ in 0..10 {
+            let n = self.step_n;
+            if clicked(ui, &format!("Step ×{n}"), "Shift+→", &mut self.widgets) {
+                for _ in 0..n {
                     t.step();
                 }
             }
-            if ui.button("Run to end").on_hover_text("End").clicked() {
-                t.run();
+            ui.add(egui::DragValue::new(&mut self.step_n).range(1..=100_000));
+            let play = if self.playing { "Pause" } else { "Play" };
+            if clicked(ui, play, "Play or pause (K)", &mut self.widgets) {
+                self.playing = !self.playing;
             }
-            ui.separator();
-            ui.label(format!(
-                "step {} · {} triangles",
-                t.position(),
-                t.current().mesh().num_triangles()
-            ));
+            ui.add(
+                egui::Slider::new(&mut self.speed, 1.0..=2000.0)
+                    .logarithmic(true)
+                    .text("steps/s"),
+            );
+            if self.running {
+                if clicked(ui, "Cancel", "Stop running", &mut self.widgets) {
+                    self.running = false;
+                }
+                ui.spinner();
+            } else if clicked(ui, "Run to end", "End", &mut self.widgets) {
+                self.running = true;
+            }
         });
+        if let Ok(t) = &mut self.timeline {
+            ui.horizontal(|ui| {
+                let known = t.known_steps().max(t.position());
+                let mut pos = t.position();
+                let label = if t.current().is_done()
+                    || known == t.known_steps()
+                        && t.events()
+                            .last()
+                            .is_some_and(|e| matches!(e, refinery_engine::Event::Finished(_)))
+                {
+                    format!("step {pos} of {known}")
+                } else {
+                    format!("step {pos} of {known}+")
+                };
+                ui.label(label);
+                ui.spacing_mut().slider_width = (ui.available_width() - 20.0).max(100.0);
+                let r = ui.add(egui::Slider::new(&mut pos, 0..=known.max(1)).show_value(false));
+                let rc = r.rect;
+                self.widgets.insert(
+                    "timeline".into(),
+                    [rc.min.x, rc.min.y, rc.width(), rc.height()],
+                );
+                if r.changed() {
+                    t.seek(pos);
+                }
+            });
+        }
     }
 
     fn parameters(&mut self, ui: &mut egui::Ui) {
+        egui::ScrollArea::vertical().show(ui, |ui| self.parameters_inner(ui));
+    }
+
+    fn parameters_inner(&mut self, ui: &mut egui::Ui) {
         ui.heading("Parameters");
-        let mut changed = false;
-        let p = &mut self.doc.params;
-        changed |= ui
-            .add(egui::Slider::new(&mut p.min_angle, 0.0..=40.0).text("minimum angle (°)"))
-            .changed();
+        let phi = self.phi();
+        let before = self.doc.params.clone();
+        let mut p = self.doc.params.clone();
+        ui.horizontal(|ui| {
+            ui.add(egui::Slider::new(&mut p.min_angle, 0.0..=45.0).text("min angle (°)"));
+        });
+        ui.horizontal(|ui| {
+            ui.label("exactly");
+            ui.add(
+                egui::DragValue::new(&mut p.min_angle)
+                    .range(0.0..=60.0)
+                    .speed(0.1)
+                    .suffix("°"),
+            );
+        });
         let b = refinery_engine::geometry::ratio_bound_for_angle(p.min_angle);
         ui.label(format!("B = {b:.3} (circumradius / shortest edge)"));
+        if let Some(phi) = phi {
+            let h = (phi.min(60.0) / 2.0).to_radians().sin();
+            let (circle, lens) = (
+                (h / 2f64.sqrt()).asin().to_degrees(),
+                ((3f64.sqrt() / 2.0) * h).asin().to_degrees(),
+            );
+            if phi < 60.0 {
+                ui.label(
+                    RichText::new(format!(
+                        "Smallest input angle φ = {phi:.2}°: the Terminator guarantees \
+                         {circle:.2}° with circles, {lens:.2}° with lenses (Table 1)."
+                    ))
+                    .small(),
+                );
+            } else {
+                ui.label(
+                    RichText::new(format!(
+                        "Smallest input angle φ = {phi:.1}° ≥ 60°: Ruppert terminates up to \
+                         20.7°, lenses to 25.7°, Chew to 26.5° (§3.3, §4.2, §6.4)."
+                    ))
+                    .small(),
+                );
+            }
+        }
+        if p.min_angle > 34.0 {
+            ui.label(
+                RichText::new(
+                    "Above about 34° refinement is not expected to terminate: the Steiner \
+                     budget will end it.",
+                )
+                .color(Color32::from_rgb(200, 110, 0)),
+            );
+        }
         let mut use_area = p.max_area.is_some();
         if ui.checkbox(&mut use_area, "maximum area").changed() {
             p.max_area = if use_area { Some(0.01) } else { None };
-            changed = true;
         }
         if let Some(a) = &mut p.max_area {
-            changed |= ui
-                .add(
-                    egui::Slider::new(a, 1e-5..=1.0)
-                        .logarithmic(true)
-                        .text("area"),
-                )
-                .changed();
+            ui.add(
+                egui::Slider::new(a, 1e-6..=10.0)
+                    .logarithmic(true)
+                    .text("area"),
+            );
         }
+        let mut budget = p.max_steiner.unwrap_or(200_000);
+        ui.add(
+            egui::Slider::new(&mut budget, 10..=5_000_000)
+                .logarithmic(true)
+                .text("Steiner budget"),
+        );
+        p.max_steiner = Some(budget);
+        ui.separator();
         ui.label("Encroachment");
-        changed |= ui
-            .radio_value(
-                &mut p.encroachment,
+        for (e, name, tip) in [
+            (
                 Encroachment::DiametralCircle,
                 "diametral circles",
-            )
-            .changed();
-        changed |= ui
-            .radio_value(
-                &mut p.encroachment,
+                "Ruppert (§3)",
+            ),
+            (
                 Encroachment::DiametralLens,
                 "diametral lenses",
-            )
-            .changed();
-        changed |= ui
-            .radio_value(&mut p.encroachment, Encroachment::Chew, "Chew's rule (§4)")
-            .on_hover_text(
+                "§6.4, Fig. 32",
+            ),
+            (
+                Encroachment::Chew,
+                "Chew's rule (§4)",
                 "A subsegment is encroached only when a skinny triangle's circumcenter lies \
                  beyond it; free vertices in its diametral circle are deleted first",
-            )
-            .changed();
+            ),
+        ] {
+            let r = ui
+                .radio_value(&mut p.encroachment, e, name)
+                .on_hover_text(tip);
+            self.remember(name, &r);
+        }
         ui.label("Small angles");
         let mut term = p.terminator.is_some();
-        if ui
+        let r = ui
             .checkbox(&mut term, "the Terminator (§6.3)")
             .on_hover_text(
-                "Concentric shells plus SPLITPERMITTED: splits at small input angles that \
-                 would create shorter edges are declined",
-            )
-            .changed()
-        {
+                "Concentric shells plus SPLITPERMITTED: splits at small input angles that would \
+             create shorter edges are declined",
+            );
+        self.remember("the Terminator (§6.3)", &r);
+        if r.changed() {
             p.terminator = term.then(TerminatorOptions::default);
-            changed = true;
         }
         if let Some(o) = &mut p.terminator {
             ui.horizontal_wrapped(|ui| {
@@ -256,7 +603,7 @@ impl RefineryApp {
                     (&mut o.e, "E", "a shorter subsegment in the cluster"),
                     (&mut o.f, "F", "no ancestor on the same segment"),
                 ] {
-                    changed |= ui.checkbox(flag, name).on_hover_text(tip).changed();
+                    ui.checkbox(flag, name).on_hover_text(tip);
                 }
             });
             let mut edge = o.radius == RadiusRule::ShortestEdge;
@@ -270,31 +617,22 @@ impl RefineryApp {
                 } else {
                     RadiusRule::Grandparent
                 };
-                changed = true;
             }
         } else {
-            changed |= ui
-                .checkbox(&mut p.shells, "concentric shells (§6.2)")
+            ui.checkbox(&mut p.shells, "concentric shells (§6.2)")
                 .on_hover_text(
-                    "Split subsegments at small input angles on power-of-two shells, and \
-                     leave triangles whose small angle is an input angle alone",
-                )
-                .changed();
+                    "Split subsegments at small input angles on power-of-two shells, and leave \
+                 triangles whose small angle is an input angle alone",
+                );
         }
-        changed |= ui
-            .checkbox(&mut p.corner_lop, "corner-lopping (§6.1)")
+        ui.checkbox(&mut p.corner_lop, "corner-lopping (§6.1)")
             .on_hover_text(
                 "Cut small input angles off with shields of radius lfs/3, fill with fans",
-            )
-            .changed();
+            );
         ui.label("Splitting");
-        changed |= ui
-            .checkbox(&mut p.range_restricted, "range-restricted lengths (§7.3)")
-            .changed();
-        changed |= ui
-            .checkbox(&mut p.offcenter, "off-centers (Üngör)")
-            .on_hover_text("Insert the off-center when it is nearer the shortest edge")
-            .changed();
+        ui.checkbox(&mut p.range_restricted, "range-restricted lengths (§7.3)");
+        ui.checkbox(&mut p.offcenter, "off-centers (Üngör)")
+            .on_hover_text("Insert the off-center when it is nearer the shortest edge");
         ui.horizontal(|ui| {
             ui.label("interior bound (§7.2)");
             egui::ComboBox::from_id_salt("interior")
@@ -309,7 +647,7 @@ impl RefineryApp {
                         (Some(InteriorBound::SegmentFree), "B = 1 away from segments"),
                         (Some(InteriorBound::RadiusGuarded), "guarded splits"),
                     ] {
-                        changed |= ui.selectable_value(&mut p.interior, v, name).changed();
+                        ui.selectable_value(&mut p.interior, v, name);
                     }
                 });
         });
@@ -319,11 +657,87 @@ impl RefineryApp {
             (QueueOrder::Heap, "heap (worst first)"),
             (QueueOrder::Fifo, "FIFO"),
         ] {
-            changed |= ui.radio_value(&mut p.queue, q, name).changed();
+            ui.radio_value(&mut p.queue, q, name);
         }
-        if changed {
-            self.rebuild();
+        if p != before {
+            // Changing a parameter restarts from the CDT and keeps the view.
+            self.edit(|d| d.params = p);
         }
+        ui.separator();
+        ui.heading("View");
+        ui.horizontal_wrapped(|ui| {
+            ui.label("shading");
+            ui.radio_value(&mut self.shading, Shading::Plain, "plain");
+            ui.radio_value(&mut self.shading, Shading::Quality, "quality");
+            ui.radio_value(&mut self.shading, Shading::Lfs, "lfs");
+        });
+        ui.checkbox(&mut self.overlays.radii, "insertion radii");
+        ui.checkbox(&mut self.overlays.parents, "parent → child (Fig. 11)");
+        ui.checkbox(&mut self.overlays.kinds, "vertex kinds");
+        ui.checkbox(&mut self.overlays.rejected, "all rejected circumcenters");
+        ui.separator();
+        ui.heading("Examples");
+        for ex in crate::gallery::examples() {
+            let r = ui.button(ex.name).on_hover_text(ex.about);
+            self.remember(ex.name, &r);
+            if r.clicked() {
+                self.load(Document {
+                    pslg: ex.pslg,
+                    params: ex.params,
+                });
+                self.message = Some(format!("{}: {}", ex.name, ex.about));
+            }
+        }
+        if ui.button("Empty canvas").clicked() {
+            let params = self.doc.params.clone();
+            self.load(Document {
+                pslg: Pslg::default(),
+                params,
+            });
+        }
+        ui.separator();
+        ui.heading("Files");
+        ui.label(RichText::new("Drop a .poly or .node file on the page to import it.").small());
+        let open = ui.button("Open .poly…");
+        self.remember("Open .poly…", &open);
+        if open.clicked() {
+            crate::files::open_dialog();
+        }
+        ui.horizontal_wrapped(|ui| {
+            if ui.button("Save .poly").clicked() {
+                let text = refinery_engine::poly::write_poly(&self.doc.pslg, 1);
+                self.message = Some(crate::files::save("drawing.poly", &text, "text/plain"));
+            }
+            if let Ok(t) = &self.timeline {
+                let r = t.current();
+                if ui.button("Export .node/.ele").clicked() {
+                    let out = refinery_engine::poly::output_mesh(
+                        r,
+                        &self.doc.pslg,
+                        refinery_engine::poly::OutputParts::default(),
+                    );
+                    let node = refinery_engine::poly::write_node(&out, 1);
+                    let ele = refinery_engine::poly::write_ele(&out, 1, false);
+                    let a = crate::files::save("mesh.node", &node, "text/plain");
+                    let b = crate::files::save("mesh.ele", &ele, "text/plain");
+                    self.message = Some(format!("{a} {b}"));
+                }
+                let svg = || {
+                    let out = refinery_engine::poly::output_mesh(
+                        r,
+                        &self.doc.pslg,
+                        refinery_engine::poly::OutputParts::default(),
+                    );
+                    refinery_engine::poly::write_svg(&out, 1200.0)
+                };
+                if ui.button("Export SVG").clicked() {
+                    self.message = Some(crate::files::save("mesh.svg", &svg(), "image/svg+xml"));
+                }
+                if ui.button("Export PNG").clicked() {
+                    self.message = Some(crate::files::save_png("mesh.png", &svg()));
+                }
+            }
+        });
         if let Ok(t) = &self.timeline {
             let notes = t.current().notes();
             if !notes.is_empty() {
@@ -337,27 +751,148 @@ impl RefineryApp {
                 }
             }
         }
+    }
+
+    fn side_panel(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            for (tab, name) in [
+                (SideTab::Log, "Log"),
+                (SideTab::Stats, "Statistics"),
+                (SideTab::Legend, "Legend"),
+            ] {
+                let r = ui.selectable_label(self.side == tab, name);
+                self.remember(name, &r);
+                if r.clicked() {
+                    self.side = tab;
+                }
+            }
+        });
         ui.separator();
-        if ui.button("Sample: square with a hole").clicked() {
-            self.doc.pslg = Pslg::square_with_hole();
-            self.fitted = false;
-            self.rebuild();
-        }
-        if ui.button("Fit view").clicked() {
-            self.fitted = false;
+        match self.side {
+            SideTab::Log => self.log(ui),
+            SideTab::Stats => self.stats_panel(ui),
+            SideTab::Legend => {
+                for (name, c) in colors::LEGEND {
+                    ui.horizontal(|ui| {
+                        let (r, p) = ui.allocate_painter(egui::vec2(14.0, 14.0), Sense::hover());
+                        p.rect_filled(r.rect, 2.0, c.to_opaque());
+                        ui.label(name);
+                    });
+                }
+            }
         }
     }
+
+    fn log(&mut self, ui: &mut egui::Ui) {
+        let Ok(t) = &mut self.timeline else {
+            return;
+        };
+        let n = t.events().len();
+        let pos = t.position() as usize;
+        let row_h = ui.text_style_height(&egui::TextStyle::Body) * 2.6;
+        let mut jump = None;
+        egui::ScrollArea::vertical()
+            .auto_shrink([false, false])
+            .show_rows(ui, row_h, n, |ui, range| {
+                for i in range {
+                    let ev = &t.events()[i];
+                    let current = i + 1 == pos;
+                    let text = RichText::new(format!("{}. {}", i + 1, ev.describe()));
+                    let text = if current { text.strong() } else { text };
+                    let r = ui
+                        .add(egui::Label::new(text).sense(Sense::click()).truncate())
+                        .on_hover_text(format!("{}\n{}", ev.describe(), ev.pseudocode_line()));
+                    ui.label(RichText::new(ev.pseudocode_line()).weak().small());
+                    if r.clicked() {
+                        jump = Some(i as u64 + 1);
+                    }
+                }
+            });
+        if let Some(j) = jump {
+            t.seek(j);
+        }
+    }
+
+    fn stats_panel(&mut self, ui: &mut egui::Ui) {
+        let Some(s) = self.stats().cloned() else {
+            return;
+        };
+        egui::Grid::new("stats").num_columns(2).show(ui, |ui| {
+            for (k, v) in [
+                ("vertices", s.vertices.to_string()),
+                ("triangles", s.triangles.to_string()),
+                ("Steiner vertices", s.steiner.to_string()),
+                ("rejected circumcenters", s.rejected.to_string()),
+                ("deleted vertices", s.deleted.to_string()),
+                ("smallest angle", format!("{:.2}°", s.min_angle)),
+                ("largest angle", format!("{:.2}°", s.max_angle)),
+                ("below the bound", s.below_bound.to_string()),
+                (
+                    "finished",
+                    s.stop.clone().unwrap_or_else(|| "not yet".into()),
+                ),
+            ] {
+                ui.label(k);
+                ui.label(v);
+                ui.end_row();
+            }
+        });
+        ui.label(s.why_line());
+        ui.label(RichText::new("Triangles by smallest angle").strong());
+        let bars: Vec<egui_plot::Bar> = s
+            .histogram
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| {
+                let x = i as f64 * stats::BIN + stats::BIN / 2.0;
+                let below = (x + stats::BIN / 2.0) <= self.doc.params.min_angle;
+                egui_plot::Bar::new(x, c as f64)
+                    .width(stats::BIN * 0.9)
+                    .fill(if below {
+                        Color32::from_rgb(230, 110, 90)
+                    } else {
+                        Color32::from_rgb(110, 150, 210)
+                    })
+            })
+            .collect();
+        egui_plot::Plot::new("histogram")
+            .height(160.0)
+            .allow_drag(false)
+            .allow_zoom(false)
+            .allow_scroll(false)
+            .x_axis_label("smallest angle (°)")
+            .show(ui, |pu| {
+                pu.bar_chart(egui_plot::BarChart::new("triangles", bars));
+                pu.vline(
+                    egui_plot::VLine::new("bound", self.doc.params.min_angle)
+                        .color(Color32::from_rgb(200, 60, 40)),
+                );
+            });
+    }
+
+    // ----- the canvas -----
 
     fn canvas(&mut self, ui: &mut egui::Ui) {
         let (resp, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
         let rect = resp.rect;
+        self.canvas_rect = rect;
         if !self.fitted {
             if let Some((lo, hi)) = self.doc.pslg.bbox() {
                 self.view.fit(rect, lo, hi);
             }
             self.fitted = true;
         }
-        if resp.dragged() {
+        // Pan: middle or right drag, space + drag, or a drag on empty space with Select.
+        let space = ui.input(|i| i.key_down(Key::Space));
+        let pan_button = resp.dragged_by(egui::PointerButton::Middle)
+            || resp.dragged_by(egui::PointerButton::Secondary)
+            || (space && resp.dragged_by(egui::PointerButton::Primary));
+        if pan_button
+            || (self.tool == Tool::Select
+                && self.dragging.is_none()
+                && resp.dragged_by(egui::PointerButton::Primary)
+                && !space)
+        {
             self.view.pan(resp.drag_delta());
         }
         if let Some(pos) = resp.hover_pos() {
@@ -367,46 +902,268 @@ impl RefineryApp {
                 self.view.zoom_at(rect, pos, factor);
             }
         }
+        let grid = grid_spacing(&self.view);
+        let px = 1.0 / self.view.scale;
+        let to_world = |app: &Self, p: Pos2| {
+            let w = app.view.to_world(rect, p);
+            if app.snap_to_grid {
+                snap(w, grid)
+            } else {
+                w
+            }
+        };
+        self.pointer_world = resp.hover_pos().map(|p| to_world(self, p));
+        if !space {
+            self.tool_input(&resp, rect, px, &to_world);
+        }
+
+        // Drawing.
         painter.rect_filled(rect, 0.0, Color32::from_rgb(250, 250, 252));
+        let mut shapes = Vec::new();
+        if self.overlays.grid {
+            grid_shapes(rect, &self.view, &mut shapes);
+        }
+        painter.extend(shapes);
+        let shading = self.shading;
+        let lfs = if shading == Shading::Lfs {
+            self.lfs().cloned()
+        } else {
+            None
+        };
+        let mut highlight = Highlight::default();
         match &self.timeline {
             Ok(t) => {
                 let r = t.current();
-                painter.add(self.cache.shape(r, rect, &self.view, self.version));
+                painter.add(self.cache.shape(
+                    r,
+                    rect,
+                    &self.view,
+                    self.version,
+                    shading,
+                    lfs.as_ref(),
+                ));
+                painter.extend(overlay_shapes(r, &self.overlays, rect, &self.view));
                 if let Some(ev) = t.last_event() {
-                    for s in event_shapes(r, ev, rect, &self.view) {
-                        painter.add(s);
-                    }
+                    let (shapes, hl) = event_shapes(r, ev, rect, &self.view);
+                    painter.extend(shapes);
+                    highlight = hl;
                 }
             }
-            Err(_) => {
-                // Draw the input so the user sees what is wrong.
-                let pts: Vec<_> = self
-                    .doc
-                    .pslg
+            Err(e) => {
+                // Draw the input so the user sees what is wrong, the culprit in red.
+                let culprit = culprit_of(e);
+                let g = &self.doc.pslg;
+                let pts: Vec<Pos2> = g
                     .vertices
                     .iter()
                     .map(|&p| self.view.to_screen(rect, p))
                     .collect();
-                for s in &self.doc.pslg.segments {
+                for (i, s) in g.segments.iter().enumerate() {
                     if let (Some(a), Some(b)) = (pts.get(s[0]), pts.get(s[1])) {
-                        painter.line_segment([*a, *b], egui::Stroke::new(1.5, Color32::RED));
+                        let bad = culprit.segments.contains(&i);
+                        let stroke = if bad {
+                            Stroke::new(3.0, colors::ERROR)
+                        } else {
+                            Stroke::new(1.5, colors::SUBSEGMENT)
+                        };
+                        painter.line_segment([*a, *b], stroke);
+                    }
+                }
+                for (i, p) in pts.iter().enumerate() {
+                    let c = if culprit.vertices.contains(&i) {
+                        colors::ERROR
+                    } else {
+                        colors::SUBSEGMENT
+                    };
+                    painter.circle_filled(*p, if c == colors::ERROR { 5.0 } else { 2.5 }, c);
+                }
+                painter.text(
+                    rect.left_top() + egui::vec2(8.0, 8.0),
+                    egui::Align2::LEFT_TOP,
+                    e,
+                    egui::FontId::proportional(14.0),
+                    colors::ERROR,
+                );
+            }
+        }
+        self.highlight = highlight;
+        // Holes, selection, the polyline being drawn.
+        for h in &self.doc.pslg.holes {
+            let p = self.view.to_screen(rect, *h);
+            painter.line_segment(
+                [p - egui::vec2(5.0, 5.0), p + egui::vec2(5.0, 5.0)],
+                Stroke::new(2.0, colors::DRAWING),
+            );
+            painter.line_segment(
+                [p - egui::vec2(5.0, -5.0), p + egui::vec2(5.0, -5.0)],
+                Stroke::new(2.0, colors::DRAWING),
+            );
+        }
+        match self.selection {
+            Some(Selection::Vertex(v)) => {
+                if let Some(p) = self.doc.pslg.vertices.get(v) {
+                    painter.circle_stroke(
+                        self.view.to_screen(rect, *p),
+                        7.0,
+                        Stroke::new(2.0, colors::DRAWING),
+                    );
+                }
+            }
+            Some(Selection::Segment(s)) => {
+                let g = &self.doc.pslg;
+                if let Some([a, b]) = g.segments.get(s) {
+                    if let (Some(a), Some(b)) = (g.vertices.get(*a), g.vertices.get(*b)) {
+                        painter.line_segment(
+                            [self.view.to_screen(rect, *a), self.view.to_screen(rect, *b)],
+                            Stroke::new(4.0, colors::DRAWING),
+                        );
                     }
                 }
             }
+            Some(Selection::Hole(h)) => {
+                if let Some(p) = self.doc.pslg.holes.get(h) {
+                    painter.circle_stroke(
+                        self.view.to_screen(rect, *p),
+                        8.0,
+                        Stroke::new(2.0, colors::DRAWING),
+                    );
+                }
+            }
+            None => {}
         }
-        if let Some(pos) = resp.hover_pos() {
-            let w = self.view.to_world(rect, pos);
+        if !self.drawing.is_empty() {
+            let mut pts: Vec<Pos2> = self
+                .drawing
+                .iter()
+                .map(|&p| self.view.to_screen(rect, p))
+                .collect();
+            if let Some(w) = self.pointer_world {
+                pts.push(self.view.to_screen(rect, w));
+            }
+            if self.tool == Tool::Polygon && pts.len() >= 3 {
+                pts.push(pts[0]);
+            }
+            painter.add(egui::Shape::line(
+                pts.clone(),
+                Stroke::new(2.0, colors::DRAWING),
+            ));
+            for p in pts {
+                painter.circle_filled(p, 3.0, colors::DRAWING);
+            }
+        }
+        if let Some(w) = self.pointer_world {
             painter.text(
                 rect.left_bottom() + egui::vec2(6.0, -6.0),
                 egui::Align2::LEFT_BOTTOM,
-                format!("({:.6}, {:.6})", w.x, w.y),
+                format!(
+                    "({:.6}, {:.6}){}",
+                    w.x,
+                    w.y,
+                    if self.snap_to_grid {
+                        format!("  grid {grid}")
+                    } else {
+                        String::new()
+                    }
+                ),
                 egui::FontId::monospace(12.0),
                 Color32::DARK_GRAY,
             );
         }
     }
 
+    /// Clicks and drags on the canvas for the current tool.
+    fn tool_input(
+        &mut self,
+        resp: &egui::Response,
+        rect: Rect,
+        px: f64,
+        to_world: &dyn Fn(&Self, Pos2) -> Point,
+    ) {
+        let primary_click = resp.clicked_by(egui::PointerButton::Primary);
+        let Some(pos) = resp.interact_pointer_pos().or(resp.hover_pos()) else {
+            return;
+        };
+        let w = to_world(self, pos);
+        let raw = self.view.to_world(rect, pos);
+        let snap_r = 8.0 * px;
+        match self.tool {
+            Tool::Vertex if primary_click => {
+                self.edit(|d| {
+                    doc::vertex_at(&mut d.pslg, w, snap_r);
+                });
+            }
+            Tool::Hole if primary_click => {
+                self.edit(|d| d.pslg.holes.push(w));
+            }
+            Tool::Polyline | Tool::Polygon => {
+                if resp.double_clicked() {
+                    self.finish_drawing(snap_r);
+                } else if primary_click {
+                    let p = doc::nearest_vertex(&self.doc.pslg, raw, snap_r)
+                        .map(|v| self.doc.pslg.vertices[v])
+                        .unwrap_or(w);
+                    if self.drawing.last() != Some(&p) {
+                        self.drawing.push(p);
+                    }
+                }
+            }
+            Tool::Select => {
+                if resp.drag_started_by(egui::PointerButton::Primary) {
+                    if let Some(v) = doc::nearest_vertex(&self.doc.pslg, raw, snap_r) {
+                        self.selection = Some(Selection::Vertex(v));
+                        self.dragging = Some(v);
+                        self.history.record(self.doc.clone());
+                    }
+                }
+                if let Some(v) = self.dragging {
+                    if resp.dragged_by(egui::PointerButton::Primary)
+                        && v < self.doc.pslg.vertices.len()
+                        && self.doc.pslg.vertices[v] != w
+                    {
+                        self.doc.pslg.vertices[v] = w;
+                        self.dirty = true;
+                        self.rebuild();
+                    }
+                    if resp.drag_stopped() {
+                        self.dragging = None;
+                    }
+                } else if primary_click {
+                    let g = &self.doc.pslg;
+                    self.selection = doc::nearest_vertex(g, raw, snap_r)
+                        .map(Selection::Vertex)
+                        .or_else(|| doc::nearest_hole(g, raw, snap_r).map(Selection::Hole))
+                        .or_else(|| doc::nearest_segment(g, raw, snap_r).map(Selection::Segment));
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn finish_drawing(&mut self, snap_r: f64) {
+        let pts = std::mem::take(&mut self.drawing);
+        let closed = self.tool == Tool::Polygon;
+        if pts.len() >= if closed { 3 } else { 2 } {
+            self.edit(|d| doc::add_polyline(&mut d.pslg, &pts, closed, snap_r));
+        }
+    }
+
+    fn delete_selection(&mut self) {
+        match self.selection.take() {
+            Some(Selection::Vertex(v)) => self.edit(|d| doc::delete_vertex(&mut d.pslg, v)),
+            Some(Selection::Segment(s)) => self.edit(|d| doc::delete_segment(&mut d.pslg, s)),
+            Some(Selection::Hole(h)) => self.edit(|d| {
+                if h < d.pslg.holes.len() {
+                    d.pslg.holes.remove(h);
+                }
+            }),
+            None => {}
+        }
+    }
+
     fn status(&self, ui: &mut egui::Ui) {
+        if let Some(m) = &self.message {
+            ui.label(RichText::new(m).small());
+        }
         match &self.timeline {
             Ok(t) => match t.last_event() {
                 Some(ev) => {
@@ -418,29 +1175,66 @@ impl RefineryApp {
                 }
             },
             Err(e) => {
-                ui.label(RichText::new(format!("Input error: {e}")).color(Color32::RED));
+                ui.label(RichText::new(format!("Input error: {e}")).color(colors::ERROR));
             }
         }
     }
 
-    /// Keyboard shortcuts: → or N step, ← or B back, Home reset, End run to the end.
+    /// Keyboard shortcuts: → step, Shift+→ step ×N, ← back, Home reset, End run to the end,
+    /// K play/pause, Ctrl+Z undo, Ctrl+Shift+Z redo, Delete, Enter, Esc, 1–5 tools.
     fn shortcuts(&mut self, ui: &egui::Ui) {
+        let (undo, redo) = ui.input_mut(|i| {
+            let redo = i.consume_key(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+            (i.consume_key(Modifiers::COMMAND, Key::Z), redo)
+        });
+        if redo {
+            self.redo();
+        } else if undo {
+            self.undo();
+        }
+        let (del, enter, esc, tool) = ui.input_mut(|i| {
+            let m = Modifiers::NONE;
+            let tool = [Key::Num1, Key::Num2, Key::Num3, Key::Num4, Key::Num5]
+                .iter()
+                .position(|&k| i.consume_key(m, k));
+            (
+                i.consume_key(m, Key::Delete) || i.consume_key(m, Key::Backspace),
+                i.consume_key(m, Key::Enter),
+                i.consume_key(m, Key::Escape),
+                tool,
+            )
+        });
+        if let Some(k) = tool {
+            self.set_tool(Tool::ALL[k].0);
+        }
+        if del {
+            self.delete_selection();
+        }
+        if enter {
+            self.finish_drawing(8.0 / self.view.scale);
+        }
+        if esc {
+            self.drawing.clear();
+            self.selection = None;
+            self.running = false;
+            self.playing = false;
+        }
         let Ok(t) = &mut self.timeline else {
             return;
         };
         // Count every press: several can arrive within one frame.
-        let (step, back, reset, end) = ui.input_mut(|i| {
-            let m = egui::Modifiers::NONE;
+        let (step, many, back, reset, end, play) = ui.input_mut(|i| {
+            let m = Modifiers::NONE;
             (
-                i.count_and_consume_key(m, egui::Key::ArrowRight)
-                    + i.count_and_consume_key(m, egui::Key::N),
-                i.count_and_consume_key(m, egui::Key::ArrowLeft)
-                    + i.count_and_consume_key(m, egui::Key::B),
-                i.count_and_consume_key(m, egui::Key::Home) > 0,
-                i.count_and_consume_key(m, egui::Key::End) > 0,
+                i.count_and_consume_key(m, Key::ArrowRight) + i.count_and_consume_key(m, Key::N),
+                i.count_and_consume_key(Modifiers::SHIFT, Key::ArrowRight),
+                i.count_and_consume_key(m, Key::ArrowLeft) + i.count_and_consume_key(m, Key::B),
+                i.count_and_consume_key(m, Key::Home) > 0,
+                i.count_and_consume_key(m, Key::End) > 0,
+                i.count_and_consume_key(m, Key::K) > 0,
             )
         });
-        for _ in 0..step {
+        for _ in 0..step + many * self.step_n as usize {
             t.step();
         }
         for _ in 0..back {
@@ -450,8 +1244,57 @@ impl RefineryApp {
             t.seek(0);
         }
         if end {
-            t.run();
+            self.running = true;
         }
+        if play {
+            self.playing = !self.playing;
+        }
+    }
+
+    /// Play and Run to end advance in slices per frame, so the UI stays responsive.
+    fn advance(&mut self, ui: &egui::Ui) {
+        let Ok(t) = &mut self.timeline else {
+            return;
+        };
+        if self.running {
+            let start = web_time::Instant::now();
+            while !t.current().is_done() && start.elapsed().as_secs_f64() < 0.012 {
+                for _ in 0..64 {
+                    if let refinery_engine::Event::Finished(_) = t.step() {
+                        break;
+                    }
+                }
+            }
+            if t.current().is_done() {
+                self.running = false;
+            }
+            ui.ctx().request_repaint();
+        } else if self.playing {
+            let dt = ui.input(|i| i.stable_dt).min(0.1) as f64;
+            self.play_acc += dt * self.speed;
+            let n = self.play_acc.floor() as usize;
+            self.play_acc -= n as f64;
+            for _ in 0..n {
+                if let refinery_engine::Event::Finished(_) = t.step() {
+                    self.playing = false;
+                    break;
+                }
+            }
+            ui.ctx().request_repaint();
+        }
+    }
+
+    /// Saves the document now if it changed (before the refinement that follows the edit
+    /// runs), so a crash or a reload never loses the drawing.
+    fn save_now(&mut self, frame: Option<&mut eframe::Frame>) {
+        if !self.dirty {
+            return;
+        }
+        if let Some(storage) = frame.and_then(|f| f.storage_mut()) {
+            eframe::set_value(storage, STORAGE_KEY, &self.doc);
+            storage.flush();
+        }
+        self.dirty = false;
     }
 
     /// The whole UI (also driven by tests).
@@ -460,22 +1303,74 @@ impl RefineryApp {
             panic!("refinery: panic requested for testing");
         }
         self.frames += 1;
+        if let Some((name, text)) = crate::files::take_import() {
+            self.import(&name, &text);
+        }
+        let dropped: Vec<egui::DroppedFileHandle> = ui.input(|i| i.raw.dropped_files.clone());
+        for f in dropped {
+            let name = f
+                .path()
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            match crate::files::read_dropped(&f) {
+                Some(Ok(t)) => self.import(&name, &t),
+                Some(Err(e)) => self.message = Some(format!("{name}: could not be read: {e}")),
+                None => {} // read in the background (web)
+            }
+        }
         if !ui.ctx().egui_wants_keyboard_input() {
             self.shortcuts(ui);
         }
+        self.advance(ui);
         egui::Panel::top("controls").show(ui, |ui| self.controls(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
         egui::Panel::left("parameters")
-            .default_size(240.0)
+            .default_size(260.0)
             .show(ui, |ui| self.parameters(ui));
+        egui::Panel::right("side")
+            .default_size(300.0)
+            .show(ui, |ui| self.side_panel(ui));
         egui::CentralPanel::no_frame().show(ui, |ui| self.canvas(ui));
         export::publish(self.snapshot());
     }
+
+    /// Is the document waiting to be saved? (For tests of persistence.)
+    pub fn needs_save(&self) -> bool {
+        self.dirty
+    }
+}
+
+/// The vertices and segments an input error names (drawn in red).
+#[derive(Default)]
+struct Culprit {
+    vertices: Vec<usize>,
+    segments: Vec<usize>,
+}
+
+fn culprit_of(msg: &str) -> Culprit {
+    // Messages name "vertex N" and "segment N" (see `InputError`).
+    let mut c = Culprit::default();
+    let words: Vec<&str> = msg
+        .split(|ch: char| !ch.is_alphanumeric())
+        .filter(|w| !w.is_empty())
+        .collect();
+    for w in words.windows(2) {
+        if let Ok(n) = w[1].parse::<usize>() {
+            match w[0] {
+                "vertex" | "vertices" => c.vertices.push(n),
+                "segment" | "segments" => c.segments.push(n),
+                _ => {}
+            }
+        }
+    }
+    c
 }
 
 impl eframe::App for RefineryApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.ui_root(ui);
+        self.save_now(Some(frame));
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

@@ -7,9 +7,11 @@
 
 use egui::epaint::{Mesh as EMesh, Vertex};
 use egui::{Color32, Pos2, Rect, Shape, Stroke, Vec2};
+use refinery_engine::geometry::{min_angle_deg, Encroachment};
+use refinery_engine::lfs::LocalFeatureSize;
 use refinery_engine::mesh::NONE;
-use refinery_engine::trace::Event;
-use refinery_engine::{Point, Refiner};
+use refinery_engine::trace::{Event, Parent};
+use refinery_engine::{Point, Refiner, VertexKind};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -93,12 +95,87 @@ pub mod colors {
     pub const DELETED: Color32 = Color32::from_rgb(150, 60, 200);
     /// A subsegment whose split the Terminator declined.
     pub const DECLINED: Color32 = Color32::from_rgb(40, 110, 220);
+    pub const INPUT_VERTEX: Color32 = Color32::from_rgb(20, 20, 30);
+    pub const SEGMENT_VERTEX: Color32 = Color32::from_rgb(200, 120, 0);
+    pub const FREE_VERTEX: Color32 = Color32::from_rgb(40, 120, 200);
+    pub const RADIUS: Color32 = Color32::from_rgba_premultiplied(60, 90, 160, 120);
+    pub const PARENT: Color32 = Color32::from_rgb(120, 60, 160);
+    pub const DRAWING: Color32 = Color32::from_rgb(200, 30, 120);
+    pub const GRID: Color32 = Color32::from_rgb(232, 234, 240);
+    pub const ERROR: Color32 = Color32::from_rgb(220, 0, 0);
+
+    /// The legend: what each colour means.
+    pub const LEGEND: [(&str, Color32); 11] = [
+        ("bad triangle being split", BAD),
+        ("insertion cavity", CAVITY),
+        ("new vertex", NEW_VERTEX),
+        ("rejected circumcenter (open circle)", REJECTED),
+        ("encroached subsegment, its circle or lens", ENCROACHED),
+        ("split declined (Terminator)", DECLINED),
+        ("deleted free vertex", DELETED),
+        ("input vertex", INPUT_VERTEX),
+        ("segment vertex", SEGMENT_VERTEX),
+        ("free vertex", FREE_VERTEX),
+        ("parent → child", PARENT),
+    ];
+
+    /// Green (good) to red (at or below the bound): for quality shading.
+    pub fn quality(min_angle: f64, bound: f64) -> Color32 {
+        let t = ((min_angle - bound) / (60.0 - bound).max(1e-9)).clamp(0.0, 1.0) as f32;
+        let r = (235.0 * (1.0 - t) + 190.0 * t) as u8;
+        let g = (120.0 * (1.0 - t) + 230.0 * t) as u8;
+        let b = (110.0 * (1.0 - t) + 190.0 * t) as u8;
+        if min_angle < bound {
+            Color32::from_rgb(240, 90, 80)
+        } else {
+            Color32::from_rgb(r, g, b)
+        }
+    }
+
+    /// A blue ramp on a log scale of the local feature size over the domain's range.
+    pub fn lfs(v: f64, lo: f64, hi: f64) -> Color32 {
+        let t = if hi > lo && v.is_finite() && v > 0.0 {
+            ((v.ln() - lo.ln()) / (hi.ln() - lo.ln())).clamp(0.0, 1.0)
+        } else {
+            1.0
+        } as f32;
+        Color32::from_rgb(
+            (40.0 + 200.0 * t) as u8,
+            (70.0 + 170.0 * t) as u8,
+            (160.0 + 90.0 * t) as u8,
+        )
+    }
 }
+
+/// How triangles are filled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Shading {
+    #[default]
+    Plain,
+    /// By smallest angle against the bound.
+    Quality,
+    /// By the local feature size of the input at the centroid (§3.2).
+    Lfs,
+}
+
+/// Which overlays are drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(default)]
+pub struct Overlays {
+    pub radii: bool,
+    pub parents: bool,
+    pub kinds: bool,
+    pub rejected: bool,
+    pub grid: bool,
+}
+
+/// What the cached tessellation depends on: document version, step, view, canvas, shading.
+type CacheKey = (u64, u64, [u64; 3], [u32; 4], Shading);
 
 /// A cached tessellation of the mesh for one view.
 #[derive(Default)]
 pub struct MeshCache {
-    key: Option<(u64, u64, [u64; 3], [u32; 4])>,
+    key: Option<CacheKey>,
     shape: Option<Arc<EMesh>>,
 }
 
@@ -135,7 +212,15 @@ fn tri(m: &mut EMesh, p: [Pos2; 3], color: Color32) {
 
 impl MeshCache {
     /// The mesh as one shape in screen coordinates for this view; rebuilt on change.
-    pub fn shape(&mut self, r: &Refiner, rect: Rect, view: &View, version: u64) -> Shape {
+    pub fn shape(
+        &mut self,
+        r: &Refiner,
+        rect: Rect,
+        view: &View,
+        version: u64,
+        shading: Shading,
+        lfs: Option<&LocalFeatureSize>,
+    ) -> Shape {
         let key = (
             version,
             r.steps(),
@@ -150,9 +235,10 @@ impl MeshCache {
                 rect.max.x.to_bits(),
                 rect.max.y.to_bits(),
             ],
+            shading,
         );
         if self.key != Some(key) || self.shape.is_none() {
-            self.shape = Some(Arc::new(build_mesh(r, rect, view)));
+            self.shape = Some(Arc::new(build_mesh(r, rect, view, shading, lfs)));
             self.key = Some(key);
         }
         match &self.shape {
@@ -162,11 +248,33 @@ impl MeshCache {
     }
 }
 
-fn build_mesh(r: &Refiner, rect: Rect, view: &View) -> EMesh {
+fn build_mesh(
+    r: &Refiner,
+    rect: Rect,
+    view: &View,
+    shading: Shading,
+    lfs: Option<&LocalFeatureSize>,
+) -> EMesh {
     let m = r.mesh();
     let mut out = EMesh::default();
     let screen: Vec<Pos2> = m.points.iter().map(|&p| view.to_screen(rect, p)).collect();
     let vis = rect.expand(2.0);
+    let bound = r.params.min_angle;
+    let lfs_at = |t: u32| {
+        let [a, b, c] = m.tri_points(t);
+        let g = Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
+        lfs.map_or(f64::INFINITY, |l| l.at(g))
+    };
+    let (lo, hi) = if shading == Shading::Lfs && lfs.is_some() {
+        m.triangles()
+            .map(lfs_at)
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            })
+    } else {
+        (1.0, 1.0)
+    };
     for t in m.triangles() {
         let [a, b, c] = m.tri[t as usize];
         let p = [screen[a as usize], screen[b as usize], screen[c as usize]];
@@ -174,7 +282,15 @@ fn build_mesh(r: &Refiner, rect: Rect, view: &View) -> EMesh {
         if !bb.intersects(vis) {
             continue;
         }
-        tri(&mut out, p, colors::FILL);
+        let color = match shading {
+            Shading::Plain => colors::FILL,
+            Shading::Quality => {
+                let [pa, pb, pc] = m.tri_points(t);
+                colors::quality(min_angle_deg(pa, pb, pc), bound)
+            }
+            Shading::Lfs => colors::lfs(lfs_at(t), lo, hi),
+        };
+        tri(&mut out, p, color);
     }
     for t in m.triangles() {
         for k in 0..3u32 {
@@ -197,8 +313,75 @@ fn build_mesh(r: &Refiner, rect: Rect, view: &View) -> EMesh {
     out
 }
 
-/// Shapes that highlight the last event (few, so plain shapes are fine).
-pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> Vec<Shape> {
+/// What the highlight of the current event shows, in the engine's terms: exported through
+/// `window.refinery.state()` so tests can compare it with the event.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Highlight {
+    pub kind: Option<String>,
+    /// The bad triangle drawn.
+    pub triangle: Option<[u32; 3]>,
+    /// The candidate point (circumcenter or off-center) drawn.
+    pub candidate: Option<[f64; 2]>,
+    /// A rejected vertex drawn as an open circle.
+    pub rejected: Option<[f64; 2]>,
+    /// Subsegments drawn as encroached, with their circle or lens.
+    pub encroached: Vec<[u32; 2]>,
+    /// Subsegments whose split was declined.
+    pub declined: Vec<[u32; 2]>,
+    pub new_vertex: Option<[f64; 2]>,
+    pub deleted: Option<[f64; 2]>,
+    /// Triangles of the insertion cavity drawn.
+    pub cavity: usize,
+    /// "circle" or "lens": the encroachment region drawn.
+    pub region: Option<String>,
+}
+
+fn xy(p: Point) -> [f64; 2] {
+    [p.x, p.y]
+}
+
+/// The outline of the diametral lens of `a b` (§6.4, Fig. 32): two arcs of radius
+/// `|ab|/√3` centred on the bisector at `|ab|/(2√3)` from the segment.
+pub fn lens_outline(a: Point, b: Point, n: usize) -> Vec<Point> {
+    let mid = a.midpoint(b);
+    let d = b.sub(a);
+    let len = d.norm2().sqrt();
+    if len == 0.0 {
+        return vec![a];
+    }
+    let nrm = Point::new(-d.y / len, d.x / len);
+    let r = len / 3f64.sqrt();
+    let off = len / (2.0 * 3f64.sqrt());
+    // Each disk's minor arc (120°) bulges away from its centre; a to b on one, back on the
+    // other, closes the lens.
+    let arc = |c: Point, from: Point, to: Point, out: &mut Vec<Point>| {
+        let (sf, st) = (from.sub(c), to.sub(c));
+        let (tf, tt) = (sf.y.atan2(sf.x), st.y.atan2(st.x));
+        let mut span = tt - tf;
+        while span > std::f64::consts::PI {
+            span -= std::f64::consts::TAU;
+        }
+        while span <= -std::f64::consts::PI {
+            span += std::f64::consts::TAU;
+        }
+        for i in 0..n {
+            let t = tf + span * i as f64 / n as f64;
+            out.push(Point::new(c.x + r * t.cos(), c.y + r * t.sin()));
+        }
+    };
+    let mut out = Vec::new();
+    arc(mid.add(nrm.scale(off)), a, b, &mut out);
+    arc(mid.sub(nrm.scale(off)), b, a, &mut out);
+    out
+}
+
+/// Shapes that highlight the last event (few, so plain shapes are fine), and what they show.
+pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> (Vec<Shape>, Highlight) {
+    let mut hl = Highlight {
+        kind: Some(ev.kind().to_string()),
+        ..Highlight::default()
+    };
+    let lens = r.params.encroachment == Encroachment::DiametralLens;
     let m = r.mesh();
     let s = |p: Point| view.to_screen(rect, p);
     let vpos = |v: u32| m.points.get(v as usize).copied();
@@ -221,6 +404,22 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> Vec<Sha
             Stroke::new(3.5, color),
         ))
     };
+    let region = |out: &mut Vec<Shape>, hl: &mut Highlight, ends: &[u32; 2], color: Color32| {
+        if let (Some(a), Some(b)) = (vpos(ends[0]), vpos(ends[1])) {
+            if lens {
+                let pts: Vec<Pos2> = lens_outline(a, b, 16).into_iter().map(s).collect();
+                out.push(Shape::closed_line(pts, Stroke::new(1.0, color)));
+                hl.region = Some("lens".into());
+            } else {
+                out.push(Shape::circle_stroke(
+                    s(a.midpoint(b)),
+                    (a.dist(b) / 2.0 * view.scale) as f32,
+                    Stroke::new(1.0, color),
+                ));
+                hl.region = Some("circle".into());
+            }
+        }
+    };
     match ev {
         Event::InsertCircumcenter {
             tri: t, at, cavity, ..
@@ -228,6 +427,7 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> Vec<Sha
             for c in cavity {
                 out.extend(tri_shape(c, colors::CAVITY));
             }
+            hl.cavity = cavity.len();
             if let (Some(a), Some(b), Some(c)) = (vpos(t[0]), vpos(t[1]), vpos(t[2])) {
                 if let Some((cc, rad)) = circle_of(a, b, c) {
                     out.push(Shape::circle_stroke(
@@ -238,22 +438,40 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> Vec<Sha
                 }
             }
             out.push(Shape::circle_filled(s(*at), 4.0, colors::NEW_VERTEX));
+            hl.triangle = Some(*t);
+            hl.candidate = Some(xy(*at));
+            hl.new_vertex = Some(xy(*at));
         }
         Event::RejectCircumcenter {
             tri: t,
             at,
             encroached,
+            declined,
             ..
         } => {
             out.extend(tri_shape(t, colors::BAD));
+            hl.triangle = Some(*t);
             for e in encroached {
-                out.extend(seg_shape(&e.ends, colors::ENCROACHED));
-                if let (Some(a), Some(b)) = (vpos(e.ends[0]), vpos(e.ends[1])) {
-                    let mid = a.midpoint(b);
+                let is_declined = declined.iter().any(|d| d.subsegment == *e);
+                let color = if is_declined {
+                    colors::DECLINED
+                } else {
+                    colors::ENCROACHED
+                };
+                out.extend(seg_shape(&e.ends, color));
+                region(&mut out, &mut hl, &e.ends, color);
+                if is_declined {
+                    hl.declined.push(e.ends);
+                } else {
+                    hl.encroached.push(e.ends);
+                }
+            }
+            if let (Some(a), Some(b), Some(c)) = (vpos(t[0]), vpos(t[1]), vpos(t[2])) {
+                if let Some((cc, rad)) = circle_of(a, b, c) {
                     out.push(Shape::circle_stroke(
-                        s(mid),
-                        (a.dist(b) / 2.0 * view.scale) as f32,
-                        Stroke::new(1.0, colors::ENCROACHED),
+                        s(cc),
+                        (rad * view.scale) as f32,
+                        Stroke::new(1.0, colors::BAD.to_opaque()),
                     ));
                 }
             }
@@ -262,6 +480,8 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> Vec<Sha
                 4.5,
                 Stroke::new(2.0, colors::REJECTED),
             ));
+            hl.candidate = Some(xy(*at));
+            hl.rejected = Some(xy(*at));
         }
         Event::SplitSubsegment {
             subsegment,
@@ -272,16 +492,29 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> Vec<Sha
             for c in cavity {
                 out.extend(tri_shape(c, colors::CAVITY));
             }
+            hl.cavity = cavity.len();
             out.extend(seg_shape(&subsegment.ends, colors::ENCROACHED));
+            hl.encroached.push(subsegment.ends);
             out.push(Shape::circle_filled(s(*at), 4.0, colors::NEW_VERTEX));
+            hl.new_vertex = Some(xy(*at));
         }
         Event::DeleteVertex { at, subsegment, .. } => {
             out.extend(seg_shape(&subsegment.ends, colors::ENCROACHED));
+            hl.encroached.push(subsegment.ends);
+            if let (Some(a), Some(b)) = (vpos(subsegment.ends[0]), vpos(subsegment.ends[1])) {
+                // Deletion uses the diametral circle, whatever the encroachment rule.
+                out.push(Shape::circle_stroke(
+                    s(a.midpoint(b)),
+                    (a.dist(b) / 2.0 * view.scale) as f32,
+                    Stroke::new(1.0, colors::DELETED),
+                ));
+            }
             out.push(Shape::circle_stroke(
                 s(*at),
                 5.0,
                 Stroke::new(2.0, colors::DELETED),
             ));
+            hl.deleted = Some(xy(*at));
         }
         Event::DeclineSplit {
             tri: t,
@@ -290,19 +523,141 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> Vec<Sha
             ..
         } => {
             out.extend(tri_shape(t, colors::BAD));
+            hl.triangle = Some(*t);
             for d in declined {
                 out.extend(seg_shape(&d.subsegment.ends, colors::DECLINED));
+                region(&mut out, &mut hl, &d.subsegment.ends, colors::DECLINED);
+                hl.declined.push(d.subsegment.ends);
             }
             out.push(Shape::circle_stroke(
                 s(*at),
                 4.5,
                 Stroke::new(2.0, colors::REJECTED),
             ));
+            hl.candidate = Some(xy(*at));
+            hl.rejected = Some(xy(*at));
         }
         Event::FillCorner { at, .. } => {
             out.push(Shape::circle_filled(s(*at), 4.0, colors::NEW_VERTEX));
+            hl.new_vertex = Some(xy(*at));
         }
         Event::Unsplittable { .. } | Event::Finished(_) => {}
     }
+    (out, hl)
+}
+
+/// Most overlay shapes drawn at once (beyond, the overlay says it is thinned).
+pub const OVERLAY_LIMIT: usize = 4000;
+
+/// Overlays over the mesh: insertion-radius circles, parent → child arrows (Fig. 11),
+/// vertex kinds, rejected vertices.
+pub fn overlay_shapes(r: &Refiner, o: &Overlays, rect: Rect, view: &View) -> Vec<Shape> {
+    let m = r.mesh();
+    let s = |p: Point| view.to_screen(rect, p);
+    let vis = rect.expand(4.0);
+    let mut out = Vec::new();
+    let live: Vec<u32> = (0..m.points.len() as u32)
+        .filter(|&v| m.vert_edge[v as usize] != NONE && vis.contains(s(m.pt(v))))
+        .collect();
+    let step = (live.len() / OVERLAY_LIMIT).max(1);
+    for &v in live.iter().step_by(step) {
+        let info = r.vertex_info(v);
+        let p = s(m.pt(v));
+        if o.radii && info.radius.is_finite() {
+            out.push(Shape::circle_stroke(
+                p,
+                (info.radius * view.scale) as f32,
+                Stroke::new(0.7, colors::RADIUS),
+            ));
+        }
+        if o.parents {
+            let from = match info.parent {
+                Some(Parent::Vertex(q)) => m.points.get(q as usize).copied(),
+                Some(Parent::Rejected(q)) => r.rejected().get(q as usize).map(|x| x.at),
+                None => None,
+            };
+            if let Some(f) = from {
+                out.push(Shape::line_segment(
+                    [s(f), p],
+                    Stroke::new(0.8, colors::PARENT),
+                ));
+                // Arrow head.
+                let d = p - s(f);
+                if d.length() > 6.0 {
+                    let u = d.normalized();
+                    let n = Vec2::new(-u.y, u.x);
+                    out.push(Shape::convex_polygon(
+                        vec![p, p - u * 6.0 + n * 2.5, p - u * 6.0 - n * 2.5],
+                        colors::PARENT,
+                        Stroke::NONE,
+                    ));
+                }
+            }
+        }
+        if o.kinds {
+            let c = match info.kind {
+                VertexKind::Input => colors::INPUT_VERTEX,
+                VertexKind::Segment => colors::SEGMENT_VERTEX,
+                VertexKind::Free => colors::FREE_VERTEX,
+            };
+            out.push(Shape::circle_filled(p, 2.5, c));
+        }
+    }
+    if o.rejected {
+        for x in r.rejected().iter().take(OVERLAY_LIMIT) {
+            let p = s(x.at);
+            if vis.contains(p) {
+                out.push(Shape::circle_stroke(
+                    p,
+                    3.0,
+                    Stroke::new(1.2, colors::REJECTED),
+                ));
+            }
+        }
+    }
     out
+}
+
+/// Grid lines at a power of ten that gives 30–300 pixel spacing; returns the spacing.
+pub fn grid_shapes(rect: Rect, view: &View, out: &mut Vec<Shape>) -> f64 {
+    let spacing = grid_spacing(view);
+    let lo = view.to_world(rect, rect.left_bottom());
+    let hi = view.to_world(rect, rect.right_top());
+    let (i0, i1) = (
+        (lo.x / spacing).floor() as i64,
+        (hi.x / spacing).ceil() as i64,
+    );
+    let (j0, j1) = (
+        (lo.y / spacing).floor() as i64,
+        (hi.y / spacing).ceil() as i64,
+    );
+    if (i1 - i0) > 400 || (j1 - j0) > 400 {
+        return spacing;
+    }
+    for i in i0..=i1 {
+        let x = view.to_screen(rect, Point::new(i as f64 * spacing, 0.0)).x;
+        out.push(Shape::line_segment(
+            [Pos2::new(x, rect.top()), Pos2::new(x, rect.bottom())],
+            Stroke::new(1.0, colors::GRID),
+        ));
+    }
+    for j in j0..=j1 {
+        let y = view.to_screen(rect, Point::new(0.0, j as f64 * spacing)).y;
+        out.push(Shape::line_segment(
+            [Pos2::new(rect.left(), y), Pos2::new(rect.right(), y)],
+            Stroke::new(1.0, colors::GRID),
+        ));
+    }
+    spacing
+}
+
+/// The grid spacing for this zoom: a power of ten, 30 pixels or more.
+pub fn grid_spacing(view: &View) -> f64 {
+    let world_per_30px = 30.0 / view.scale;
+    10f64.powf(world_per_30px.log10().ceil())
+}
+
+/// Snaps `p` to the grid of spacing `g`.
+pub fn snap(p: Point, g: f64) -> Point {
+    Point::new((p.x / g).round() * g, (p.y / g).round() * g)
 }

@@ -4,7 +4,10 @@
 //! Stable fields (relied on by the browser tests): `started`, `panicked`, `vertices`,
 //! `triangles`, `step`. Others may be added.
 
+use crate::canvas::Highlight;
+use crate::stats::Stats;
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::sync::{Mutex, OnceLock};
 
 /// What the app shows right now.
@@ -31,8 +34,34 @@ pub struct StateSnapshot {
     /// PSLG size.
     pub input_vertices: usize,
     pub input_segments: usize,
+    pub input_holes: usize,
+    /// The drawing itself (what is saved), so tests can check that it survives.
+    pub drawing: refinery_engine::Pslg,
     pub min_angle_param: f64,
+    pub encroachment: String,
+    /// The Terminator's enabled conditions, if it is on.
+    pub terminator: Option<String>,
     pub frames: u64,
+    /// The canvas rectangle in CSS pixels: `[x, y, width, height]`.
+    pub canvas: [f32; 4],
+    pub tool: String,
+    /// Edits that can be undone.
+    pub undo: usize,
+    pub playing: bool,
+    pub running: bool,
+    /// The last event as the engine reports it (JSON of `Event`).
+    pub last_event_data: Option<serde_json::Value>,
+    /// What the canvas highlights for that event.
+    pub highlight: Highlight,
+    /// Statistics of the mesh shown.
+    pub stats: Option<Stats>,
+    /// Rectangles of the named controls, `[x, y, width, height]`, so browser tests can click
+    /// the real widgets.
+    pub widgets: BTreeMap<String, [f32; 4]>,
+    /// Input repairs (merged duplicates, split crossings...).
+    pub notes: Vec<String>,
+    /// The last message shown (imports, exports).
+    pub message: Option<String>,
 }
 
 #[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]

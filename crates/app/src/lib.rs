@@ -6,7 +6,11 @@
 
 pub mod app;
 pub mod canvas;
+pub mod doc;
 pub mod export;
+pub mod files;
+pub mod gallery;
+pub mod stats;
 
 #[cfg(target_arch = "wasm32")]
 pub mod web;

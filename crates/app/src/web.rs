@@ -64,6 +64,12 @@ impl WebHandle {
         serde_json::to_string(&s).unwrap_or_else(|_| "{}".into())
     }
 
+    /// Imports a `.poly` or `.node` file's text (the page's file picker calls this).
+    #[wasm_bindgen]
+    pub fn import(&self, name: String, text: String) {
+        crate::files::set_import(name, text);
+    }
+
     /// Makes the app panic on its next frame (for testing the panic display).
     #[wasm_bindgen]
     pub fn panic_for_test(&self) {

@@ -1,0 +1,109 @@
+//! Import and export: in the browser through small functions of the page (`index.html`:
+//! `refineryDownload`, `refineryDownloadPng`, `refineryOpenFile`), natively into files under
+//! `refinery-export/`. Drag and drop comes through egui (`RawInput::dropped_files`).
+
+use std::sync::Mutex;
+
+fn pending() -> &'static Mutex<Option<(String, String)>> {
+    static P: Mutex<Option<(String, String)>> = Mutex::new(None);
+    &P
+}
+
+/// Queues a file picked by the page's file input (see [`crate::web::WebHandle::import`]).
+pub fn set_import(name: String, text: String) {
+    if let Ok(mut g) = pending().lock() {
+        *g = Some((name, text));
+    }
+    crate::export::request_repaint();
+}
+
+/// The file picked since the last frame, if any.
+pub fn take_import() -> Option<(String, String)> {
+    pending().lock().ok().and_then(|mut g| g.take())
+}
+
+#[cfg(target_arch = "wasm32")]
+mod imp {
+    use wasm_bindgen::prelude::*;
+
+    #[wasm_bindgen]
+    extern "C" {
+        #[wasm_bindgen(catch, js_namespace = window, js_name = refineryDownload)]
+        fn download(name: &str, data: &str, mime: &str) -> Result<(), JsValue>;
+        #[wasm_bindgen(catch, js_namespace = window, js_name = refineryDownloadPng)]
+        fn download_png(name: &str, svg: &str) -> Result<(), JsValue>;
+        #[wasm_bindgen(catch, js_namespace = window, js_name = refineryOpenFile)]
+        fn open_file() -> Result<(), JsValue>;
+    }
+
+    pub fn save(name: &str, data: &str, mime: &str) -> String {
+        match download(name, data, mime) {
+            Ok(()) => format!("Downloaded {name}."),
+            Err(_) => format!("{name}: this page cannot download files."),
+        }
+    }
+
+    pub fn save_png(name: &str, svg: &str) -> String {
+        match download_png(name, svg) {
+            Ok(()) => format!("Downloaded {name}."),
+            Err(_) => format!("{name}: this page cannot download files."),
+        }
+    }
+
+    pub fn open_dialog() {
+        let _ = open_file();
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+mod imp {
+    use std::path::PathBuf;
+
+    fn dir() -> PathBuf {
+        PathBuf::from("refinery-export")
+    }
+
+    pub fn save(name: &str, data: &str, _mime: &str) -> String {
+        let d = dir();
+        let p = d.join(name);
+        match std::fs::create_dir_all(&d).and_then(|_| std::fs::write(&p, data)) {
+            Ok(()) => format!("Wrote {}.", p.display()),
+            Err(e) => format!("{}: {e}", p.display()),
+        }
+    }
+
+    pub fn save_png(name: &str, svg: &str) -> String {
+        // Natively the SVG is written; convert it with any tool (the browser app makes PNGs).
+        save(&name.replace(".png", ".svg"), svg, "image/svg+xml")
+    }
+
+    pub fn open_dialog() {}
+}
+
+pub use imp::{open_dialog, save, save_png};
+
+/// Reads a file dropped on the app: natively now (returns its text), in the browser in the
+/// background (it arrives through [`take_import`]; returns `None`).
+pub fn read_dropped(f: &egui::DroppedFileHandle) -> Option<Result<String, String>> {
+    let name = f
+        .path()
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "dropped file".into());
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let _ = &name;
+        Some(f.bytes().map(|b| String::from_utf8_lossy(&b).into_owned()))
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        let f = f.clone();
+        wasm_bindgen_futures::spawn_local(async move {
+            match f.bytes_async().await {
+                Ok(b) => set_import(name, String::from_utf8_lossy(&b).into_owned()),
+                Err(e) => set_import(name, format!("\u{0}error: {e}")),
+            }
+        });
+        None
+    }
+}
