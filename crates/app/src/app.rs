@@ -104,6 +104,8 @@ pub struct RefineryApp {
     highlight: Highlight,
     canvas_rect: Rect,
     pointer_world: Option<Point>,
+    /// The angle being typed in the number field.
+    angle_text: Option<String>,
 }
 
 impl RefineryApp {
@@ -151,6 +153,7 @@ impl RefineryApp {
             highlight: Highlight::default(),
             canvas_rect: Rect::NOTHING,
             pointer_world: None,
+            angle_text: None,
         };
         app.rebuild();
         app
@@ -358,9 +361,84 @@ impl RefineryApp {
 
     // ----- panels -----
 
+    fn file_menu(&mut self, ui: &mut egui::Ui) {
+        let open = ui.button("Open .poly…");
+        self.remember("Open .poly…", &open);
+        if open.clicked() {
+            crate::files::open_dialog();
+            ui.close();
+        }
+        ui.label(RichText::new("or drop a .poly / .node file on the page").small());
+        if ui.button("Save drawing as .poly").clicked() {
+            let text = refinery_engine::poly::write_poly(&self.doc.pslg, 1);
+            self.message = Some(crate::files::save("drawing.poly", &text, "text/plain"));
+            ui.close();
+        }
+        if let Ok(t) = &self.timeline {
+            let r = t.current();
+            let out = || {
+                refinery_engine::poly::output_mesh(
+                    r,
+                    &self.doc.pslg,
+                    refinery_engine::poly::OutputParts::default(),
+                )
+            };
+            if ui.button("Export mesh as .node/.ele").clicked() {
+                let m = out();
+                let node = refinery_engine::poly::write_node(&m, 1);
+                let ele = refinery_engine::poly::write_ele(&m, 1, false);
+                let a = crate::files::save("mesh.node", &node, "text/plain");
+                let b = crate::files::save("mesh.ele", &ele, "text/plain");
+                self.message = Some(format!("{a} {b}"));
+                ui.close();
+            }
+            if ui.button("Export mesh as SVG").clicked() {
+                let svg = refinery_engine::poly::write_svg(&out(), 1200.0);
+                self.message = Some(crate::files::save("mesh.svg", &svg, "image/svg+xml"));
+                ui.close();
+            }
+            if ui.button("Export mesh as PNG").clicked() {
+                let svg = refinery_engine::poly::write_svg(&out(), 1200.0);
+                self.message = Some(crate::files::save_png("mesh.png", &svg));
+                ui.close();
+            }
+        }
+        ui.separator();
+        let empty = ui.button("Empty canvas");
+        self.remember("Empty canvas", &empty);
+        if empty.clicked() {
+            let params = self.doc.params.clone();
+            self.load(Document {
+                pslg: Pslg::default(),
+                params,
+            });
+            ui.close();
+        }
+    }
+
+    fn examples_menu(&mut self, ui: &mut egui::Ui) {
+        for ex in crate::gallery::examples() {
+            let r = ui.button(ex.name).on_hover_text(ex.about);
+            self.remember(ex.name, &r);
+            if r.clicked() {
+                self.load(Document {
+                    pslg: ex.pslg,
+                    params: ex.params,
+                });
+                self.message = Some(format!("{}: {}", ex.name, ex.about));
+                ui.close();
+            }
+        }
+    }
+
     fn controls(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
             ui.heading("Refinery");
+            ui.separator();
+            let f = ui.menu_button("File", |ui| self.file_menu(ui));
+            self.remember("File", &f.response);
+            let e = ui.menu_button("Examples", |ui| self.examples_menu(ui));
+            self.remember("Examples", &e.response);
             ui.separator();
             let undo = ui
                 .add_enabled(self.history.can_undo(), egui::Button::new("Undo"))
@@ -418,19 +496,22 @@ impl RefineryApp {
                 t.seek(0);
                 self.playing = false;
             }
-            if clicked(ui, "Back", "One step back (←)", &mut self.widgets) {
+            if clicked(ui, "Back", "One step back (<-)", &mut self.widgets) {
                 t.back();
             }
-            if clicked(ui, "Step", "One step (→)", &mut self.widgets) {
+            if clicked(ui, "Step", "One step (->)", &mut self.widgets) {
                 t.step();
             }
             let n = self.step_n;
-            if clicked(ui, &format!("Step ×{n}"), "Shift+→", &mut self.widgets) {
+            if clicked(ui, &format!("Step ×{n}"), "Shift+->", &mut self.widgets) {
                 for _ in 0..n {
                     t.step();
                 }
             }
-            ui.add(egui::DragValue::new(&mut self.step_n).range(1..=100_000));
+            let n_label = ui.label("N");
+            ui.add(egui::DragValue::new(&mut self.step_n).range(1..=100_000))
+                .labelled_by(n_label.id)
+                .on_hover_text("N, the number of steps of Step ×N");
             let play = if self.playing { "Pause" } else { "Play" };
             if clicked(ui, play, "Play or pause (K)", &mut self.widgets) {
                 self.playing = !self.playing;
@@ -463,9 +544,11 @@ impl RefineryApp {
                 } else {
                     format!("step {pos} of {known}+")
                 };
-                ui.label(label);
+                let l = ui.label(label);
                 ui.spacing_mut().slider_width = (ui.available_width() - 20.0).max(100.0);
-                let r = ui.add(egui::Slider::new(&mut pos, 0..=known.max(1)).show_value(false));
+                let r = ui
+                    .add(egui::Slider::new(&mut pos, 0..=known.max(1)).show_value(false))
+                    .labelled_by(l.id);
                 let rc = r.rect;
                 self.widgets.insert(
                     "timeline".into(),
@@ -491,13 +574,24 @@ impl RefineryApp {
             ui.add(egui::Slider::new(&mut p.min_angle, 0.0..=45.0).text("min angle (°)"));
         });
         ui.horizontal(|ui| {
-            ui.label("exactly");
-            ui.add(
-                egui::DragValue::new(&mut p.min_angle)
-                    .range(0.0..=60.0)
-                    .speed(0.1)
-                    .suffix("°"),
-            );
+            let label = ui.label("angle (°)");
+            // A text field: type the bound exactly (Enter or leaving the field applies it).
+            if self.angle_text.is_none() {
+                self.angle_text = Some(format!("{}", p.min_angle));
+            }
+            let text = self.angle_text.get_or_insert_with(String::new);
+            let r = ui
+                .add(egui::TextEdit::singleline(text).desired_width(60.0))
+                .labelled_by(label.id);
+            if r.lost_focus() || (r.changed() && ui.input(|i| i.key_pressed(Key::Enter))) {
+                match text.trim().trim_end_matches('°').parse::<f64>() {
+                    Ok(v) if (0.0..=60.0).contains(&v) => p.min_angle = v,
+                    _ => self.message = Some(format!("'{text}' is not an angle between 0 and 60")),
+                }
+                self.angle_text = None;
+            } else if !r.has_focus() && text.parse::<f64>().ok() != Some(p.min_angle) {
+                self.angle_text = None;
+            }
         });
         let b = refinery_engine::geometry::ratio_bound_for_angle(p.min_angle);
         ui.label(format!("B = {b:.3} (circumradius / shortest edge)"));
@@ -518,7 +612,7 @@ impl RefineryApp {
             } else {
                 ui.label(
                     RichText::new(format!(
-                        "Smallest input angle φ = {phi:.1}° ≥ 60°: Ruppert terminates up to \
+                        "Smallest input angle φ = {phi:.1}° >= 60°: Ruppert terminates up to \
                          20.7°, lenses to 25.7°, Chew to 26.5° (§3.3, §4.2, §6.4)."
                     ))
                     .small(),
@@ -595,7 +689,7 @@ impl RefineryApp {
                     (
                         &mut o.a,
                         "A",
-                        "r_min ≥ d: no edge shorter than an existing one",
+                        "r_min >= d: no edge shorter than an existing one",
                     ),
                     (&mut o.b, "B", "the triangle is too large"),
                     (&mut o.c, "C", "the length is not a power of two"),
@@ -634,8 +728,8 @@ impl RefineryApp {
         ui.checkbox(&mut p.offcenter, "off-centers (Üngör)")
             .on_hover_text("Insert the off-center when it is nearer the shortest edge");
         ui.horizontal(|ui| {
-            ui.label("interior bound (§7.2)");
-            egui::ComboBox::from_id_salt("interior")
+            let l = ui.label("interior bound (§7.2)");
+            let combo = egui::ComboBox::from_id_salt("interior")
                 .selected_text(match p.interior {
                     None => "off",
                     Some(InteriorBound::SegmentFree) => "B = 1 away from segments",
@@ -650,6 +744,7 @@ impl RefineryApp {
                         ui.selectable_value(&mut p.interior, v, name);
                     }
                 });
+            combo.response.labelled_by(l.id);
         });
         ui.label("Queue order");
         for (q, name) in [
@@ -672,72 +767,9 @@ impl RefineryApp {
             ui.radio_value(&mut self.shading, Shading::Lfs, "lfs");
         });
         ui.checkbox(&mut self.overlays.radii, "insertion radii");
-        ui.checkbox(&mut self.overlays.parents, "parent → child (Fig. 11)");
+        ui.checkbox(&mut self.overlays.parents, "parent -> child (Fig. 11)");
         ui.checkbox(&mut self.overlays.kinds, "vertex kinds");
         ui.checkbox(&mut self.overlays.rejected, "all rejected circumcenters");
-        ui.separator();
-        ui.heading("Examples");
-        for ex in crate::gallery::examples() {
-            let r = ui.button(ex.name).on_hover_text(ex.about);
-            self.remember(ex.name, &r);
-            if r.clicked() {
-                self.load(Document {
-                    pslg: ex.pslg,
-                    params: ex.params,
-                });
-                self.message = Some(format!("{}: {}", ex.name, ex.about));
-            }
-        }
-        if ui.button("Empty canvas").clicked() {
-            let params = self.doc.params.clone();
-            self.load(Document {
-                pslg: Pslg::default(),
-                params,
-            });
-        }
-        ui.separator();
-        ui.heading("Files");
-        ui.label(RichText::new("Drop a .poly or .node file on the page to import it.").small());
-        let open = ui.button("Open .poly…");
-        self.remember("Open .poly…", &open);
-        if open.clicked() {
-            crate::files::open_dialog();
-        }
-        ui.horizontal_wrapped(|ui| {
-            if ui.button("Save .poly").clicked() {
-                let text = refinery_engine::poly::write_poly(&self.doc.pslg, 1);
-                self.message = Some(crate::files::save("drawing.poly", &text, "text/plain"));
-            }
-            if let Ok(t) = &self.timeline {
-                let r = t.current();
-                if ui.button("Export .node/.ele").clicked() {
-                    let out = refinery_engine::poly::output_mesh(
-                        r,
-                        &self.doc.pslg,
-                        refinery_engine::poly::OutputParts::default(),
-                    );
-                    let node = refinery_engine::poly::write_node(&out, 1);
-                    let ele = refinery_engine::poly::write_ele(&out, 1, false);
-                    let a = crate::files::save("mesh.node", &node, "text/plain");
-                    let b = crate::files::save("mesh.ele", &ele, "text/plain");
-                    self.message = Some(format!("{a} {b}"));
-                }
-                let svg = || {
-                    let out = refinery_engine::poly::output_mesh(
-                        r,
-                        &self.doc.pslg,
-                        refinery_engine::poly::OutputParts::default(),
-                    );
-                    refinery_engine::poly::write_svg(&out, 1200.0)
-                };
-                if ui.button("Export SVG").clicked() {
-                    self.message = Some(crate::files::save("mesh.svg", &svg(), "image/svg+xml"));
-                }
-                if ui.button("Export PNG").clicked() {
-                    self.message = Some(crate::files::save_png("mesh.png", &svg()));
-                }
-            }
-        });
         if let Ok(t) = &self.timeline {
             let notes = t.current().notes();
             if !notes.is_empty() {
@@ -1099,6 +1131,14 @@ impl RefineryApp {
                 if resp.double_clicked() {
                     self.finish_drawing(snap_r);
                 } else if primary_click {
+                    // A click on the first corner closes the polygon.
+                    if self.tool == Tool::Polygon
+                        && self.drawing.len() >= 3
+                        && self.drawing[0].dist(raw) <= snap_r
+                    {
+                        self.finish_drawing(snap_r);
+                        return;
+                    }
                     let p = doc::nearest_vertex(&self.doc.pslg, raw, snap_r)
                         .map(|v| self.doc.pslg.vertices[v])
                         .unwrap_or(w);
@@ -1180,7 +1220,7 @@ impl RefineryApp {
         }
     }
 
-    /// Keyboard shortcuts: → step, Shift+→ step ×N, ← back, Home reset, End run to the end,
+    /// Keyboard shortcuts: -> step, Shift+-> step ×N, <- back, Home reset, End run to the end,
     /// K play/pause, Ctrl+Z undo, Ctrl+Shift+Z redo, Delete, Enter, Esc, 1–5 tools.
     fn shortcuts(&mut self, ui: &egui::Ui) {
         let (undo, redo) = ui.input_mut(|i| {
@@ -1329,10 +1369,16 @@ impl RefineryApp {
             .default_size(260.0)
             .show(ui, |ui| self.parameters(ui));
         egui::Panel::right("side")
-            .default_size(300.0)
+            .resizable(true)
+            .default_size(260.0)
             .show(ui, |ui| self.side_panel(ui));
         egui::CentralPanel::no_frame().show(ui, |ui| self.canvas(ui));
         export::publish(self.snapshot());
+    }
+
+    /// The canvas rectangle (screen points) of the last frame.
+    pub fn canvas_rect(&self) -> Rect {
+        self.canvas_rect
     }
 
     /// Is the document waiting to be saved? (For tests of persistence.)

@@ -116,7 +116,7 @@ pub mod colors {
         ("input vertex", INPUT_VERTEX),
         ("segment vertex", SEGMENT_VERTEX),
         ("free vertex", FREE_VERTEX),
-        ("parent → child", PARENT),
+        ("parent -> child", PARENT),
     ];
 
     /// Green (good) to red (at or below the bound): for quality shading.
@@ -341,7 +341,7 @@ fn xy(p: Point) -> [f64; 2] {
 }
 
 /// The outline of the diametral lens of `a b` (§6.4, Fig. 32): two arcs of radius
-/// `|ab|/√3` centred on the bisector at `|ab|/(2√3)` from the segment.
+/// `|ab|/sqrt3` centred on the bisector at `|ab|/(2sqrt3)` from the segment.
 pub fn lens_outline(a: Point, b: Point, n: usize) -> Vec<Point> {
     let mid = a.midpoint(b);
     let d = b.sub(a);
@@ -549,7 +549,7 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> (Vec<Sh
 /// Most overlay shapes drawn at once (beyond, the overlay says it is thinned).
 pub const OVERLAY_LIMIT: usize = 4000;
 
-/// Overlays over the mesh: insertion-radius circles, parent → child arrows (Fig. 11),
+/// Overlays over the mesh: insertion-radius circles, parent -> child arrows (Fig. 11),
 /// vertex kinds, rejected vertices.
 pub fn overlay_shapes(r: &Refiner, o: &Overlays, rect: Rect, view: &View) -> Vec<Shape> {
     let m = r.mesh();

@@ -1,0 +1,148 @@
+//! The app driven through its widgets by label (egui_kittest + AccessKit): draw a polygon on
+//! the canvas, set the angle, step, and read the log and the statistics.
+#![cfg(not(target_arch = "wasm32"))]
+
+use egui::{Event, Key, Modifiers, PointerButton, Pos2};
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use refinery_app::app::Tool;
+use refinery_app::{Document, RefineryApp};
+
+fn harness() -> Harness<'static, RefineryApp> {
+    Harness::builder()
+        .with_size(egui::vec2(1400.0, 900.0))
+        .build_ui_state(
+            |ui, app: &mut RefineryApp| app.ui_root(ui),
+            RefineryApp::with_document(Document::default()),
+        )
+}
+
+fn click_canvas(h: &mut Harness<'static, RefineryApp>, world: (f64, f64)) {
+    let rect = h.state().canvas_rect();
+    let view = h.state().view();
+    let p = view.to_screen(rect, refinery_engine::Point::new(world.0, world.1));
+    h.hover_at(p);
+    h.run();
+    for pressed in [true, false] {
+        h.event(Event::PointerButton {
+            pos: p,
+            button: PointerButton::Primary,
+            pressed,
+            modifiers: Modifiers::NONE,
+        });
+        h.run_steps(1);
+    }
+    // Far enough in time from the next click not to make a double click.
+    h.step();
+    let _ = Pos2::ZERO;
+}
+
+#[test]
+fn draw_a_polygon_set_the_angle_step_and_read_log_and_statistics() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("Empty canvas").click();
+    h.run();
+    assert_eq!(h.state().doc.pslg.vertices.len(), 0);
+    h.get_by_label("Polygon").click();
+    h.run();
+    assert_eq!(h.state().tool(), Tool::Polygon);
+    // The empty canvas keeps the previous view: draw within it.
+    let pts = [
+        (0.1, 0.1),
+        (0.9, 0.15),
+        (0.8, 0.85),
+        (0.35, 0.9),
+        (0.05, 0.5),
+    ];
+    for p in pts {
+        click_canvas(&mut h, p);
+    }
+    h.key_press(Key::Enter);
+    h.run();
+    let g = &h.state().doc.pslg;
+    assert_eq!(g.vertices.len(), 5, "{g:?}");
+    assert_eq!(g.segments.len(), 5, "a closed polygon");
+    // Set the angle by typing it.
+    let field = h.get_by_label("angle (°)");
+    field.focus();
+    h.run();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.get_by_label("angle (°)").type_text("31.5");
+    h.run();
+    h.key_press(Key::Enter);
+    h.run();
+    assert_eq!(h.state().doc.params.min_angle, 31.5);
+    // Step three times: the log lists three sentences.
+    for _ in 0..3 {
+        h.get_by_label("Step").click();
+        h.run();
+    }
+    assert_eq!(h.state().timeline().expect("valid").position(), 3);
+    let events: Vec<String> = h
+        .state()
+        .timeline()
+        .expect("valid")
+        .events()
+        .iter()
+        .map(|e| e.describe())
+        .collect();
+    assert_eq!(events.len(), 3);
+    for (i, e) in events.iter().enumerate() {
+        // Each log row is "N. sentence".
+        assert!(
+            h.query_by_label(&format!("{}. {e}", i + 1)).is_some(),
+            "the log lacks row {}: {e}",
+            i + 1
+        );
+    }
+    // Run to the end (in slices) and read the statistics.
+    h.get_by_label("Run to end").click();
+    h.run();
+    for _ in 0..200 {
+        if h.state().timeline().is_some_and(|t| t.current().is_done()) {
+            break;
+        }
+        h.step();
+    }
+    let t = h.state().timeline().expect("valid");
+    assert!(t.current().is_done());
+    t.current().check().expect("valid mesh");
+    let s = t.current().summary().expect("finished").clone();
+    assert!(s.complete, "{s:?}");
+    h.get_by_label("Statistics").click();
+    h.run();
+    assert!(h
+        .query_by_label("No triangle is below the angle bound.")
+        .is_some());
+    assert!(h.query_by_label(&s.triangles.to_string()).is_some());
+}
+
+#[test]
+fn undo_and_redo_edits_and_examples_load() {
+    let mut h = harness();
+    h.run();
+    let start = h.state().doc.clone();
+    h.get_by_label("Examples").click();
+    h.run();
+    h.get_by_label("Segments at 5°").click();
+    h.run();
+    assert_ne!(h.state().doc, start);
+    assert!(h.state().doc.params.terminator.is_some());
+    h.get_by_label("Undo").click();
+    h.run();
+    assert_eq!(h.state().doc, start);
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    h.run();
+    assert_ne!(h.state().doc, start);
+    // Lenses by their label; the refinement restarts with them.
+    h.get_by_label("diametral lenses").click();
+    h.run();
+    assert_eq!(
+        h.state().doc.params.encroachment,
+        refinery_engine::Encroachment::DiametralLens
+    );
+    assert_eq!(h.state().timeline().expect("valid").position(), 0);
+}
