@@ -213,6 +213,10 @@ impl RefineryApp {
         self.view
     }
 
+    pub fn view_mut(&mut self) -> &mut View {
+        &mut self.view
+    }
+
     pub fn tool(&self) -> Tool {
         self.tool
     }
@@ -293,7 +297,12 @@ impl RefineryApp {
     }
 
     fn snapshot(&mut self) -> StateSnapshot {
-        let stats = self.stats().cloned();
+        // Statistics cost O(n) per step: computed while their tab is shown.
+        let stats = if self.side == SideTab::Stats {
+            self.stats().cloned()
+        } else {
+            None
+        };
         let mut s = StateSnapshot {
             started: true,
             panicked: false,
@@ -975,6 +984,17 @@ impl RefineryApp {
                     lfs.as_ref(),
                 ));
                 painter.extend(overlay_shapes(r, &self.overlays, rect, &self.view));
+                // Where the engine split crossing segments: a visible note on the drawing.
+                for n in r.notes() {
+                    if let refinery_engine::InputNote::SegmentsCross { at, .. } = n {
+                        let p = self.view.to_screen(rect, *at);
+                        painter.circle_stroke(
+                            p,
+                            6.0,
+                            Stroke::new(2.0, Color32::from_rgb(230, 140, 0)),
+                        );
+                    }
+                }
                 if let Some(ev) = t.last_event() {
                     let (shapes, hl) = event_shapes(r, ev, rect, &self.view);
                     painter.extend(shapes);

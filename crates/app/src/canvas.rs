@@ -275,15 +275,40 @@ fn build_mesh(
     } else {
         (1.0, 1.0)
     };
+    // Triangles in view and their mean size on screen: edges of sub-pixel triangles are
+    // not drawn (they would only darken the fill and cost two thirds of the vertices).
+    let mut visible: Vec<u32> = Vec::with_capacity(m.num_triangles());
+    let mut area_px = 0.0f32;
     for t in m.triangles() {
         let [a, b, c] = m.tri[t as usize];
         let p = [screen[a as usize], screen[b as usize], screen[c as usize]];
-        let bb = Rect::from_points(&p);
-        if !bb.intersects(vis) {
-            continue;
+        if Rect::from_points(&p).intersects(vis) {
+            visible.push(t);
+            area_px +=
+                ((p[1] - p[0]).x * (p[2] - p[0]).y - (p[1] - p[0]).y * (p[2] - p[0]).x).abs() / 2.0;
         }
+    }
+    let mean_edge_px = (area_px / visible.len().max(1) as f32).sqrt() * 1.5;
+    let draw_edges = mean_edge_px >= 4.0;
+    let dense_fill = if draw_edges {
+        colors::FILL
+    } else {
+        // Blend toward the edge colour: a dense mesh reads as darker.
+        let k = (1.0 - mean_edge_px / 4.0).clamp(0.0, 1.0) * 0.35 + 0.15;
+        let mix = |a: u8, b: u8| (a as f32 * (1.0 - k) + b as f32 * k) as u8;
+        Color32::from_rgb(
+            mix(colors::FILL.r(), colors::EDGE.r()),
+            mix(colors::FILL.g(), colors::EDGE.g()),
+            mix(colors::FILL.b(), colors::EDGE.b()),
+        )
+    };
+    out.vertices.reserve(visible.len() * 3);
+    out.indices.reserve(visible.len() * 3);
+    for &t in &visible {
+        let [a, b, c] = m.tri[t as usize];
+        let p = [screen[a as usize], screen[b as usize], screen[c as usize]];
         let color = match shading {
-            Shading::Plain => colors::FILL,
+            Shading::Plain => dense_fill,
             Shading::Quality => {
                 let [pa, pb, pc] = m.tri_points(t);
                 colors::quality(min_angle_deg(pa, pb, pc), bound)
@@ -292,9 +317,13 @@ fn build_mesh(
         };
         tri(&mut out, p, color);
     }
-    for t in m.triangles() {
+    for &t in &visible {
         for k in 0..3u32 {
             let e = 3 * t + k;
+            let sub = m.is_subsegment(e);
+            if !sub && !draw_edges {
+                continue;
+            }
             let tw = m.twin[e as usize];
             if tw != NONE && tw < e {
                 continue; // draw each edge once
@@ -303,7 +332,7 @@ fn build_mesh(
             if !Rect::from_two_pos(a, b).intersects(vis) {
                 continue;
             }
-            if m.is_subsegment(e) {
+            if sub {
                 quad(&mut out, a, b, 1.2, colors::SUBSEGMENT);
             } else {
                 quad(&mut out, a, b, 0.45, colors::EDGE);
@@ -552,6 +581,9 @@ pub const OVERLAY_LIMIT: usize = 4000;
 /// Overlays over the mesh: insertion-radius circles, parent -> child arrows (Fig. 11),
 /// vertex kinds, rejected vertices.
 pub fn overlay_shapes(r: &Refiner, o: &Overlays, rect: Rect, view: &View) -> Vec<Shape> {
+    if !(o.radii || o.parents || o.kinds || o.rejected) {
+        return Vec::new();
+    }
     let m = r.mesh();
     let s = |p: Point| view.to_screen(rect, p);
     let vis = rect.expand(4.0);
