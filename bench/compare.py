@@ -7,7 +7,7 @@ engine (-C) and by ../shared/tools/check_mesh.py.
     python3 bench/compare.py            # all inputs
     python3 bench/compare.py --quick    # skip the largest inputs
 
-Times are wall-clock seconds of a whole process (read the .poly, mesh, write .node/.ele)
+Every timing is the best of 3 runs. Times are wall-clock seconds of a whole process (read the .poly, mesh, write .node/.ele)
 for refinery, and of Triangle's `triangulate` call alone (in-memory, no file output; its
 Python process is excluded). Peak memory is the child process's maximum resident set size
 (for Triangle: its Python process, minus the same process before the call).
@@ -115,39 +115,177 @@ def square(path):
         f.write("4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n")
 
 
+def polygon_with_holes(path, n=10000, holes=20, seed=7):
+    """A random smooth polygon of about n vertices with `holes` polygonal holes inside."""
+    import math
+    import random
+    rnd = random.Random(seed)
+    per_hole = 100
+    outer = n - holes * per_hole
+    # Outer boundary: a radius function with a few random harmonics (star-shaped, smooth).
+    harm = [(k, rnd.uniform(0, 0.04), rnd.uniform(0, 2 * math.pi)) for k in range(2, 9)]
+    pts, segs, hole_pts = [], [], []
+    for i in range(outer):
+        t = 2 * math.pi * i / outer
+        r = 1.0 + sum(a * math.cos(k * t + ph) for k, a, ph in harm)
+        pts.append((r * math.cos(t), r * math.sin(t)))
+    segs += [(i, (i + 1) % outer) for i in range(outer)]
+    # Holes on a ring of radius 0.55 and in the middle, radius 0.07.
+    centres = [(0.55 * math.cos(2 * math.pi * j / (holes - 1)), 0.55 * math.sin(2 * math.pi * j / (holes - 1)))
+               for j in range(holes - 1)] + [(0.0, 0.0)]
+    for (cx, cy) in centres:
+        base = len(pts)
+        rr = 0.07 * rnd.uniform(0.7, 1.0)
+        for i in range(per_hole):
+            t = 2 * math.pi * i / per_hole
+            pts.append((cx + rr * math.cos(t), cy + rr * math.sin(t)))
+        segs += [(base + i, base + (i + 1) % per_hole) for i in range(per_hole)]
+        hole_pts.append((cx, cy))
+    with open(path, "w") as f:
+        f.write(f"{len(pts)} 2 0 0\n")
+        for i, (x, y) in enumerate(pts):
+            f.write(f"{i + 1} {x!r} {y!r}\n")
+        f.write(f"{len(segs)} 0\n")
+        for i, (a, b) in enumerate(segs):
+            f.write(f"{i + 1} {a + 1} {b + 1}\n")
+        f.write(f"{len(hole_pts)}\n")
+        for i, (x, y) in enumerate(hole_pts):
+            f.write(f"{i + 1} {x!r} {y!r}\n")
+
+
+SPADE = os.path.join(ROOT, "target", "release", "spade-refine")
+
+
+def run_spade(poly, angle, area):
+    import json
+    args = [SPADE, poly, str(angle)] + ([area] if area else [])
+    p = subprocess.run([sys.executable, "-c", CLI_RUNNER, *args], capture_output=True, text=True)
+    r = json.loads(p.stdout)
+    if r["rc"] != 0:
+        return None
+    q = subprocess.run(args, capture_output=True, text=True)
+    out = json.loads(q.stdout)
+    out["peak_kb"] = r["peak_kb"]
+    out["process_seconds"] = r["seconds"]
+    return out
+
+
+REPEAT = 3
+
+
+def refinery_phases(poly, switches, extra=()):
+    """The CLI's own -V timing, best of REPEAT runs: (initial CDT ms, refinement ms)."""
+    import re
+    best = (float("inf"), float("inf"))
+    for _ in range(REPEAT):
+        p = subprocess.run([CLI, switches + "V", *extra, poly], capture_output=True, text=True)
+        m = re.search(r"initial CDT ([\d.]+) ms, refinement ([\d.]+) ms", p.stdout)
+        if m:
+            c, r = float(m.group(1)), float(m.group(2))
+            if c + r < sum(best):
+                best = (c, r)
+    return best
+
+
+def parse_switches(sw):
+    import re
+    q = re.search(r"q([\d.]+)", sw)
+    a = re.search(r"a([\d.e-]+)", sw)
+    return (float(q.group(1)) if q else 20.0), (a.group(1) if a else None)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="skip the 4e6-triangle square")
+    ap.add_argument("--no-wasm", action="store_true", help="skip the wasm engine in Chromium")
     args = ap.parse_args()
-    subprocess.run(["cargo", "build", "--release", "-q", "-p", "refinery-cli"], cwd=ROOT, check=True)
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "refinery-cli", "-p", "spade-bench"],
+                   cwd=ROOT, check=True)
     tmp = tempfile.mkdtemp(prefix="refinery-bench-")
     jobs = []
     sq = os.path.join(tmp, "square.poly")
     square(sq)
     for n, a in [(1e5, "0.0000158"), (1e6, "0.00000158")] + ([] if args.quick else [(4e6, "0.000000395")]):
-        jobs.append((f"unit square ~{n:.0e} q30", sq, f"-pq30a{a}"))
-    big = os.path.join(tmp, "smooth_10000.poly")
-    subprocess.run([sys.executable, os.path.join(SHARED, "tools", "gen_pslg.py"), "--case",
-                    "random_smooth", "--n", "10000", "-o", big], check=True, capture_output=True)
-    jobs.append(("random smooth polygon 1e4 vertices q25", big, "-pq25"))
-    for case in ["wedge_5", "fan_36", "three_seg_phi5_next175", "long_tiny_tip_90deg_1e-4"]:
+        jobs.append((f"unit square ~{n:.0e} q30", sq, f"-pq30a{a}", ()))
+    holes = os.path.join(tmp, "polygon_holes_10000.poly")
+    polygon_with_holes(holes)
+    jobs.append(("polygon 1e4 vertices, 20 holes, q25", holes, "-pq25", ()))
+    smalls = []
+    import json
+    with open(os.path.join(SHARED, "cases", "index.json")) as f:
+        for c in json.load(f):
+            if "small_angle" in c["tags"]:
+                smalls.append(c["name"])
+    for case in smalls:
         src = os.path.join(SHARED, "cases", case + ".poly")
         dst = os.path.join(tmp, case + ".poly")
         with open(src) as f, open(dst, "w") as g:
             g.write(f.read())
-        jobs.append((f"{case} q20.7", dst, "-pq20.7"))
+        jobs.append((f"{case} q20.7 --terminator", dst, "-pq20.7", ("--terminator",)))
 
-    print(f"{'input':42} {'refinery s':>10} {'Triangle s':>10} {'ratio':>6}   "
-          f"{'refinery MB':>11} {'Triangle MB':>11}   {'refinery tris':>13} {'Triangle tris':>13}  check")
-    for name, poly, sw in jobs:
-        # Timed without -C (the engine's check is an extra O(n log n) pass), then checked.
-        r = run_refinery(poly, sw, check_flag="")
-        run_refinery(poly, sw, check_flag="C")
-        t = run_triangle(poly, sw)
+    print(f"machine: {os.cpu_count()} cores; {time.strftime('%Y-%m-%d')}")
+    print("time: whole processes (read .poly, mesh, write .node/.ele) for refinery; Triangle's")
+    print("triangulate() call alone; spade: its CDT + refine (no file output). ratio = refinery / other.")
+    print(f"{'input':44} {'refinery s':>10} {'Triangle s':>10} {'ratio':>6} {'spade s':>8} {'ratio':>6}   "
+          f"{'ref MB':>7} {'Tri MB':>7} {'spd MB':>7}   {'refinery':>9} {'Triangle':>9} {'spade':>9}  "
+          f"{'us/tri ref':>10} {'us/tri spd':>10}  check")
+    for name, poly, sw, extra in jobs:
+        # Timed without -C (the engine's check is an extra pass), best of REPEAT; then checked.
+        r = min((run_refinery(poly, sw, extra, check_flag="") for _ in range(REPEAT)),
+                key=lambda x: x["seconds"])
+        run_refinery(poly, sw, extra, check_flag="C")
+        t = min((run_triangle(poly, sw) for _ in range(REPEAT)), key=lambda x: x["seconds"])
+        angle, area = parse_switches(sw)
+        sp = run_spade(poly, angle, area) if not extra else None
         ok = check(poly, r["stem"])
-        print(f"{name:42} {r['seconds']:10.3f} {t['seconds']:10.3f} {r['seconds'] / max(t['seconds'], 1e-9):6.2f}   "
-              f"{r['peak_kb'] / 1024:11.1f} {t['delta_kb'] / 1024:11.1f}   {r['triangles']:13d} {t['triangles']:13d}  {ok}")
+        cdt_ms, ref_ms = refinery_phases(poly, sw, extra)
+        sp_s = (sp["cdt_seconds"] + sp["refine_seconds"]) if sp else float("nan")
+        sp_tris = sp["triangles"] if sp else 0
+        print(f"{name:44} {r['seconds']:10.3f} {t['seconds']:10.3f} {r['seconds'] / max(t['seconds'], 1e-9):6.2f} "
+              f"{sp_s:8.3f} {r['seconds'] / sp_s if sp else float('nan'):6.2f}   "
+              f"{r['peak_kb'] / 1024:7.1f} {t['delta_kb'] / 1024:7.1f} {(sp['peak_kb'] / 1024) if sp else float('nan'):7.1f}   "
+              f"{r['triangles']:9d} {t['triangles']:9d} {sp_tris:9d}  "
+              f"{1e3 * (cdt_ms + ref_ms) / max(r['triangles'], 1):10.3f} "
+              f"{(1e6 * sp_s / max(sp_tris, 1)) if sp else float('nan'):10.3f}  {ok}")
         sys.stdout.flush()
+
+    # The initial CDT alone: polygons of 1e4 and 1e5 vertices.
+    print()
+    print(f"{'initial CDT of a smooth polygon':44} {'refinery ms':>11} {'Triangle ms':>11} {'ratio':>6} {'spade ms':>9}")
+    for n in [10000, 100000]:
+        poly = os.path.join(tmp, f"smooth_{n}.poly")
+        subprocess.run([sys.executable, os.path.join(SHARED, "tools", "gen_pslg.py"), "--case",
+                        "random_smooth", "--n", str(n), "-o", poly], check=True, capture_output=True)
+        cdt_ms, _ = refinery_phases(poly, "-p")
+        t = min((run_triangle(poly, "-p") for _ in range(REPEAT)), key=lambda x: x["seconds"])
+        sp = run_spade(poly, 0.0, None) if n <= 10000 else None  # spade's bulk CDT is slow here
+        sp_ms = 1e3 * sp["cdt_seconds"] if sp else float("nan")
+        label = f"{n} vertices"
+        print(f"{label:44} {cdt_ms:11.1f} {1e3 * t['seconds']:11.1f} {cdt_ms / (1e3 * t['seconds']):6.2f} {sp_ms:9.1f}")
+
+    if args.no_wasm:
+        return
+    # The wasm engine in headless Chromium against the native engine, same inputs.
+    print()
+    print(f"{'wasm engine (Chromium) vs native':44} {'native ms':>9} {'wasm cold':>9} {'wasm warm':>9} {'cold/nat':>8} {'warm/nat':>8}")
+    subprocess.run(["bash", os.path.join(ROOT, "scripts", "build-web.sh")], cwd=ROOT, check=True,
+                   capture_output=True)
+    for n, a in [(1e5, "0.0000158"), (1e6, "0.00000158")]:
+        cdt_ms, ref_ms = refinery_phases(sq, f"-pq30a{a}")
+        native = cdt_ms + ref_ms
+        params = json.dumps({"min_angle": 30.0, "max_area": float(a)})
+        p = subprocess.run(["node", os.path.join(ROOT, "bench", "wasm.mjs"), params, sq],
+                           capture_output=True, text=True, cwd=ROOT)
+        runs = [json.loads(l) for l in p.stdout.splitlines() if l.startswith("{")]
+        if len(runs) < 2:
+            print(f"wasm bench failed: {p.stderr[-400:]}")
+            continue
+        cold = runs[0]["refine_ms"]
+        warm = min(r["refine_ms"] for r in runs[1:])
+        assert all(r["check"] == "ok" for r in runs), runs
+        label = "unit square ~%.0e q30 (%d tris)" % (n, runs[1]["triangles"])
+        print(f"{label:44} "
+              f"{native:9.1f} {cold:9.1f} {warm:9.1f} {cold / native:8.2f} {warm / native:8.2f}")
 
 
 if __name__ == "__main__":

@@ -8,7 +8,8 @@ use crate::canvas::{
 };
 pub use crate::doc::Document;
 use crate::doc::{self, History, Selection};
-use crate::export::{self, StateSnapshot, ViewSnapshot};
+use crate::embed::{EmbedConfig, Settings};
+use crate::export::{self, Command, Shared, StateSnapshot, ViewSnapshot};
 use crate::stats::{self, Stats};
 use egui::{Color32, Key, Modifiers, Pos2, Rect, RichText, Sense, Stroke};
 use refinery_engine::cluster::smallest_domain_angle;
@@ -18,6 +19,7 @@ use refinery_engine::{
     Timeline,
 };
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 const STORAGE_KEY: &str = "refinery.document";
 
@@ -106,17 +108,199 @@ pub struct RefineryApp {
     pointer_world: Option<Point>,
     /// The angle being typed in the number field.
     angle_text: Option<String>,
+    /// What this instance shares with its page (snapshot, commands, events).
+    shared: Arc<Shared>,
+    /// Embed / link settings: which panels, editable, persistence.
+    settings: Settings,
+    /// The example the document came from, while unedited (for Share).
+    example: Option<String>,
+    /// The page's URL (for Share links).
+    base_url: String,
+    /// Share dialog contents: the link and the embed snippet.
+    share: Option<(String, String)>,
+    /// Events already handed to subscribers (the timeline position).
+    reported: u64,
 }
 
 impl RefineryApp {
     /// Starts with the saved document, if any, else the sample.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        Self::new_embedded(cc, Arc::new(Shared::default()), None).unwrap_or_else(|(app, _)| *app)
+    }
+
+    /// Starts an instance with its own shared state and, for embeds and links, options.
+    /// Invalid options give the app anyway (with the default document) and the error.
+    #[allow(clippy::result_large_err)]
+    pub fn new_embedded(
+        cc: &eframe::CreationContext<'_>,
+        shared: Arc<Shared>,
+        config: Option<EmbedConfig>,
+    ) -> Result<Self, (Box<Self>, String)> {
         let _ = export::context().set(cc.egui_ctx.clone());
-        let doc = cc
-            .storage
-            .and_then(|s| eframe::get_value::<Document>(s, STORAGE_KEY))
+        let _ = shared.ctx.set(cc.egui_ctx.clone());
+        let persist_default = config.is_none();
+        let settings = match &config {
+            None => Ok(Settings::default()),
+            Some(c) => {
+                let persist = c.persist.is_some() || persist_default;
+                let mut c2 = c.clone();
+                if !persist {
+                    c2.persist = Some("false".into());
+                }
+                c2.settings(&Document::default().params)
+            }
+        };
+        let persist = settings.as_ref().map(|s| s.persist).unwrap_or(false);
+        let saved = if persist {
+            cc.storage
+                .and_then(|s| eframe::get_value::<Document>(s, STORAGE_KEY))
+        } else {
+            None
+        };
+        let mut app = Self::with_document(saved.unwrap_or_default());
+        app.shared = shared;
+        match settings {
+            Ok(s) => {
+                app.apply_settings(s, config.as_ref());
+                Ok(app)
+            }
+            Err(e) => {
+                app.settings.persist = false;
+                Err((Box::new(app), e))
+            }
+        }
+    }
+
+    /// Applies validated options: document, panels, first step, autoplay.
+    pub fn apply_settings(&mut self, s: Settings, config: Option<&EmbedConfig>) {
+        let mut doc = self.doc.clone();
+        if let Some(p) = s.pslg.clone() {
+            doc.pslg = p;
+            self.fitted = false;
+        }
+        doc.params = s.params.clone();
+        if doc != self.doc {
+            self.doc = doc;
+            self.rebuild();
+        }
+        self.example = config.and_then(|c| c.example.clone());
+        if let Ok(t) = &mut self.timeline {
+            if s.step > 0 {
+                t.seek(s.step);
+            }
+        }
+        self.playing = s.autoplay;
+        self.speed = s.speed;
+        if !s.editable {
+            self.tool = Tool::Select;
+        }
+        self.settings = s;
+    }
+
+    /// This instance's shared state.
+    pub fn shared(&self) -> &Arc<Shared> {
+        &self.shared
+    }
+
+    /// Applies the commands of the JavaScript API.
+    fn apply_commands(&mut self) {
+        let cmds: Vec<Command> = self
+            .shared
+            .commands
+            .lock()
+            .map(|mut g| std::mem::take(&mut *g))
             .unwrap_or_default();
-        Self::with_document(doc)
+        for c in cmds {
+            match c {
+                Command::SetPoly(text) => self.import("api.poly", &text),
+                Command::SetOptions(json) => {
+                    match EmbedConfig::from_json(&json).and_then(|c| {
+                        let s = c.settings(&self.doc.params)?;
+                        Ok((c, s))
+                    }) {
+                        Ok((c, mut s)) => {
+                            // Options from the API change parameters and the PSLG only.
+                            s.lesson = self.settings.lesson;
+                            s.show_params = self.settings.show_params;
+                            s.show_side = self.settings.show_side;
+                            s.show_tools = self.settings.show_tools;
+                            s.editable = self.settings.editable;
+                            s.persist = self.settings.persist;
+                            self.history.record(self.doc.clone());
+                            self.apply_settings(s, Some(&c));
+                        }
+                        Err(e) => self.message = Some(e),
+                    }
+                }
+                Command::Step(n) => {
+                    if let Ok(t) = &mut self.timeline {
+                        for _ in 0..n.min(crate::embed::MAX_STEP) {
+                            if let refinery_engine::Event::Finished(_) = t.step() {
+                                break;
+                            }
+                        }
+                    }
+                }
+                Command::Back(n) => {
+                    if let Ok(t) = &mut self.timeline {
+                        let p = t.position().saturating_sub(n);
+                        t.seek(p);
+                    }
+                }
+                Command::Seek(n) => {
+                    if let Ok(t) = &mut self.timeline {
+                        t.seek(n.min(crate::embed::MAX_STEP));
+                    }
+                }
+                Command::Run => self.running = true,
+                Command::Reset => {
+                    if let Ok(t) = &mut self.timeline {
+                        t.seek(0);
+                    }
+                    self.playing = false;
+                    self.running = false;
+                }
+                Command::Play(on) => self.playing = on,
+            }
+        }
+    }
+
+    /// Hands the events of the steps taken since the last frame to subscribers.
+    fn report_events(&mut self) {
+        let Ok(t) = &self.timeline else {
+            return;
+        };
+        let pos = t.position();
+        if !self
+            .shared
+            .listening
+            .load(std::sync::atomic::Ordering::Relaxed)
+        {
+            self.reported = pos;
+            return;
+        }
+        if pos > self.reported {
+            let evs = t.events();
+            let from = (self.reported as usize).min(evs.len());
+            let to = (pos as usize).min(evs.len());
+            if let Ok(mut g) = self.shared.events.lock() {
+                for (i, e) in evs[from..to].iter().enumerate() {
+                    let json = serde_json::json!({
+                        "step": from + i + 1,
+                        "kind": e.kind(),
+                        "text": e.describe(),
+                        "event": e,
+                    });
+                    g.push(json.to_string());
+                }
+                // Bounded: a page that never takes its events does not grow memory.
+                let n = g.len();
+                if n > 10_000 {
+                    g.drain(..n - 10_000);
+                }
+            }
+        }
+        self.reported = pos;
     }
 
     pub fn with_document(doc: Document) -> Self {
@@ -154,6 +338,12 @@ impl RefineryApp {
             canvas_rect: Rect::NOTHING,
             pointer_world: None,
             angle_text: None,
+            shared: Arc::new(Shared::default()),
+            settings: Settings::default(),
+            example: None,
+            base_url: String::new(),
+            share: None,
+            reported: 0,
         };
         app.rebuild();
         app
@@ -168,13 +358,18 @@ impl RefineryApp {
         self.timeline = Refiner::new(&self.doc.pslg, self.doc.params.clone())
             .map(Timeline::new)
             .map_err(|e| e.to_string());
+        self.reported = 0;
     }
 
     /// Applies an edit of the document: recorded for undo, saved, and refinement restarts.
     pub fn edit(&mut self, f: impl FnOnce(&mut Document)) {
         let before = self.doc.clone();
+        let pslg_before = self.doc.pslg.clone();
         f(&mut self.doc);
         if self.doc != before {
+            if self.doc.pslg != pslg_before {
+                self.example = None;
+            }
             self.history.record(before);
             self.dirty = true;
             self.rebuild();
@@ -434,6 +629,7 @@ impl RefineryApp {
                     pslg: ex.pslg,
                     params: ex.params,
                 });
+                self.example = Some(ex.name.to_string());
                 self.message = Some(format!("{}: {}", ex.name, ex.about));
                 ui.close();
             }
@@ -441,6 +637,13 @@ impl RefineryApp {
     }
 
     fn controls(&mut self, ui: &mut egui::Ui) {
+        if self.settings.show_tools {
+            self.tools_row(ui);
+        }
+        self.step_rows(ui);
+    }
+
+    fn tools_row(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
             ui.heading("Refinery");
             ui.separator();
@@ -485,7 +688,21 @@ impl RefineryApp {
             {
                 self.fitted = false;
             }
+            let share = ui
+                .button("Share")
+                .on_hover_text("A link and an embed snippet for this drawing and settings");
+            self.remember("Share", &share);
+            if share.clicked() {
+                self.share = Some(crate::embed::share(
+                    &self.doc,
+                    self.example.as_deref(),
+                    &self.base_url,
+                ));
+            }
         });
+    }
+
+    fn step_rows(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
             let Ok(t) = &mut self.timeline else {
                 ui.label(RichText::new("Fix the input to refine it.").color(colors::ERROR));
@@ -954,8 +1171,10 @@ impl RefineryApp {
             }
         };
         self.pointer_world = resp.hover_pos().map(|p| to_world(self, p));
-        if !space {
+        if !space && self.settings.editable {
             self.tool_input(&resp, rect, px, &to_world);
+        } else if resp.dragged_by(egui::PointerButton::Primary) && !pan_button {
+            self.view.pan(resp.drag_delta());
         }
 
         // Drawing.
@@ -1243,6 +1462,13 @@ impl RefineryApp {
     /// Keyboard shortcuts: -> step, Shift+-> step ×N, <- back, Home reset, End run to the end,
     /// K play/pause, Ctrl+Z undo, Ctrl+Shift+Z redo, Delete, Enter, Esc, 1–5 tools.
     fn shortcuts(&mut self, ui: &egui::Ui) {
+        if self.settings.editable {
+            self.edit_shortcuts(ui);
+        }
+        self.step_shortcuts(ui);
+    }
+
+    fn edit_shortcuts(&mut self, ui: &egui::Ui) {
         let (undo, redo) = ui.input_mut(|i| {
             let redo = i.consume_key(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
             (i.consume_key(Modifiers::COMMAND, Key::Z), redo)
@@ -1279,6 +1505,9 @@ impl RefineryApp {
             self.running = false;
             self.playing = false;
         }
+    }
+
+    fn step_shortcuts(&mut self, ui: &egui::Ui) {
         let Ok(t) = &mut self.timeline else {
             return;
         };
@@ -1347,7 +1576,8 @@ impl RefineryApp {
     /// Saves the document now if it changed (before the refinement that follows the edit
     /// runs), so a crash or a reload never loses the drawing.
     fn save_now(&mut self, frame: Option<&mut eframe::Frame>) {
-        if !self.dirty {
+        if !self.dirty || !self.settings.persist {
+            self.dirty = false;
             return;
         }
         if let Some(storage) = frame.and_then(|f| f.storage_mut()) {
@@ -1363,7 +1593,8 @@ impl RefineryApp {
             panic!("refinery: panic requested for testing");
         }
         self.frames += 1;
-        if let Some((name, text)) = crate::files::take_import() {
+        self.apply_commands();
+        if let Some((name, text)) = crate::files::take_import(&self.shared) {
             self.import(&name, &text);
         }
         let dropped: Vec<egui::DroppedFileHandle> = ui.input(|i| i.raw.dropped_files.clone());
@@ -1373,7 +1604,7 @@ impl RefineryApp {
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            match crate::files::read_dropped(&f) {
+            match crate::files::read_dropped(&f, &self.shared) {
                 Some(Ok(t)) => self.import(&name, &t),
                 Some(Err(e)) => self.message = Some(format!("{name}: could not be read: {e}")),
                 None => {} // read in the background (web)
@@ -1385,15 +1616,60 @@ impl RefineryApp {
         self.advance(ui);
         egui::Panel::top("controls").show(ui, |ui| self.controls(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
-        egui::Panel::left("parameters")
-            .default_size(260.0)
-            .show(ui, |ui| self.parameters(ui));
-        egui::Panel::right("side")
-            .resizable(true)
-            .default_size(260.0)
-            .show(ui, |ui| self.side_panel(ui));
+        if self.settings.show_params {
+            egui::Panel::left("parameters")
+                .default_size(260.0)
+                .show(ui, |ui| self.parameters(ui));
+        }
+        if self.settings.show_side {
+            egui::Panel::right("side")
+                .resizable(true)
+                .default_size(260.0)
+                .show(ui, |ui| self.side_panel(ui));
+        }
         egui::CentralPanel::no_frame().show(ui, |ui| self.canvas(ui));
-        export::publish(self.snapshot());
+        self.share_window(ui);
+        self.report_events();
+        let snap = self.snapshot();
+        if let Ok(mut g) = self.shared.snapshot.lock() {
+            *g = snap.clone();
+        }
+        export::publish(snap);
+    }
+
+    fn share_window(&mut self, ui: &mut egui::Ui) {
+        let Some((link, snippet)) = self.share.clone() else {
+            return;
+        };
+        let mut open = true;
+        egui::Window::new("Share")
+            .open(&mut open)
+            .default_width(520.0)
+            .show(ui.ctx(), |ui| {
+                ui.label("A link to this drawing and these settings:");
+                let mut l = link.clone();
+                ui.add(
+                    egui::TextEdit::multiline(&mut l)
+                        .desired_rows(2)
+                        .desired_width(f32::INFINITY),
+                );
+                if ui.button("Copy link").clicked() {
+                    ui.ctx().copy_text(link.clone());
+                }
+                ui.label("The snippet to paste into a course page:");
+                let mut s = snippet.clone();
+                ui.add(
+                    egui::TextEdit::multiline(&mut s)
+                        .desired_rows(4)
+                        .desired_width(f32::INFINITY),
+                );
+                if ui.button("Copy snippet").clicked() {
+                    ui.ctx().copy_text(snippet.clone());
+                }
+            });
+        if !open {
+            self.share = None;
+        }
     }
 
     /// The canvas rectangle (screen points) of the last frame.
@@ -1435,12 +1711,22 @@ fn culprit_of(msg: &str) -> Culprit {
 
 impl eframe::App for RefineryApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        #[cfg(target_arch = "wasm32")]
+        {
+            self.base_url = frame.info().web_info.location.url.clone();
+        }
         self.ui_root(ui);
         self.save_now(Some(frame));
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        eframe::set_value(storage, STORAGE_KEY, &self.doc);
+        if self.settings.persist {
+            eframe::set_value(storage, STORAGE_KEY, &self.doc);
+        }
+    }
+
+    fn persist_egui_memory(&self) -> bool {
+        self.settings.persist
     }
 
     #[cfg(target_arch = "wasm32")]

@@ -93,6 +93,57 @@ pub fn snapshot_json() -> String {
     serde_json::to_string(&snapshot()).unwrap_or_else(|_| "{}".into())
 }
 
+/// What one app instance shares with the outside (its `WebHandle`, the page's JavaScript):
+/// several widgets on one page each have their own.
+#[derive(Default)]
+pub struct Shared {
+    /// This instance's latest snapshot.
+    pub snapshot: Mutex<StateSnapshot>,
+    /// A file picked by the page, waiting to be imported.
+    pub import: Mutex<Option<(String, String)>>,
+    /// Commands from the JavaScript API, applied at the next frame.
+    pub commands: Mutex<Vec<Command>>,
+    /// Events (as JSON) since the page last took them, for subscribers.
+    pub events: Mutex<Vec<String>>,
+    /// Subscribers exist: record events.
+    pub listening: std::sync::atomic::AtomicBool,
+    pub ctx: OnceLock<egui::Context>,
+}
+
+impl Shared {
+    pub fn request_repaint(&self) {
+        if let Some(c) = self.ctx.get() {
+            c.request_repaint();
+        }
+    }
+
+    pub fn push(&self, c: Command) {
+        if let Ok(mut g) = self.commands.lock() {
+            g.push(c);
+        }
+        self.request_repaint();
+    }
+
+    pub fn snapshot(&self) -> StateSnapshot {
+        self.snapshot.lock().map(|g| g.clone()).unwrap_or_default()
+    }
+}
+
+/// What the JavaScript API can ask of a widget.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// Replace the PSLG by this `.poly` text.
+    SetPoly(String),
+    /// Set parameters from embed options (JSON object of [`crate::embed::EmbedConfig`] fields).
+    SetOptions(String),
+    Step(u64),
+    Back(u64),
+    Seek(u64),
+    Run,
+    Reset,
+    Play(bool),
+}
+
 /// The egui context, kept so calls from JavaScript can wake an idle app.
 pub fn context() -> &'static OnceLock<egui::Context> {
     static CTX: OnceLock<egui::Context> = OnceLock::new();

@@ -2,24 +2,19 @@
 //! `refineryDownload`, `refineryDownloadPng`, `refineryOpenFile`), natively into files under
 //! `refinery-export/`. Drag and drop comes through egui (`RawInput::dropped_files`).
 
-use std::sync::Mutex;
+use crate::export::Shared;
 
-fn pending() -> &'static Mutex<Option<(String, String)>> {
-    static P: Mutex<Option<(String, String)>> = Mutex::new(None);
-    &P
-}
-
-/// Queues a file picked by the page's file input (see [`crate::web::WebHandle::import`]).
-pub fn set_import(name: String, text: String) {
-    if let Ok(mut g) = pending().lock() {
+/// Queues a file for `shared`'s app (the page's file input, a drop read in the background).
+pub fn set_import(shared: &Shared, name: String, text: String) {
+    if let Ok(mut g) = shared.import.lock() {
         *g = Some((name, text));
     }
-    crate::export::request_repaint();
+    shared.request_repaint();
 }
 
-/// The file picked since the last frame, if any.
-pub fn take_import() -> Option<(String, String)> {
-    pending().lock().ok().and_then(|mut g| g.take())
+/// The file queued since the last frame, if any.
+pub fn take_import(shared: &Shared) -> Option<(String, String)> {
+    shared.import.lock().ok().and_then(|mut g| g.take())
 }
 
 #[cfg(target_arch = "wasm32")]
@@ -84,7 +79,10 @@ pub use imp::{open_dialog, save, save_png};
 
 /// Reads a file dropped on the app: natively now (returns its text), in the browser in the
 /// background (it arrives through [`take_import`]; returns `None`).
-pub fn read_dropped(f: &egui::DroppedFileHandle) -> Option<Result<String, String>> {
+pub fn read_dropped(
+    f: &egui::DroppedFileHandle,
+    shared: &std::sync::Arc<Shared>,
+) -> Option<Result<String, String>> {
     let name = f
         .path()
         .file_name()
@@ -92,16 +90,17 @@ pub fn read_dropped(f: &egui::DroppedFileHandle) -> Option<Result<String, String
         .unwrap_or_else(|| "dropped file".into());
     #[cfg(not(target_arch = "wasm32"))]
     {
-        let _ = &name;
+        let _ = (&name, shared);
         Some(f.bytes().map(|b| String::from_utf8_lossy(&b).into_owned()))
     }
     #[cfg(target_arch = "wasm32")]
     {
         let f = f.clone();
+        let shared = shared.clone();
         wasm_bindgen_futures::spawn_local(async move {
             match f.bytes_async().await {
-                Ok(b) => set_import(name, String::from_utf8_lossy(&b).into_owned()),
-                Err(e) => set_import(name, format!("\u{0}error: {e}")),
+                Ok(b) => set_import(&shared, name, String::from_utf8_lossy(&b).into_owned()),
+                Err(e) => set_import(&shared, name, format!("\u{0}error: {e}")),
             }
         });
         None

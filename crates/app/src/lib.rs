@@ -7,6 +7,7 @@
 pub mod app;
 pub mod canvas;
 pub mod doc;
+pub mod embed;
 pub mod export;
 pub mod files;
 pub mod gallery;

@@ -2,13 +2,16 @@
 //! canvas (the shape of egui_demo_app's `web.rs`), plus what the page reads and calls.
 
 use crate::app::RefineryApp;
-use crate::export;
+use crate::embed::EmbedConfig;
+use crate::export::{Command, Shared};
+use std::sync::Arc;
 use wasm_bindgen::prelude::*;
 
-/// The app running in one canvas.
+/// The app running in one canvas. Several handles on one page are independent widgets.
 #[wasm_bindgen]
 pub struct WebHandle {
     runner: eframe::WebRunner,
+    shared: Arc<Shared>,
 }
 
 #[wasm_bindgen]
@@ -20,19 +23,107 @@ impl WebHandle {
         let _ = eframe::WebLogger::init(log::LevelFilter::Info);
         WebHandle {
             runner: eframe::WebRunner::new(),
+            shared: Arc::new(Shared::default()),
         }
     }
 
-    /// Starts the app on `canvas`.
+    /// Starts the full app on `canvas` (its drawing saved in the browser).
     #[wasm_bindgen]
     pub async fn start(&self, canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+        let shared = self.shared.clone();
         self.runner
             .start(
                 canvas,
                 eframe::WebOptions::default(),
-                Box::new(|cc| Ok(Box::new(RefineryApp::new(cc)))),
+                Box::new(move |cc| {
+                    Ok(Box::new(
+                        RefineryApp::new_embedded(cc, shared, None).unwrap_or_else(|(a, _)| *a),
+                    ))
+                }),
             )
             .await
+    }
+
+    /// Starts a widget on `canvas` with options (JSON of strings: the `data-*` attributes
+    /// or the URL's fragment; see README). Rejects invalid options with the reason; the page
+    /// shows it in that widget only.
+    #[wasm_bindgen]
+    pub async fn start_with(
+        &self,
+        canvas: web_sys::HtmlCanvasElement,
+        options_json: String,
+    ) -> Result<(), JsValue> {
+        let config = EmbedConfig::from_json(&options_json).map_err(|e| JsValue::from_str(&e))?;
+        // Validate before starting, so a bad option never shows a half-configured widget.
+        config
+            .settings(&crate::doc::Document::default().params)
+            .map_err(|e| JsValue::from_str(&e))?;
+        let shared = self.shared.clone();
+        self.runner
+            .start(
+                canvas,
+                eframe::WebOptions::default(),
+                Box::new(move |cc| {
+                    Ok(Box::new(
+                        RefineryApp::new_embedded(cc, shared, Some(config))
+                            .unwrap_or_else(|(a, _)| *a),
+                    ))
+                }),
+            )
+            .await
+    }
+
+    /// Sends a command: `{"step": n}`, `{"back": n}`, `{"seek": n}`, `{"run": true}`,
+    /// `{"reset": true}`, `{"play": bool}`, `{"poly": text}`, `{"options": {...}}`.
+    #[wasm_bindgen]
+    pub fn command(&self, json: String) -> Result<(), JsValue> {
+        let v: serde_json::Value =
+            serde_json::from_str(&json).map_err(|e| JsValue::from_str(&e.to_string()))?;
+        let n = |k: &str| v.get(k).and_then(|x| x.as_u64());
+        let c = if let Some(k) = n("step") {
+            Command::Step(k)
+        } else if let Some(k) = n("back") {
+            Command::Back(k)
+        } else if let Some(k) = n("seek") {
+            Command::Seek(k)
+        } else if v.get("run").is_some() {
+            Command::Run
+        } else if v.get("reset").is_some() {
+            Command::Reset
+        } else if let Some(b) = v.get("play").and_then(|x| x.as_bool()) {
+            Command::Play(b)
+        } else if let Some(p) = v.get("poly").and_then(|x| x.as_str()) {
+            if p.len() > crate::embed::MAX_POLY_BYTES {
+                return Err(JsValue::from_str("poly: too large"));
+            }
+            Command::SetPoly(p.to_string())
+        } else if let Some(o) = v.get("options") {
+            Command::SetOptions(o.to_string())
+        } else {
+            return Err(JsValue::from_str(&format!("unknown command {json}")));
+        };
+        self.shared.push(c);
+        Ok(())
+    }
+
+    /// Starts recording events for subscribers.
+    #[wasm_bindgen]
+    pub fn listen(&self, on: bool) {
+        self.shared
+            .listening
+            .store(on, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// The events since the last call, as a JSON array of `{step, kind, text, event}`.
+    #[wasm_bindgen]
+    pub fn take_events(&self) -> String {
+        let evs: Vec<String> = self
+            .shared
+            .events
+            .lock()
+            .map(|mut g| std::mem::take(&mut *g))
+            .unwrap_or_default();
+        format!("[{}]", evs.join(","))
     }
 
     #[wasm_bindgen]
@@ -59,7 +150,7 @@ impl WebHandle {
     /// The app's state as JSON (see [`crate::export::StateSnapshot`]).
     #[wasm_bindgen]
     pub fn state(&self) -> String {
-        let mut s = export::snapshot();
+        let mut s = self.shared.snapshot();
         s.panicked = self.runner.has_panicked();
         serde_json::to_string(&s).unwrap_or_else(|_| "{}".into())
     }
@@ -67,7 +158,7 @@ impl WebHandle {
     /// Imports a `.poly` or `.node` file's text (the page's file picker calls this).
     #[wasm_bindgen]
     pub fn import(&self, name: String, text: String) {
-        crate::files::set_import(name, text);
+        crate::files::set_import(&self.shared, name, text);
     }
 
     /// Makes the app panic on its next frame (for testing the panic display).
@@ -76,6 +167,65 @@ impl WebHandle {
         if let Some(mut app) = self.runner.app_mut::<RefineryApp>() {
             app.request_panic();
         }
-        export::request_repaint();
+        self.shared.request_repaint();
     }
+}
+
+/// Most Steiner vertices the engine-only API inserts (the input is untrusted).
+const API_MAX_STEINER: usize = 5_000_000;
+
+/// The engine without the UI: refines the PSLG of a `.poly` text with `params_json` (the
+/// engine's `Params` as JSON, every field optional: `{"min_angle": 30, "max_area": 0.01,
+/// "encroachment": "DiametralLens", "terminator": {}}`) and returns
+/// `{vertices: Float64Array (x, y, ...), triangles: Uint32Array (a, b, c, ...),
+/// segments: Uint32Array (subsegments a, b, ...), summary, check, refine_ms}`. `check` is
+/// `"ok"` or the invariant checker's complaint. Errors name the line of the `.poly`.
+#[wasm_bindgen]
+pub fn refine_poly(poly: &str, params_json: &str) -> Result<JsValue, JsValue> {
+    use refinery_engine::{Params, Refiner};
+    let parsed = refinery_engine::poly::parse_poly(poly, None)
+        .map_err(|e| JsValue::from_str(&e.to_string()))?;
+    let mut params: Params = if params_json.trim().is_empty() {
+        Params::default()
+    } else {
+        serde_json::from_str(params_json)
+            .map_err(|e| JsValue::from_str(&format!("parameters: {e}")))?
+    };
+    params.max_steiner = Some(
+        params
+            .max_steiner
+            .unwrap_or(API_MAX_STEINER)
+            .min(API_MAX_STEINER),
+    );
+    let t0 = web_time::Instant::now();
+    let mut r =
+        Refiner::new(&parsed.pslg, params).map_err(|e| JsValue::from_str(&e.to_string()))?;
+    let summary = r.run();
+    let refine_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let check = match r.check() {
+        Ok(()) => "ok".to_string(),
+        Err(e) => e,
+    };
+    let out = refinery_engine::poly::output_mesh(
+        &r,
+        &parsed.pslg,
+        refinery_engine::poly::OutputParts::default(),
+    );
+    let verts: Vec<f64> = out.points.iter().flat_map(|p| [p.x, p.y]).collect();
+    let tris: Vec<u32> = out.triangles.iter().flatten().map(|&i| i as u32).collect();
+    let segs: Vec<u32> = out
+        .subsegments
+        .iter()
+        .flat_map(|(e, _)| [e[0] as u32, e[1] as u32])
+        .collect();
+    let obj = js_sys::Object::new();
+    let set = |k: &str, v: JsValue| js_sys::Reflect::set(&obj, &JsValue::from_str(k), &v);
+    set("vertices", js_sys::Float64Array::from(&verts[..]).into())?;
+    set("triangles", js_sys::Uint32Array::from(&tris[..]).into())?;
+    set("segments", js_sys::Uint32Array::from(&segs[..]).into())?;
+    let summary_json = serde_json::to_string(&summary).unwrap_or_else(|_| "{}".into());
+    set("summary", js_sys::JSON::parse(&summary_json)?)?;
+    set("check", JsValue::from_str(&check))?;
+    set("refine_ms", JsValue::from_f64(refine_ms))?;
+    Ok(obj.into())
 }

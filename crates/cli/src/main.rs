@@ -229,6 +229,7 @@ fn run(o: &Options) -> Result<(), String> {
         path = PathBuf::from(format!("{file}.{}", if o.poly { "poly" } else { "node" }));
     }
     let is_poly = path.extension().and_then(|e| e.to_str()) == Some("poly");
+    let t_start = std::time::Instant::now();
     let text = read(&path)?;
     let name = path.display().to_string();
     let parsed: PolyFile = if is_poly {
@@ -276,6 +277,7 @@ fn run(o: &Options) -> Result<(), String> {
             r.max_area = None; // regional area bounds apply only with -a (Triangle)
         }
     }
+    let t_read = t_start.elapsed();
     let mut r = Refiner::new(&pslg, params).map_err(|e| {
         // Name the line of the culprit where the error names a vertex or a segment.
         let msg = e.to_string();
@@ -298,6 +300,7 @@ fn run(o: &Options) -> Result<(), String> {
             eprintln!("refinery: {name}: note: {n}");
         }
     }
+    let t_cdt = t_start.elapsed();
     let summary = match &o.trace {
         None => r.run(),
         Some(t) => {
@@ -315,6 +318,7 @@ fn run(o: &Options) -> Result<(), String> {
             s
         }
     };
+    let t_refine = t_start.elapsed();
     if o.check {
         r.check()
             .map_err(|e| format!("{name}: the mesh failed its check: {e}"))?;
@@ -378,6 +382,14 @@ fn run(o: &Options) -> Result<(), String> {
         }
         if o.verbose {
             print!("{}", angle_histogram(&out));
+            let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+            println!(
+                "  time: read {:.1} ms, initial CDT {:.1} ms, refinement {:.1} ms, check and output {:.1} ms",
+                ms(t_read),
+                ms(t_cdt - t_read),
+                ms(t_refine - t_cdt),
+                ms(t_start.elapsed() - t_refine)
+            );
         }
         println!("  wrote {}", written.join(", "));
     }

@@ -1,0 +1,474 @@
+//! Widgets embedded in course pages and links to the app: the options (from `data-*`
+//! attributes, the URL's `#...`, or the JavaScript API), validated and bounded, since they
+//! come from pages and links nobody vetted.
+
+use crate::doc::Document;
+use refinery_engine::{Encroachment, InteriorBound, Params, QueueOrder, TerminatorOptions};
+use serde::{Deserialize, Serialize};
+
+/// Largest inline `.poly` text accepted (bytes).
+pub const MAX_POLY_BYTES: usize = 1 << 20;
+/// Most input vertices accepted from an embed or a link.
+pub const MAX_VERTICES: usize = 100_000;
+/// Most Steiner vertices an embed may ask for.
+pub const MAX_BUDGET: usize = 2_000_000;
+/// Latest first step an embed may ask for.
+pub const MAX_STEP: u64 = 10_000_000;
+
+/// The options of one widget (every field optional; strings as attributes give them).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EmbedConfig {
+    /// Inline `.poly` text.
+    pub poly: Option<String>,
+    /// An example's name (see [`crate::gallery::examples`]).
+    pub example: Option<String>,
+    pub angle: Option<String>,
+    pub area: Option<String>,
+    /// `circles`, `lenses` or `chew`.
+    pub encroachment: Option<String>,
+    /// `on`/`true`, or condition letters (`ACE`, `ABCDEF+edge`); `off` for none.
+    pub terminator: Option<String>,
+    pub shells: Option<String>,
+    /// `fifo`, `heap` or `buckets`.
+    pub queue: Option<String>,
+    /// `segfree` or `radius`.
+    pub interior: Option<String>,
+    pub range_restricted: Option<String>,
+    pub offcenter: Option<String>,
+    pub corner_lop: Option<String>,
+    pub budget: Option<String>,
+    /// The first step shown.
+    pub step: Option<String>,
+    pub autoplay: Option<String>,
+    /// Steps per second when playing.
+    pub speed: Option<String>,
+    /// `full` (the whole app) or `lesson` (canvas and step controls).
+    pub mode: Option<String>,
+    /// Panels shown besides the canvas, comma-separated: `params`, `log`, `stats`, `tools`.
+    pub panels: Option<String>,
+    pub editable: Option<String>,
+    /// Save the drawing in the browser (the full app: yes; embeds: no).
+    pub persist: Option<String>,
+    /// Height in CSS pixels (the loader applies it).
+    pub height: Option<String>,
+}
+
+/// What the app does with validated options.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// The PSLG to show, if the options name one.
+    pub pslg: Option<refinery_engine::Pslg>,
+    /// The parameters (the base ones with the options applied).
+    pub params: Params,
+    pub step: u64,
+    pub autoplay: bool,
+    pub speed: f64,
+    pub lesson: bool,
+    pub show_params: bool,
+    pub show_side: bool,
+    pub show_tools: bool,
+    pub editable: bool,
+    pub persist: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            pslg: None,
+            params: Params::default(),
+            step: 0,
+            autoplay: false,
+            speed: 20.0,
+            lesson: false,
+            show_params: true,
+            show_side: true,
+            show_tools: true,
+            editable: true,
+            persist: true,
+        }
+    }
+}
+
+fn flag(name: &str, v: &Option<String>, default: bool) -> Result<bool, String> {
+    match v.as_deref().map(str::trim) {
+        None => Ok(default),
+        Some("" | "1" | "true" | "yes" | "on") => Ok(true),
+        Some("0" | "false" | "no" | "off") => Ok(false),
+        Some(x) => Err(format!("{name}=\"{x}\": expected true or false")),
+    }
+}
+
+fn number(name: &str, v: &str, lo: f64, hi: f64) -> Result<f64, String> {
+    let x: f64 = v
+        .trim()
+        .trim_end_matches('°')
+        .parse()
+        .map_err(|_| format!("{name}=\"{v}\": not a number"))?;
+    if !(x.is_finite() && x >= lo && x <= hi) {
+        return Err(format!("{name}=\"{v}\": must be between {lo} and {hi}"));
+    }
+    Ok(x)
+}
+
+impl EmbedConfig {
+    /// Parses options from JSON (an object of strings; numbers and booleans are accepted).
+    pub fn from_json(text: &str) -> Result<EmbedConfig, String> {
+        if text.len() > MAX_POLY_BYTES + 64 * 1024 {
+            return Err("options too large".into());
+        }
+        let v: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| format!("options: {e}"))?;
+        let serde_json::Value::Object(map) = v else {
+            return Err("options: expected an object".into());
+        };
+        // Attributes arrive as strings; the JS API may pass numbers and booleans.
+        let mut strings = serde_json::Map::new();
+        for (k, v) in map {
+            let key = k.replace('-', "_");
+            let s = match v {
+                serde_json::Value::String(s) => s,
+                serde_json::Value::Null => continue,
+                other => other.to_string(),
+            };
+            strings.insert(key, serde_json::Value::String(s));
+        }
+        serde_json::from_value(serde_json::Value::Object(strings))
+            .map_err(|e| format!("options: {e}"))
+    }
+
+    /// Validates the options against `base` parameters and builds the settings.
+    pub fn settings(&self, base: &Params) -> Result<Settings, String> {
+        let mut s = Settings::default();
+        let mut params = base.clone();
+        let mut pslg = None;
+        if let Some(text) = &self.poly {
+            if text.len() > MAX_POLY_BYTES {
+                return Err(format!(
+                    "poly: {} bytes, at most {MAX_POLY_BYTES}",
+                    text.len()
+                ));
+            }
+            let f =
+                refinery_engine::poly::parse_poly(text, None).map_err(|e| format!("poly: {e}"))?;
+            if f.pslg.vertices.len() > MAX_VERTICES {
+                return Err(format!(
+                    "poly: {} vertices, at most {MAX_VERTICES}",
+                    f.pslg.vertices.len()
+                ));
+            }
+            pslg = Some(f.pslg);
+        } else if let Some(name) = &self.example {
+            let ex = crate::gallery::examples();
+            let found = ex
+                .into_iter()
+                .find(|e| e.name.eq_ignore_ascii_case(name.trim()) || slug(e.name) == slug(name));
+            match found {
+                Some(e) => {
+                    params = Params {
+                        max_steiner: base.max_steiner,
+                        ..e.params
+                    };
+                    pslg = Some(e.pslg);
+                }
+                None => {
+                    let names: Vec<String> = crate::gallery::examples()
+                        .iter()
+                        .map(|e| slug(e.name))
+                        .collect();
+                    return Err(format!(
+                        "example=\"{name}\": unknown (one of {})",
+                        names.join(", ")
+                    ));
+                }
+            }
+        }
+        if let Some(a) = &self.angle {
+            params.min_angle = number("angle", a, 0.0, 60.0)?;
+        }
+        if let Some(a) = &self.area {
+            params.max_area = if a.trim() == "none" {
+                None
+            } else {
+                Some(number("area", a, 1e-300, 1e300)?)
+            };
+        }
+        if let Some(e) = &self.encroachment {
+            params.encroachment = match e.trim() {
+                "circles" | "circle" => Encroachment::DiametralCircle,
+                "lenses" | "lens" => Encroachment::DiametralLens,
+                "chew" => Encroachment::Chew,
+                x => return Err(format!("encroachment=\"{x}\": circles, lenses or chew")),
+            };
+        }
+        if let Some(t) = &self.terminator {
+            params.terminator = match t.trim() {
+                "" | "on" | "true" | "1" | "yes" => Some(TerminatorOptions::default()),
+                "off" | "false" | "0" | "no" => None,
+                letters => Some(
+                    TerminatorOptions::parse(letters).map_err(|e| format!("terminator: {e}"))?,
+                ),
+            };
+        }
+        params.shells = flag("shells", &self.shells, params.shells)?;
+        params.range_restricted = flag(
+            "range-restricted",
+            &self.range_restricted,
+            params.range_restricted,
+        )?;
+        params.offcenter = flag("offcenter", &self.offcenter, params.offcenter)?;
+        params.corner_lop = flag("corner-lop", &self.corner_lop, params.corner_lop)?;
+        if let Some(q) = &self.queue {
+            params.queue = match q.trim() {
+                "fifo" => QueueOrder::Fifo,
+                "heap" => QueueOrder::Heap,
+                "buckets" => QueueOrder::Buckets,
+                x => return Err(format!("queue=\"{x}\": fifo, heap or buckets")),
+            };
+        }
+        if let Some(i) = &self.interior {
+            params.interior = match i.trim() {
+                "off" | "none" => None,
+                "segfree" => Some(InteriorBound::SegmentFree),
+                "radius" => Some(InteriorBound::RadiusGuarded),
+                x => return Err(format!("interior=\"{x}\": off, segfree or radius")),
+            };
+        }
+        if let Some(b) = &self.budget {
+            params.max_steiner = Some(number("budget", b, 0.0, MAX_BUDGET as f64)? as usize);
+        }
+        params.max_steiner = Some(params.max_steiner.unwrap_or(MAX_BUDGET).min(MAX_BUDGET));
+        if let Some(st) = &self.step {
+            s.step = number("step", st, 0.0, MAX_STEP as f64)? as u64;
+        }
+        s.autoplay = flag("autoplay", &self.autoplay, false)?;
+        if let Some(sp) = &self.speed {
+            s.speed = number("speed", sp, 0.1, 10_000.0)?;
+        }
+        match self.mode.as_deref().map(str::trim) {
+            None | Some("full") => {}
+            Some("lesson") => {
+                s.lesson = true;
+                s.show_params = false;
+                s.show_side = false;
+                s.show_tools = false;
+            }
+            Some(x) => return Err(format!("mode=\"{x}\": full or lesson")),
+        }
+        if let Some(p) = &self.panels {
+            let (mut params_on, mut side, mut tools) = (false, false, false);
+            for part in p.split(',').map(str::trim).filter(|x| !x.is_empty()) {
+                match part {
+                    "params" => params_on = true,
+                    "log" | "stats" | "legend" => side = true,
+                    "tools" => tools = true,
+                    "none" => {}
+                    x => {
+                        return Err(format!(
+                            "panels: \"{x}\" (params, log, stats, legend, tools)"
+                        ))
+                    }
+                }
+            }
+            s.show_params = params_on;
+            s.show_side = side;
+            s.show_tools = tools;
+        }
+        s.editable = flag("editable", &self.editable, !s.lesson)?;
+        if !s.editable {
+            s.show_tools = false;
+        }
+        s.persist = flag("persist", &self.persist, false)?;
+        if let Some(h) = &self.height {
+            number("height", h.trim_end_matches("px"), 100.0, 4000.0)?;
+        }
+        s.pslg = pslg;
+        s.params = params;
+        Ok(s)
+    }
+}
+
+/// An example's name as used in attributes and links: `Segments at 5°` → `segments-at-5`.
+pub fn slug(name: &str) -> String {
+    let mut out = String::new();
+    for ch in name.chars() {
+        if ch.is_ascii_alphanumeric() {
+            out.push(ch.to_ascii_lowercase());
+        } else if !out.ends_with('-') && !out.is_empty() {
+            out.push('-');
+        }
+    }
+    out.trim_end_matches('-').to_string()
+}
+
+/// The options that reproduce `doc` (for Share): the example's name when it is one, else
+/// the `.poly` inline.
+pub fn options_for(doc: &Document, example: Option<&str>) -> Vec<(String, String)> {
+    let p = &doc.params;
+    let mut o: Vec<(String, String)> = Vec::new();
+    match example {
+        Some(e) => o.push(("example".into(), slug(e))),
+        None => o.push((
+            "poly".into(),
+            refinery_engine::poly::write_poly(&doc.pslg, 1),
+        )),
+    }
+    o.push(("angle".into(), format!("{}", p.min_angle)));
+    if let Some(a) = p.max_area {
+        o.push(("area".into(), format!("{a}")));
+    }
+    o.push((
+        "encroachment".into(),
+        match p.encroachment {
+            Encroachment::DiametralCircle => "circles",
+            Encroachment::DiametralLens => "lenses",
+            Encroachment::Chew => "chew",
+        }
+        .into(),
+    ));
+    if let Some(t) = p.terminator {
+        let mut l = t.letters();
+        if l.is_empty() {
+            l = "none".into();
+        }
+        if t.radius == refinery_engine::RadiusRule::ShortestEdge {
+            l.push_str("+edge");
+        }
+        o.push((
+            "terminator".into(),
+            if l == "ABCDEF" { "on".into() } else { l },
+        ));
+    }
+    for (k, on) in [
+        ("shells", p.shells),
+        ("range-restricted", p.range_restricted),
+        ("offcenter", p.offcenter),
+        ("corner-lop", p.corner_lop),
+    ] {
+        if on {
+            o.push((k.into(), "true".into()));
+        }
+    }
+    if p.queue != QueueOrder::Buckets {
+        o.push(("queue".into(), format!("{:?}", p.queue).to_lowercase()));
+    }
+    if let Some(b) = p.max_steiner {
+        o.push(("budget".into(), b.min(MAX_BUDGET).to_string()));
+    }
+    match p.interior {
+        Some(InteriorBound::SegmentFree) => o.push(("interior".into(), "segfree".into())),
+        Some(InteriorBound::RadiusGuarded) => o.push(("interior".into(), "radius".into())),
+        None => {}
+    }
+    o
+}
+
+/// Percent-encodes for a URL fragment or an attribute value.
+pub fn encode(s: &str) -> String {
+    let mut out = String::new();
+    for b in s.bytes() {
+        match b {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'_' | b'.' | b'~' => {
+                out.push(b as char)
+            }
+            _ => out.push_str(&format!("%{b:02X}")),
+        }
+    }
+    out
+}
+
+/// The URL fragment (`#k=v&...`) and the embed snippet for `doc`.
+pub fn share(doc: &Document, example: Option<&str>, base_url: &str) -> (String, String) {
+    let opts = options_for(doc, example);
+    let hash: Vec<String> = opts
+        .iter()
+        .map(|(k, v)| format!("{k}={}", encode(v)))
+        .collect();
+    let base = base_url.split('#').next().unwrap_or(base_url);
+    let link = format!("{base}#{}", hash.join("&"));
+    let attrs: Vec<String> = opts
+        .iter()
+        .map(|(k, v)| {
+            let v = v
+                .replace('&', "&amp;")
+                .replace('"', "&quot;")
+                .replace('<', "&lt;")
+                .replace('\n', "&#10;");
+            format!("data-{k}=\"{v}\"")
+        })
+        .collect();
+    let snippet = format!(
+        "<script src=\"web/embed.js\" defer></script>\n<div data-refinery {}></div>",
+        attrs.join(" ")
+    );
+    (link, snippet)
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn options_validate_and_bound() {
+        let base = Params::default();
+        let c = EmbedConfig::from_json(r#"{"example": "segments-at-5", "angle": "28", "encroachment": "lenses", "autoplay": true, "step": 3}"#).expect("ok");
+        let s = c.settings(&base).expect("valid");
+        assert!(s.pslg.is_some());
+        assert_eq!(s.params.min_angle, 28.0);
+        assert_eq!(s.params.encroachment, Encroachment::DiametralLens);
+        assert!(s.params.terminator.is_some(), "the example's settings");
+        assert!(s.autoplay);
+        assert_eq!(s.step, 3);
+        for bad in [
+            r#"{"angle": "75"}"#,
+            r#"{"angle": "abc"}"#,
+            r#"{"encroachment": "squares"}"#,
+            r#"{"example": "nope"}"#,
+            r#"{"budget": "1e12"}"#,
+            r#"{"speed": "-1"}"#,
+            r#"{"mode": "kiosk"}"#,
+            r#"{"height": "5"}"#,
+            r#"{"poly": "3 2 0 0\n1 0 0\n"}"#,
+            r#"{"unknown": "x"}"#,
+        ] {
+            let r = EmbedConfig::from_json(bad).and_then(|c| c.settings(&base));
+            assert!(r.is_err(), "{bad} was accepted");
+        }
+    }
+
+    #[test]
+    fn share_round_trips() {
+        let doc = Document::default();
+        let (link, snippet) = share(&doc, None, "http://x/index.html#old");
+        assert!(link.starts_with("http://x/index.html#poly="));
+        assert!(snippet.contains("data-refinery") && snippet.contains("data-poly="));
+        // Parse the fragment back.
+        let frag = link.split('#').nth(1).expect("fragment");
+        let mut map = serde_json::Map::new();
+        for kv in frag.split('&') {
+            let (k, v) = kv.split_once('=').expect("k=v");
+            let mut bytes = Vec::new();
+            let b = v.as_bytes();
+            let mut i = 0;
+            while i < b.len() {
+                if b[i] == b'%' {
+                    bytes.push(u8::from_str_radix(&v[i + 1..i + 3], 16).expect("hex"));
+                    i += 3;
+                } else {
+                    bytes.push(b[i]);
+                    i += 1;
+                }
+            }
+            map.insert(k.into(), String::from_utf8(bytes).expect("utf8").into());
+        }
+        let c = EmbedConfig::from_json(&serde_json::Value::Object(map).to_string()).expect("ok");
+        let s = c.settings(&Params::default()).expect("valid");
+        let g = s.pslg.expect("pslg");
+        // Markers come back as explicit zeros; the geometry is the same.
+        assert_eq!(
+            (&g.vertices, &g.segments, &g.holes),
+            (&doc.pslg.vertices, &doc.pslg.segments, &doc.pslg.holes)
+        );
+        assert_eq!(s.params, doc.params);
+    }
+}

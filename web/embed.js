@@ -1,0 +1,163 @@
+// Refinery widgets for course pages. One script tag:
+//
+//   <script src="web/embed.js" defer></script>
+//   <div data-refinery data-example="segments-at-5" data-angle="25" data-mode="lesson"></div>
+//
+// turns every <div data-refinery ...> into an independent live widget, and exposes
+// window.Refinery = { ready, mount(element, options), refine(polyText, params) }.
+// Attributes are untrusted: they are validated and bounded here (sizes, same origin) and again
+// by the engine (numeric ranges, names); a bad one shows an error inside that widget only.
+(() => {
+  "use strict";
+  const script = document.currentScript;
+  const base = new URL(".", script ? script.src : location.href); // .../web/
+  const MAX_POLY = 1 << 20;          // bytes of .poly text
+  const MAX_ATTR = 4096;             // any other attribute
+  const OPTIONS = ["poly", "src", "example", "angle", "area", "encroachment", "terminator",
+    "shells", "queue", "interior", "range-restricted", "offcenter", "corner-lop", "budget",
+    "step", "autoplay", "speed", "mode", "panels", "editable", "height"];
+
+  let modulePromise = null;
+  function engine() {
+    if (!modulePromise) {
+      modulePromise = import(new URL("pkg/refinery_app.js", base).href).then(async (m) => {
+        await m.default();
+        return m;
+      });
+    }
+    return modulePromise;
+  }
+
+  function showError(box, message) {
+    let e = box.querySelector(".refinery-error");
+    if (!e) {
+      e = document.createElement("div");
+      e.className = "refinery-error";
+      e.setAttribute("role", "alert");
+      e.style.cssText = "padding:.6em .8em;margin:.3em 0;border:1px solid #c33;background:#fff4f2;" +
+        "color:#311;font:14px system-ui,sans-serif;white-space:pre-wrap";
+      box.prepend(e);
+    }
+    e.textContent = "Refinery: " + message;
+  }
+
+  async function readOptions(el) {
+    const o = {};
+    for (const k of OPTIONS) {
+      const v = el.getAttribute("data-" + k);
+      if (v === null) continue;
+      if (k !== "poly" && v.length > MAX_ATTR) throw new Error(`data-${k} is too long`);
+      o[k] = v;
+    }
+    for (const a of el.getAttributeNames()) {
+      if (a.startsWith("data-") && a !== "data-refinery" && !OPTIONS.includes(a.slice(5)))
+        throw new Error(`unknown attribute ${a}`);
+    }
+    if (o.poly !== undefined && o.poly.length > MAX_POLY) throw new Error("data-poly is too large");
+    if (o.src !== undefined) {
+      const url = new URL(o.src, location.href);
+      if (url.origin !== location.origin) throw new Error(`data-src must be on this site (${url.origin})`);
+      const r = await fetch(url, { credentials: "same-origin" });
+      if (!r.ok) throw new Error(`data-src: ${url.pathname}: HTTP ${r.status}`);
+      const text = await r.text();
+      if (text.length > MAX_POLY) throw new Error("data-src: the file is too large");
+      o.poly = text;
+      delete o.src;
+    }
+    return o;
+  }
+
+  /** Mounts a widget into `el` with options (the data-* names, as strings or numbers). */
+  async function mount(el, options) {
+    const opts = Object.assign({}, options);
+    let height = 480;
+    if (opts.height !== undefined) {
+      height = Number(String(opts.height).replace(/px$/, ""));
+      if (!(height >= 100 && height <= 4000)) {
+        showError(el, `height="${opts.height}": must be between 100 and 4000`);
+        throw new Error("bad height");
+      }
+    }
+    el.classList.add("refinery-widget");
+    const canvas = document.createElement("canvas");
+    canvas.style.cssText = `display:block;width:100%;height:${height}px;outline:none`;
+    canvas.tabIndex = 0;
+    el.appendChild(canvas);
+    const m = await engine();
+    const handle = new m.WebHandle();
+    const t0 = performance.now();
+    try {
+      await handle.start_with(canvas, JSON.stringify(opts));
+    } catch (e) {
+      canvas.remove();
+      showError(el, String(e && e.message ? e.message : e));
+      throw e;
+    }
+    const listeners = new Set();
+    let timer = null;
+    const widget = {
+      element: el,
+      startedMs: performance.now() - t0,
+      state: () => JSON.parse(handle.state()),
+      step: (n = 1) => handle.command(JSON.stringify({ step: n })),
+      back: (n = 1) => handle.command(JSON.stringify({ back: n })),
+      seek: (n) => handle.command(JSON.stringify({ seek: n })),
+      run: () => handle.command(JSON.stringify({ run: true })),
+      reset: () => handle.command(JSON.stringify({ reset: true })),
+      play: (on = true) => handle.command(JSON.stringify({ play: !!on })),
+      setPslg: (polyText) => handle.command(JSON.stringify({ poly: String(polyText) })),
+      setParams: (o) => handle.command(JSON.stringify({ options: o })),
+      /** Calls `fn({step, kind, text, event})` for every step; returns an unsubscribe. */
+      on: (fn) => {
+        listeners.add(fn);
+        handle.listen(true);
+        if (!timer) {
+          timer = setInterval(() => {
+            for (const ev of JSON.parse(handle.take_events())) for (const f of listeners) f(ev);
+          }, 50);
+        }
+        return () => {
+          listeners.delete(fn);
+          if (listeners.size === 0) { clearInterval(timer); timer = null; handle.listen(false); }
+        };
+      },
+      destroy: () => {
+        if (timer) clearInterval(timer);
+        handle.destroy();
+        canvas.remove();
+      },
+    };
+    el.refinery = widget;
+    return widget;
+  }
+
+  /** The engine alone: refines a .poly text, returns typed arrays and statistics. */
+  async function refine(polyText, params = {}) {
+    const m = await engine();
+    return m.refine_poly(String(polyText), JSON.stringify(params));
+  }
+
+  async function mountAll() {
+    const els = Array.from(document.querySelectorAll("div[data-refinery]"));
+    const widgets = [];
+    for (const el of els) {
+      if (el.refinery) continue;
+      try {
+        const o = await readOptions(el);
+        widgets.push(await mount(el, o));
+      } catch (e) {
+        if (!el.querySelector(".refinery-error")) showError(el, String(e && e.message ? e.message : e));
+      }
+    }
+    return widgets;
+  }
+
+  const ready = new Promise((resolve) => {
+    const go = () => mountAll().then(resolve);
+    if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", go);
+    else go();
+  });
+  /** Mounts the `div[data-refinery]` elements added since (e.g. by a page's script). */
+  const scan = () => mountAll();
+  window.Refinery = { ready, mount, refine, scan };
+})();
