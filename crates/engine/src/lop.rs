@@ -91,7 +91,9 @@ pub fn plan(im: &InitialMesh, input: &Pslg, _opts: &BuildOptions) -> LopPlan {
             continue;
         }
         let rho = lfs.at_vertex(a) / 3.0;
-        if !(rho.is_finite() && rho > 0.0) {
+        // The shield's points must be distinct from the apex and each other in doubles.
+        let mag = pa.x.abs().max(pa.y.abs());
+        if !(rho.is_finite() && rho > mag * 1e-9 && rho > 0.0) {
             continue;
         }
         let on_circle = |t: f64| Point::new(pa.x + rho * t.cos(), pa.y + rho * t.sin());

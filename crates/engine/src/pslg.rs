@@ -176,6 +176,9 @@ pub enum InputError {
 /// Something in the input that was repaired, reported so the user knows what was meshed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum InputNote {
+    /// Corner-lopping (§6.1) could not be applied to this input (shields too small for double
+    /// precision, or a modified PSLG that does not cover the domain): it was refined unlopped.
+    CornerLoppingSkipped,
     /// Vertex `index` coincides with vertex `same_as` and was merged into it.
     DuplicateVertex { index: usize, same_as: usize },
     /// Segment `index` has coinciding endpoints (after merging duplicates) and was ignored.
@@ -229,6 +232,10 @@ impl std::fmt::Display for InputNote {
             InputNote::RegionOutsideDomain { index } => {
                 write!(f, "region {index} lies outside the domain and was ignored")
             }
+            InputNote::CornerLoppingSkipped => write!(
+                f,
+                "corner-lopping could not be applied to this input; it was refined without it"
+            ),
         }
     }
 }

@@ -34,6 +34,11 @@ use std::collections::{BTreeSet, VecDeque};
 /// is what stops a cascade toward ever-shorter edges (Fig. 24) when nothing else does.
 pub const FLOOR_RELATIVE: f64 = 1.0 / (1u64 << 36) as f64;
 
+/// The floor never goes below this fraction of the coordinates, however small the input's
+/// features: below it (a few hundred units in the last place) a split point's rounding is a
+/// visible fraction of the subsegment and the constrained Delaunay property is lost.
+pub const FLOOR_MIN_RELATIVE: f64 = 1.0 / (1u64 << 44) as f64;
+
 /// Parameters of one refinement run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -345,7 +350,25 @@ impl Refiner {
         let (built, lop) = if params.corner_lop {
             let orig = build(pslg, &opts)?;
             let plan = crate::lop::plan(&orig, pslg, &opts);
-            let mut im = build(&plan.pslg, &opts)?;
+            // X' already has the hull's edges as segments (when meshing the hull): its own
+            // hull would include the lopped apices again.
+            let xopts = BuildOptions {
+                convex_hull: false,
+                keep_exterior: opts.keep_exterior,
+            };
+            let built_x = build(&plan.pslg, &xopts);
+            let lopped: f64 = plan.corners.iter().map(|c| c.area).sum();
+            // The plan must account for the domain exactly: X' plus the lopped corners.
+            let consistent = built_x.as_ref().is_ok_and(|x| {
+                (x.domain_area + lopped - orig.domain_area).abs()
+                    <= 1e-7 * orig.domain_area.abs() + 1e-300
+            });
+            if !consistent {
+                let mut im = orig;
+                im.notes.push(InputNote::CornerLoppingSkipped);
+                return Self::from_initial(im, None, pslg, params);
+            }
+            let mut im = built_x?;
             let n0 = orig.mesh.points.len();
             let xmap = im.input_map.clone();
             // X' keeps the original mesh's vertices first: compose the vertex maps.
@@ -368,7 +391,6 @@ impl Refiner {
                     .copied()
                     .unwrap_or(NONE);
             }
-            let lopped: f64 = plan.corners.iter().map(|c| c.area).sum();
             let corners: Vec<LopCorner> = plan
                 .corners
                 .iter()
@@ -393,7 +415,42 @@ impl Refiner {
         } else {
             (build(pslg, &opts)?, None)
         };
+        Self::from_initial(built, lop, pslg, params)
+    }
+
+    /// The refiner of an initial mesh (Lines 1–2 done): queues the encroached subsegments.
+    fn from_initial(
+        built: InitialMesh,
+        lop: Option<(Vec<LopCorner>, f64)>,
+        pslg: &Pslg,
+        params: Params,
+    ) -> Result<Refiner, InputError> {
         let (lops, lopped_pending) = lop.unwrap_or_default();
+        let mut built = built;
+        // Crossings are split at computed points (rounded off both segments' lines); spade's
+        // triangulation around them can then miss the constrained Delaunay property by a flip.
+        // Restore it with Lawson's flips (found by the robustness tests).
+        if built.notes.iter().any(|n| {
+            matches!(
+                n,
+                InputNote::SegmentsCross { .. }
+                    | InputNote::SegmentsOverlap { .. }
+                    | InputNote::VertexOnSegment { .. }
+            )
+        }) {
+            let m = &mut built.mesh;
+            let mut stack: Vec<EdgeId> = m
+                .triangles()
+                .flat_map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
+                .collect();
+            let mut changed = Vec::new();
+            m.legalize(&mut stack, &mut changed);
+            for t in changed {
+                if m.is_alive(t) {
+                    m.touch_tri(t);
+                }
+            }
+        }
         let InitialMesh {
             mesh,
             segments,
@@ -454,8 +511,12 @@ impl Refiner {
             region_area,
             ratio_bound,
             // Below this length a split would need more precision than doubles give.
+            // Never below ~2^-44 of the coordinates: a subsegment a few hundred ulps long has
+            // midpoints off its line by a visible fraction of its length, and the mesh around
+            // it can no longer be kept constrained Delaunay (found by the robustness tests).
             floor: (mag * FLOOR_RELATIVE)
                 .min(min_feature / 8.0)
+                .max(mag * FLOOR_MIN_RELATIVE)
                 .max(f64::MIN_POSITIVE),
             declined: BTreeSet::new(),
             seg_queue: VecDeque::new(),
@@ -1188,7 +1249,12 @@ impl Refiner {
             Parent::Vertex(p) => SplitReason::EncroachedByVertex(p),
             Parent::Rejected(r) => SplitReason::EncroachedByRejected(r),
         };
-        self.commit_vertex(v, VertexKind::Segment, Some(entry.by), radius, repaired);
+        // The split point is rounded off its segment's line; when the triangles beside the
+        // subsegment are extremely skinny that can leave a fan edge not locally Delaunay (a
+        // convex quadrilateral, so a flip restores it). Always re-legalize after a split: it
+        // costs a few exact incircle tests (found by the robustness tests).
+        let _ = repaired;
+        self.commit_vertex(v, VertexKind::Segment, Some(entry.by), radius, true);
         self.info[v as usize].seg = sub.seg;
         // Lines 46–49: the two halves may be encroached by their other apices.
         for end in sub.ends {
@@ -1612,7 +1678,28 @@ impl Refiner {
         self.check_segments()?;
         let area = self.mesh.area();
         let expected = self.domain_area - self.lopped_pending;
-        let tol = 1e-9 * self.domain_area.abs() + 1e-300;
+        // Split points are rounded to doubles, up to an ulp of the coordinates off their
+        // segment's line; each such point moves the area by about that times its subsegments'
+        // length. At coordinates near 1e9 that is far above a relative 1e-9 of a unit domain.
+        let mag = self
+            .mesh
+            .points
+            .iter()
+            .fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()));
+        let mut seg_len = 0.0;
+        for t in self.mesh.triangles() {
+            for k in 0..3 {
+                let e = 3 * t + k;
+                let tw = self.mesh.twin[e as usize];
+                if self.mesh.is_subsegment(e) && (tw == NONE || e < tw) {
+                    seg_len += self
+                        .mesh
+                        .pt(self.mesh.org(e))
+                        .dist(self.mesh.pt(self.mesh.dest(e)));
+                }
+            }
+        }
+        let tol = 1e-9 * self.domain_area.abs() + 64.0 * f64::EPSILON * mag * seg_len + 1e-300;
         if (area - expected).abs() > tol {
             return Err(format!(
                 "the mesh covers an area of {area}, the domain {expected}"
