@@ -1,3 +1,4 @@
+#![allow(dead_code)]
 //! Shared input shapes of the fuzz targets.
 use arbitrary::Arbitrary;
 use refinery_engine::{

@@ -42,6 +42,7 @@ test("draw, choose lenses, step to a rejection, run, reload", async () => {
 
   // An empty canvas (File menu), then the polygon tool.
   await clickWidget(page, "File");
+  await page.waitForTimeout(500); // the menu's first frame is a sizing pass
   await clickWidget(page, "Empty canvas");
   let s = await waitState(page, (t) => t.input_vertices === 0, "an empty drawing");
   await clickWidget(page, "Polygon");
@@ -134,5 +135,26 @@ test("an invalid drawing shows the culprit and the app keeps working", async () 
   await clickWidget(page, "Undo");
   s = await waitState(page, (t) => t.input_vertices === before.vertices.length, "undo");
   assert.deepEqual(s.drawing, before);
+  await context.close();
+});
+
+test("after a crash, Reload brings the drawing back", async () => {
+  const context = await browser.newContext({ viewport: { width: 1100, height: 760 } });
+  const page = await context.newPage();
+  await page.goto(`${server.url}/index.html`);
+  await waitState(page, (s) => s.started && s.frames > 1, "the app to start");
+  // An edit: a pentagon imported as the drawing (saved right after the edit).
+  await page.evaluate(() => window.refinery.importText("pent.poly",
+    "5 2 0 0\n1 0 0\n2 2 0\n3 2.5 1.5\n4 1 2.5\n5 -0.5 1.5\n5 0\n1 1 2\n2 2 3\n3 3 4\n4 4 5\n5 5 1\n0\n"));
+  const before = await waitState(page, (t) => t.input_vertices === 5, "the import");
+  // Crash: the page shows the message and a Reload button.
+  await page.evaluate(() => window.refinery.panicForTest());
+  await page.waitForSelector("#panic", { state: "visible", timeout: 20000 });
+  const msg = await page.textContent("#panic_message");
+  assert.match(msg, /panic requested for testing/);
+  await Promise.all([page.waitForNavigation(), page.click("#panic_reload")]);
+  const after = await waitState(page, (t) => t.started && t.frames > 1, "the app after reload");
+  assert.deepEqual(after.drawing, before.drawing, "the drawing survived the crash");
+  await page.screenshot({ path: artifact("app-after-crash.png") });
   await context.close();
 });

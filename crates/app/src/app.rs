@@ -160,6 +160,10 @@ impl RefineryApp {
         let mut app = Self::with_document(saved.unwrap_or_default());
         app.shared = shared;
         match settings {
+            Ok(s) if config.is_none() => {
+                app.settings = s; // the full app: the saved document as it is
+                Ok(app)
+            }
             Ok(s) => {
                 app.apply_settings(s, config.as_ref());
                 Ok(app)
