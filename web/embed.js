@@ -13,7 +13,7 @@
   const base = new URL(".", script ? script.src : location.href); // .../web/
   const MAX_POLY = 1 << 20;          // bytes of .poly text
   const MAX_ATTR = 4096;             // any other attribute
-  const OPTIONS = ["poly", "src", "example", "angle", "area", "encroachment", "terminator",
+  const OPTIONS = ["poly", "src", "example", "lesson", "angle", "area", "encroachment", "terminator",
     "shells", "queue", "interior", "range-restricted", "offcenter", "corner-lop", "budget",
     "step", "autoplay", "speed", "mode", "panels", "editable", "height"];
 

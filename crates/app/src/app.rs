@@ -31,10 +31,11 @@ pub enum Tool {
     Polyline,
     Polygon,
     Hole,
+    Inspect,
 }
 
 impl Tool {
-    pub const ALL: [(Tool, &'static str, &'static str); 5] = [
+    pub const ALL: [(Tool, &'static str, &'static str); 6] = [
         (
             Tool::Select,
             "Select",
@@ -56,6 +57,11 @@ impl Tool {
             "Hole",
             "Place a hole marker: the region around it is not meshed (5)",
         ),
+        (
+            Tool::Inspect,
+            "Inspect",
+            "Click a vertex for its ancestry (Fig. 11), a triangle for why it is still bad (6)",
+        ),
     ];
 }
 
@@ -64,7 +70,73 @@ impl Tool {
 enum SideTab {
     Log,
     Stats,
+    Debugger,
+    Lessons,
     Legend,
+}
+
+/// What the Inspect tool points at.
+#[derive(Clone, Debug, PartialEq)]
+enum Inspected {
+    Vertex(u32),
+    Triangle([u32; 3]),
+}
+
+/// The debugger's breakpoints (checkboxes) and values.
+#[derive(Clone, Debug)]
+struct Breakpoints {
+    rejected: bool,
+    split: bool,
+    split_segment: Option<u32>,
+    deleted: bool,
+    declined: bool,
+    radius_below: Option<f64>,
+    below_parent: bool,
+    at_step: Option<u64>,
+}
+
+impl Default for Breakpoints {
+    fn default() -> Self {
+        Breakpoints {
+            rejected: true,
+            split: false,
+            split_segment: None,
+            deleted: false,
+            declined: false,
+            radius_below: None,
+            below_parent: false,
+            at_step: None,
+        }
+    }
+}
+
+impl Breakpoints {
+    fn list(&self) -> Vec<refinery_engine::debug::Breakpoint> {
+        use refinery_engine::debug::Breakpoint as B;
+        let mut v = Vec::new();
+        if self.rejected {
+            v.push(B::Rejected);
+        }
+        if self.split {
+            v.push(B::Split(self.split_segment));
+        }
+        if self.deleted {
+            v.push(B::Deleted);
+        }
+        if self.declined {
+            v.push(B::Declined);
+        }
+        if let Some(x) = self.radius_below {
+            v.push(B::RadiusBelow(x));
+        }
+        if self.below_parent {
+            v.push(B::RadiusBelowParent);
+        }
+        if let Some(n) = self.at_step {
+            v.push(B::AtStep(n));
+        }
+        v
+    }
 }
 
 /// The app.
@@ -120,6 +192,12 @@ pub struct RefineryApp {
     share: Option<(String, String)>,
     /// Events already handed to subscribers (the timeline position).
     reported: u64,
+    breakpoints: Breakpoints,
+    /// Running toward a breakpoint (in slices per frame).
+    to_breakpoint: bool,
+    inspected: Option<Inspected>,
+    /// The lesson open, with its step range.
+    lesson: Option<(usize, u64, u64)>,
 }
 
 impl RefineryApp {
@@ -348,6 +426,10 @@ impl RefineryApp {
             base_url: String::new(),
             share: None,
             reported: 0,
+            breakpoints: Breakpoints::default(),
+            to_breakpoint: false,
+            inspected: None,
+            lesson: None,
         };
         app.rebuild();
         app
@@ -1020,6 +1102,8 @@ impl RefineryApp {
             for (tab, name) in [
                 (SideTab::Log, "Log"),
                 (SideTab::Stats, "Statistics"),
+                (SideTab::Debugger, "Debugger"),
+                (SideTab::Lessons, "Lessons"),
                 (SideTab::Legend, "Legend"),
             ] {
                 let r = ui.selectable_label(self.side == tab, name);
@@ -1033,6 +1117,8 @@ impl RefineryApp {
         match self.side {
             SideTab::Log => self.log(ui),
             SideTab::Stats => self.stats_panel(ui),
+            SideTab::Debugger => self.debugger_panel(ui),
+            SideTab::Lessons => self.lessons_panel(ui),
             SideTab::Legend => {
                 for (name, c) in colors::LEGEND {
                     ui.horizontal(|ui| {
@@ -1130,6 +1216,194 @@ impl RefineryApp {
                         .color(Color32::from_rgb(200, 60, 40)),
                 );
             });
+    }
+
+    fn debugger_panel(&mut self, ui: &mut egui::Ui) {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            ui.label(RichText::new("Breakpoints").strong());
+            let b = &mut self.breakpoints;
+            let r = ui.checkbox(&mut b.rejected, "circumcenter rejected");
+            let rc = r.rect;
+            self.widgets.insert(
+                "circumcenter rejected".into(),
+                [rc.min.x, rc.min.y, rc.width(), rc.height()],
+            );
+            let b = &mut self.breakpoints;
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut b.split, "subsegment split");
+                let mut any = b.split_segment.is_none();
+                ui.checkbox(&mut any, "any");
+                if any {
+                    b.split_segment = None;
+                } else {
+                    let mut s = b.split_segment.unwrap_or(0);
+                    let l = ui.label("segment");
+                    ui.add(egui::DragValue::new(&mut s)).labelled_by(l.id);
+                    b.split_segment = Some(s);
+                }
+            });
+            ui.checkbox(&mut b.deleted, "free vertex deleted");
+            ui.checkbox(&mut b.declined, "split declined (Terminator)");
+            ui.horizontal(|ui| {
+                let mut on = b.radius_below.is_some();
+                ui.checkbox(&mut on, "insertion radius below");
+                let mut x = b.radius_below.unwrap_or(1e-3);
+                let l = ui.label("value");
+                ui.add(egui::DragValue::new(&mut x).speed(1e-4).range(0.0..=1e30))
+                    .labelled_by(l.id);
+                b.radius_below = on.then_some(x);
+            });
+            ui.checkbox(&mut b.below_parent, "insertion radius below its parent's");
+            ui.horizontal(|ui| {
+                let mut on = b.at_step.is_some();
+                ui.checkbox(&mut on, "at step");
+                let mut n = b.at_step.unwrap_or(100);
+                let l = ui.label("N");
+                ui.add(egui::DragValue::new(&mut n)).labelled_by(l.id);
+                b.at_step = on.then_some(n);
+            });
+            ui.horizontal(|ui| {
+                let r = ui.button("Run to breakpoint");
+                let rc = r.rect;
+                self.widgets
+                    .insert("Run to breakpoint".into(), [rc.min.x, rc.min.y, rc.width(), rc.height()]);
+                if r.clicked() {
+                    self.to_breakpoint = true;
+                }
+                if ui
+                    .button("Step over cascade")
+                    .on_hover_text("Step until the subsegment splits that follow this event are done (Fig. A.2, lines 36–49)")
+                    .clicked()
+                {
+                    self.step_over_cascade();
+                }
+            });
+            ui.separator();
+            ui.label(RichText::new("Insertion-radius flow graph (Figs. 13, 17)").strong());
+            if let Ok(t) = &self.timeline {
+                let g = refinery_engine::debug::flow_graph(t.current());
+                flow_graph_ui(ui, &g, t.current());
+                ui.separator();
+                ui.label(RichText::new("Insertion radii over the steps (log scale)").strong());
+                if let Some(step) = radius_plot(ui, t.current()) {
+                    if let Ok(t) = &mut self.timeline {
+                        t.seek(step);
+                    }
+                }
+            }
+            ui.separator();
+            ui.label(RichText::new("Inspect").strong());
+            ui.label(RichText::new("Choose the Inspect tool and click a vertex or a triangle.").small());
+            if let (Some(ins), Ok(t)) = (&self.inspected, &self.timeline) {
+                let r = t.current();
+                match ins {
+                    Inspected::Vertex(v) => {
+                        let info = r.vertex_info(*v);
+                        ui.label(format!("vertex {v}: {:?}, insertion radius {:.4e}", info.kind, info.radius));
+                        for p in refinery_engine::debug::ancestry(r, *v) {
+                            let line = match p {
+                                refinery_engine::trace::Parent::Vertex(q) => {
+                                    let i = r.vertex_info(q);
+                                    format!("← vertex {q}: {:?}, r = {:.4e}", i.kind, i.radius)
+                                }
+                                refinery_engine::trace::Parent::Rejected(q) => {
+                                    let x = &r.rejected()[q as usize];
+                                    format!("← rejected circumcenter r{q}, r = {:.4e}", x.radius)
+                                }
+                            };
+                            ui.label(RichText::new(line).small());
+                        }
+                    }
+                    Inspected::Triangle(tri) => {
+                        let slot = r.mesh().triangles().find(|&x| {
+                            let mut a = r.mesh().tri[x as usize];
+                            let mut b = *tri;
+                            a.sort_unstable();
+                            b.sort_unstable();
+                            a == b
+                        });
+                        match slot {
+                            Some(x) => {
+                                let w = refinery_engine::debug::why_bad(r, t.events(), x);
+                                ui.label(format!("triangle {}–{}–{}:", tri[0], tri[1], tri[2]));
+                                ui.label(w.describe());
+                            }
+                            None => {
+                                ui.label("That triangle is gone at this step.");
+                            }
+                        }
+                    }
+                }
+            }
+        });
+    }
+
+    /// Steps until the cascade of subsegment splits (and deletions) that follows the current
+    /// event is over.
+    fn step_over_cascade(&mut self) {
+        let Ok(t) = &mut self.timeline else {
+            return;
+        };
+        for _ in 0..1_000_000 {
+            let ev = t.step();
+            match ev {
+                refinery_engine::Event::Finished(_) => break,
+                _ if t.current().seg_queue().next().is_none() => break,
+                _ => {}
+            }
+        }
+    }
+
+    fn lessons_panel(&mut self, ui: &mut egui::Ui) {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            for (i, l) in crate::lessons::lessons().iter().enumerate() {
+                let open = self.lesson.is_some_and(|x| x.0 == i);
+                let r = ui.selectable_label(open, format!("{} ({})", l.name, l.section));
+                let rc = r.rect;
+                self.widgets.insert(
+                    format!("lesson: {}", l.name),
+                    [rc.min.x, rc.min.y, rc.width(), rc.height()],
+                );
+                if r.clicked() {
+                    self.open_lesson(i);
+                }
+                if open {
+                    ui.label(RichText::new(l.text).small());
+                    if let (Some((_, a, b)), Ok(t)) = (self.lesson, &mut self.timeline) {
+                        ui.label(format!("steps {a}–{b}; now at {}", t.position()));
+                        ui.horizontal(|ui| {
+                            if ui.button("Start").clicked() {
+                                t.seek(a);
+                            }
+                            if ui.button("Next").clicked() && t.position() < b {
+                                t.step();
+                            }
+                            if ui.button("End of lesson").clicked() {
+                                t.seek(b);
+                            }
+                        });
+                    }
+                }
+                ui.separator();
+            }
+        });
+    }
+
+    /// Opens lesson `i`: its document, at its first step.
+    pub fn open_lesson(&mut self, i: usize) {
+        let ls = crate::lessons::lessons();
+        let Some(l) = ls.get(i) else { return };
+        let (Some(doc), Some((a, b))) = (l.document(), l.range()) else {
+            return;
+        };
+        self.load(doc);
+        self.example = Some(l.example.to_string());
+        if let Ok(t) = &mut self.timeline {
+            t.seek(a);
+        }
+        self.lesson = Some((i, a, b));
+        self.side = SideTab::Lessons;
+        self.message = Some(format!("Lesson: {} ({})", l.name, l.section));
     }
 
     // ----- the canvas -----
@@ -1262,6 +1536,32 @@ impl RefineryApp {
             }
         }
         self.highlight = highlight;
+        // The inspected vertex's ancestry (Fig. 11), drawn as a chain of arrows.
+        if let (Some(Inspected::Vertex(v)), Ok(t)) = (&self.inspected, &self.timeline) {
+            let r = t.current();
+            let mut at = r.mesh().points.get(*v as usize).copied();
+            painter.circle_stroke(
+                self.view.to_screen(rect, at.unwrap_or_default()),
+                7.0,
+                Stroke::new(2.0, colors::PARENT),
+            );
+            for p in refinery_engine::debug::ancestry(r, *v) {
+                let from = match p {
+                    refinery_engine::trace::Parent::Vertex(q) => {
+                        r.mesh().points.get(q as usize).copied()
+                    }
+                    refinery_engine::trace::Parent::Rejected(q) => {
+                        r.rejected().get(q as usize).map(|x| x.at)
+                    }
+                };
+                if let (Some(f), Some(a)) = (from, at) {
+                    let (fs, as_) = (self.view.to_screen(rect, f), self.view.to_screen(rect, a));
+                    painter.arrow(fs, as_ - fs, Stroke::new(2.0, colors::PARENT));
+                    painter.circle_stroke(fs, 4.0, Stroke::new(1.5, colors::PARENT));
+                }
+                at = from;
+            }
+        }
         // Holes, selection, the polyline being drawn.
         for h in &self.doc.pslg.holes {
             let p = self.view.to_screen(rect, *h);
@@ -1369,6 +1669,31 @@ impl RefineryApp {
             }
             Tool::Hole if primary_click => {
                 self.edit(|d| d.pslg.holes.push(w));
+            }
+            Tool::Inspect if primary_click => {
+                if let Ok(t) = &self.timeline {
+                    let r = t.current();
+                    let m = r.mesh();
+                    let near = (0..m.points.len() as u32)
+                        .filter(|&v| m.vert_edge[v as usize] != u32::MAX)
+                        .map(|v| (v, m.pt(v).dist(raw)))
+                        .filter(|x| x.1 <= snap_r)
+                        .min_by(|a, b| a.1.total_cmp(&b.1));
+                    self.inspected = match near {
+                        Some((v, _)) => Some(Inspected::Vertex(v)),
+                        None => m
+                            .triangles()
+                            .find(|&tr| {
+                                let [a, b, c] = m.tri_points(tr);
+                                use refinery_engine::geometry::orient2d;
+                                orient2d(a, b, raw) >= 0.0
+                                    && orient2d(b, c, raw) >= 0.0
+                                    && orient2d(c, a, raw) >= 0.0
+                            })
+                            .map(|tr| Inspected::Triangle(m.tri[tr as usize])),
+                    };
+                    self.side = SideTab::Debugger;
+                }
             }
             Tool::Polyline | Tool::Polygon => {
                 if resp.double_clicked() {
@@ -1484,9 +1809,16 @@ impl RefineryApp {
         }
         let (del, enter, esc, tool) = ui.input_mut(|i| {
             let m = Modifiers::NONE;
-            let tool = [Key::Num1, Key::Num2, Key::Num3, Key::Num4, Key::Num5]
-                .iter()
-                .position(|&k| i.consume_key(m, k));
+            let tool = [
+                Key::Num1,
+                Key::Num2,
+                Key::Num3,
+                Key::Num4,
+                Key::Num5,
+                Key::Num6,
+            ]
+            .iter()
+            .position(|&k| i.consume_key(m, k));
             (
                 i.consume_key(m, Key::Delete) || i.consume_key(m, Key::Backspace),
                 i.consume_key(m, Key::Enter),
@@ -1549,7 +1881,35 @@ impl RefineryApp {
         let Ok(t) = &mut self.timeline else {
             return;
         };
-        if self.running {
+        if self.to_breakpoint {
+            let bps = self.breakpoints.list();
+            let start = web_time::Instant::now();
+            let mut stop = bps.is_empty();
+            while !stop && start.elapsed().as_secs_f64() < 0.012 {
+                for _ in 0..64 {
+                    let ev = t.step();
+                    let r = t.current();
+                    if bps.iter().any(|b| b.hit(r, r.steps(), &ev)) {
+                        self.message = Some(format!(
+                            "Breakpoint at step {}: {}",
+                            r.steps(),
+                            ev.describe()
+                        ));
+                        stop = true;
+                        break;
+                    }
+                    if let refinery_engine::Event::Finished(_) = ev {
+                        self.message = Some("No breakpoint hit before the end.".into());
+                        stop = true;
+                        break;
+                    }
+                }
+            }
+            if stop {
+                self.to_breakpoint = false;
+            }
+            ui.ctx().request_repaint();
+        } else if self.running {
             let start = web_time::Instant::now();
             while !t.current().is_done() && start.elapsed().as_secs_f64() < 0.012 {
                 for _ in 0..64 {
@@ -1737,4 +2097,119 @@ impl eframe::App for RefineryApp {
     fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
         Some(&mut *self)
     }
+}
+
+/// The flow graph of Figs. 13/17 drawn: three nodes, an arrow per observed parent → child
+/// relation with its count, smallest and median ratio, and the paper's multiplier; a
+/// diminishing cycle (product of smallest ratios below one) in red.
+fn flow_graph_ui(ui: &mut egui::Ui, g: &refinery_engine::debug::FlowGraph, r: &Refiner) {
+    let w = ui.available_width().min(320.0);
+    let (resp, painter) = ui.allocate_painter(egui::vec2(w, 210.0), Sense::hover());
+    let rect = resp.rect;
+    let names = ["input", "segment", "free"];
+    let pos = [
+        rect.center_top() + egui::vec2(0.0, 22.0),
+        rect.left_bottom() + egui::vec2(44.0, -28.0),
+        rect.right_bottom() + egui::vec2(-44.0, -28.0),
+    ];
+    let in_cycle = |i: usize, j: usize| {
+        g.diminishing
+            .iter()
+            .any(|c| c.windows(2).any(|w| w[0] == i && w[1] == j))
+    };
+    let font = egui::FontId::proportional(10.5);
+    for i in 0..3 {
+        for j in 0..3 {
+            let a = &g.arrows[i][j];
+            if a.count == 0 {
+                continue;
+            }
+            let color = if in_cycle(i, j) {
+                Color32::from_rgb(210, 40, 40)
+            } else {
+                Color32::from_rgb(90, 100, 130)
+            };
+            let mult = refinery_engine::debug::paper_multiplier(i, j, r).unwrap_or_default();
+            let label = format!(
+                "{} · min {:.2} · med {:.2} · {mult}",
+                a.count, a.min_ratio, a.median_ratio
+            );
+            if i == j {
+                // A loop above or beside the node.
+                let c = pos[i] + egui::vec2(0.0, if i == 0 { -12.0 } else { 22.0 });
+                painter.circle_stroke(c, 10.0, Stroke::new(1.5, color));
+                painter.text(
+                    c + egui::vec2(0.0, 12.0),
+                    egui::Align2::CENTER_TOP,
+                    label,
+                    font.clone(),
+                    color,
+                );
+            } else {
+                let (p, q) = (pos[i], pos[j]);
+                let d = (q - p).normalized();
+                let n = egui::vec2(-d.y, d.x) * 6.0; // the two directions side by side
+                let (a0, b0) = (p + d * 26.0 + n, q - d * 26.0 + n);
+                painter.arrow(a0, b0 - a0, Stroke::new(1.5, color));
+                let mid = a0 + (b0 - a0) * 0.5 + n * 1.6;
+                painter.text(mid, egui::Align2::CENTER_CENTER, label, font.clone(), color);
+            }
+        }
+    }
+    for (i, name) in names.iter().enumerate() {
+        painter.circle_filled(pos[i], 20.0, Color32::from_rgb(235, 238, 245));
+        painter.circle_stroke(pos[i], 20.0, Stroke::new(1.0, Color32::DARK_GRAY));
+        painter.text(
+            pos[i],
+            egui::Align2::CENTER_CENTER,
+            *name,
+            egui::FontId::proportional(11.0),
+            Color32::BLACK,
+        );
+    }
+    if !g.diminishing.is_empty() {
+        ui.label(
+            RichText::new("A cycle with product below one: radii are diminishing (§6.2).")
+                .color(Color32::from_rgb(210, 40, 40)),
+        );
+    }
+}
+
+/// Insertion radius of every Steiner vertex by the step that inserted it (log scale), with the
+/// smallest so far; a click returns the step under the pointer.
+fn radius_plot(ui: &mut egui::Ui, r: &Refiner) -> Option<u64> {
+    let mut pts: Vec<[f64; 2]> = Vec::new();
+    let mut low: Vec<[f64; 2]> = Vec::new();
+    let mut min = f64::INFINITY;
+    let mut infos: Vec<(u64, f64)> = r
+        .vertex_infos()
+        .iter()
+        .filter(|v| v.step > 0 && v.radius > 0.0 && v.radius.is_finite())
+        .map(|v| (v.step, v.radius))
+        .collect();
+    infos.sort_by_key(|x| x.0);
+    let stride = (infos.len() / 5000).max(1);
+    for (i, &(step, rad)) in infos.iter().enumerate() {
+        min = min.min(rad);
+        if i % stride == 0 {
+            pts.push([step as f64, rad.log10()]);
+            low.push([step as f64, min.log10()]);
+        }
+    }
+    let resp = egui_plot::Plot::new("radii")
+        .height(150.0)
+        .allow_drag(false)
+        .allow_scroll(false)
+        .x_axis_label("step")
+        .y_axis_label("log10 radius")
+        .show(ui, |pu| {
+            pu.points(egui_plot::Points::new("insertion radius", pts).radius(1.5));
+            pu.line(egui_plot::Line::new("smallest so far", low));
+            if pu.response().clicked() {
+                pu.pointer_coordinate().map(|p| p.x.max(0.0).round() as u64)
+            } else {
+                None
+            }
+        });
+    resp.inner
 }

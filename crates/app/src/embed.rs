@@ -23,6 +23,8 @@ pub struct EmbedConfig {
     pub poly: Option<String>,
     /// An example's name (see [`crate::gallery::examples`]).
     pub example: Option<String>,
+    /// A lesson's name (see [`crate::lessons::lessons`]): its PSLG, settings and first step.
+    pub lesson: Option<String>,
     pub angle: Option<String>,
     pub area: Option<String>,
     /// `circles`, `lenses` or `chew`.
@@ -142,6 +144,23 @@ impl EmbedConfig {
         let mut s = Settings::default();
         let mut params = base.clone();
         let mut pslg = None;
+        if let Some(name) = &self.lesson {
+            let l = crate::lessons::find(name).ok_or_else(|| {
+                let names: Vec<String> = crate::lessons::lessons()
+                    .iter()
+                    .map(|l| slug(l.name))
+                    .collect();
+                format!("lesson=\"{name}\": unknown (one of {})", names.join(", "))
+            })?;
+            let doc = l.document().ok_or("lesson: its example is missing")?;
+            let (start, _) = l.range().ok_or("lesson: no step range")?;
+            params = Params {
+                max_steiner: base.max_steiner,
+                ..doc.params
+            };
+            pslg = Some(doc.pslg);
+            s.step = start;
+        }
         if let Some(text) = &self.poly {
             if text.len() > MAX_POLY_BYTES {
                 return Err(format!(

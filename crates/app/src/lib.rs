@@ -11,6 +11,7 @@ pub mod embed;
 pub mod export;
 pub mod files;
 pub mod gallery;
+pub mod lessons;
 pub mod stats;
 
 #[cfg(target_arch = "wasm32")]

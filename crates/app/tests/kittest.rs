@@ -146,3 +146,69 @@ fn undo_and_redo_edits_and_examples_load() {
     );
     assert_eq!(h.state().timeline().expect("valid").position(), 0);
 }
+
+#[test]
+fn a_breakpoint_on_rejection_lands_on_the_first_rejected_circumcenter() {
+    let mut h = harness();
+    h.run();
+    // Where the engine rejects first, on this document.
+    let doc = h.state().doc.clone();
+    let mut t = refinery_engine::Timeline::new(
+        refinery_engine::Refiner::new(&doc.pslg, doc.params.clone()).expect("valid"),
+    );
+    t.run();
+    let first = t
+        .events()
+        .iter()
+        .position(|e| matches!(e, refinery_engine::Event::RejectCircumcenter { .. }))
+        .expect("the sample rejects a circumcenter") as u64
+        + 1;
+    h.get_by_label("Debugger").click();
+    h.run();
+    // "circumcenter rejected" is on by default; run to it.
+    h.get_by_label("Run to breakpoint").click();
+    for _ in 0..100 {
+        h.step();
+    }
+    h.run();
+    let pos = h.state().timeline().expect("valid").position();
+    assert_eq!(pos, first);
+    let last = h
+        .state()
+        .timeline()
+        .expect("valid")
+        .last_event()
+        .expect("an event")
+        .clone();
+    assert!(matches!(
+        last,
+        refinery_engine::Event::RejectCircumcenter { .. }
+    ));
+    // The flow graph is drawn with the nodes' names.
+    assert!(h
+        .query_by_label("Insertion-radius flow graph (Figs. 13, 17)")
+        .is_some());
+}
+
+#[test]
+fn lessons_open_at_their_first_step() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("Lessons").click();
+    h.run();
+    h.get_by_label("The Terminator declines a split (§6.3, Fig. 30)")
+        .click();
+    h.run();
+    let t = h.state().timeline().expect("valid");
+    let l = refinery_app::lessons::lessons()
+        .into_iter()
+        .find(|l| l.name == "The Terminator declines a split")
+        .expect("lesson");
+    let (a, b) = l.range().expect("range");
+    assert_eq!(t.position(), a);
+    h.get_by_label("End of lesson").click();
+    h.run();
+    let t = h.state().timeline().expect("valid");
+    assert_eq!(t.position(), b);
+    assert_eq!(t.last_event().expect("event").kind(), "decline");
+}

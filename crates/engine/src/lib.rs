@@ -22,6 +22,7 @@
 pub mod build;
 pub mod cdt;
 pub mod cluster;
+pub mod debug;
 pub mod geometry;
 pub mod lfs;
 pub mod lop;
