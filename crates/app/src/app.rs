@@ -1077,6 +1077,11 @@ impl RefineryApp {
             ui.radio_value(&mut self.shading, Shading::Plain, "plain");
             ui.radio_value(&mut self.shading, Shading::Quality, "quality");
             ui.radio_value(&mut self.shading, Shading::Lfs, "lfs");
+            ui.radio_value(&mut self.shading, Shading::Density, "size / lfs")
+                .on_hover_text(
+                    "Density against the local feature size (§3.2, Theorem 8): dark where \
+                     triangles are much smaller than the input's features need",
+                );
         });
         ui.checkbox(&mut self.overlays.radii, "insertion radii");
         ui.checkbox(&mut self.overlays.parents, "parent -> child (Fig. 11)");
@@ -1463,7 +1468,7 @@ impl RefineryApp {
         }
         painter.extend(shapes);
         let shading = self.shading;
-        let lfs = if shading == Shading::Lfs {
+        let lfs = if matches!(shading, Shading::Lfs | Shading::Density) {
             self.lfs().cloned()
         } else {
             None

@@ -156,6 +156,10 @@ pub enum Shading {
     Quality,
     /// By the local feature size of the input at the centroid (§3.2).
     Lfs,
+    /// Density against the local feature size (§3.2, Theorem 8): a triangle's size over the
+    /// lfs at its centroid; dark where the mesh is much finer than the input needs
+    /// (over-refined), light where it is as coarse as the lfs allows.
+    Density,
 }
 
 /// Which overlays are drawn.
@@ -265,10 +269,19 @@ fn build_mesh(
         let g = Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
         lfs.map_or(f64::INFINITY, |l| l.at(g))
     };
-    let (lo, hi) = if shading == Shading::Lfs && lfs.is_some() {
+    let size_over_lfs = |t: u32| {
+        let [a, b, c] = m.tri_points(t);
+        let area = refinery_engine::geometry::signed_area(a, b, c).abs();
+        area.sqrt() / lfs_at(t)
+    };
+    let value = |t: u32| match shading {
+        Shading::Density => size_over_lfs(t),
+        _ => lfs_at(t),
+    };
+    let (lo, hi) = if matches!(shading, Shading::Lfs | Shading::Density) && lfs.is_some() {
         m.triangles()
-            .map(lfs_at)
-            .filter(|v| v.is_finite())
+            .map(value)
+            .filter(|v| v.is_finite() && *v > 0.0)
             .fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
                 (lo.min(v), hi.max(v))
             })
@@ -314,6 +327,7 @@ fn build_mesh(
                 colors::quality(min_angle_deg(pa, pb, pc), bound)
             }
             Shading::Lfs => colors::lfs(lfs_at(t), lo, hi),
+            Shading::Density => colors::lfs(size_over_lfs(t), lo, hi),
         };
         tri(&mut out, p, color);
     }
