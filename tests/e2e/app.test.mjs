@@ -5,7 +5,7 @@
 // the drawing survived.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { startServer, launch, state, waitState, artifact } from "./harness.mjs";
+import { startServer, launch, state, waitState, artifact, clickWidget, toScreen } from "./harness.mjs";
 
 let server, browser;
 before(async () => {
@@ -17,20 +17,7 @@ after(async () => {
   server?.stop();
 });
 
-/** Clicks the centre of the named widget, as last drawn. */
-async function clickWidget(page, name) {
-  const s = await waitState(page, (t) => t.widgets && t.widgets[name], `widget "${name}"`);
-  const [x, y, w, h] = s.widgets[name];
-  await page.mouse.click(x + w / 2, y + h / 2);
-  await page.waitForTimeout(120);
-}
 
-/** Screen position of a world point, from the exported view and canvas rectangle. */
-function toScreen(s, [wx, wy]) {
-  const [cx, cy, cw, ch] = s.canvas;
-  return [cx + cw / 2 + (wx - s.view.center_x) * s.view.scale,
-          cy + ch / 2 - (wy - s.view.center_y) * s.view.scale];
-}
 
 test("draw, choose lenses, step to a rejection, run, reload", async () => {
   const context = await browser.newContext({ viewport: { width: 1280, height: 860 } });

@@ -3,7 +3,7 @@
 // timeline, and of three lessons; a lesson embedded in a page opens at its first step.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { startServer, launch, state, waitState, artifact } from "./harness.mjs";
+import { startServer, launch, state, waitState, artifact, clickWidget, toScreen } from "./harness.mjs";
 
 let server, browser;
 before(async () => {
@@ -15,12 +15,6 @@ after(async () => {
   server?.stop();
 });
 
-async function clickWidget(page, name) {
-  const s = await waitState(page, (t) => t.widgets && t.widgets[name], `widget "${name}"`);
-  const [x, y, w, h] = s.widgets[name];
-  await page.mouse.click(x + w / 2, y + h / 2);
-  await page.waitForTimeout(200);
-}
 
 test("breakpoint, flow graph, radius timeline, lessons", async () => {
   const context = await browser.newContext({ viewport: { width: 1400, height: 900 } });

@@ -67,3 +67,18 @@ export function artifact(name) {
   fs.mkdirSync(ARTIFACTS, { recursive: true });
   return path.join(ARTIFACTS, name);
 }
+
+/** Clicks the centre of the named widget of the page's app, as last drawn. */
+export async function clickWidget(page, name, settle = 150) {
+  const s = await waitState(page, (t) => t.widgets && t.widgets[name], `widget "${name}"`);
+  const [x, y, w, h] = s.widgets[name];
+  await page.mouse.click(x + w / 2, y + h / 2);
+  await page.waitForTimeout(settle);
+}
+
+/** Screen position of a world point, from the exported view and canvas rectangle. */
+export function toScreen(s, [wx, wy]) {
+  const [cx, cy, cw, ch] = s.canvas;
+  return [cx + cw / 2 + (wx - s.view.center_x) * s.view.scale,
+          cy + ch / 2 - (wy - s.view.center_y) * s.view.scale];
+}

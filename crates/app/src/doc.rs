@@ -101,16 +101,6 @@ pub fn nearest_vertex(g: &Pslg, p: Point, radius: f64) -> Option<usize> {
         .map(|x| x.0)
 }
 
-fn seg_dist(a: Point, b: Point, p: Point) -> f64 {
-    let ab = b.sub(a);
-    let l = ab.norm2();
-    if l == 0.0 {
-        return a.dist(p);
-    }
-    let t = (p.sub(a).dot(ab) / l).clamp(0.0, 1.0);
-    a.add(ab.scale(t)).dist(p)
-}
-
 /// The nearest segment within `radius` of `p`.
 pub fn nearest_segment(g: &Pslg, p: Point, radius: f64) -> Option<usize> {
     g.segments
@@ -118,7 +108,7 @@ pub fn nearest_segment(g: &Pslg, p: Point, radius: f64) -> Option<usize> {
         .enumerate()
         .filter_map(|(i, s)| {
             let (a, b) = (g.vertices.get(s[0])?, g.vertices.get(s[1])?);
-            Some((i, seg_dist(*a, *b, p)))
+            Some((i, refinery_engine::geometry::segment_distance(*a, *b, p)))
         })
         .filter(|x| x.1 <= radius)
         .min_by(|a, b| a.1.total_cmp(&b.1))

@@ -165,6 +165,22 @@ pub fn angles_deg(a: Point, b: Point, c: Point) -> [f64; 3] {
     [ang(a, b, c), ang(b, c, a), ang(c, a, b)]
 }
 
+/// The squared distance from `p` to the closed segment `a b`.
+pub fn segment_distance2(a: Point, b: Point, p: Point) -> f64 {
+    let ab = b.sub(a);
+    let l = ab.norm2();
+    if l == 0.0 {
+        return a.dist2(p);
+    }
+    let t = (p.sub(a).dot(ab) / l).clamp(0.0, 1.0);
+    a.add(ab.scale(t)).dist2(p)
+}
+
+/// The distance from `p` to the closed segment `a b`.
+pub fn segment_distance(a: Point, b: Point, p: Point) -> f64 {
+    segment_distance2(a, b, p).sqrt()
+}
+
 /// The circumradius-to-shortest-edge bound B for a minimum angle θ: B = 1 / (2 sin θ) (§3.3).
 pub fn ratio_bound_for_angle(theta_deg: f64) -> f64 {
     let s = theta_deg.to_radians().sin();

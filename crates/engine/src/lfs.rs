@@ -26,16 +26,6 @@ fn incident(a: Feature, b: Feature) -> bool {
     }
 }
 
-fn seg_dist(a: Point, b: Point, p: Point) -> f64 {
-    let ab = b.sub(a);
-    let l = ab.norm2();
-    if l == 0.0 {
-        return a.dist(p);
-    }
-    let t = (p.sub(a).dot(ab) / l).clamp(0.0, 1.0);
-    a.add(ab.scale(t)).dist(p)
-}
-
 /// The local feature size of one PSLG, ready for queries.
 #[derive(Clone, Debug)]
 pub struct LocalFeatureSize {
@@ -114,7 +104,9 @@ impl LocalFeatureSize {
     fn dist(&self, f: Feature, p: Point) -> f64 {
         match f {
             Feature::Vertex(v) => self.pts[v].dist(p),
-            Feature::Segment(x, y) => seg_dist(self.pts[x], self.pts[y], p),
+            Feature::Segment(x, y) => {
+                crate::geometry::segment_distance(self.pts[x], self.pts[y], p)
+            }
         }
     }
 

@@ -999,7 +999,7 @@ impl Refiner {
                     self.mesh.pt(self.mesh.org(h)),
                     self.mesh.pt(self.mesh.dest(h)),
                 );
-                if seg_point_dist2(a, b, m) < r2 {
+                if crate::geometry::segment_distance2(a, b, m) < r2 {
                     seen.push(tw / 3);
                     stack.push(tw / 3);
                 }
@@ -1805,14 +1805,4 @@ impl Refiner {
 
 fn sorted(e: [VertexId; 2]) -> (VertexId, VertexId) {
     (e[0].min(e[1]), e[0].max(e[1]))
-}
-
-fn seg_point_dist2(a: Point, b: Point, p: Point) -> f64 {
-    let ab = b.sub(a);
-    let l = ab.norm2();
-    if l == 0.0 {
-        return a.dist2(p);
-    }
-    let t = (p.sub(a).dot(ab) / l).clamp(0.0, 1.0);
-    a.add(ab.scale(t)).dist2(p)
 }
