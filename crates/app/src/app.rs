@@ -93,6 +93,8 @@ struct Breakpoints {
     radius_below: Option<f64>,
     below_parent: bool,
     at_step: Option<u64>,
+    /// A point region: centre and radius.
+    near: Option<(f64, f64, f64)>,
 }
 
 impl Default for Breakpoints {
@@ -106,6 +108,7 @@ impl Default for Breakpoints {
             radius_below: None,
             below_parent: false,
             at_step: None,
+            near: None,
         }
     }
 }
@@ -134,6 +137,9 @@ impl Breakpoints {
         }
         if let Some(n) = self.at_step {
             v.push(B::AtStep(n));
+        }
+        if let Some((x, y, r)) = self.near {
+            v.push(B::Near { x, y, r });
         }
         v
     }
@@ -1267,6 +1273,25 @@ impl RefineryApp {
                 ui.add(egui::DragValue::new(&mut n)).labelled_by(l.id);
                 b.at_step = on.then_some(n);
             });
+            ui.horizontal_wrapped(|ui| {
+                let mut on = b.near.is_some();
+                ui.checkbox(&mut on, "touches the disk at");
+                let (mut x, mut y, mut r) = b.near.unwrap_or((0.5, 0.5, 0.05));
+                for (v, name) in [(&mut x, "x"), (&mut y, "y"), (&mut r, "radius")] {
+                    let l = ui.label(name);
+                    ui.add(egui::DragValue::new(v).speed(0.01)).labelled_by(l.id);
+                }
+                b.near = on.then_some((x, y, r.abs()));
+            });
+            if let Some(Inspected::Vertex(v)) = &self.inspected {
+                if let Ok(t) = &self.timeline {
+                    let p = t.current().mesh().pt(*v);
+                    if ui.button("region around the inspected vertex").clicked() {
+                        let r = self.breakpoints.near.map_or(0.05, |n| n.2);
+                        self.breakpoints.near = Some((p.x, p.y, r));
+                    }
+                }
+            }
             ui.horizontal(|ui| {
                 let r = ui.button("Run to breakpoint");
                 let rc = r.rect;

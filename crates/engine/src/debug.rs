@@ -24,6 +24,9 @@ pub enum Breakpoint {
     RadiusBelowParent,
     /// Step N is reached.
     AtStep(u64),
+    /// The event touches the disk of radius `r` around (`x`, `y`): its point (new, rejected or
+    /// deleted vertex) lies in it, or a triangle it replaced has a corner in it.
+    Near { x: f64, y: f64, r: f64 },
 }
 
 impl Breakpoint {
@@ -47,6 +50,24 @@ impl Breakpoint {
             Breakpoint::RadiusBelowParent => inserted_radius(ev)
                 .is_some_and(|(v, rv)| parent_radius(r, v).is_some_and(|rp| rv < rp)),
             Breakpoint::AtStep(n) => step >= n,
+            Breakpoint::Near { x, y, r: rad } => {
+                let c = crate::geometry::Point::new(x, y);
+                let inside = |p: crate::geometry::Point| p.dist(c) <= rad;
+                let (at, cavity): (Option<crate::geometry::Point>, &[[VertexId; 3]]) = match ev {
+                    Event::SplitSubsegment { at, cavity, .. }
+                    | Event::InsertCircumcenter { at, cavity, .. } => (Some(*at), cavity),
+                    Event::RejectCircumcenter { at, .. }
+                    | Event::DeclineSplit { at, .. }
+                    | Event::DeleteVertex { at, .. }
+                    | Event::FillCorner { at, .. } => (Some(*at), &[]),
+                    _ => (None, &[]),
+                };
+                at.is_some_and(inside)
+                    || cavity
+                        .iter()
+                        .flatten()
+                        .any(|&v| r.mesh().points.get(v as usize).is_some_and(|&p| inside(p)))
+            }
         }
     }
 }

@@ -28,6 +28,14 @@ fn breakpoints_land_on_the_first_matching_step() {
         (&p1, Breakpoint::Declined),
         (&p0, Breakpoint::RadiusBelowParent),
         (&p0, Breakpoint::AtStep(17)),
+        (
+            &p0,
+            Breakpoint::Near {
+                x: 0.5,
+                y: 0.5,
+                r: 0.2,
+            },
+        ),
     ] {
         let mut full = Timeline::new(Refiner::new(p, params.clone()).expect("valid"));
         full.run();
@@ -58,6 +66,22 @@ fn breakpoints_land_on_the_first_matching_step() {
                 _ => false,
             }),
             Breakpoint::AtStep(n) => Some(n as usize - 1),
+            Breakpoint::Near { x, y, r } => {
+                // Vertex ids are never reused: the final mesh knows every vertex's point.
+                let pts = &full.current().mesh().points;
+                let c = refinery_engine::Point::new(x, y);
+                let near = |v: &u32| pts[*v as usize].dist(c) <= r;
+                events.iter().position(|e| match e {
+                    Event::SplitSubsegment { at, cavity, .. }
+                    | Event::InsertCircumcenter { at, cavity, .. } => {
+                        at.dist(c) <= r || cavity.iter().flatten().any(near)
+                    }
+                    Event::RejectCircumcenter { at, .. }
+                    | Event::DeclineSplit { at, .. }
+                    | Event::DeleteVertex { at, .. } => at.dist(c) <= r,
+                    _ => false,
+                })
+            }
             _ => hit.map(|h| h as usize - 1),
         };
         assert_eq!(hit.map(|h| h as usize - 1), first, "{bp:?}");
