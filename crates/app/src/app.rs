@@ -220,19 +220,11 @@ impl RefineryApp {
         shared: Arc<Shared>,
         config: Option<EmbedConfig>,
     ) -> Result<Self, (Box<Self>, String)> {
-        let _ = export::context().set(cc.egui_ctx.clone());
         let _ = shared.ctx.set(cc.egui_ctx.clone());
-        let persist_default = config.is_none();
+        // The full app persists; an embed or a link only if its options say so.
         let settings = match &config {
             None => Ok(Settings::default()),
-            Some(c) => {
-                let persist = c.persist.is_some() || persist_default;
-                let mut c2 = c.clone();
-                if !persist {
-                    c2.persist = Some("false".into());
-                }
-                c2.settings(&Document::default().params)
-            }
+            Some(c) => c.settings(&Document::default().params),
         };
         let persist = settings.as_ref().map(|s| s.persist).unwrap_or(false);
         let saved = if persist {
@@ -852,12 +844,11 @@ impl RefineryApp {
             ui.horizontal(|ui| {
                 let known = t.known_steps().max(t.position());
                 let mut pos = t.position();
-                let label = if t.current().is_done()
-                    || known == t.known_steps()
-                        && t.events()
-                            .last()
-                            .is_some_and(|e| matches!(e, refinery_engine::Event::Finished(_)))
-                {
+                let finished = t
+                    .events()
+                    .last()
+                    .is_some_and(|e| matches!(e, refinery_engine::Event::Finished(_)));
+                let label = if finished {
                     format!("step {pos} of {known}")
                 } else {
                     format!("step {pos} of {known}+")

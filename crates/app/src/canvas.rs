@@ -441,6 +441,16 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> (Vec<Sh
             Stroke::new(1.5, color.to_opaque()),
         ))
     };
+    // The bad triangle's circumcircle.
+    let circumcircle = |t: &[u32; 3]| -> Option<Shape> {
+        let (a, b, c) = (vpos(t[0])?, vpos(t[1])?, vpos(t[2])?);
+        let (cc, rad) = circle_of(a, b, c)?;
+        Some(Shape::circle_stroke(
+            s(cc),
+            (rad * view.scale) as f32,
+            Stroke::new(1.0, colors::BAD.to_opaque()),
+        ))
+    };
     let seg_shape = |ends: &[u32; 2], color: Color32| -> Option<Shape> {
         Some(Shape::line_segment(
             [s(vpos(ends[0])?), s(vpos(ends[1])?)],
@@ -471,15 +481,7 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> (Vec<Sh
                 out.extend(tri_shape(c, colors::CAVITY));
             }
             hl.cavity = cavity.len();
-            if let (Some(a), Some(b), Some(c)) = (vpos(t[0]), vpos(t[1]), vpos(t[2])) {
-                if let Some((cc, rad)) = circle_of(a, b, c) {
-                    out.push(Shape::circle_stroke(
-                        s(cc),
-                        (rad * view.scale) as f32,
-                        Stroke::new(1.0, colors::BAD.to_opaque()),
-                    ));
-                }
-            }
+            out.extend(circumcircle(t));
             out.push(Shape::circle_filled(s(*at), 4.0, colors::NEW_VERTEX));
             hl.triangle = Some(*t);
             hl.candidate = Some(xy(*at));
@@ -509,15 +511,7 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> (Vec<Sh
                     hl.encroached.push(e.ends);
                 }
             }
-            if let (Some(a), Some(b), Some(c)) = (vpos(t[0]), vpos(t[1]), vpos(t[2])) {
-                if let Some((cc, rad)) = circle_of(a, b, c) {
-                    out.push(Shape::circle_stroke(
-                        s(cc),
-                        (rad * view.scale) as f32,
-                        Stroke::new(1.0, colors::BAD.to_opaque()),
-                    ));
-                }
-            }
+            out.extend(circumcircle(t));
             out.push(Shape::circle_stroke(
                 s(*at),
                 4.5,

@@ -143,16 +143,3 @@ pub enum Command {
     Reset,
     Play(bool),
 }
-
-/// The egui context, kept so calls from JavaScript can wake an idle app.
-pub fn context() -> &'static OnceLock<egui::Context> {
-    static CTX: OnceLock<egui::Context> = OnceLock::new();
-    &CTX
-}
-
-/// Asks for a repaint (after a change made from outside the frame loop).
-pub fn request_repaint() {
-    if let Some(c) = context().get() {
-        c.request_repaint();
-    }
-}

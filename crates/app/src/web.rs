@@ -30,18 +30,7 @@ impl WebHandle {
     /// Starts the full app on `canvas` (its drawing saved in the browser).
     #[wasm_bindgen]
     pub async fn start(&self, canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
-        let shared = self.shared.clone();
-        self.runner
-            .start(
-                canvas,
-                eframe::WebOptions::default(),
-                Box::new(move |cc| {
-                    Ok(Box::new(
-                        RefineryApp::new_embedded(cc, shared, None).unwrap_or_else(|(a, _)| *a),
-                    ))
-                }),
-            )
-            .await
+        self.run(canvas, None).await
     }
 
     /// Starts a widget on `canvas` with options (JSON of strings: the `data-*` attributes
@@ -58,19 +47,7 @@ impl WebHandle {
         config
             .settings(&crate::doc::Document::default().params)
             .map_err(|e| JsValue::from_str(&e))?;
-        let shared = self.shared.clone();
-        self.runner
-            .start(
-                canvas,
-                eframe::WebOptions::default(),
-                Box::new(move |cc| {
-                    Ok(Box::new(
-                        RefineryApp::new_embedded(cc, shared, Some(config))
-                            .unwrap_or_else(|(a, _)| *a),
-                    ))
-                }),
-            )
-            .await
+        self.run(canvas, Some(config)).await
     }
 
     /// Sends a command: `{"step": n}`, `{"back": n}`, `{"seek": n}`, `{"run": true}`,
@@ -168,6 +145,28 @@ impl WebHandle {
             app.request_panic();
         }
         self.shared.request_repaint();
+    }
+}
+
+impl WebHandle {
+    /// Starts eframe's runner with the app (full, or with embed options).
+    async fn run(
+        &self,
+        canvas: web_sys::HtmlCanvasElement,
+        config: Option<EmbedConfig>,
+    ) -> Result<(), JsValue> {
+        let shared = self.shared.clone();
+        self.runner
+            .start(
+                canvas,
+                eframe::WebOptions::default(),
+                Box::new(move |cc| {
+                    Ok(Box::new(
+                        RefineryApp::new_embedded(cc, shared, config).unwrap_or_else(|(a, _)| *a),
+                    ))
+                }),
+            )
+            .await
     }
 }
 

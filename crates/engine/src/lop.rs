@@ -9,7 +9,7 @@
 //! as usual; afterwards each lopped corner is filled with a fan of triangles around `a`
 //! ([`crate::Refiner`] does that as its last steps, one [`crate::Event::FillCorner`] each).
 
-use crate::build::{BuildOptions, InitialMesh};
+use crate::build::InitialMesh;
 use crate::geometry::Point;
 use crate::lfs::LocalFeatureSize;
 use crate::mesh::{prev, VertexId, NONE};
@@ -40,7 +40,7 @@ pub struct LopPlan {
 
 /// Plans the lopping of the initial CDT `im` of the input (its vertices keep their indices as
 /// the first vertices of `X'`). `holes`, `regions` are the input's.
-pub fn plan(im: &InitialMesh, input: &Pslg, _opts: &BuildOptions) -> LopPlan {
+pub fn plan(im: &InitialMesh, input: &Pslg) -> LopPlan {
     let m = &im.mesh;
     let n0 = m.points.len();
     let feature_pslg = Pslg {

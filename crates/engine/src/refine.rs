@@ -349,7 +349,7 @@ impl Refiner {
         // Corner-lopping (§6.1) refines a modified PSLG X' and fills the corners at the end.
         let (built, lop) = if params.corner_lop {
             let orig = build(pslg, &opts)?;
-            let plan = crate::lop::plan(&orig, pslg, &opts);
+            let plan = crate::lop::plan(&orig, pslg);
             // X' already has the hull's edges as segments (when meshing the hull): its own
             // hull would include the lopped apices again.
             let xopts = BuildOptions {
@@ -634,14 +634,7 @@ impl Refiner {
     pub fn assess(&self, t: TriId) -> Option<BadTri> {
         let [a, b, c] = self.mesh.tri_points(t);
         let s = tri_shape(a, b, c);
-        let mut limit = self.params.max_area;
-        let reg = self.mesh.region[t as usize];
-        if reg != 0 {
-            if let Some(Some(r)) = self.region_area.get(reg as usize - 1) {
-                limit = Some(limit.map_or(*r, |g| g.min(*r)));
-            }
-        }
-        let large = limit.is_some_and(|m| s.area > m);
+        let large = self.area_limit(t).is_some_and(|m| s.area > m);
         let ratio = if self.params.terminator.is_some() {
             self.non_input_ratio(t, &s)
         } else if self.params.shells && self.bears_small_input_angle(t) {
@@ -1228,7 +1221,6 @@ impl Refiner {
             .mesh
             .valid_cavity(&mut self.scratch, &seeds, m, Some(e), &mut cav);
         self.cavity = cav;
-        let repaired = ok == Ok(true);
         if ok.is_err() {
             self.seg_queue.pop_front();
             self.unsplittable += 1;
@@ -1253,7 +1245,6 @@ impl Refiner {
         // subsegment are extremely skinny that can leave a fan edge not locally Delaunay (a
         // convex quadrilateral, so a flip restores it). Always re-legalize after a split: it
         // costs a few exact incircle tests (found by the robustness tests).
-        let _ = repaired;
         self.commit_vertex(v, VertexKind::Segment, Some(entry.by), radius, true);
         self.info[v as usize].seg = sub.seg;
         // Lines 46–49: the two halves may be encroached by their other apices.
@@ -1572,6 +1563,11 @@ impl Refiner {
     fn is_too_large(&self, t: TriId) -> bool {
         let [a, b, c] = self.mesh.tri_points(t);
         let area = crate::geometry::signed_area(a, b, c);
+        self.area_limit(t).is_some_and(|m| area > m)
+    }
+
+    /// The area bound of triangle `t`: the global one and its region's, the smaller.
+    fn area_limit(&self, t: TriId) -> Option<f64> {
         let mut limit = self.params.max_area;
         let reg = self.mesh.region[t as usize];
         if reg != 0 {
@@ -1579,7 +1575,7 @@ impl Refiner {
                 limit = Some(limit.map_or(*r, |g| g.min(*r)));
             }
         }
-        limit.is_some_and(|m| area > m)
+        limit
     }
 
     /// The subsegment clusters (§6.3) of subsegment `s` at its two ends.

@@ -156,33 +156,18 @@ pub fn random_params(rng: &mut Rng, budget: usize) -> Params {
 }
 
 #[test]
-#[ignore]
-fn dump_case() {
-    let want: usize = std::env::var("CASE")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(0);
-    let mut rng = Rng(0xF0CC_ACC1);
-    for i in 0..400 {
-        let p = hostile_pslg(&mut rng);
-        let params = random_params(&mut rng, 1500);
-        if i == want {
-            let out = std::env::var("OUT").unwrap_or_else(|_| "case.poly".into());
-            std::fs::write(&out, refinery_engine::poly::write_poly(&p, 1)).expect("write");
-            println!("{params:?}");
-            return;
-        }
-    }
-}
-
-#[test]
 fn hostile_random_pslgs_with_random_parameters() {
     let mut rng = Rng(0xF0CC_ACC1);
     let (mut meshes, mut errors) = (0, 0);
     for i in 0..400 {
         let p = hostile_pslg(&mut rng);
         let params = random_params(&mut rng, 1500);
-        match answer(&p, params.clone(), &format!("case {i} {params:?}")) {
+        // On failure the message carries the PSLG as a .poly, to reproduce the case.
+        let what = format!(
+            "case {i} {params:?}\n{}",
+            refinery_engine::poly::write_poly(&p, 1)
+        );
+        match answer(&p, params.clone(), &what) {
             Some(_) => meshes += 1,
             None => errors += 1,
         }
