@@ -147,6 +147,9 @@ impl Breakpoints {
 
 /// The app.
 pub struct RefineryApp {
+    /// The page's canvas (web): its backing store is kept at the device's resolution.
+    #[cfg(target_arch = "wasm32")]
+    pub(crate) canvas_element: Option<web_sys::HtmlCanvasElement>,
     pub doc: Document,
     history: History,
     timeline: Result<Timeline, String>,
@@ -385,6 +388,8 @@ impl RefineryApp {
 
     pub fn with_document(doc: Document) -> Self {
         let mut app = RefineryApp {
+            #[cfg(target_arch = "wasm32")]
+            canvas_element: None,
             doc,
             history: History::default(),
             timeline: Err(String::new()),
@@ -2107,6 +2112,13 @@ impl eframe::App for RefineryApp {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         if self.settings.persist {
             eframe::set_value(storage, STORAGE_KEY, &self.doc);
+        }
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn raw_input_hook(&mut self, ctx: &egui::Context, raw_input: &mut egui::RawInput) {
+        if let Some(c) = &self.canvas_element {
+            crate::web::fit_backing_store(c, ctx, raw_input);
         }
     }
 
