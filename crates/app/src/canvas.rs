@@ -263,7 +263,7 @@ fn build_mesh(
     let mut out = EMesh::default();
     let screen: Vec<Pos2> = m.points.iter().map(|&p| view.to_screen(rect, p)).collect();
     let vis = rect.expand(2.0);
-    let bound = r.params.min_angle;
+    let bound = r.params().min_angle;
     let lfs_at = |t: u32| {
         let [a, b, c] = m.tri_points(t);
         let g = Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
@@ -424,7 +424,7 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> (Vec<Sh
         kind: Some(ev.kind().to_string()),
         ..Highlight::default()
     };
-    let lens = r.params.encroachment == Encroachment::DiametralLens;
+    let lens = r.params().encroachment == Encroachment::DiametralLens;
     let m = r.mesh();
     let s = |p: Point| view.to_screen(rect, p);
     let vpos = |v: u32| m.points.get(v as usize).copied();

@@ -73,7 +73,7 @@ impl Stats {
 pub fn compute(t: &Timeline) -> Stats {
     let r = t.current();
     let m = r.mesh();
-    let bound = r.params.min_angle;
+    let bound = r.params().min_angle;
     let mut s = Stats {
         histogram: vec![0; (60.0 / BIN) as usize + 1],
         min_angle: f64::INFINITY,
@@ -107,7 +107,7 @@ pub fn compute(t: &Timeline) -> Stats {
             let key = sorted(m.tri[tr as usize]);
             let shape = tri_shape(a, b, c);
             if r.assess(tr).is_none()
-                || (r.params.terminator.is_some()
+                || (r.params().terminator.is_some()
                     && r.non_input_ratio(tr, &shape) <= r.ratio_bound())
             {
                 s.input_angle += 1;

@@ -55,8 +55,47 @@ fn key(a: u32, b: u32) -> u64 {
     ((a as u64) << 32) | b as u64
 }
 
-/// Builds the initial CDT of `pslg` and removes what lies outside the domain.
+/// Does a build with these notes need [`repair_crossings`]? Crossings are split at computed
+/// points (rounded off both segments' lines); spade's triangulation around them can then miss
+/// the constrained Delaunay property by a flip (found by the robustness tests).
+pub fn needs_repair(notes: &[InputNote]) -> bool {
+    notes.iter().any(|n| {
+        matches!(
+            n,
+            InputNote::SegmentsCross { .. }
+                | InputNote::SegmentsOverlap { .. }
+                | InputNote::VertexOnSegment { .. }
+        )
+    })
+}
+
+/// Restores the constrained Delaunay property of `m` with Lawson's flips (a no-op on a
+/// valid CDT).
+pub fn repair_crossings(m: &mut Mesh) {
+    let mut stack: Vec<EdgeId> = m
+        .triangles()
+        .flat_map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
+        .collect();
+    let mut changed = Vec::new();
+    m.legalize(&mut stack, &mut changed);
+    for t in changed {
+        if m.is_alive(t) {
+            m.touch_tri(t);
+        }
+    }
+}
+
+/// Builds the initial CDT of `pslg` and removes what lies outside the domain: a valid
+/// constrained Delaunay triangulation of the domain (Fig. A.1, Lines 1–2).
 pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError> {
+    let mut im = build_raw(pslg, opts)?;
+    if needs_repair(&im.notes) {
+        repair_crossings(&mut im.mesh);
+    }
+    Ok(im)
+}
+
+fn build_raw(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError> {
     validate_basic(pslg)?;
     let mut notes = Vec::new();
 

@@ -132,7 +132,7 @@ pub fn paper_multiplier(parent: usize, child: usize, r: &Refiner) -> Option<Stri
     use crate::geometry::Encroachment;
     match (parent, child) {
         (2, 2) | (1, 2) | (0, 2) => Some(format!("×B = {:.3}", r.ratio_bound())),
-        (2, 1) => Some(match r.params.encroachment {
+        (2, 1) => Some(match r.params().encroachment {
             Encroachment::DiametralCircle => "×1/√2".to_string(),
             Encroachment::DiametralLens => "×√3/2".to_string(),
             Encroachment::Chew => "×cos θ".to_string(),
@@ -229,7 +229,7 @@ pub fn why_bad(r: &Refiner, events: &[Event], t: TriId) -> WhyBad {
         return WhyBad::NotBad;
     }
     let [a, b, c] = m.tri_points(t);
-    let below = crate::geometry::min_angle_deg(a, b, c) < r.params.min_angle - 1e-9;
+    let below = crate::geometry::min_angle_deg(a, b, c) < r.params().min_angle - 1e-9;
     if !below && r.assess(t).is_none() {
         return WhyBad::NotBad;
     }

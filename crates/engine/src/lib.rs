@@ -11,7 +11,7 @@
 //! - [`cluster`]: subsegment clusters (§6.3). [`split`]: shells and legal lengths.
 //! - [`lfs`]: the local feature size of a PSLG (§3.2).
 //! - [`queue`]: the bad-triangle queue (FIFO, heap, the 64 buckets of Appendix A).
-//! - [`trace`]: the event stream and a timeline that steps back.
+//! - [`trace`]: the event stream. [`timeline`]: checkpoints and replay to step back.
 //! - [`poly`]: Triangle's `.poly`/`.node`/`.ele` text formats (parsing and writing strings;
 //!   the engine itself does no I/O).
 //!
@@ -32,6 +32,7 @@ pub mod pslg;
 pub mod queue;
 pub mod refine;
 pub mod split;
+pub mod timeline;
 pub mod trace;
 
 pub use geometry::{Encroachment, Point};
@@ -40,4 +41,5 @@ pub use queue::QueueOrder;
 pub use refine::{
     InteriorBound, Params, RadiusRule, Refiner, TerminatorOptions, VertexInfo, VertexKind,
 };
-pub use trace::{Event, Stop, Summary, Timeline};
+pub use timeline::Timeline;
+pub use trace::{Event, Stop, Summary};

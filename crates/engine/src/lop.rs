@@ -7,13 +7,174 @@
 //! the chords of those arcs ("shield edges") become segments of a modified PSLG `X'` that no
 //! longer contains `a`, and the segments at `a` are shortened to the circle. `X'` is refined
 //! as usual; afterwards each lopped corner is filled with a fan of triangles around `a`
-//! ([`crate::Refiner`] does that as its last steps, one [`crate::Event::FillCorner`] each).
+//! ([`fill_corner`], called by [`crate::Refiner`] as its last steps, one
+//! [`crate::Event::FillCorner`] each). [`build_lopped`] composes the plan with the build.
 
-use crate::build::InitialMesh;
+use crate::build::{build, needs_repair, repair_crossings, BuildOptions, InitialMesh, Segment};
 use crate::geometry::Point;
 use crate::lfs::LocalFeatureSize;
-use crate::mesh::{prev, VertexId, NONE};
-use crate::pslg::Pslg;
+use crate::mesh::{prev, EdgeId, Mesh, TriId, VertexId, NONE};
+use crate::pslg::{InputError, InputNote, Pslg};
+
+/// A lopped corner waiting for its fan (§6.1), in the refiner's vertex numbering.
+#[derive(Clone, Debug)]
+pub struct LopCorner {
+    pub apex: VertexId,
+    pub chords: Vec<(VertexId, VertexId)>,
+    pub spokes: Vec<(VertexId, u32)>,
+    pub area: f64,
+}
+
+/// The initial mesh of a corner-lopping run.
+pub enum Lopped {
+    /// `X'` triangulated (its vertex and segment maps composed with the input's), and the
+    /// corners to fill at the end.
+    Planned {
+        initial: InitialMesh,
+        corners: Vec<LopCorner>,
+    },
+    /// The plan did not account for the domain exactly: the original CDT, with a note.
+    Skipped(InitialMesh),
+}
+
+/// Builds the original CDT, plans the lopping and triangulates `X'` (§6.1, Fig. 22).
+pub fn build_lopped(pslg: &Pslg, opts: &BuildOptions) -> Result<Lopped, InputError> {
+    let orig = build(pslg, opts)?;
+    let plan = plan(&orig, pslg);
+    // X' already has the hull's edges as segments (when meshing the hull): its own
+    // hull would include the lopped apices again.
+    let xopts = BuildOptions {
+        convex_hull: false,
+        keep_exterior: opts.keep_exterior,
+    };
+    let built_x = build(&plan.pslg, &xopts);
+    let lopped: f64 = plan.corners.iter().map(|c| c.area).sum();
+    // The plan must account for the domain exactly: X' plus the lopped corners.
+    let consistent = built_x.as_ref().is_ok_and(|x| {
+        (x.domain_area + lopped - orig.domain_area).abs() <= 1e-7 * orig.domain_area.abs() + 1e-300
+    });
+    if !consistent {
+        let mut im = orig;
+        im.notes.push(InputNote::CornerLoppingSkipped);
+        return Ok(Lopped::Skipped(im));
+    }
+    let mut im = built_x?;
+    // The original's crossings were repaired in it; X' is triangulated anew.
+    if needs_repair(&orig.notes) {
+        repair_crossings(&mut im.mesh);
+    }
+    let n0 = orig.mesh.points.len();
+    let xmap = im.input_map.clone();
+    // X' keeps the original mesh's vertices first: compose the vertex maps.
+    for vi in im.vertex_input.iter_mut() {
+        *vi = if (*vi as usize) < n0 {
+            orig.vertex_input[*vi as usize]
+        } else {
+            NONE
+        };
+    }
+    im.input_map = orig
+        .input_map
+        .iter()
+        .map(|&v| im.input_map.get(v as usize).copied().unwrap_or(NONE))
+        .collect();
+    for sg in im.segments.iter_mut() {
+        sg.input = plan
+            .segment_input
+            .get(sg.input as usize)
+            .copied()
+            .unwrap_or(NONE);
+    }
+    let corners: Vec<LopCorner> = plan
+        .corners
+        .iter()
+        .map(|c| {
+            let xm = |v: usize| xmap.get(v).copied().unwrap_or(NONE);
+            LopCorner {
+                apex: xm(c.apex),
+                chords: c
+                    .chords
+                    .iter()
+                    .map(|ch| sorted([xm(ch[0]), xm(ch[1])]))
+                    .collect(),
+                spokes: c.spokes.iter().map(|&(v, inp)| (xm(v), inp)).collect(),
+                area: c.area,
+            }
+        })
+        .collect();
+    im.notes = orig.notes;
+    im.domain_area = orig.domain_area;
+    // X' numbers its input like the original: its input map is the composed one.
+    Ok(Lopped::Planned {
+        initial: im,
+        corners,
+    })
+}
+
+/// Fills a lopped corner with a fan of triangles around its apex (§6.1, Fig. 22), makes
+/// the spokes along input segments subsegments (of new segments, appended to `segments`), and
+/// restores the constrained Delaunay property inside the corner by flips (the shield edges are
+/// subsegments, so no flip leaves it). Returns the number of fan triangles.
+pub fn fill_corner(mesh: &mut Mesh, segments: &mut Vec<Segment>, c: &LopCorner) -> usize {
+    let a = c.apex;
+    let mut border: Vec<EdgeId> = Vec::new();
+    for t in mesh.triangles() {
+        for k in 0..3 {
+            let h = 3 * t + k;
+            if mesh.twin[h as usize] == NONE && mesh.is_subsegment(h) {
+                let sg = &segments[mesh.seg[h as usize] as usize];
+                if c.chords.contains(&sorted([sg.a, sg.b])) {
+                    border.push(h);
+                }
+            }
+        }
+    }
+    let mut spokes: Vec<(VertexId, VertexId, EdgeId)> = Vec::new();
+    let mut fan: Vec<TriId> = Vec::new();
+    for &h in &border {
+        let (u, w) = (mesh.org(h), mesh.dest(h));
+        let region = mesh.region[(h / 3) as usize];
+        let t = mesh.alloc_tri([w, u, a], region);
+        mesh.link(3 * t, h);
+        mesh.seg[(3 * t) as usize] = mesh.seg[h as usize];
+        spokes.push((u, a, 3 * t + 1));
+        spokes.push((a, w, 3 * t + 2));
+        mesh.touch_tri(t);
+        fan.push(t);
+    }
+    // Pair the spokes: u -> a with a -> u.
+    let mut keyed: Vec<((VertexId, VertexId), EdgeId)> = spokes
+        .iter()
+        .map(|&(x, y, e)| (sorted([x, y]), e))
+        .collect();
+    keyed.sort_unstable();
+    for pair in keyed.windows(2) {
+        if pair[0].0 == pair[1].0 {
+            mesh.link(pair[0].1, pair[1].1);
+        }
+    }
+    // Spokes along input segments are subsegments of new segments (apex to the circle).
+    for &(p, input) in &c.spokes {
+        if let Some(e) = mesh.find_undirected(a, p) {
+            let id = segments.len() as u32;
+            segments.push(Segment { a, b: p, input });
+            mesh.seg[e as usize] = id;
+            let tw = mesh.twin[e as usize];
+            if tw != NONE {
+                mesh.seg[tw as usize] = id;
+            }
+        }
+    }
+    let mut stack: Vec<EdgeId> = fan.iter().flat_map(|&t| [3 * t + 1, 3 * t + 2]).collect();
+    let mut changed = Vec::new();
+    mesh.legalize(&mut stack, &mut changed);
+    for &t in changed.iter().chain(fan.iter()) {
+        if mesh.is_alive(t) {
+            mesh.touch_tri(t);
+        }
+    }
+    fan.len()
+}
 
 /// One lopped corner of the plan (indices are vertices of `X'`).
 #[derive(Clone, Debug, PartialEq)]
@@ -200,4 +361,8 @@ fn interior_direction(im: &InitialMesh, a: VertexId, t: f64) -> bool {
     }
     m.for_each_out_edge(a, check);
     inside
+}
+
+fn sorted(e: [VertexId; 2]) -> (VertexId, VertexId) {
+    (e[0].min(e[1]), e[0].max(e[1]))
 }

@@ -1,0 +1,122 @@
+//! Is a triangle bad, and why (§3.1; §6.2; Fig. A.1 Line 8; §7.2): skinny by the
+//! circumradius-to-shortest-edge ratio B, too large for its area bound, or, with the
+//! radius-guarded interior bound, a `soft` candidate.
+
+use super::*;
+
+impl Refiner {
+    /// Is triangle `t` bad: skinny (ratio above B) or too large? Returns its queue entry.
+    ///
+    /// With the Terminator only non-input angles count (Fig. A.1, Line 8): a corner between
+    /// two subsegments is the input's angle and cannot be improved. With concentric shells
+    /// alone, a triangle bearing a small input angle is left alone entirely (§6.2). With
+    /// [`InteriorBound::SegmentFree`] the bound is B = 1 for triangles without segment
+    /// vertices; with [`InteriorBound::RadiusGuarded`] triangles between 1 and B are queued
+    /// as `soft` (§7.2).
+    pub fn assess(&self, t: TriId) -> Option<BadTri> {
+        let [a, b, c] = self.mesh.tri_points(t);
+        let s = tri_shape(a, b, c);
+        let large = self.area_limit(t).is_some_and(|m| s.area > m);
+        let ratio = if self.params.terminator.is_some() {
+            self.non_input_ratio(t, &s)
+        } else if self.params.shells && self.bears_small_input_angle(t) {
+            0.0
+        } else {
+            s.ratio
+        };
+        let bound = match self.params.interior {
+            Some(InteriorBound::SegmentFree) if !self.touches_segment_interior(t) => {
+                self.ratio_bound.min(1.0)
+            }
+            _ => self.ratio_bound,
+        };
+        let skinny = ratio > bound;
+        let soft = !skinny
+            && !large
+            && self.params.interior == Some(InteriorBound::RadiusGuarded)
+            && ratio > 1.0;
+        if skinny || large || soft {
+            Some(BadTri {
+                tri: t,
+                v: self.mesh.tri[t as usize],
+                ratio,
+                too_large_only: !skinny && !soft,
+                soft,
+            })
+        } else {
+            None
+        }
+    }
+
+    /// Does triangle `t` have a corner below 60° between two subsegments, i.e. an input angle
+    /// between two segments? Such a triangle cannot be improved by splitting it (§6.2).
+    pub fn bears_small_input_angle(&self, t: TriId) -> bool {
+        let m = &self.mesh;
+        let pts = m.tri_points(t);
+        (0..3u32).any(|k| {
+            let (e_out, e_in) = (3 * t + k, 3 * t + (k + 2) % 3);
+            if !(m.is_subsegment(e_out) && m.is_subsegment(e_in)) {
+                return false;
+            }
+            let k = k as usize;
+            let ang = angles_deg(pts[k], pts[(k + 1) % 3], pts[(k + 2) % 3])[0];
+            ang < 60.0
+        })
+    }
+
+    /// Does triangle `t` have a vertex in the interior of a segment (§7.2)?
+    pub(super) fn touches_segment_interior(&self, t: TriId) -> bool {
+        self.mesh.tri[t as usize]
+            .iter()
+            .any(|&v| self.info[v as usize].kind == VertexKind::Segment)
+    }
+
+    /// The circumradius over the opposite edge, largest over the corners that are not input
+    /// angles (not between two subsegments): `R/|opp| > B` iff that corner's angle is below θ.
+    pub fn non_input_ratio(&self, t: TriId, s: &crate::geometry::TriShape) -> f64 {
+        let m = &self.mesh;
+        let [a, b, c] = m.tri_points(t);
+        let l = crate::geometry::edge_lengths2(a, b, c);
+        let r = s.ratio * s.shortest;
+        let mut worst: f64 = 0.0;
+        for k in 0..3u32 {
+            let (e_out, e_in) = (3 * t + k, 3 * t + (k + 2) % 3);
+            if m.is_subsegment(e_out) && m.is_subsegment(e_in) {
+                continue;
+            }
+            let opp = l[((k + 1) % 3) as usize].sqrt();
+            worst = worst.max(if opp > 0.0 { r / opp } else { f64::INFINITY });
+        }
+        if s.ratio.is_infinite() {
+            return f64::INFINITY;
+        }
+        worst
+    }
+
+    /// The triangles that are bad right now.
+    pub fn bad_triangles(&self) -> Vec<BadTri> {
+        self.mesh
+            .triangles()
+            .filter_map(|t| self.assess(t))
+            .collect()
+    }
+
+    /// Is triangle `t` larger than its area bound (δ(t) of Fig. A.1)?
+    pub(super) fn is_too_large(&self, t: TriId) -> bool {
+        let [a, b, c] = self.mesh.tri_points(t);
+        let area = crate::geometry::signed_area(a, b, c);
+        self.area_limit(t).is_some_and(|m| area > m)
+    }
+
+    /// The area bound of triangle `t`: the global one and its region's, the smaller.
+    pub(super) fn area_limit(&self, t: TriId) -> Option<f64> {
+        let mut limit = self.params.max_area;
+        let reg = self.mesh.region[t as usize];
+        if reg != 0 {
+            if let Some(Some(r)) = self.region_area.get(reg as usize - 1) {
+                limit = Some(limit.map_or(*r, |g| g.min(*r)));
+            }
+        }
+        limit
+    }
+}

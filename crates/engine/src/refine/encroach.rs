@@ -1,0 +1,147 @@
+//! Encroachment (§3.1, §4.1, §6.4, Appendix A Fig. A.4): which vertex encroaches upon a
+//! subsegment under diametral circles, lenses or Chew's rule, the queue of encroached
+//! subsegments `Q_s`, and the free vertices deleted before a split (Fig. A.2 Line 40).
+
+use super::*;
+
+impl Refiner {
+    /// Which vertex, if any, encroaches upon the subsegment of half-edge `e`: the apex of
+    /// either triangle beside it (Appendix A, Fig. A.4), the nearer to the midpoint.
+    pub fn encroacher(&self, e: EdgeId) -> Option<VertexId> {
+        let (x, y) = (self.mesh.org(e), self.mesh.dest(e));
+        let (px, py) = (self.mesh.pt(x), self.mesh.pt(y));
+        let m = px.midpoint(py);
+        let mut best: Option<(f64, VertexId)> = None;
+        for h in [e, self.mesh.twin[e as usize]] {
+            if h == NONE {
+                continue;
+            }
+            let w = self.mesh.apex(h);
+            let pw = self.mesh.pt(w);
+            if encroaches(self.params.encroachment, px, py, pw) {
+                let d = pw.dist2(m);
+                if best.is_none_or(|b| d < b.0) {
+                    best = Some((d, w));
+                }
+            }
+        }
+        best.map(|b| b.1)
+    }
+
+    /// The subsegments encroached upon right now (by the apices beside them).
+    pub fn encroached_subsegments(&self) -> Vec<SubsegRef> {
+        let mut out = Vec::new();
+        for t in self.mesh.triangles() {
+            for k in 0..3 {
+                let e = 3 * t + k;
+                if !self.mesh.is_subsegment(e) {
+                    continue;
+                }
+                let tw = self.mesh.twin[e as usize];
+                if (tw == NONE || e < tw) && self.encroacher(e).is_some() {
+                    out.push(self.subseg_ref(e));
+                }
+            }
+        }
+        out
+    }
+
+    pub(super) fn subseg_ref(&self, e: EdgeId) -> SubsegRef {
+        SubsegRef {
+            seg: self.mesh.seg[e as usize],
+            ends: [self.mesh.org(e), self.mesh.dest(e)],
+        }
+    }
+
+    /// Was the subsegment of half-edge `e` declined for precision?
+    pub(super) fn is_declined(&self, e: EdgeId) -> bool {
+        self.declined
+            .contains(&sorted([self.mesh.org(e), self.mesh.dest(e)]))
+    }
+
+    /// Can this subsegment be split in double precision (and was it never declined)?
+    pub(super) fn splittable(&self, s: &SubsegRef) -> bool {
+        if self.declined.contains(&sorted(s.ends)) {
+            return false;
+        }
+        let (x, y) = (self.mesh.pt(s.ends[0]), self.mesh.pt(s.ends[1]));
+        let m = x.midpoint(y);
+        x.dist(y) / 2.0 >= self.floor && m != x && m != y
+    }
+
+    /// Queues the subsegment `e` if a vertex beside it encroaches upon it (Lines 4, 46–48, 52).
+    pub(super) fn check_subsegment(&mut self, e: EdgeId) -> bool {
+        if self.is_declined(e) {
+            return false;
+        }
+        if let Some(w) = self.encroacher(e) {
+            self.seg_queue.push_back(SegEntry {
+                ends: [self.mesh.org(e), self.mesh.dest(e)],
+                by: Parent::Vertex(w),
+            });
+            true
+        } else {
+            false
+        }
+    }
+
+    /// Free vertices strictly inside the diametral circle of subsegment `e` and visible from
+    /// its midpoint (§4.1, §6.4, Fig. A.2 Line 40), in increasing id order.
+    pub fn free_vertices_to_delete(&self, e: EdgeId) -> Vec<VertexId> {
+        let (x, y) = (
+            self.mesh.pt(self.mesh.org(e)),
+            self.mesh.pt(self.mesh.dest(e)),
+        );
+        let m = x.midpoint(y);
+        let r2 = x.dist2(y) / 4.0;
+        let mut seen: Vec<TriId> = Vec::new();
+        let mut stack: Vec<TriId> = Vec::new();
+        for h in [e, self.mesh.twin[e as usize]] {
+            if h != NONE {
+                stack.push(h / 3);
+                seen.push(h / 3);
+            }
+        }
+        let mut found: Vec<VertexId> = Vec::new();
+        while let Some(t) = stack.pop() {
+            for k in 0..3 {
+                let h = 3 * t + k;
+                let w = self.mesh.org(h);
+                if self.info[w as usize].kind == VertexKind::Free
+                    && in_diametral_circle(x, y, self.mesh.pt(w))
+                    && !found.contains(&w)
+                {
+                    found.push(w);
+                }
+                let tw = self.mesh.twin[h as usize];
+                if tw == NONE || self.mesh.is_subsegment(h) || seen.contains(&(tw / 3)) {
+                    continue;
+                }
+                // Cross only edges that reach into the disk.
+                let (a, b) = (
+                    self.mesh.pt(self.mesh.org(h)),
+                    self.mesh.pt(self.mesh.dest(h)),
+                );
+                if crate::geometry::segment_distance2(a, b, m) < r2 {
+                    seen.push(tw / 3);
+                    stack.push(tw / 3);
+                }
+            }
+        }
+        found.sort_unstable();
+        let tw = self.mesh.twin[e as usize];
+        found.retain(|&w| {
+            let pw = self.mesh.pt(w);
+            // Start on w's side of the subsegment.
+            let start = if orient2d(x, y, pw) > 0.0 {
+                e / 3
+            } else if tw != NONE {
+                tw / 3
+            } else {
+                return false;
+            };
+            matches!(self.mesh.walk(start, m, pw), Walk::Found(_))
+        });
+        found
+    }
+}

@@ -1,0 +1,357 @@
+//! The state machine (Fig. A.1): building the refiner from the initial CDT (Lines 1–5),
+//! one action per [`Refiner::step`], NEWVERTEX (Fig. A.2, Lines 50–55), and the end.
+
+use super::*;
+
+impl Refiner {
+    /// Builds the initial CDT of `pslg` (Fig. A.1 Lines 1–2) and queues the encroached
+    /// subsegments (Lines 3–5).
+    pub fn new(pslg: &Pslg, params: Params) -> Result<Refiner, InputError> {
+        let opts = BuildOptions {
+            convex_hull: params.convex_hull,
+            keep_exterior: params.keep_exterior,
+        };
+        if let Some(a) = params.max_area {
+            if a.is_nan() || a <= 0.0 || !a.is_finite() {
+                return Err(InputError::BadMaxArea { area: a });
+            }
+        }
+        if !(0.0..=60.0).contains(&params.min_angle) {
+            return Err(InputError::BadMinAngle {
+                angle: params.min_angle,
+            });
+        }
+        // Corner-lopping (§6.1) refines a modified PSLG X' and fills the corners at the end.
+        if params.corner_lop {
+            return match crate::lop::build_lopped(pslg, &opts)? {
+                crate::lop::Lopped::Planned { initial, corners } => {
+                    let pending = corners.iter().map(|c| c.area).sum();
+                    Self::from_initial(initial, corners.into(), pending, pslg, params)
+                }
+                crate::lop::Lopped::Skipped(initial) => {
+                    Self::from_initial(initial, VecDeque::new(), 0.0, pslg, params)
+                }
+            };
+        }
+        Self::from_initial(build(pslg, &opts)?, VecDeque::new(), 0.0, pslg, params)
+    }
+
+    /// The refiner of an initial mesh (Lines 1–2 done, a valid CDT): queues the encroached
+    /// subsegments.
+    fn from_initial(
+        built: InitialMesh,
+        lops: VecDeque<LopCorner>,
+        lopped_pending: f64,
+        pslg: &Pslg,
+        params: Params,
+    ) -> Result<Refiner, InputError> {
+        let InitialMesh {
+            mesh,
+            segments,
+            vertex_input,
+            input_map,
+            notes,
+            domain_area,
+            input_radius,
+            ..
+        } = built;
+        let info = (0..mesh.points.len())
+            .map(|v| VertexInfo {
+                kind: VertexKind::Input,
+                parent: None,
+                radius: input_radius[v],
+                step: 0,
+                deleted: None,
+                seg: NONE,
+            })
+            .collect();
+        let mag = mesh
+            .points
+            .iter()
+            .fold(0.0f64, |m, p| m.max(p.x.abs()).max(p.y.abs()));
+        // The smallest input feature: the floor must not stop refinement from resolving it.
+        let min_feature = input_radius
+            .iter()
+            .copied()
+            .filter(|r| r.is_finite() && *r > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        let ratio_bound = if params.min_angle > 0.0 {
+            ratio_bound_for_angle(params.min_angle.min(60.0))
+        } else {
+            f64::INFINITY
+        };
+        let region_area = pslg.regions.iter().map(|r| r.max_area).collect();
+        let mut seg_count = vec![0u8; mesh.points.len()];
+        for sg in &segments {
+            for v in [sg.a, sg.b] {
+                seg_count[v as usize] = seg_count[v as usize].saturating_add(1);
+            }
+        }
+        let apex = seg_count.iter().map(|&c| c >= 2).collect();
+        let budget = params.max_steiner.unwrap_or(usize::MAX) as u64;
+        let initial = mesh.num_triangles() as u64;
+        let mut r = Refiner {
+            tri_queue: TriQueue::new(params.queue),
+            params,
+            mesh,
+            segments,
+            info,
+            apex,
+            rejected: Vec::new(),
+            notes,
+            vertex_input,
+            input_map,
+            domain_area,
+            region_area,
+            ratio_bound,
+            // Below this length a split would need more precision than doubles give.
+            // Never below ~2^-44 of the coordinates: a subsegment a few hundred ulps long has
+            // midpoints off its line by a visible fraction of its length, and the mesh around
+            // it can no longer be kept constrained Delaunay (found by the robustness tests).
+            floor: (mag * FLOOR_RELATIVE)
+                .min(min_feature / 8.0)
+                .max(mag * FLOOR_MIN_RELATIVE)
+                .max(f64::MIN_POSITIVE),
+            declined: BTreeSet::new(),
+            seg_queue: VecDeque::new(),
+            phase: Phase::Initial,
+            steps: 0,
+            steiner: 0,
+            deleted: 0,
+            unsplittable: 0,
+            declined_splits: 0,
+            step_limit: budget
+                .saturating_mul(8)
+                .saturating_add(initial.saturating_mul(8))
+                .saturating_add(1024),
+            last: None,
+            stop: None,
+            scratch: Scratch::default(),
+            cavity: Cavity::default(),
+            new_tris: Vec::new(),
+            lops,
+            lopped_pending,
+        };
+        // Lines 3–5: test each subsegment of the initial triangulation for encroachment.
+        for t in 0..r.mesh.num_slots() as u32 {
+            if !r.mesh.is_alive(t) {
+                continue;
+            }
+            for k in 0..3 {
+                let e = 3 * t + k;
+                if r.mesh.is_subsegment(e) {
+                    let tw = r.mesh.twin[e as usize];
+                    // Test each undirected subsegment once (from its lower half-edge).
+                    if tw == NONE || e < tw {
+                        r.check_subsegment(e);
+                    }
+                }
+            }
+        }
+        Ok(r)
+    }
+
+    pub(super) fn enqueue_if_bad(&mut self, t: TriId) {
+        if let Some(b) = self.assess(t) {
+            self.tri_queue.push(b);
+        }
+    }
+
+    /// NEWVERTEX (Fig. A.2, Lines 50–55): after inserting `v`, queue the subsegments it
+    /// encroaches upon and the bad triangles it created.
+    pub(super) fn new_vertex(&mut self, v: VertexId) {
+        let tris = std::mem::take(&mut self.new_tris);
+        for &t in &tris {
+            // The edge opposite v: new triangles are (a, b, v), so it is edge 0.
+            let e = 3 * t;
+            debug_assert_eq!(self.mesh.apex(e), v);
+            let pv = self.mesh.pt(v);
+            if self.mesh.is_subsegment(e)
+                && !self.is_declined(e)
+                && encroaches(
+                    self.params.encroachment,
+                    self.mesh.pt(self.mesh.org(e)),
+                    self.mesh.pt(self.mesh.dest(e)),
+                    pv,
+                )
+            {
+                self.seg_queue.push_back(SegEntry {
+                    ends: [self.mesh.org(e), self.mesh.dest(e)],
+                    by: Parent::Vertex(v),
+                });
+            } else if self.phase == Phase::Refining {
+                self.enqueue_if_bad(t);
+            }
+        }
+        self.new_tris = tris;
+    }
+
+    /// Records the new vertex `v` (already added at its point), replaces the current cavity
+    /// by its fan (Line 16 / Line 44), and runs NEWVERTEX (Line 17 / Line 45).
+    pub(super) fn commit_vertex(
+        &mut self,
+        v: VertexId,
+        kind: VertexKind,
+        parent: Option<Parent>,
+        radius: f64,
+        repaired: bool,
+    ) {
+        self.info.push(VertexInfo {
+            kind,
+            parent,
+            radius,
+            step: self.steps + 1,
+            deleted: None,
+            seg: NONE,
+        });
+        self.vertex_input.push(NONE);
+        self.steiner += 1;
+        let mut nt = std::mem::take(&mut self.new_tris);
+        let cav = std::mem::take(&mut self.cavity);
+        self.mesh.commit_cavity(&mut self.scratch, &cav, v, &mut nt);
+        self.cavity = cav;
+        self.new_tris = nt;
+        self.new_vertex(v);
+        if repaired {
+            self.relegalize();
+        }
+    }
+
+    /// After a cavity that had to leave a triangle out (a point within rounding of a cavity
+    /// edge), restore the constrained Delaunay property around the new triangles by flips.
+    pub(super) fn relegalize(&mut self) {
+        let mut stack: Vec<EdgeId> = self
+            .new_tris
+            .iter()
+            .flat_map(|&t| [3 * t, 3 * t + 1, 3 * t + 2])
+            .collect();
+        let mut changed = Vec::new();
+        self.mesh.legalize(&mut stack, &mut changed);
+        changed.sort_unstable();
+        changed.dedup();
+        for t in changed {
+            if self.mesh.is_alive(t) && self.phase == Phase::Refining {
+                self.enqueue_if_bad(t);
+            }
+        }
+    }
+
+    /// The subsegment with ends `a`, `b`, if it is still an edge of the mesh (Line 38).
+    pub(super) fn find_subsegment(&self, a: VertexId, b: VertexId) -> Option<EdgeId> {
+        if self
+            .mesh
+            .vert_edge
+            .get(a as usize)
+            .is_none_or(|&e| e == NONE)
+        {
+            return None;
+        }
+        self.mesh
+            .find_undirected(a, b)
+            .filter(|&e| self.mesh.is_subsegment(e))
+    }
+
+    pub(super) fn record_cavity(&self) -> Vec<[VertexId; 3]> {
+        self.cavity
+            .tris
+            .iter()
+            .map(|&t| self.mesh.tri[t as usize])
+            .collect()
+    }
+
+    pub(super) fn budget_left(&self) -> bool {
+        self.params.max_steiner.is_none_or(|m| self.steiner < m)
+    }
+
+    pub(super) fn finish(&mut self, stop: Stop) -> Event {
+        self.phase = Phase::Done;
+        self.stop = Some(stop);
+        let s = self.compute_summary(stop);
+        self.last = Some(s.clone());
+        Event::Finished(s)
+    }
+
+    /// Runs to the end and returns the final summary.
+    pub fn run(&mut self) -> Summary {
+        loop {
+            if let Event::Finished(s) = self.step() {
+                return s;
+            }
+        }
+    }
+
+    /// Performs one action and returns its event. After the final [`Event::Finished`],
+    /// further calls return it again.
+    pub fn step(&mut self) -> Event {
+        if self.phase == Phase::Done {
+            let s = self
+                .last
+                .clone()
+                .unwrap_or_else(|| self.compute_summary(Stop::Converged));
+            return Event::Finished(s);
+        }
+        if self.steps >= self.step_limit {
+            return self.finish(Stop::StepLimit);
+        }
+        let ev = self.step_inner();
+        if !matches!(ev, Event::Finished(_)) {
+            self.steps += 1;
+        }
+        ev
+    }
+
+    pub(super) fn step_inner(&mut self) -> Event {
+        loop {
+            // Encroached subsegments first (Lines 6, 25, 36–49).
+            while let Some(entry) = self.seg_queue.front().copied() {
+                let Some(e) = self.find_subsegment(entry.ends[0], entry.ends[1]) else {
+                    self.seg_queue.pop_front();
+                    continue; // Line 38: no longer an edge
+                };
+                if let Some(ev) = self.split_subsegment(e, entry) {
+                    return ev;
+                }
+            }
+            if self.phase == Phase::Initial {
+                // Lines 7–9: queue every bad triangle.
+                self.phase = Phase::Refining;
+                let ts: Vec<TriId> = self.mesh.triangles().collect();
+                for t in ts {
+                    self.enqueue_if_bad(t);
+                }
+                continue;
+            }
+            // Lines 10–25.
+            let Some(bad) = self.tri_queue.pop() else {
+                if let Some(c) = self.lops.pop_front() {
+                    return self.fill_corner(c);
+                }
+                let stop = if self.unsplittable > 0 {
+                    Stop::PrecisionLimit
+                } else {
+                    Stop::Converged
+                };
+                return self.finish(stop);
+            };
+            if !self.is_current(&bad) {
+                continue; // Line 12: t no longer exists
+            }
+            return self.split_triangle(bad);
+        }
+    }
+
+    /// Fills the next lopped corner (§6.1): the fan of [`crate::lop::fill_corner`].
+    pub(super) fn fill_corner(&mut self, c: LopCorner) -> Event {
+        let at = self.mesh.pt(c.apex);
+        let triangles = crate::lop::fill_corner(&mut self.mesh, &mut self.segments, &c);
+        self.lopped_pending -= c.area;
+        if self.lops.is_empty() {
+            self.lopped_pending = 0.0;
+        }
+        Event::FillCorner {
+            apex: c.apex,
+            at,
+            triangles,
+        }
+    }
+}

@@ -1,0 +1,248 @@
+//! Ruppert's Delaunay refinement (§3, Appendix A, Figs. A.1–A.2) as a steppable machine.
+//!
+//! [`Refiner::step`] performs exactly one action — split a subsegment, insert a circumcenter,
+//! reject one, delete a free vertex, decline an impossible split — and returns the
+//! [`Event`] describing it. The app, the CLI and the tests all consume that one stream.
+//!
+//! Terminology (§3.1, §3.3): a *subsegment* is an edge of the mesh that lies on an input
+//! segment; it is *encroached* when a vertex visible from its interior lies in its
+//! diametral circle (or diametral lens, §6.4). A triangle is *skinny* when its
+//! circumradius-to-shortest-edge ratio exceeds B = 1 / (2 sin θ). A vertex's *insertion
+//! radius* is the length of the shortest edge it has right after insertion (Fig. 10), and its
+//! *parent* the vertex responsible for its insertion (§3.3).
+//!
+//! The parts, each a rule of the paper:
+//! - [`params`]: the parameters and their one text form;
+//! - `machine`: the state, [`Refiner::new`] (Lines 1–5), [`Refiner::step`], NEWVERTEX;
+//! - `assess`: is a triangle bad, and why (§3.1, §6.2, Line 8, §7.2);
+//! - `split_point`: midpoints, shells (§6.2), §7.3's lengths, circumcenters, off-centers;
+//! - `encroach`: circles, lenses, Chew's rule, the deletions before a split (Line 40);
+//! - `segment_split` (Lines 36–49) and `triangle_split` (Lines 11–25);
+//! - `terminator`: clusters and SPLITPERMITTED A–F (§6.3);
+//! - `summary` and `check`: the statistics and the invariant checker.
+//!
+//! Corner-lopping's composition and fans live in [`crate::lop`].
+
+mod assess;
+mod check;
+mod encroach;
+mod machine;
+pub mod params;
+mod segment_split;
+mod split_point;
+mod summary;
+mod terminator;
+mod triangle_split;
+
+pub use params::{InteriorBound, Params, RadiusRule, TerminatorOptions};
+
+use crate::build::{build, BuildOptions, InitialMesh, Segment};
+use crate::cdt::{Cavity, Scratch, Walk};
+use crate::cluster::{cluster_at, is_power_of_two, Cluster};
+use crate::geometry::{
+    angles_deg, circumcenter, encroaches, in_diametral_circle, orient2d, ratio_bound_for_angle,
+    tri_shape, Encroachment, Point,
+};
+use crate::lop::LopCorner;
+use crate::mesh::{EdgeId, Mesh, TriId, VertexId, NONE};
+use crate::pslg::{InputError, InputNote, Pslg};
+use crate::queue::{BadTri, QueueOrder, TriQueue};
+use crate::trace::{
+    DeclineWhy, DeclinedSplit, Event, Parent, SplitKind, SplitReason, Stop, SubsegRef, Summary,
+    Unsplittable,
+};
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeSet, VecDeque};
+
+/// Edges shorter than this fraction of the largest coordinate magnitude are not split (unless
+/// the input itself has smaller features, then the floor is an eighth of the smallest): the
+/// midpoint of such an edge is only some 70,000 units in the last place from its ends. This
+/// is what stops a cascade toward ever-shorter edges (Fig. 24) when nothing else does.
+pub const FLOOR_RELATIVE: f64 = 1.0 / (1u64 << 36) as f64;
+
+/// The floor never goes below this fraction of the coordinates, however small the input's
+/// features: below it (a few hundred units in the last place) a split point's rounding is a
+/// visible fraction of the subsegment and the constrained Delaunay property is lost.
+pub const FLOOR_MIN_RELATIVE: f64 = 1.0 / (1u64 << 44) as f64;
+
+/// What kind of vertex this is (§3.3, Fig. 13): input, on a segment, or free.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum VertexKind {
+    Input,
+    Segment,
+    Free,
+}
+
+/// What the engine knows of each mesh vertex.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct VertexInfo {
+    pub kind: VertexKind,
+    pub parent: Option<Parent>,
+    /// Insertion radius r_v (Fig. 10).
+    pub radius: f64,
+    /// The step that inserted it (0 for input vertices).
+    pub step: u64,
+    /// Deleted at this step (Chew, lenses), if so.
+    pub deleted: Option<u64>,
+    /// For a segment vertex, the segment whose interior it lies in ([`NONE`] otherwise).
+    #[serde(default = "none_u32")]
+    pub seg: u32,
+}
+
+fn none_u32() -> u32 {
+    NONE
+}
+
+/// A vertex considered for insertion and rejected because it encroaches (§3.3: it has an
+/// insertion radius and a parent all the same, and may be a parent itself).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RejectedVertex {
+    pub at: Point,
+    pub parent: Option<Parent>,
+    pub radius: f64,
+    pub step: u64,
+    pub tri: [VertexId; 3],
+}
+
+/// An encroached subsegment waiting to be split (`Q_s`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SegEntry {
+    pub ends: [VertexId; 2],
+    pub by: Parent,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+enum Phase {
+    /// Lines 3–6: splitting the subsegments encroached in the initial CDT.
+    Initial,
+    /// Lines 10–25.
+    Refining,
+    Done,
+}
+
+/// A steppable refinement of one PSLG.
+#[derive(Clone, Debug)]
+pub struct Refiner {
+    params: Params,
+    mesh: Mesh,
+    segments: Vec<Segment>,
+    info: Vec<VertexInfo>,
+    /// Input vertices where two or more segments meet (the apices of §6.2).
+    apex: Vec<bool>,
+    rejected: Vec<RejectedVertex>,
+    notes: Vec<InputNote>,
+    vertex_input: Vec<u32>,
+    input_map: Vec<VertexId>,
+    domain_area: f64,
+    region_area: Vec<Option<f64>>,
+    ratio_bound: f64,
+    floor: f64,
+    seg_queue: VecDeque<SegEntry>,
+    tri_queue: TriQueue,
+    phase: Phase,
+    steps: u64,
+    steiner: usize,
+    deleted: usize,
+    unsplittable: usize,
+    declined_splits: usize,
+    /// Subsegments (by sorted ends) that could not be split; never queued again.
+    declined: BTreeSet<(VertexId, VertexId)>,
+    step_limit: u64,
+    last: Option<Summary>,
+    stop: Option<Stop>,
+    scratch: Scratch,
+    cavity: Cavity,
+    new_tris: Vec<TriId>,
+    /// Corners still to fill (corner-lopping, §6.1), and the area they will give back.
+    lops: VecDeque<LopCorner>,
+    lopped_pending: f64,
+}
+
+impl Refiner {
+    /// The parameters of this run (fixed: a change means a new refiner).
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments
+    }
+
+    pub fn vertex_info(&self, v: VertexId) -> &VertexInfo {
+        &self.info[v as usize]
+    }
+
+    pub fn vertex_infos(&self) -> &[VertexInfo] {
+        &self.info
+    }
+
+    pub fn rejected(&self) -> &[RejectedVertex] {
+        &self.rejected
+    }
+
+    pub fn notes(&self) -> &[InputNote] {
+        &self.notes
+    }
+
+    /// For each mesh vertex, the input vertex it came from (`NONE` for Steiner vertices and
+    /// vertices made at crossings).
+    pub fn vertex_input(&self, v: VertexId) -> u32 {
+        self.vertex_input.get(v as usize).copied().unwrap_or(NONE)
+    }
+
+    /// For each input vertex, the mesh vertex it became.
+    pub fn input_map(&self) -> &[VertexId] {
+        &self.input_map
+    }
+
+    pub fn domain_area(&self) -> f64 {
+        self.domain_area
+    }
+
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    pub fn steiner_count(&self) -> usize {
+        self.steiner
+    }
+
+    pub fn is_done(&self) -> bool {
+        self.phase == Phase::Done
+    }
+
+    /// The circumradius-to-shortest-edge bound B.
+    pub fn ratio_bound(&self) -> f64 {
+        self.ratio_bound
+    }
+
+    /// The encroached subsegments waiting to be split, in order.
+    pub fn seg_queue(&self) -> impl Iterator<Item = &SegEntry> {
+        self.seg_queue.iter()
+    }
+
+    /// The bad triangles waiting, in the order they would be taken (stale entries removed).
+    pub fn tri_queue(&self) -> Vec<BadTri> {
+        self.tri_queue
+            .snapshot()
+            .into_iter()
+            .filter(|b| self.is_current(b))
+            .collect()
+    }
+
+    /// The final summary, once done.
+    pub fn summary(&self) -> Option<&Summary> {
+        self.last.as_ref()
+    }
+
+    pub(super) fn is_current(&self, b: &BadTri) -> bool {
+        self.mesh.is_alive(b.tri) && self.mesh.tri[b.tri as usize] == b.v
+    }
+}
+
+fn sorted(e: [VertexId; 2]) -> (VertexId, VertexId) {
+    (e[0].min(e[1]), e[0].max(e[1]))
+}

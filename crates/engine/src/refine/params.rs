@@ -1,0 +1,439 @@
+//! The parameters of a run ([`Params`]) and their one text form, shared by the CLI, the
+//! embed attributes, the link fragment and the JavaScript API.
+
+use super::*;
+
+/// Parameters of one refinement run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Params {
+    /// Minimum angle θ in degrees; triangles with a smaller angle are split. 0 disables the
+    /// quality bound (only the area bound and encroachment act).
+    pub min_angle: f64,
+    /// Global maximum triangle area (Triangle's `-a`).
+    pub max_area: Option<f64>,
+    /// Diametral circles (Ruppert) or lenses (§6.4).
+    pub encroachment: Encroachment,
+    /// The order of the bad-triangle queue.
+    pub queue: QueueOrder,
+    /// Largest number of Steiner vertices to insert (Triangle's `-S`). Deleted vertices
+    /// count: the budget bounds the work, so every run ends.
+    pub max_steiner: Option<usize>,
+    /// Mesh the convex hull (`-c`).
+    pub convex_hull: bool,
+    /// Keep triangles outside the segments (the hull becomes a segment boundary).
+    pub keep_exterior: bool,
+    /// §6.2: split a subsegment that ends at an input vertex shared with another segment on
+    /// a concentric circular shell (a power-of-two distance from that vertex, Fig. 25), and
+    /// leave alone skinny triangles whose small angle is an input angle between two segments.
+    /// Off: Ruppert's algorithm as §3 states it (midpoints, every skinny triangle split).
+    pub shells: bool,
+    /// The Terminator (§6.3, Figs. A.1–A.2): concentric shells plus SPLITPERMITTED, which
+    /// declines subsegment splits that would create an edge shorter than an existing one at a
+    /// small input angle. Implies [`Params::shells`]; triangles are judged by their
+    /// non-input angles only (Fig. A.1, Line 8).
+    pub terminator: Option<TerminatorOptions>,
+    /// Range-restricted segment splitting (§7.3, Fig. 36): subsegment lengths kept of the
+    /// form `c·2^x`, `c` in `[1, √2)` for circles or `[1, √3)` for lenses and Chew; shells
+    /// take priority at apices.
+    pub range_restricted: bool,
+    /// A stronger quality bound away from segments (§7.2).
+    pub interior: Option<InteriorBound>,
+    /// Corner-lopping (§6.1, Fig. 22) as a comparison mode: small input angles are cut off by
+    /// shields of radius lfs(a)/3 before refinement and filled with fans afterwards.
+    pub corner_lop: bool,
+    /// Off-centers (Üngör; Triangle 1.6): insert the point on the bisector of the shortest
+    /// edge that makes a triangle of exactly the angle bound with it, when that point is
+    /// nearer the edge than the circumcenter. Beyond the paper.
+    pub offcenter: bool,
+}
+
+/// The Terminator's options (§6.3): which of SPLITPERMITTED's conditions may permit a split,
+/// and how `d` of Line 19 is measured.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TerminatorOptions {
+    /// A: `r_min ≥ d` — no new edge shorter than an existing one.
+    pub a: bool,
+    /// B: the triangle is too large (area bound).
+    pub b: bool,
+    /// C: the subsegment's length is not a power of two.
+    pub c: bool,
+    /// D: the subsegment has a cluster at each end.
+    pub d: bool,
+    /// E: the cluster has a shorter subsegment.
+    pub e: bool,
+    /// F: no ancestor of the new vertex lies in the relative interior of the segment.
+    pub f: bool,
+    /// `d` of Fig. A.1 Line 19.
+    pub radius: RadiusRule,
+}
+
+impl Default for TerminatorOptions {
+    fn default() -> Self {
+        TerminatorOptions {
+            a: true,
+            b: true,
+            c: true,
+            d: true,
+            e: true,
+            f: true,
+            radius: RadiusRule::Grandparent,
+        }
+    }
+}
+
+impl TerminatorOptions {
+    /// Parses a set of condition letters, e.g. `"ABCDE"` (F off) or `"ACE"`; a `d`-rule
+    /// suffix `+edge` selects the shortest-edge substitute of §6.5.
+    pub fn parse(s: &str) -> Result<TerminatorOptions, String> {
+        let (letters, rule) = match s.split_once('+') {
+            Some((l, r)) => (l, Some(r)),
+            None => (s, None),
+        };
+        let mut o = TerminatorOptions {
+            a: false,
+            b: false,
+            c: false,
+            d: false,
+            e: false,
+            f: false,
+            radius: RadiusRule::Grandparent,
+        };
+        for ch in letters.chars() {
+            match ch.to_ascii_uppercase() {
+                'A' => o.a = true,
+                'B' => o.b = true,
+                'C' => o.c = true,
+                'D' => o.d = true,
+                'E' => o.e = true,
+                'F' => o.f = true,
+                _ => {
+                    return Err(format!(
+                        "unknown Terminator condition '{ch}' (the conditions are A–F)"
+                    ))
+                }
+            }
+        }
+        match rule {
+            None | Some("rg") | Some("grandparent") => {}
+            Some("edge") | Some("shortest") => o.radius = RadiusRule::ShortestEdge,
+            Some(r) => return Err(format!("unknown rule '{r}' for d (use +rg or +edge)")),
+        }
+        Ok(o)
+    }
+
+    /// The enabled conditions as letters.
+    pub fn letters(&self) -> String {
+        [
+            (self.a, 'A'),
+            (self.b, 'B'),
+            (self.c, 'C'),
+            (self.d, 'D'),
+            (self.e, 'E'),
+            (self.f, 'F'),
+        ]
+        .iter()
+        .filter(|x| x.0)
+        .map(|x| x.1)
+        .collect()
+    }
+}
+
+/// How the Terminator measures `d` (Fig. A.1, Line 19).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum RadiusRule {
+    /// `d = r_g`, the insertion radius of the youngest endpoint of the triangle's shortest
+    /// edge (the rejected circumcenter's parent, the new vertex's grandparent).
+    #[default]
+    Grandparent,
+    /// `d` = the length of the triangle's shortest edge (§6.5's substitute).
+    ShortestEdge,
+}
+
+/// The two strategies of §7.2 for a better bound away from segments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum InteriorBound {
+    /// B = 1 (30°) for triangles with no vertex in a segment's interior; the chosen bound
+    /// for the others.
+    SegmentFree,
+    /// Try every triangle with ratio above 1; when its circumcenter encroaches, split only
+    /// subsegments whose midpoint's insertion radius (half the length) is at least the
+    /// triangle's shortest edge. Triangles above the chosen bound are split as usual.
+    RadiusGuarded,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            min_angle: 20.0,
+            max_area: None,
+            encroachment: Encroachment::DiametralCircle,
+            queue: QueueOrder::Buckets,
+            max_steiner: Some(5_000_000),
+            convex_hull: false,
+            keep_exterior: false,
+            shells: false,
+            terminator: None,
+            range_restricted: false,
+            interior: None,
+            corner_lop: false,
+            offcenter: false,
+        }
+    }
+}
+
+impl Params {
+    /// Concentric-shell splitting is on (by itself or as part of the Terminator).
+    pub fn uses_shells(&self) -> bool {
+        self.shells || self.terminator.is_some()
+    }
+}
+
+// ----- the one text form -----
+
+/// The parameters' names in their text form (CLI long options, embed attributes, link
+/// fragments, `setParams` and `Refinery.refine`), in the order [`Params::pairs`] gives them.
+pub const PARAM_NAMES: &[&str] = &[
+    "angle",
+    "area",
+    "encroachment",
+    "terminator",
+    "shells",
+    "range-restricted",
+    "offcenter",
+    "corner-lop",
+    "queue",
+    "interior",
+    "budget",
+    "convex-hull",
+];
+
+/// Parses one of `choices` (`(text, value)`), or says which texts are valid.
+fn choose<T: Copy>(name: &str, v: &str, choices: &[(&str, T)]) -> Result<T, String> {
+    let t = v.trim();
+    choices
+        .iter()
+        .find(|c| c.0.eq_ignore_ascii_case(t))
+        .map(|c| c.1)
+        .ok_or_else(|| {
+            let mut names: Vec<&str> = choices.iter().map(|c| c.0).collect();
+            names.dedup();
+            format!("{name}=\"{t}\": expected one of {}", names.join(", "))
+        })
+}
+
+const ENCROACHMENTS: &[(&str, Encroachment)] = &[
+    ("circles", Encroachment::DiametralCircle),
+    ("lenses", Encroachment::DiametralLens),
+    ("chew", Encroachment::Chew),
+    ("circle", Encroachment::DiametralCircle),
+    ("lens", Encroachment::DiametralLens),
+];
+
+const QUEUES: &[(&str, QueueOrder)] = &[
+    ("buckets", QueueOrder::Buckets),
+    ("heap", QueueOrder::Heap),
+    ("fifo", QueueOrder::Fifo),
+];
+
+const INTERIORS: &[(&str, Option<InteriorBound>)] = &[
+    ("off", None),
+    ("segfree", Some(InteriorBound::SegmentFree)),
+    ("radius", Some(InteriorBound::RadiusGuarded)),
+    ("none", None),
+];
+
+impl std::str::FromStr for Encroachment {
+    type Err = String;
+    /// `circles`, `lenses` or `chew`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        choose("encroachment", s, ENCROACHMENTS)
+    }
+}
+
+impl std::fmt::Display for Encroachment {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Encroachment::DiametralCircle => "circles",
+            Encroachment::DiametralLens => "lenses",
+            Encroachment::Chew => "chew",
+        })
+    }
+}
+
+impl std::str::FromStr for QueueOrder {
+    type Err = String;
+    /// `buckets`, `heap` or `fifo`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        choose("queue", s, QUEUES)
+    }
+}
+
+impl std::fmt::Display for QueueOrder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            QueueOrder::Buckets => "buckets",
+            QueueOrder::Heap => "heap",
+            QueueOrder::Fifo => "fifo",
+        })
+    }
+}
+
+impl std::str::FromStr for InteriorBound {
+    type Err = String;
+    /// `segfree` or `radius`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        choose("interior", s, &INTERIORS[1..3])?.ok_or_else(|| "interior: off".to_string())
+    }
+}
+
+impl std::fmt::Display for InteriorBound {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            InteriorBound::SegmentFree => "segfree",
+            InteriorBound::RadiusGuarded => "radius",
+        })
+    }
+}
+
+impl std::str::FromStr for TerminatorOptions {
+    type Err = String;
+    /// `on` (all of A–F), or condition letters with an optional `+edge` (`ACE`, `ABCDEF+edge`);
+    /// `none` for no condition at all (every split at a cluster declined).
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim() {
+            "" | "on" | "true" | "yes" | "1" => Ok(TerminatorOptions::default()),
+            "none" => TerminatorOptions::parse(""),
+            "none+edge" => TerminatorOptions::parse("+edge"),
+            t => TerminatorOptions::parse(t).map_err(|e| format!("terminator=\"{t}\": {e}")),
+        }
+    }
+}
+
+impl std::fmt::Display for TerminatorOptions {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let mut l = self.letters();
+        if l.is_empty() {
+            l = "none".into();
+        }
+        let edge = self.radius == RadiusRule::ShortestEdge;
+        if l == "ABCDEF" && !edge {
+            return f.write_str("on");
+        }
+        if edge {
+            l.push_str("+edge");
+        }
+        f.write_str(&l)
+    }
+}
+
+fn flag(name: &str, v: &str) -> Result<bool, String> {
+    match v.trim() {
+        "" | "1" | "true" | "yes" | "on" => Ok(true),
+        "0" | "false" | "no" | "off" => Ok(false),
+        x => Err(format!("{name}=\"{x}\": expected true or false")),
+    }
+}
+
+fn number(name: &str, v: &str, lo: f64, hi: f64) -> Result<f64, String> {
+    let x: f64 = v
+        .trim()
+        .trim_end_matches('°')
+        .parse()
+        .map_err(|_| format!("{name}=\"{v}\": not a number"))?;
+    if !(x.is_finite() && x >= lo && x <= hi) {
+        return Err(format!("{name}=\"{v}\": must be between {lo} and {hi}"));
+    }
+    Ok(x)
+}
+
+impl Params {
+    /// Sets the parameter `name` (one of [`PARAM_NAMES`]; `_` may stand for `-`) from its
+    /// text form. Unknown names and values are errors that list the valid ones.
+    pub fn set(&mut self, name: &str, value: &str) -> Result<(), String> {
+        let key = name.trim().replace('_', "-");
+        let v = value.trim();
+        match key.as_str() {
+            "angle" => self.min_angle = number("angle", v, 0.0, 60.0)?,
+            "area" => {
+                self.max_area = if v == "none" || v == "off" {
+                    None
+                } else {
+                    let a = number("area", v, 0.0, f64::MAX)?;
+                    if a <= 0.0 {
+                        return Err(format!("area=\"{v}\": must be positive (or none)"));
+                    }
+                    Some(a)
+                }
+            }
+            "encroachment" => self.encroachment = v.parse()?,
+            "terminator" => {
+                self.terminator = match v {
+                    "off" | "false" | "no" | "0" => None,
+                    t => Some(t.parse()?),
+                }
+            }
+            "shells" => self.shells = flag("shells", v)?,
+            "range-restricted" => self.range_restricted = flag("range-restricted", v)?,
+            "offcenter" => self.offcenter = flag("offcenter", v)?,
+            "corner-lop" => self.corner_lop = flag("corner-lop", v)?,
+            "queue" => self.queue = v.parse()?,
+            "interior" => self.interior = choose("interior", v, INTERIORS)?,
+            "budget" => {
+                self.max_steiner = if v == "none" {
+                    None
+                } else {
+                    Some(number("budget", v, 0.0, 1e15)? as usize)
+                }
+            }
+            "convex-hull" => self.convex_hull = flag("convex-hull", v)?,
+            _ => {
+                return Err(format!(
+                    "unknown parameter \"{name}\" (the parameters are {})",
+                    PARAM_NAMES.join(", ")
+                ))
+            }
+        }
+        Ok(())
+    }
+
+    /// The parameters in their text form: `angle` and `encroachment` always, the others when
+    /// they differ from their default. [`Params::set`] on each pair, starting from the
+    /// default, gives these parameters back.
+    pub fn pairs(&self) -> Vec<(&'static str, String)> {
+        let d = Params::default();
+        let mut o: Vec<(&'static str, String)> = vec![("angle", format!("{}", self.min_angle))];
+        if let Some(a) = self.max_area {
+            o.push(("area", format!("{a}")));
+        }
+        o.push(("encroachment", self.encroachment.to_string()));
+        if let Some(t) = self.terminator {
+            o.push(("terminator", t.to_string()));
+        }
+        for (k, on) in [
+            ("shells", self.shells),
+            ("range-restricted", self.range_restricted),
+            ("offcenter", self.offcenter),
+            ("corner-lop", self.corner_lop),
+        ] {
+            if on {
+                o.push((k, "true".into()));
+            }
+        }
+        if self.queue != d.queue {
+            o.push(("queue", self.queue.to_string()));
+        }
+        if let Some(i) = self.interior {
+            o.push(("interior", i.to_string()));
+        }
+        match self.max_steiner {
+            Some(b) => o.push(("budget", b.to_string())),
+            None => o.push(("budget", "none".into())),
+        }
+        if self.convex_hull {
+            o.push(("convex-hull", "true".into()));
+        }
+        o
+    }
+}

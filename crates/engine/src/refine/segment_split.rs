@@ -1,0 +1,109 @@
+//! Splitting an encroached subsegment (Fig. A.2, Lines 36–49), preceded with lenses and
+//! Chew's rule by the deletion of the free vertices in its diametral circle (Line 40).
+
+use super::*;
+
+impl Refiner {
+    /// Lines 37–49 for the subsegment `e` at the head of `Q_s`. Returns `None` if the entry
+    /// was consumed without an event.
+    pub(super) fn split_subsegment(&mut self, e: EdgeId, entry: SegEntry) -> Option<Event> {
+        let sub = self.subseg_ref(e);
+        let (m, how) = self.split_point(&sub);
+        if !self.splittable(&sub) {
+            self.seg_queue.pop_front();
+            self.unsplittable += 1;
+            self.declined.insert(sorted(sub.ends));
+            return Some(Event::Unsplittable {
+                what: Unsplittable::Subsegment(sub),
+                why: "it is too short to split in double precision".into(),
+            });
+        }
+        // Line 40 (lenses, Chew): delete the free vertices in the diametral circle that are
+        // visible from the split point, one per step (§4.1, §6.4).
+        if self.params.encroachment.deletes() {
+            if let Some(&w) = self.free_vertices_to_delete(e).first() {
+                let at = self.mesh.pt(w);
+                let mut changed = std::mem::take(&mut self.new_tris);
+                if self.mesh.delete_vertex(w, &mut changed) {
+                    self.deleted += 1;
+                    self.info[w as usize].deleted = Some(self.steps + 1);
+                    // Lines 41–43, and the subsegments the new triangles expose.
+                    for &t in &changed {
+                        if self.phase == Phase::Refining {
+                            self.enqueue_if_bad(t);
+                        }
+                        for k in 0..3 {
+                            let h = 3 * t + k;
+                            let ends = [self.mesh.org(h), self.mesh.dest(h)];
+                            if self.mesh.is_subsegment(h) && sorted(ends) != sorted(sub.ends) {
+                                self.check_subsegment(h);
+                            }
+                        }
+                    }
+                    self.new_tris = changed;
+                    return Some(Event::DeleteVertex {
+                        vertex: w,
+                        at,
+                        subsegment: sub,
+                    });
+                }
+                self.new_tris = changed;
+            }
+        }
+        if !self.budget_left() {
+            return Some(self.finish(Stop::SteinerBudget));
+        }
+        let tw = self.mesh.twin[e as usize];
+        let seeds: Vec<TriId> = if tw == NONE {
+            vec![e / 3]
+        } else {
+            vec![e / 3, tw / 3]
+        };
+        let mut cav = std::mem::take(&mut self.cavity);
+        let ok = self
+            .mesh
+            .valid_cavity(&mut self.scratch, &seeds, m, Some(e), &mut cav);
+        self.cavity = cav;
+        if ok.is_err() {
+            self.seg_queue.pop_front();
+            self.unsplittable += 1;
+            self.declined.insert(sorted(sub.ends));
+            return Some(Event::Unsplittable {
+                what: Unsplittable::Subsegment(sub),
+                why: "its split point cannot be inserted without inverting a triangle (precision)"
+                    .into(),
+            });
+        }
+        self.seg_queue.pop_front();
+        let cavity = self.record_cavity();
+        // The insertion radius is the shortest edge the new vertex gets (Fig. 10): the
+        // nearest vertex of its cavity's boundary.
+        let radius = self.cavity_radius(m);
+        let v = self.mesh.add_vertex(m);
+        let reason = match entry.by {
+            Parent::Vertex(p) => SplitReason::EncroachedByVertex(p),
+            Parent::Rejected(r) => SplitReason::EncroachedByRejected(r),
+        };
+        // The split point is rounded off its segment's line; when the triangles beside the
+        // subsegment are extremely skinny that can leave a fan edge not locally Delaunay (a
+        // convex quadrilateral, so a flip restores it). Always re-legalize after a split: it
+        // costs a few exact incircle tests (found by the robustness tests).
+        self.commit_vertex(v, VertexKind::Segment, Some(entry.by), radius, true);
+        self.info[v as usize].seg = sub.seg;
+        // Lines 46–49: the two halves may be encroached by their other apices.
+        for end in sub.ends {
+            if let Some(h) = self.mesh.find_undirected(end, v) {
+                self.check_subsegment(h);
+            }
+        }
+        Some(Event::SplitSubsegment {
+            subsegment: sub,
+            at: m,
+            vertex: v,
+            how,
+            reason,
+            radius,
+            cavity,
+        })
+    }
+}

@@ -1,0 +1,99 @@
+//! Where a Steiner point goes: a subsegment's midpoint, its concentric-shell point (§6.2,
+//! Fig. 25) or a range-restricted piece (§7.3, Fig. 36); a triangle's circumcenter (§3.1) or
+//! Üngör's off-center (as Triangle 1.6); and the insertion radius a point gets (Fig. 10).
+
+use super::*;
+
+impl Refiner {
+    /// Where subsegment `s` is split, and how:
+    /// - with concentric shells (§6.2, Fig. 25; part of the Terminator) and an end that is an
+    ///   apex (an input vertex shared with another segment), at the power of two from that
+    ///   apex that splits it most evenly (if both ends are apices, the lower-numbered one's
+    ///   shells are used, as §6.2 allows either);
+    /// - else with range-restricted splitting (§7.3), a subsegment of illegal length is split
+    ///   so that both pieces are legal;
+    /// - else at its midpoint.
+    pub fn split_point(&self, s: &SubsegRef) -> (Point, SplitKind) {
+        let (x, y) = (self.mesh.pt(s.ends[0]), self.mesh.pt(s.ends[1]));
+        let m = x.midpoint(y);
+        let is_apex = |v: VertexId| self.apex.get(v as usize).copied().unwrap_or(false);
+        // A deterministic choice of the "first" end, independent of the edge's direction.
+        let lo_first = s.ends[0] < s.ends[1];
+        if self.params.uses_shells() {
+            let (ax, ay) = (is_apex(s.ends[0]), is_apex(s.ends[1]));
+            let from_x = match (ax, ay) {
+                (true, false) => Some(true),
+                (false, true) => Some(false),
+                (true, true) => Some(lo_first),
+                (false, false) => None,
+            };
+            if let Some(from_x) = from_x {
+                let (a, b) = if from_x { (x, y) } else { (y, x) };
+                let len = a.dist(b);
+                let r = crate::split::shell_distance(len);
+                let p = a.add(b.sub(a).scale(r / len));
+                if p != a && p != b && p.is_finite() {
+                    let kind = if (r / len - 0.5).abs() < 1e-12 {
+                        SplitKind::Midpoint
+                    } else {
+                        SplitKind::Shell
+                    };
+                    return (p, kind);
+                }
+                return (m, SplitKind::Midpoint);
+            }
+        }
+        if self.params.range_restricted {
+            let range = if self.params.encroachment == Encroachment::DiametralCircle {
+                crate::split::LegalRange::Sqrt2
+            } else {
+                crate::split::LegalRange::Sqrt3
+            };
+            let len = x.dist(y);
+            if let Some(piece) = crate::split::range_restricted_piece(len, range) {
+                let (a, b) = if lo_first { (x, y) } else { (y, x) };
+                let p = a.add(b.sub(a).scale(piece / len));
+                if p != a && p != b && p.is_finite() {
+                    return (p, SplitKind::RangeRestricted);
+                }
+            }
+        }
+        (m, SplitKind::Midpoint)
+    }
+
+    /// The point inserted to split a bad triangle: its circumcenter, or with
+    /// [`Params::offcenter`] Üngör's off-center as Triangle 1.6 computes it — on the bisector
+    /// of the shortest edge `pq`, at `0.475·sqrt((1+cos²θ)/(1−cos²θ))·|pq|` from its
+    /// midpoint, when that is nearer than the circumcenter. Returns the point and whether it
+    /// is the off-center.
+    pub fn insertion_point(&self, t: TriId) -> Option<(Point, bool)> {
+        let pts = self.mesh.tri_points(t);
+        let cc = circumcenter(pts[0], pts[1], pts[2])?;
+        if !self.params.offcenter || self.params.min_angle <= 0.0 {
+            return Some((cc, false));
+        }
+        let s = tri_shape(pts[0], pts[1], pts[2]);
+        let k = s.shortest_edge;
+        let (p, q) = (pts[k], pts[(k + 1) % 3]);
+        let cos2 = self.params.min_angle.to_radians().cos().powi(2);
+        let off = 0.475 * ((1.0 + cos2) / (1.0 - cos2)).sqrt();
+        let d = q.sub(p);
+        // The triangle is counterclockwise, so its third vertex is left of p -> q.
+        let o = Point::new(p.x + 0.5 * d.x - off * d.y, p.y + 0.5 * d.y + off * d.x);
+        if o.dist2(p) < cc.dist2(p) && o.is_finite() {
+            Some((o, true))
+        } else {
+            Some((cc, false))
+        }
+    }
+
+    /// The distance from `p` to the nearest vertex of the current cavity's boundary: the
+    /// insertion radius `p` gets (Fig. 10).
+    pub(super) fn cavity_radius(&self, p: Point) -> f64 {
+        self.cavity
+            .boundary
+            .iter()
+            .map(|&e| self.mesh.pt(self.mesh.org(e)).dist(p))
+            .fold(f64::INFINITY, f64::min)
+    }
+}

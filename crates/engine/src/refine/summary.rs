@@ -1,0 +1,62 @@
+//! The statistics of a mesh as it stands ([`Summary`]): counts, angles and how it stopped.
+
+use super::*;
+
+impl Refiner {
+    /// Statistics of the mesh as it stands.
+    pub fn compute_summary(&self, stop: Stop) -> Summary {
+        // The smallest angle from the largest radius-edge ratio (sin θ = 1 / (2 ratio)) and the
+        // largest from the smallest cosine (law of cosines at the longest edge): one
+        // trigonometric call at the end instead of three per triangle (atan2 is a software
+        // routine in wasm).
+        let mut max_ratio: f64 = 0.0;
+        let mut min_cos: f64 = 1.0;
+        let mut any = false;
+        let mut bad = 0;
+        for t in self.mesh.triangles() {
+            let [a, b, c] = self.mesh.tri_points(t);
+            any = true;
+            let s = tri_shape(a, b, c);
+            max_ratio = max_ratio.max(s.ratio);
+            let mut l = crate::geometry::edge_lengths2(a, b, c);
+            l.sort_by(f64::total_cmp);
+            let denom = 2.0 * (l[0] * l[1]).sqrt();
+            if denom > 0.0 {
+                min_cos = min_cos.min(((l[0] + l[1] - l[2]) / denom).clamp(-1.0, 1.0));
+            } else {
+                min_cos = -1.0;
+            }
+            if self.assess(t).is_some_and(|b| !b.soft) {
+                bad += 1;
+            }
+        }
+        let min_angle = if !any {
+            0.0
+        } else if max_ratio.is_finite() && max_ratio > 0.0 {
+            (1.0 / (2.0 * max_ratio)).min(1.0).asin().to_degrees()
+        } else {
+            0.0
+        };
+        let max_angle = if any {
+            min_cos.acos().to_degrees()
+        } else {
+            0.0
+        };
+        let vertices = self.mesh.vert_edge.iter().filter(|&&e| e != NONE).count();
+        Summary {
+            complete: matches!(stop, Stop::Converged) && bad == 0,
+            stop,
+            steps: self.steps,
+            vertices,
+            triangles: self.mesh.num_triangles(),
+            steiner: self.steiner,
+            rejected: self.rejected.len(),
+            deleted: self.deleted,
+            unsplittable: self.unsplittable,
+            declined: self.declined_splits,
+            bad_remaining: bad,
+            min_angle,
+            max_angle,
+        }
+    }
+}
