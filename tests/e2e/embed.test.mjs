@@ -102,12 +102,16 @@ test("the course page: independent widgets, the JS API, errors in place", async 
   const got = await page.evaluate(async () => {
     const w = document.getElementById("ruppert").refinery;
     const seen = [];
+    // Conditions, not the clock: wait for the three events, then for step 0.
+    const until = async (pred) => {
+      for (let i = 0; i < 6000 && !pred(); i++) await new Promise((r) => setTimeout(r, 10));
+    };
     const off = w.on((e) => seen.push(e));
     w.step(3);
-    await new Promise((r) => setTimeout(r, 400));
+    await until(() => seen.length >= 3);
     off();
     w.reset();
-    await new Promise((r) => setTimeout(r, 200));
+    await until(() => w.state().step === 0);
     return { seen, after: w.state().step };
   });
   assert.deepEqual(got.seen.map((e) => e.step), [3, 4, 5]);

@@ -3,7 +3,7 @@
 //! come from pages and links nobody vetted.
 
 use crate::doc::Document;
-use refinery_engine::{Encroachment, InteriorBound, Params, QueueOrder, TerminatorOptions};
+use refinery_engine::Params;
 use serde::{Deserialize, Serialize};
 
 /// Largest inline `.poly` text accepted (bytes).
@@ -202,59 +202,26 @@ impl EmbedConfig {
                 }
             }
         }
-        if let Some(a) = &self.angle {
-            params.min_angle = number("angle", a, 0.0, 60.0)?;
+        // The parameters in the engine's one vocabulary (`Params::set`).
+        for (name, value) in [
+            ("angle", &self.angle),
+            ("area", &self.area),
+            ("encroachment", &self.encroachment),
+            ("terminator", &self.terminator),
+            ("shells", &self.shells),
+            ("range-restricted", &self.range_restricted),
+            ("offcenter", &self.offcenter),
+            ("corner-lop", &self.corner_lop),
+            ("queue", &self.queue),
+            ("interior", &self.interior),
+            ("budget", &self.budget),
+        ] {
+            if let Some(v) = value {
+                params.set(name, v)?;
+            }
         }
-        if let Some(a) = &self.area {
-            params.max_area = if a.trim() == "none" {
-                None
-            } else {
-                Some(number("area", a, 1e-300, 1e300)?)
-            };
-        }
-        if let Some(e) = &self.encroachment {
-            params.encroachment = match e.trim() {
-                "circles" | "circle" => Encroachment::DiametralCircle,
-                "lenses" | "lens" => Encroachment::DiametralLens,
-                "chew" => Encroachment::Chew,
-                x => return Err(format!("encroachment=\"{x}\": circles, lenses or chew")),
-            };
-        }
-        if let Some(t) = &self.terminator {
-            params.terminator = match t.trim() {
-                "" | "on" | "true" | "1" | "yes" => Some(TerminatorOptions::default()),
-                "off" | "false" | "0" | "no" => None,
-                letters => Some(
-                    TerminatorOptions::parse(letters).map_err(|e| format!("terminator: {e}"))?,
-                ),
-            };
-        }
-        params.shells = flag("shells", &self.shells, params.shells)?;
-        params.range_restricted = flag(
-            "range-restricted",
-            &self.range_restricted,
-            params.range_restricted,
-        )?;
-        params.offcenter = flag("offcenter", &self.offcenter, params.offcenter)?;
-        params.corner_lop = flag("corner-lop", &self.corner_lop, params.corner_lop)?;
-        if let Some(q) = &self.queue {
-            params.queue = match q.trim() {
-                "fifo" => QueueOrder::Fifo,
-                "heap" => QueueOrder::Heap,
-                "buckets" => QueueOrder::Buckets,
-                x => return Err(format!("queue=\"{x}\": fifo, heap or buckets")),
-            };
-        }
-        if let Some(i) = &self.interior {
-            params.interior = match i.trim() {
-                "off" | "none" => None,
-                "segfree" => Some(InteriorBound::SegmentFree),
-                "radius" => Some(InteriorBound::RadiusGuarded),
-                x => return Err(format!("interior=\"{x}\": off, segfree or radius")),
-            };
-        }
-        if let Some(b) = &self.budget {
-            params.max_steiner = Some(number("budget", b, 0.0, MAX_BUDGET as f64)? as usize);
+        if self.budget.is_some() && params.max_steiner.is_none_or(|b| b > MAX_BUDGET) {
+            return Err(format!("budget: at most {MAX_BUDGET}"));
         }
         params.max_steiner = Some(params.max_steiner.unwrap_or(MAX_BUDGET).min(MAX_BUDGET));
         if let Some(st) = &self.step {
@@ -332,52 +299,16 @@ pub fn options_for(doc: &Document, example: Option<&str>) -> Vec<(String, String
             refinery_engine::poly::write_poly(&doc.pslg, 1),
         )),
     }
-    o.push(("angle".into(), format!("{}", p.min_angle)));
-    if let Some(a) = p.max_area {
-        o.push(("area".into(), format!("{a}")));
-    }
-    o.push((
-        "encroachment".into(),
-        match p.encroachment {
-            Encroachment::DiametralCircle => "circles",
-            Encroachment::DiametralLens => "lenses",
-            Encroachment::Chew => "chew",
-        }
-        .into(),
-    ));
-    if let Some(t) = p.terminator {
-        let mut l = t.letters();
-        if l.is_empty() {
-            l = "none".into();
-        }
-        if t.radius == refinery_engine::RadiusRule::ShortestEdge {
-            l.push_str("+edge");
-        }
-        o.push((
-            "terminator".into(),
-            if l == "ABCDEF" { "on".into() } else { l },
-        ));
-    }
-    for (k, on) in [
-        ("shells", p.shells),
-        ("range-restricted", p.range_restricted),
-        ("offcenter", p.offcenter),
-        ("corner-lop", p.corner_lop),
-    ] {
-        if on {
-            o.push((k.into(), "true".into()));
-        }
-    }
-    if p.queue != QueueOrder::Buckets {
-        o.push(("queue".into(), format!("{:?}", p.queue).to_lowercase()));
-    }
-    if let Some(b) = p.max_steiner {
-        o.push(("budget".into(), b.min(MAX_BUDGET).to_string()));
-    }
-    match p.interior {
-        Some(InteriorBound::SegmentFree) => o.push(("interior".into(), "segfree".into())),
-        Some(InteriorBound::RadiusGuarded) => o.push(("interior".into(), "radius".into())),
-        None => {}
+    for (k, v) in p.pairs() {
+        let v = match k {
+            "budget" => p
+                .max_steiner
+                .unwrap_or(MAX_BUDGET)
+                .min(MAX_BUDGET)
+                .to_string(),
+            _ => v,
+        };
+        o.push((k.to_string(), v));
     }
     o
 }
@@ -423,9 +354,38 @@ pub fn share(doc: &Document, example: Option<&str>, base_url: &str) -> (String, 
     (link, snippet)
 }
 
+/// Parameters from a JSON object in the one vocabulary (numbers and booleans as their text).
+pub fn api_params(json: &str) -> Result<refinery_engine::Params, String> {
+    let mut params = refinery_engine::Params::default();
+    if json.trim().is_empty() {
+        return Ok(params);
+    }
+    let v: serde_json::Value =
+        serde_json::from_str(json).map_err(|e| format!("parameters: {e}"))?;
+    let serde_json::Value::Object(map) = v else {
+        return Err("parameters: expected an object".into());
+    };
+    for (k, v) in map {
+        let name = match k.as_str() {
+            "min_angle" => "angle",
+            "max_area" => "area",
+            "max_steiner" => "budget",
+            other => other,
+        };
+        let text = match v {
+            serde_json::Value::String(s) => s,
+            serde_json::Value::Null => continue,
+            other => other.to_string(),
+        };
+        params.set(name, &text)?;
+    }
+    Ok(params)
+}
+
 #[cfg(test)]
 mod test {
     use super::*;
+    use refinery_engine::Encroachment;
 
     #[test]
     fn options_validate_and_bound() {
@@ -453,6 +413,31 @@ mod test {
             let r = EmbedConfig::from_json(bad).and_then(|c| c.settings(&base));
             assert!(r.is_err(), "{bad} was accepted");
         }
+    }
+
+    #[test]
+    fn api_params_use_the_one_vocabulary() {
+        let p = api_params(r#"{"encroachment": "lenses", "terminator": "ACE+edge", "angle": 30, "area": 8e-6, "queue": "heap", "range-restricted": true}"#)
+            .expect("valid");
+        assert_eq!(p.encroachment, Encroachment::DiametralLens);
+        assert_eq!(p.terminator.map(|t| t.to_string()), Some("ACE+edge".into()));
+        assert_eq!((p.min_angle, p.max_area), (30.0, Some(8e-6)));
+        assert_eq!(p.queue, refinery_engine::QueueOrder::Heap);
+        assert!(p.range_restricted);
+        // The older names of the README still work.
+        let p = api_params(r#"{"min_angle": 28, "max_area": 0.5}"#).expect("valid");
+        assert_eq!((p.min_angle, p.max_area), (28.0, Some(0.5)));
+        // Rust's names and unknown keys are errors that list the valid ones.
+        let e = api_params(r#"{"encroachment": "DiametralLens"}"#).expect_err("Rust name");
+        assert!(e.contains("circles, lenses, chew"), "{e}");
+        let e = api_params(r#"{"angel": 30}"#).expect_err("unknown name");
+        assert!(e.contains("angle, area, encroachment"), "{e}");
+        // The text form round-trips.
+        let mut q = Params::default();
+        for (k, v) in p.pairs() {
+            q.set(k, &v).expect("pairs parse");
+        }
+        assert_eq!(q, p);
     }
 
     #[test]

@@ -206,7 +206,10 @@ pub(crate) fn fit_backing_store(
     let zoom = ctx.zoom_factor() as f64;
     raw_input.screen_rect = Some(egui::Rect::from_min_size(
         egui::Pos2::ZERO,
-        egui::vec2((want_w / (dpr * zoom)) as f32, (want_h / (dpr * zoom)) as f32),
+        egui::vec2(
+            (want_w / (dpr * zoom)) as f32,
+            (want_h / (dpr * zoom)) as f32,
+        ),
     ));
     ctx.request_repaint();
 }
@@ -214,23 +217,21 @@ pub(crate) fn fit_backing_store(
 /// Most Steiner vertices the engine-only API inserts (the input is untrusted).
 const API_MAX_STEINER: usize = 5_000_000;
 
-/// The engine without the UI: refines the PSLG of a `.poly` text with `params_json` (the
-/// engine's `Params` as JSON, every field optional: `{"min_angle": 30, "max_area": 0.01,
-/// "encroachment": "DiametralLens", "terminator": {}}`) and returns
-/// `{vertices: Float64Array (x, y, ...), triangles: Uint32Array (a, b, c, ...),
+/// The engine without the UI: refines the PSLG of a `.poly` text with `params_json`, an
+/// object in the parameters' one vocabulary (the embed attributes' names and values, see
+/// [`refinery_engine::refine::params::PARAM_NAMES`]: `{"angle": 30, "area": 0.01,
+/// "encroachment": "lenses", "terminator": "on"}`; `min_angle`, `max_area` and
+/// `max_steiner` are accepted as the older names of `angle`, `area` and `budget`), and
+/// returns `{vertices: Float64Array (x, y, ...), triangles: Uint32Array (a, b, c, ...),
 /// segments: Uint32Array (subsegments a, b, ...), summary, check, refine_ms}`. `check` is
-/// `"ok"` or the invariant checker's complaint. Errors name the line of the `.poly`.
+/// `"ok"` or the invariant checker's complaint. Errors name the line of the `.poly`, or the
+/// parameter and its valid values.
 #[wasm_bindgen]
 pub fn refine_poly(poly: &str, params_json: &str) -> Result<JsValue, JsValue> {
-    use refinery_engine::{Params, Refiner};
+    use refinery_engine::Refiner;
     let parsed = refinery_engine::poly::parse_poly(poly, None)
         .map_err(|e| JsValue::from_str(&e.to_string()))?;
-    let mut params: Params = if params_json.trim().is_empty() {
-        Params::default()
-    } else {
-        serde_json::from_str(params_json)
-            .map_err(|e| JsValue::from_str(&format!("parameters: {e}")))?
-    };
+    let mut params = crate::embed::api_params(params_json).map_err(|e| JsValue::from_str(&e))?;
     params.max_steiner = Some(
         params
             .max_steiner

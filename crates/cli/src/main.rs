@@ -121,23 +121,20 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                 None if long == "chew" => o.chew = true,
                 None if long == "terminator" => o.terminator = Some(Default::default()),
                 Some(("terminator", c)) => {
-                    o.terminator = Some(
-                        refinery_engine::TerminatorOptions::parse(c)
-                            .map_err(|e| format!("--terminator={c}: {e}"))?,
-                    )
+                    o.terminator = Some(c.parse().map_err(|e| format!("--terminator: {e}"))?)
                 }
                 None if long == "range-restricted" => o.range_restricted = true,
                 None if long == "interior-bound" => {
                     o.interior = Some(refinery_engine::InteriorBound::SegmentFree)
                 }
                 Some(("interior-bound", k)) => {
-                    o.interior = Some(match k {
-                        "segfree" | "1" => refinery_engine::InteriorBound::SegmentFree,
-                        "radius" | "2" => refinery_engine::InteriorBound::RadiusGuarded,
-                        _ => {
-                            return Err(format!("unknown interior bound '{k}' (segfree or radius)"))
-                        }
-                    })
+                    // 1 and 2 name the strategies in §7.2's order.
+                    let k = match k {
+                        "1" => "segfree",
+                        "2" => "radius",
+                        k => k,
+                    };
+                    o.interior = Some(k.parse().map_err(|e| format!("--interior-bound: {e}"))?)
                 }
                 None if long == "corner-lop" => o.corner_lop = true,
                 None if long == "offcenter" => o.offcenter = true,
@@ -145,16 +142,7 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                 Some(("trace", f)) => o.trace = Some(f.to_string()),
                 None if long == "svg" => o.svg = Some(None),
                 Some(("svg", f)) => o.svg = Some(Some(f.to_string())),
-                Some(("queue", q)) => {
-                    o.queue = match q {
-                        "fifo" => QueueOrder::Fifo,
-                        "heap" => QueueOrder::Heap,
-                        "buckets" => QueueOrder::Buckets,
-                        _ => {
-                            return Err(format!("unknown queue order '{q}' (fifo, heap, buckets)"))
-                        }
-                    }
-                }
+                Some(("queue", q)) => o.queue = q.parse().map_err(|e| format!("--queue: {e}"))?,
                 _ => return Err(format!("unknown option --{long}")),
             }
         } else if let Some(sw) = a.strip_prefix('-') {
