@@ -28,5 +28,5 @@ fuzz_target!(|input: (common::FuzzPslg, common::FuzzParams, Vec<u8>)| {
     for _ in 0..t.position() {
         fresh.step();
     }
-    assert_eq!(fresh.mesh().tri, t.current().mesh().tri);
+    assert!(fresh.mesh() == t.current().mesh());
 });

@@ -626,12 +626,7 @@ impl RefineryApp {
                 s.vertices = match self.vertex_count {
                     Some((k, n)) if k == key => n,
                     _ => {
-                        let n = r
-                            .mesh()
-                            .vert_edge
-                            .iter()
-                            .filter(|&&e| e != u32::MAX)
-                            .count();
+                        let n = r.mesh().num_live_vertices();
                         self.vertex_count = Some((key, n));
                         n
                     }
@@ -1341,13 +1336,7 @@ impl RefineryApp {
                         }
                     }
                     Inspected::Triangle(tri) => {
-                        let slot = r.mesh().triangles().find(|&x| {
-                            let mut a = r.mesh().tri[x as usize];
-                            let mut b = *tri;
-                            a.sort_unstable();
-                            b.sort_unstable();
-                            a == b
-                        });
+                        let slot = r.mesh().find_triangle(*tri);
                         match slot {
                             Some(x) => {
                                 let w = refinery_engine::debug::why_bad(r, t.events(), x);
@@ -1565,7 +1554,7 @@ impl RefineryApp {
         // The inspected vertex's ancestry (Fig. 11), drawn as a chain of arrows.
         if let (Some(Inspected::Vertex(v)), Ok(t)) = (&self.inspected, &self.timeline) {
             let r = t.current();
-            let mut at = r.mesh().points.get(*v as usize).copied();
+            let mut at = r.mesh().point(*v);
             painter.circle_stroke(
                 self.view.to_screen(rect, at.unwrap_or_default()),
                 7.0,
@@ -1573,9 +1562,7 @@ impl RefineryApp {
             );
             for p in refinery_engine::debug::ancestry(r, *v) {
                 let from = match p {
-                    refinery_engine::trace::Parent::Vertex(q) => {
-                        r.mesh().points.get(q as usize).copied()
-                    }
+                    refinery_engine::trace::Parent::Vertex(q) => r.mesh().point(q),
                     refinery_engine::trace::Parent::Rejected(q) => {
                         r.rejected().get(q as usize).map(|x| x.at)
                     }
@@ -1700,23 +1687,16 @@ impl RefineryApp {
                 if let Ok(t) = &self.timeline {
                     let r = t.current();
                     let m = r.mesh();
-                    let near = (0..m.points.len() as u32)
-                        .filter(|&v| m.vert_edge[v as usize] != u32::MAX)
+                    let near = m
+                        .live_vertices()
                         .map(|v| (v, m.pt(v).dist(raw)))
                         .filter(|x| x.1 <= snap_r)
                         .min_by(|a, b| a.1.total_cmp(&b.1));
                     self.inspected = match near {
                         Some((v, _)) => Some(Inspected::Vertex(v)),
                         None => m
-                            .triangles()
-                            .find(|&tr| {
-                                let [a, b, c] = m.tri_points(tr);
-                                use refinery_engine::geometry::orient2d;
-                                orient2d(a, b, raw) >= 0.0
-                                    && orient2d(b, c, raw) >= 0.0
-                                    && orient2d(c, a, raw) >= 0.0
-                            })
-                            .map(|tr| Inspected::Triangle(m.tri[tr as usize])),
+                            .locate_point(raw)
+                            .map(|tr| Inspected::Triangle(m.triangle(tr))),
                     };
                     self.side = SideTab::Debugger;
                 }

@@ -9,7 +9,7 @@ use egui::epaint::{Mesh as EMesh, Vertex};
 use egui::{Color32, Pos2, Rect, Shape, Stroke, Vec2};
 use refinery_engine::geometry::{min_angle_deg, Encroachment};
 use refinery_engine::lfs::LocalFeatureSize;
-use refinery_engine::mesh::NONE;
+use refinery_engine::mesh::Mesh;
 use refinery_engine::trace::{Event, Parent};
 use refinery_engine::{Point, Refiner, VertexKind};
 use serde::{Deserialize, Serialize};
@@ -261,7 +261,9 @@ fn build_mesh(
 ) -> EMesh {
     let m = r.mesh();
     let mut out = EMesh::default();
-    let screen: Vec<Pos2> = m.points.iter().map(|&p| view.to_screen(rect, p)).collect();
+    let screen: Vec<Pos2> = (0..m.num_vertices() as u32)
+        .map(|v| view.to_screen(rect, m.pt(v)))
+        .collect();
     let vis = rect.expand(2.0);
     let bound = r.params().min_angle;
     let lfs_at = |t: u32| {
@@ -293,7 +295,7 @@ fn build_mesh(
     let mut visible: Vec<u32> = Vec::with_capacity(m.num_triangles());
     let mut area_px = 0.0f32;
     for t in m.triangles() {
-        let [a, b, c] = m.tri[t as usize];
+        let [a, b, c] = m.triangle(t);
         let p = [screen[a as usize], screen[b as usize], screen[c as usize]];
         if Rect::from_points(&p).intersects(vis) {
             visible.push(t);
@@ -318,7 +320,7 @@ fn build_mesh(
     out.vertices.reserve(visible.len() * 3);
     out.indices.reserve(visible.len() * 3);
     for &t in &visible {
-        let [a, b, c] = m.tri[t as usize];
+        let [a, b, c] = m.triangle(t);
         let p = [screen[a as usize], screen[b as usize], screen[c as usize]];
         let color = match shading {
             Shading::Plain => dense_fill,
@@ -332,14 +334,12 @@ fn build_mesh(
         tri(&mut out, p, color);
     }
     for &t in &visible {
-        for k in 0..3u32 {
-            let e = 3 * t + k;
+        for e in Mesh::half_edges(t) {
             let sub = m.is_subsegment(e);
             if !sub && !draw_edges {
                 continue;
             }
-            let tw = m.twin[e as usize];
-            if tw != NONE && tw < e {
+            if m.twin(e).is_some_and(|tw| tw < e) {
                 continue; // draw each edge once
             }
             let (a, b) = (screen[m.org(e) as usize], screen[m.dest(e) as usize]);
@@ -427,7 +427,7 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> (Vec<Sh
     let lens = r.params().encroachment == Encroachment::DiametralLens;
     let m = r.mesh();
     let s = |p: Point| view.to_screen(rect, p);
-    let vpos = |v: u32| m.points.get(v as usize).copied();
+    let vpos = |v: u32| m.point(v);
     let mut out = Vec::new();
     let circle_of = |a: Point, b: Point, c: Point| -> Option<(Point, f64)> {
         let cc = refinery_engine::geometry::circumcenter(a, b, c)?;
@@ -596,8 +596,9 @@ pub fn overlay_shapes(r: &Refiner, o: &Overlays, rect: Rect, view: &View) -> Vec
     let s = |p: Point| view.to_screen(rect, p);
     let vis = rect.expand(4.0);
     let mut out = Vec::new();
-    let live: Vec<u32> = (0..m.points.len() as u32)
-        .filter(|&v| m.vert_edge[v as usize] != NONE && vis.contains(s(m.pt(v))))
+    let live: Vec<u32> = m
+        .live_vertices()
+        .filter(|&v| vis.contains(s(m.pt(v))))
         .collect();
     let step = (live.len() / OVERLAY_LIMIT).max(1);
     for &v in live.iter().step_by(step) {
@@ -612,7 +613,7 @@ pub fn overlay_shapes(r: &Refiner, o: &Overlays, rect: Rect, view: &View) -> Vec
         }
         if o.parents {
             let from = match info.parent {
-                Some(Parent::Vertex(q)) => m.points.get(q as usize).copied(),
+                Some(Parent::Vertex(q)) => m.point(q),
                 Some(Parent::Rejected(q)) => r.rejected().get(q as usize).map(|x| x.at),
                 None => None,
             };

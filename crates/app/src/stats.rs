@@ -2,7 +2,6 @@
 //! are still below the bound are there.
 
 use refinery_engine::geometry::{angles_deg, min_angle_deg, tri_shape};
-use refinery_engine::mesh::NONE;
 use refinery_engine::trace::{Event, Unsplittable};
 use refinery_engine::{Stop, Timeline};
 use serde::Serialize;
@@ -104,7 +103,7 @@ pub fn compute(t: &Timeline) -> Stats {
         s.histogram[bin] += 1;
         if mn < bound - 1e-9 {
             s.below_bound += 1;
-            let key = sorted(m.tri[tr as usize]);
+            let key = sorted(m.triangle(tr));
             let shape = tri_shape(a, b, c);
             if r.assess(tr).is_none()
                 || (r.params().terminator.is_some()
@@ -123,7 +122,7 @@ pub fn compute(t: &Timeline) -> Stats {
     if !s.min_angle.is_finite() {
         s.min_angle = 0.0;
     }
-    s.vertices = m.vert_edge.iter().filter(|&&e| e != NONE).count();
+    s.vertices = m.num_live_vertices();
     s.triangles = m.num_triangles();
     s.steiner = r.steiner_count();
     s.rejected = r.rejected().len();

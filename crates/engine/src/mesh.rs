@@ -38,21 +38,21 @@ pub fn prev(e: EdgeId) -> EdgeId {
     }
 }
 
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
-    pub points: Vec<Point>,
+    pub(crate) points: Vec<Point>,
     /// A half-edge whose origin is the vertex, or [`NONE`] for a vertex not in the mesh
     /// (deleted, merged, or outside the domain).
-    pub vert_edge: Vec<EdgeId>,
-    pub tri: Vec<[VertexId; 3]>,
-    pub twin: Vec<EdgeId>,
-    pub seg: Vec<u32>,
+    pub(crate) vert_edge: Vec<EdgeId>,
+    pub(crate) tri: Vec<[VertexId; 3]>,
+    pub(crate) twin: Vec<EdgeId>,
+    pub(crate) seg: Vec<u32>,
     /// Region index of each triangle (0 when the input has no regions: see [`crate::pslg::Region`]).
-    pub region: Vec<u32>,
+    pub(crate) region: Vec<u32>,
     /// Vertices where the domain touches itself (several fans of triangles meet at a vertex,
     /// e.g. a hole touching the outer boundary). Their stars cannot be walked from one
     /// half-edge; the few of them are searched by a scan. Input vertices only.
-    pub pinched: Vec<bool>,
+    pub(crate) pinched: Vec<bool>,
     free: Vec<TriId>,
     live: usize,
 }
@@ -244,6 +244,108 @@ impl Mesh {
             true
         });
         found
+    }
+
+    // ----- queries for the rest of the code (the fields are the engine's own) -----
+
+    /// Number of vertex ids (live, deleted and unused alike; ids are never reused).
+    pub fn num_vertices(&self) -> usize {
+        self.points.len()
+    }
+    /// Is vertex `v` in the mesh (not deleted, merged, or outside the domain)?
+    pub fn is_live_vertex(&self, v: VertexId) -> bool {
+        self.vert_edge.get(v as usize).is_some_and(|&e| e != NONE)
+    }
+    /// The vertices in the mesh, in id order.
+    pub fn live_vertices(&self) -> impl Iterator<Item = VertexId> + '_ {
+        (0..self.points.len() as u32).filter(move |&v| self.vert_edge[v as usize] != NONE)
+    }
+    /// Number of vertices in the mesh.
+    pub fn num_live_vertices(&self) -> usize {
+        self.vert_edge.iter().filter(|&&e| e != NONE).count()
+    }
+    /// The point of vertex `v`, if there is such a vertex id.
+    pub fn point(&self, v: VertexId) -> Option<Point> {
+        self.points.get(v as usize).copied()
+    }
+    /// The vertices of live triangle `t`, counterclockwise.
+    #[inline]
+    pub fn triangle(&self, t: TriId) -> [VertexId; 3] {
+        self.tri[t as usize]
+    }
+    /// The three half-edges of triangle `t` (half-edge `3t + k` runs from corner `k` to
+    /// corner `k + 1`).
+    #[inline]
+    pub fn half_edges(t: TriId) -> [EdgeId; 3] {
+        [3 * t, 3 * t + 1, 3 * t + 2]
+    }
+    /// The triangle of half-edge `e`.
+    #[inline]
+    pub fn tri_of(e: EdgeId) -> TriId {
+        e / 3
+    }
+    /// The opposite half-edge, or `None` on the boundary of the domain.
+    #[inline]
+    pub fn twin(&self, e: EdgeId) -> Option<EdgeId> {
+        let t = self.twin[e as usize];
+        (t != NONE).then_some(t)
+    }
+    /// The segment a subsegment belongs to, or `None` for an ordinary edge.
+    #[inline]
+    pub fn segment_of(&self, e: EdgeId) -> Option<u32> {
+        let s = self.seg[e as usize];
+        (s != NONE).then_some(s)
+    }
+    /// The region index of triangle `t` (0 without regions).
+    #[inline]
+    pub fn region_of(&self, t: TriId) -> u32 {
+        self.region[t as usize]
+    }
+    /// Each undirected edge once (from its lower half-edge, or its only one on the boundary).
+    pub fn edges(&self) -> impl Iterator<Item = EdgeId> + '_ {
+        self.triangles().flat_map(move |t| {
+            Self::half_edges(t).into_iter().filter(move |&e| {
+                let tw = self.twin[e as usize];
+                tw == NONE || e < tw
+            })
+        })
+    }
+    /// Each subsegment once.
+    pub fn subsegments(&self) -> impl Iterator<Item = EdgeId> + '_ {
+        self.edges().filter(move |&e| self.is_subsegment(e))
+    }
+    /// The live triangle with vertices `v` (in any order), if there is one.
+    pub fn find_triangle(&self, v: [VertexId; 3]) -> Option<TriId> {
+        let mut key = v;
+        key.sort_unstable();
+        if !self.is_live_vertex(v[0]) {
+            return None;
+        }
+        let mut found = None;
+        self.for_each_out_edge(v[0], |e| {
+            let t = e / 3;
+            let mut k = self.tri[t as usize];
+            k.sort_unstable();
+            if k == key {
+                found = Some(t);
+                return false;
+            }
+            true
+        });
+        found
+    }
+    /// The live triangle containing `p` (on its boundary counts), if any.
+    pub fn locate_point(&self, p: Point) -> Option<TriId> {
+        let start = self.triangles().next()?;
+        self.locate(start, p).or_else(|| {
+            // The walk stops at the boundary of a nonconvex domain: scan.
+            self.triangles().find(|&t| {
+                let [a, b, c] = self.tri_points(t);
+                crate::geometry::orient2d(a, b, p) >= 0.0
+                    && crate::geometry::orient2d(b, c, p) >= 0.0
+                    && crate::geometry::orient2d(c, a, p) >= 0.0
+            })
+        })
     }
 
     /// Iterates the ids of live triangles.

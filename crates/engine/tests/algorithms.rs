@@ -267,9 +267,9 @@ fn corner_lopping_confines_small_angles_to_the_apices() {
             let [a, b, c] = m.tri_points(t);
             if min_angle_deg(a, b, c) < 20.7 - 1e-9 {
                 assert!(
-                    m.tri[t as usize].iter().any(|v| apices.contains(v)),
+                    m.triangle(t).iter().any(|v| apices.contains(v)),
                     "{name}: a small angle away from the lopped corners: {:?} {:?}",
-                    m.tri[t as usize],
+                    m.triangle(t),
                     angles_deg(a, b, c)
                 );
             }
@@ -366,14 +366,15 @@ fn interior_bound_strategies() {
         let m = r.mesh();
         for t in m.triangles() {
             let [a, b, c] = m.tri_points(t);
-            let on_segment = m.tri[t as usize]
+            let on_segment = m
+                .triangle(t)
                 .iter()
                 .any(|&v| r.vertex_info(v).kind == VertexKind::Segment);
             let want = if on_segment { 20.7 } else { 30.0 };
             assert!(
                 min_angle_deg(a, b, c) >= want - 1e-6,
                 "case {i}: {:?} {:?}",
-                m.tri[t as usize],
+                m.triangle(t),
                 angles_deg(a, b, c)
             );
         }

@@ -68,9 +68,9 @@ fn breakpoints_land_on_the_first_matching_step() {
             Breakpoint::AtStep(n) => Some(n as usize - 1),
             Breakpoint::Near { x, y, r } => {
                 // Vertex ids are never reused: the final mesh knows every vertex's point.
-                let pts = &full.current().mesh().points;
+                let m = full.current().mesh();
                 let c = refinery_engine::Point::new(x, y);
-                let near = |v: &u32| pts[*v as usize].dist(c) <= r;
+                let near = |v: &u32| m.pt(*v).dist(c) <= r;
                 events.iter().position(|e| match e {
                     Event::SplitSubsegment { at, cavity, .. }
                     | Event::InsertCircumcenter { at, cavity, .. } => {

@@ -179,7 +179,7 @@ fn holes_and_regions() {
     for t in m.triangles() {
         let [a, b, c] = m.tri_points(t);
         let area = refinery_engine::geometry::signed_area(a, b, c);
-        assert_eq!(m.region[t as usize], 1, "every triangle is in the region");
+        assert_eq!(m.region_of(t), 1, "every triangle is in the region");
         assert!(area <= 0.001 + 1e-15);
     }
     // A hole outside the domain is reported, not fatal.

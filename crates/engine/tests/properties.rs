@@ -6,8 +6,8 @@
 
 mod common;
 use common::*;
-use refinery_engine::geometry::incircle;
-use refinery_engine::mesh::NONE;
+use refinery_engine::geometry::{incircle, orient2d};
+use refinery_engine::mesh::Mesh;
 use refinery_engine::refine::VertexKind;
 use refinery_engine::trace::Parent;
 use refinery_engine::{Encroachment, Params, QueueOrder, Refiner};
@@ -16,13 +16,11 @@ use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 /// Every edge, subsegments included, is locally Delaunay: the mesh is Delaunay.
 fn assert_fully_delaunay(r: &Refiner) {
     let m = r.mesh();
-    for t in m.triangles() {
-        for k in 0..3 {
-            let e = 3 * t + k;
-            let tw = m.twin[e as usize];
-            if tw == NONE {
+    for e in m.edges() {
+        {
+            let Some(tw) = m.twin(e) else {
                 continue;
-            }
+            };
             let d = incircle(
                 m.pt(m.org(e)),
                 m.pt(m.dest(e)),
@@ -37,10 +35,8 @@ fn assert_fully_delaunay(r: &Refiner) {
 /// Our triangles are spade's CDT of our vertices and subsegments, up to cocircular ties.
 fn assert_matches_spade(r: &Refiner) {
     let m = r.mesh();
-    let alive: Vec<u32> = (0..m.points.len() as u32)
-        .filter(|&v| m.vert_edge[v as usize] != NONE)
-        .collect();
-    let mut index = vec![usize::MAX; m.points.len()];
+    let alive: Vec<u32> = m.live_vertices().collect();
+    let mut index = vec![usize::MAX; m.num_vertices()];
     for (i, &v) in alive.iter().enumerate() {
         index[v as usize] = i;
     }
@@ -49,19 +45,34 @@ fn assert_matches_spade(r: &Refiner) {
         .map(|&v| Point2::new(m.pt(v).x, m.pt(v).y))
         .collect();
     let mut cons = Vec::new();
-    for t in m.triangles() {
-        for k in 0..3 {
-            let e = 3 * t + k;
-            let tw = m.twin[e as usize];
-            if m.is_subsegment(e) && (tw == NONE || e < tw) {
-                cons.push([index[m.org(e) as usize], index[m.dest(e) as usize]]);
-            }
-        }
+    for e in m.subsegments() {
+        cons.push([index[m.org(e) as usize], index[m.dest(e) as usize]]);
     }
     let cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::bulk_load_cdt(verts, cons)
         .expect("spade accepts the mesh's vertices");
+    // spade triangulates the convex hull; the domain's triangles are those whose centroid
+    // lies strictly inside one of ours (holes and the exterior are not), leaving out the
+    // needle slivers spade makes of split points rounded just off a boundary segment (every
+    // triangle of a refined mesh has an area near a tenth of its longest edge squared).
     let mut theirs: Vec<[usize; 3]> = cdt
         .inner_faces()
+        .filter(|f| {
+            let [a, b, c] = f.positions();
+            let (pa, pb, pc) = (
+                refinery_engine::Point::new(a.x, a.y),
+                refinery_engine::Point::new(b.x, b.y),
+                refinery_engine::Point::new(c.x, c.y),
+            );
+            let l2 = pa.dist2(pb).max(pb.dist2(pc)).max(pc.dist2(pa));
+            if refinery_engine::geometry::signed_area(pa, pb, pc).abs() < 1e-6 * l2 {
+                return false;
+            }
+            let g = refinery_engine::Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
+            m.locate_point(g).is_some_and(|t| {
+                let [p, q, w] = m.tri_points(t);
+                orient2d(p, q, g) > 0.0 && orient2d(q, w, g) > 0.0 && orient2d(w, p, g) > 0.0
+            })
+        })
         .map(|f| {
             let mut v = f.vertices().map(|v| v.fix().index());
             v.sort_unstable();
@@ -69,17 +80,27 @@ fn assert_matches_spade(r: &Refiner) {
         })
         .collect();
     theirs.sort_unstable();
+    let mut ours: Vec<[usize; 3]> = m
+        .triangles()
+        .map(|t| {
+            let mut v = m.triangle(t).map(|x| index[x as usize]);
+            v.sort_unstable();
+            v
+        })
+        .collect();
+    ours.sort_unstable();
+    assert_eq!(ours.len(), theirs.len(), "triangle counts: ours, spade's");
     let mut mismatches = 0;
     for t in m.triangles() {
-        let mut v = m.tri[t as usize].map(|x| index[x as usize]);
+        let mut v = m.triangle(t).map(|x| index[x as usize]);
         v.sort_unstable();
         if theirs.binary_search(&v).is_err() {
             // Allowed only where the triangulation is not unique: a cocircular neighbour.
-            let tie = (0..3).any(|k| {
-                let e = 3 * t + k;
-                let tw = m.twin[e as usize];
-                tw != NONE
-                    && !m.is_subsegment(e)
+            let tie = Mesh::half_edges(t).into_iter().any(|e| {
+                let Some(tw) = m.twin(e) else {
+                    return false;
+                };
+                !m.is_subsegment(e)
                     && incircle(
                         m.pt(m.org(e)),
                         m.pt(m.dest(e)),
@@ -90,12 +111,21 @@ fn assert_matches_spade(r: &Refiner) {
             assert!(
                 tie,
                 "triangle {:?} is not in spade's CDT and has no cocircular tie",
-                m.tri[t as usize]
+                m.triangle(t)
             );
             mismatches += 1;
         }
     }
-    let _ = mismatches;
+    // The other way: as many of spade's triangles are missing from ours, each a flip of a
+    // cocircular pair.
+    let missing = theirs
+        .iter()
+        .filter(|v| ours.binary_search(v).is_err())
+        .count();
+    assert_eq!(
+        missing, mismatches,
+        "spade's triangles missing from ours vs ours from spade's"
+    );
 }
 
 /// Lemma 3, first case: a circumcenter's insertion radius is at least B times its parent's.

@@ -211,7 +211,7 @@ fn random_step_and_step_back_sequences_replay_exactly() {
         for _ in 0..t.position() {
             fresh.step();
         }
-        assert_eq!(fresh.mesh().tri, t.current().mesh().tri, "case {i}");
+        assert!(fresh.mesh() == t.current().mesh(), "case {i}");
     }
 }
 

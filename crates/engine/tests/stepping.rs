@@ -181,7 +181,7 @@ fn lenses_delete_free_vertices_and_say_so() {
         if let Event::DeleteVertex { vertex, .. } = ev {
             deletions += 1;
             assert!(r.vertex_info(vertex).deleted.is_some());
-            assert_eq!(r.mesh().vert_edge[vertex as usize], u32::MAX);
+            assert!(!r.mesh().is_live_vertex(vertex));
         }
         if let Event::Finished(s) = ev {
             assert_eq!(s.deleted, deletions);
@@ -244,7 +244,7 @@ fn every_variant_replays_exactly() {
         for _ in 0..n / 2 {
             fresh.step();
         }
-        assert_eq!(fresh.mesh().tri, t.current().mesh().tri, "{p:?}");
+        assert!(fresh.mesh() == t.current().mesh(), "{p:?}");
         let s2 = t.run();
         assert_eq!(s, s2);
         assert_eq!(all, t.events());

@@ -56,7 +56,7 @@ fn encroaches_cluster(r: &Refiner, rule: Encroachment, p: refinery_engine::Point
                 continue;
             }
             let s = SubsegRef {
-                seg: m.seg[e as usize],
+                seg: m.segment_of(e).unwrap_or(u32::MAX),
                 ends: [m.org(e), m.dest(e)],
             };
             if r.clusters_of(&s).iter().any(|c| c.is_some()) {
@@ -104,7 +104,7 @@ fn run_case(name: &str, pslg: &Pslg, angle: f64, rule: Encroachment) -> usize {
             encroaches_cluster(&r, rule, cc),
             "{what}: triangle {:?} (min angle {:.3}°) is below the bound but its circumcenter \
              encroaches upon no subsegment cluster",
-            m.tri[t as usize],
+            m.triangle(t),
             min_angle_deg(p, q, w)
         );
     }
