@@ -274,18 +274,7 @@ impl EmbedConfig {
     }
 }
 
-/// An example's name as used in attributes and links: `Segments at 5°` → `segments-at-5`.
-pub fn slug(name: &str) -> String {
-    let mut out = String::new();
-    for ch in name.chars() {
-        if ch.is_ascii_alphanumeric() {
-            out.push(ch.to_ascii_lowercase());
-        } else if !out.ends_with('-') && !out.is_empty() {
-            out.push('-');
-        }
-    }
-    out.trim_end_matches('-').to_string()
-}
+pub use crate::gallery::slug;
 
 /// The options that reproduce `doc` (for Share): the example's name when it is one, else
 /// the `.poly` inline.

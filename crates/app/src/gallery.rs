@@ -250,6 +250,19 @@ fn guitar_outline() -> Vec<Point> {
     pts
 }
 
+/// An example's name as used in attributes and links: `Segments at 5°` → `segments-at-5`.
+pub fn slug(name: &str) -> String {
+    let mut out = String::new();
+    for ch in name.chars() {
+        if ch.is_ascii_alphanumeric() {
+            out.push(ch.to_ascii_lowercase());
+        } else if !out.ends_with('-') && !out.is_empty() {
+            out.push('-');
+        }
+    }
+    out.trim_end_matches('-').to_string()
+}
+
 #[cfg(test)]
 mod test {
     use super::*;

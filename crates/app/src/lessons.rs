@@ -185,7 +185,7 @@ impl Lesson {
 pub fn find(slug: &str) -> Option<Lesson> {
     lessons()
         .into_iter()
-        .find(|l| crate::embed::slug(l.name) == crate::embed::slug(slug))
+        .find(|l| crate::gallery::slug(l.name) == crate::gallery::slug(slug))
 }
 
 #[cfg(test)]

@@ -6,6 +6,7 @@
 
 pub mod app;
 pub mod canvas;
+pub mod colors;
 pub mod doc;
 pub mod embed;
 pub mod export;
@@ -14,6 +15,8 @@ pub mod gallery;
 pub mod lessons;
 pub mod stats;
 
+#[cfg(target_arch = "wasm32")]
+mod dpi;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 

@@ -1,0 +1,174 @@
+//! The bridge to the page: commands from the JavaScript API, events for subscribers, and the
+//! state export behind `window.refinery.state()`.
+
+use super::*;
+
+impl RefineryApp {
+    /// Applies the commands of the JavaScript API.
+    pub(super) fn apply_commands(&mut self) {
+        let cmds: Vec<Command> = self
+            .shared
+            .commands
+            .lock()
+            .map(|mut g| std::mem::take(&mut *g))
+            .unwrap_or_default();
+        for c in cmds {
+            match c {
+                Command::SetPoly(text) => self.import("api.poly", &text),
+                Command::SetOptions(json) => {
+                    match EmbedConfig::from_json(&json).and_then(|c| {
+                        let s = c.settings(&self.doc.params)?;
+                        Ok((c, s))
+                    }) {
+                        Ok((c, mut s)) => {
+                            // Options from the API change parameters and the PSLG only.
+                            s.lesson = self.settings.lesson;
+                            s.show_params = self.settings.show_params;
+                            s.show_side = self.settings.show_side;
+                            s.show_tools = self.settings.show_tools;
+                            s.editable = self.settings.editable;
+                            s.persist = self.settings.persist;
+                            self.history.record(self.doc.clone());
+                            self.apply_settings(s, Some(&c));
+                        }
+                        Err(e) => self.message = Some(e),
+                    }
+                }
+                Command::Step(n) => {
+                    if let Ok(t) = &mut self.timeline {
+                        for _ in 0..n.min(crate::embed::MAX_STEP) {
+                            if let refinery_engine::Event::Finished(_) = t.step() {
+                                break;
+                            }
+                        }
+                    }
+                }
+                Command::Back(n) => {
+                    if let Ok(t) = &mut self.timeline {
+                        let p = t.position().saturating_sub(n);
+                        t.seek(p);
+                    }
+                }
+                Command::Seek(n) => {
+                    if let Ok(t) = &mut self.timeline {
+                        t.seek(n.min(crate::embed::MAX_STEP));
+                    }
+                }
+                Command::Run => self.running = true,
+                Command::Reset => {
+                    if let Ok(t) = &mut self.timeline {
+                        t.seek(0);
+                    }
+                    self.playing = false;
+                    self.running = false;
+                }
+                Command::Play(on) => self.playing = on,
+            }
+        }
+    }
+
+    /// Hands the events of the steps taken since the last frame to subscribers.
+    pub(super) fn report_events(&mut self) {
+        let Ok(t) = &self.timeline else {
+            return;
+        };
+        let pos = t.position();
+        if !self
+            .shared
+            .listening
+            .load(std::sync::atomic::Ordering::Relaxed)
+        {
+            self.reported = pos;
+            return;
+        }
+        if pos > self.reported {
+            let evs = t.events();
+            let from = (self.reported as usize).min(evs.len());
+            let to = (pos as usize).min(evs.len());
+            if let Ok(mut g) = self.shared.events.lock() {
+                for (i, e) in evs[from..to].iter().enumerate() {
+                    let json = serde_json::json!({
+                        "step": from + i + 1,
+                        "kind": e.kind(),
+                        "text": e.describe(),
+                        "event": e,
+                    });
+                    g.push(json.to_string());
+                }
+                // Bounded: a page that never takes its events does not grow memory.
+                let n = g.len();
+                if n > 10_000 {
+                    g.drain(..n - 10_000);
+                }
+            }
+        }
+        self.reported = pos;
+    }
+
+    pub(super) fn snapshot(&mut self) -> StateSnapshot {
+        // Statistics cost O(n) per step: computed while their tab is shown.
+        let stats = if self.side == SideTab::Stats {
+            self.stats().cloned()
+        } else {
+            None
+        };
+        let mut s = StateSnapshot {
+            started: true,
+            panicked: false,
+            view: ViewSnapshot {
+                center_x: self.view.center[0],
+                center_y: self.view.center[1],
+                scale: self.view.scale,
+            },
+            canvas: [
+                self.canvas_rect.min.x,
+                self.canvas_rect.min.y,
+                self.canvas_rect.width(),
+                self.canvas_rect.height(),
+            ],
+            input_vertices: self.doc.pslg.vertices.len(),
+            input_segments: self.doc.pslg.segments.len(),
+            input_holes: self.doc.pslg.holes.len(),
+            drawing: self.doc.pslg.clone(),
+            min_angle_param: self.doc.params.min_angle,
+            encroachment: format!("{:?}", self.doc.params.encroachment),
+            terminator: self.doc.params.terminator.map(|o| o.letters()),
+            frames: self.frames,
+            tool: format!("{:?}", self.tool),
+            undo: self.history.undo_len(),
+            playing: self.playing,
+            running: self.running,
+            highlight: self.highlight.clone(),
+            widgets: self.widgets.clone(),
+            stats,
+            message: self.message.clone(),
+            ..Default::default()
+        };
+        match &self.timeline {
+            Ok(t) => {
+                let r = t.current();
+                let key = (self.version, t.position());
+                s.vertices = match self.vertex_count {
+                    Some((k, n)) if k == key => n,
+                    _ => {
+                        let n = r.mesh().num_live_vertices();
+                        self.vertex_count = Some((key, n));
+                        n
+                    }
+                };
+                s.triangles = r.mesh().num_triangles();
+                s.step = t.position();
+                s.known_steps = t.known_steps();
+                s.done = r.is_done();
+                if let Some(ev) = t.last_event() {
+                    s.last_event_kind = Some(ev.kind().to_string());
+                    s.last_event = Some(ev.describe());
+                    s.last_event_data = serde_json::to_value(ev).ok();
+                }
+                s.notes = r.notes().iter().map(|n| n.to_string()).collect();
+            }
+            Err(e) => s.error = Some(e.clone()),
+        }
+        s
+    }
+}

@@ -1,0 +1,357 @@
+//! The canvas: drawing the mesh and the overlays (through [`crate::canvas`]), pan and zoom,
+//! and the tools' input (draw, select, move, delete, inspect).
+
+use super::*;
+
+impl RefineryApp {
+    pub(super) fn canvas(&mut self, ui: &mut egui::Ui) {
+        let (resp, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
+        let rect = resp.rect;
+        self.canvas_rect = rect;
+        if !self.fitted {
+            if let Some((lo, hi)) = self.doc.pslg.bbox() {
+                self.view.fit(rect, lo, hi);
+            }
+            self.fitted = true;
+        }
+        // Pan: middle or right drag, space + drag, or a drag on empty space with Select.
+        let space = ui.input(|i| i.key_down(Key::Space));
+        let pan_button = resp.dragged_by(egui::PointerButton::Middle)
+            || resp.dragged_by(egui::PointerButton::Secondary)
+            || (space && resp.dragged_by(egui::PointerButton::Primary));
+        if pan_button
+            || (self.tool == Tool::Select
+                && self.dragging.is_none()
+                && resp.dragged_by(egui::PointerButton::Primary)
+                && !space)
+        {
+            self.view.pan(resp.drag_delta());
+        }
+        if let Some(pos) = resp.hover_pos() {
+            let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta().y, i.zoom_delta()));
+            let factor = zoom as f64 * (scroll as f64 / 200.0).exp();
+            if factor != 1.0 {
+                self.view.zoom_at(rect, pos, factor);
+            }
+        }
+        let grid = grid_spacing(&self.view);
+        let px = 1.0 / self.view.scale;
+        let to_world = |app: &Self, p: Pos2| {
+            let w = app.view.to_world(rect, p);
+            if app.snap_to_grid {
+                snap(w, grid)
+            } else {
+                w
+            }
+        };
+        self.pointer_world = resp.hover_pos().map(|p| to_world(self, p));
+        if !space && self.settings.editable {
+            self.tool_input(&resp, rect, px, &to_world);
+        } else if resp.dragged_by(egui::PointerButton::Primary) && !pan_button {
+            self.view.pan(resp.drag_delta());
+        }
+
+        // Drawing.
+        painter.rect_filled(rect, 0.0, Color32::from_rgb(250, 250, 252));
+        let mut shapes = Vec::new();
+        if self.overlays.grid {
+            grid_shapes(rect, &self.view, &mut shapes);
+        }
+        painter.extend(shapes);
+        let shading = self.shading;
+        let lfs = if matches!(shading, Shading::Lfs | Shading::Density) {
+            self.lfs().cloned()
+        } else {
+            None
+        };
+        let mut highlight = Highlight::default();
+        match &self.timeline {
+            Ok(t) => {
+                let r = t.current();
+                painter.add(self.cache.shape(
+                    r,
+                    rect,
+                    &self.view,
+                    self.version,
+                    shading,
+                    lfs.as_ref(),
+                ));
+                painter.extend(overlay_shapes(r, &self.overlays, rect, &self.view));
+                // Where the engine split crossing segments: a visible note on the drawing.
+                for n in r.notes() {
+                    if let refinery_engine::InputNote::SegmentsCross { at, .. } = n {
+                        let p = self.view.to_screen(rect, *at);
+                        painter.circle_stroke(
+                            p,
+                            6.0,
+                            Stroke::new(2.0, Color32::from_rgb(230, 140, 0)),
+                        );
+                    }
+                }
+                if let Some(ev) = t.last_event() {
+                    let (shapes, hl) = event_shapes(r, ev, rect, &self.view);
+                    painter.extend(shapes);
+                    highlight = hl;
+                }
+            }
+            Err(e) => {
+                // Draw the input so the user sees what is wrong, the culprit in red.
+                let culprit = culprit_of(e);
+                let g = &self.doc.pslg;
+                let pts: Vec<Pos2> = g
+                    .vertices
+                    .iter()
+                    .map(|&p| self.view.to_screen(rect, p))
+                    .collect();
+                for (i, s) in g.segments.iter().enumerate() {
+                    if let (Some(a), Some(b)) = (pts.get(s[0]), pts.get(s[1])) {
+                        let bad = culprit.segments.contains(&i);
+                        let stroke = if bad {
+                            Stroke::new(3.0, colors::ERROR)
+                        } else {
+                            Stroke::new(1.5, colors::SUBSEGMENT)
+                        };
+                        painter.line_segment([*a, *b], stroke);
+                    }
+                }
+                for (i, p) in pts.iter().enumerate() {
+                    let c = if culprit.vertices.contains(&i) {
+                        colors::ERROR
+                    } else {
+                        colors::SUBSEGMENT
+                    };
+                    painter.circle_filled(*p, if c == colors::ERROR { 5.0 } else { 2.5 }, c);
+                }
+                painter.text(
+                    rect.left_top() + egui::vec2(8.0, 8.0),
+                    egui::Align2::LEFT_TOP,
+                    e,
+                    egui::FontId::proportional(14.0),
+                    colors::ERROR,
+                );
+            }
+        }
+        self.highlight = highlight;
+        // The inspected vertex's ancestry (Fig. 11), drawn as a chain of arrows.
+        if let (Some(Inspected::Vertex(v)), Ok(t)) = (&self.inspected, &self.timeline) {
+            let r = t.current();
+            let mut at = r.mesh().point(*v);
+            painter.circle_stroke(
+                self.view.to_screen(rect, at.unwrap_or_default()),
+                7.0,
+                Stroke::new(2.0, colors::PARENT),
+            );
+            for p in refinery_engine::debug::ancestry(r, *v) {
+                let from = match p {
+                    refinery_engine::trace::Parent::Vertex(q) => r.mesh().point(q),
+                    refinery_engine::trace::Parent::Rejected(q) => {
+                        r.rejected().get(q as usize).map(|x| x.at)
+                    }
+                };
+                if let (Some(f), Some(a)) = (from, at) {
+                    let (fs, as_) = (self.view.to_screen(rect, f), self.view.to_screen(rect, a));
+                    painter.arrow(fs, as_ - fs, Stroke::new(2.0, colors::PARENT));
+                    painter.circle_stroke(fs, 4.0, Stroke::new(1.5, colors::PARENT));
+                }
+                at = from;
+            }
+        }
+        // Holes, selection, the polyline being drawn.
+        for h in &self.doc.pslg.holes {
+            let p = self.view.to_screen(rect, *h);
+            painter.line_segment(
+                [p - egui::vec2(5.0, 5.0), p + egui::vec2(5.0, 5.0)],
+                Stroke::new(2.0, colors::DRAWING),
+            );
+            painter.line_segment(
+                [p - egui::vec2(5.0, -5.0), p + egui::vec2(5.0, -5.0)],
+                Stroke::new(2.0, colors::DRAWING),
+            );
+        }
+        match self.selection {
+            Some(Selection::Vertex(v)) => {
+                if let Some(p) = self.doc.pslg.vertices.get(v) {
+                    painter.circle_stroke(
+                        self.view.to_screen(rect, *p),
+                        7.0,
+                        Stroke::new(2.0, colors::DRAWING),
+                    );
+                }
+            }
+            Some(Selection::Segment(s)) => {
+                let g = &self.doc.pslg;
+                if let Some([a, b]) = g.segments.get(s) {
+                    if let (Some(a), Some(b)) = (g.vertices.get(*a), g.vertices.get(*b)) {
+                        painter.line_segment(
+                            [self.view.to_screen(rect, *a), self.view.to_screen(rect, *b)],
+                            Stroke::new(4.0, colors::DRAWING),
+                        );
+                    }
+                }
+            }
+            Some(Selection::Hole(h)) => {
+                if let Some(p) = self.doc.pslg.holes.get(h) {
+                    painter.circle_stroke(
+                        self.view.to_screen(rect, *p),
+                        8.0,
+                        Stroke::new(2.0, colors::DRAWING),
+                    );
+                }
+            }
+            None => {}
+        }
+        if !self.drawing.is_empty() {
+            let mut pts: Vec<Pos2> = self
+                .drawing
+                .iter()
+                .map(|&p| self.view.to_screen(rect, p))
+                .collect();
+            if let Some(w) = self.pointer_world {
+                pts.push(self.view.to_screen(rect, w));
+            }
+            if self.tool == Tool::Polygon && pts.len() >= 3 {
+                pts.push(pts[0]);
+            }
+            painter.add(egui::Shape::line(
+                pts.clone(),
+                Stroke::new(2.0, colors::DRAWING),
+            ));
+            for p in pts {
+                painter.circle_filled(p, 3.0, colors::DRAWING);
+            }
+        }
+        if let Some(w) = self.pointer_world {
+            painter.text(
+                rect.left_bottom() + egui::vec2(6.0, -6.0),
+                egui::Align2::LEFT_BOTTOM,
+                format!(
+                    "({:.6}, {:.6}){}",
+                    w.x,
+                    w.y,
+                    if self.snap_to_grid {
+                        format!("  grid {grid}")
+                    } else {
+                        String::new()
+                    }
+                ),
+                egui::FontId::monospace(12.0),
+                Color32::DARK_GRAY,
+            );
+        }
+    }
+
+    /// Clicks and drags on the canvas for the current tool.
+    pub(super) fn tool_input(
+        &mut self,
+        resp: &egui::Response,
+        rect: Rect,
+        px: f64,
+        to_world: &dyn Fn(&Self, Pos2) -> Point,
+    ) {
+        let primary_click = resp.clicked_by(egui::PointerButton::Primary);
+        let Some(pos) = resp.interact_pointer_pos().or(resp.hover_pos()) else {
+            return;
+        };
+        let w = to_world(self, pos);
+        let raw = self.view.to_world(rect, pos);
+        let snap_r = 8.0 * px;
+        match self.tool {
+            Tool::Vertex if primary_click => {
+                self.edit(|d| {
+                    doc::vertex_at(&mut d.pslg, w, snap_r);
+                });
+            }
+            Tool::Hole if primary_click => {
+                self.edit(|d| d.pslg.holes.push(w));
+            }
+            Tool::Inspect if primary_click => {
+                if let Ok(t) = &self.timeline {
+                    let r = t.current();
+                    let m = r.mesh();
+                    let near = m
+                        .live_vertices()
+                        .map(|v| (v, m.pt(v).dist(raw)))
+                        .filter(|x| x.1 <= snap_r)
+                        .min_by(|a, b| a.1.total_cmp(&b.1));
+                    self.inspected = match near {
+                        Some((v, _)) => Some(Inspected::Vertex(v)),
+                        None => m
+                            .locate_point(raw)
+                            .map(|tr| Inspected::Triangle(m.triangle(tr))),
+                    };
+                    self.side = SideTab::Debugger;
+                }
+            }
+            Tool::Polyline | Tool::Polygon => {
+                if resp.double_clicked() {
+                    self.finish_drawing(snap_r);
+                } else if primary_click {
+                    // A click on the first corner closes the polygon.
+                    if self.tool == Tool::Polygon
+                        && self.drawing.len() >= 3
+                        && self.drawing[0].dist(raw) <= snap_r
+                    {
+                        self.finish_drawing(snap_r);
+                        return;
+                    }
+                    let p = doc::nearest_vertex(&self.doc.pslg, raw, snap_r)
+                        .map(|v| self.doc.pslg.vertices[v])
+                        .unwrap_or(w);
+                    if self.drawing.last() != Some(&p) {
+                        self.drawing.push(p);
+                    }
+                }
+            }
+            Tool::Select => {
+                if resp.drag_started_by(egui::PointerButton::Primary) {
+                    if let Some(v) = doc::nearest_vertex(&self.doc.pslg, raw, snap_r) {
+                        self.selection = Some(Selection::Vertex(v));
+                        self.dragging = Some(v);
+                        self.history.record(self.doc.clone());
+                    }
+                }
+                if let Some(v) = self.dragging {
+                    if resp.dragged_by(egui::PointerButton::Primary)
+                        && v < self.doc.pslg.vertices.len()
+                        && self.doc.pslg.vertices[v] != w
+                    {
+                        self.doc.pslg.vertices[v] = w;
+                        self.dirty = true;
+                        self.rebuild();
+                    }
+                    if resp.drag_stopped() {
+                        self.dragging = None;
+                    }
+                } else if primary_click {
+                    let g = &self.doc.pslg;
+                    self.selection = doc::nearest_vertex(g, raw, snap_r)
+                        .map(Selection::Vertex)
+                        .or_else(|| doc::nearest_hole(g, raw, snap_r).map(Selection::Hole))
+                        .or_else(|| doc::nearest_segment(g, raw, snap_r).map(Selection::Segment));
+                }
+            }
+            _ => {}
+        }
+    }
+
+    pub(super) fn finish_drawing(&mut self, snap_r: f64) {
+        let pts = std::mem::take(&mut self.drawing);
+        let closed = self.tool == Tool::Polygon;
+        if pts.len() >= if closed { 3 } else { 2 } {
+            self.edit(|d| doc::add_polyline(&mut d.pslg, &pts, closed, snap_r));
+        }
+    }
+
+    pub(super) fn delete_selection(&mut self) {
+        match self.selection.take() {
+            Some(Selection::Vertex(v)) => self.edit(|d| doc::delete_vertex(&mut d.pslg, v)),
+            Some(Selection::Segment(s)) => self.edit(|d| doc::delete_segment(&mut d.pslg, s)),
+            Some(Selection::Hole(h)) => self.edit(|d| {
+                if h < d.pslg.holes.len() {
+                    d.pslg.holes.remove(h);
+                }
+            }),
+            None => {}
+        }
+    }
+}

@@ -1,0 +1,629 @@
+//! The main window: tools and step controls on top, parameters on the left, the event log and
+//! statistics on the right, the canvas in the middle, the explanation of the current step at
+//! the bottom.
+//!
+//! `RefineryApp` holds the document, the timeline and the view; each part of the window is
+//! its own file: `toolbar` (menus, tools, step controls, the status line, Share),
+//! `params_panel`, `side_panel` (log, statistics), `debugger_panel`, `lessons_panel`,
+//! `canvas_input` (the canvas and the tools' input), `playback` (shortcuts, play, run in
+//! slices) and `bridge` (commands from the page, events, the state export).
+
+mod bridge;
+mod canvas_input;
+mod debugger_panel;
+mod lessons_panel;
+mod params_panel;
+mod playback;
+mod side_panel;
+mod toolbar;
+
+use crate::canvas::{
+    colors, event_shapes, grid_shapes, grid_spacing, overlay_shapes, snap, Highlight, MeshCache,
+    Overlays, Shading, View,
+};
+pub use crate::doc::Document;
+use crate::doc::{self, History, Selection};
+use crate::embed::{EmbedConfig, Settings};
+use crate::export::{self, Command, Shared, StateSnapshot, ViewSnapshot};
+use crate::stats::{self, Stats};
+use egui::{Color32, Key, Modifiers, Pos2, Rect, RichText, Sense, Stroke};
+use refinery_engine::cluster::smallest_domain_angle;
+use refinery_engine::lfs::LocalFeatureSize;
+use refinery_engine::{
+    Encroachment, InteriorBound, Point, Pslg, QueueOrder, RadiusRule, Refiner, TerminatorOptions,
+    Timeline,
+};
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+const STORAGE_KEY: &str = "refinery.document";
+
+/// The drawing tools.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum Tool {
+    Select,
+    Vertex,
+    Polyline,
+    Polygon,
+    Hole,
+    Inspect,
+}
+
+impl Tool {
+    pub const ALL: [(Tool, &'static str, &'static str); 6] = [
+        (
+            Tool::Select,
+            "Select",
+            "Select, move (drag) and delete vertices, segments, holes (1)",
+        ),
+        (Tool::Vertex, "Vertex", "Add vertices (2)"),
+        (
+            Tool::Polyline,
+            "Polyline",
+            "Click to add points; double-click or Enter to finish, Esc to cancel (3)",
+        ),
+        (
+            Tool::Polygon,
+            "Polygon",
+            "Click to add corners; double-click or Enter to close, Esc to cancel (4)",
+        ),
+        (
+            Tool::Hole,
+            "Hole",
+            "Place a hole marker: the region around it is not meshed (5)",
+        ),
+        (
+            Tool::Inspect,
+            "Inspect",
+            "Click a vertex for its ancestry (Fig. 11), a triangle for why it is still bad (6)",
+        ),
+    ];
+}
+
+/// Which side panel shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum SideTab {
+    Log,
+    Stats,
+    Debugger,
+    Lessons,
+    Legend,
+}
+
+/// What the Inspect tool points at.
+#[derive(Clone, Debug, PartialEq)]
+enum Inspected {
+    Vertex(u32),
+    Triangle([u32; 3]),
+}
+
+/// The debugger's breakpoints (checkboxes) and values.
+#[derive(Clone, Debug)]
+struct Breakpoints {
+    rejected: bool,
+    split: bool,
+    split_segment: Option<u32>,
+    deleted: bool,
+    declined: bool,
+    radius_below: Option<f64>,
+    below_parent: bool,
+    at_step: Option<u64>,
+    /// A point region: centre and radius.
+    near: Option<(f64, f64, f64)>,
+}
+
+impl Default for Breakpoints {
+    fn default() -> Self {
+        Breakpoints {
+            rejected: true,
+            split: false,
+            split_segment: None,
+            deleted: false,
+            declined: false,
+            radius_below: None,
+            below_parent: false,
+            at_step: None,
+            near: None,
+        }
+    }
+}
+
+impl Breakpoints {
+    fn list(&self) -> Vec<refinery_engine::debug::Breakpoint> {
+        use refinery_engine::debug::Breakpoint as B;
+        let mut v = Vec::new();
+        if self.rejected {
+            v.push(B::Rejected);
+        }
+        if self.split {
+            v.push(B::Split(self.split_segment));
+        }
+        if self.deleted {
+            v.push(B::Deleted);
+        }
+        if self.declined {
+            v.push(B::Declined);
+        }
+        if let Some(x) = self.radius_below {
+            v.push(B::RadiusBelow(x));
+        }
+        if self.below_parent {
+            v.push(B::RadiusBelowParent);
+        }
+        if let Some(n) = self.at_step {
+            v.push(B::AtStep(n));
+        }
+        if let Some((x, y, r)) = self.near {
+            v.push(B::Near { x, y, r });
+        }
+        v
+    }
+}
+
+/// The app.
+pub struct RefineryApp {
+    /// The page's canvas (web): its backing store is kept at the device's resolution.
+    #[cfg(target_arch = "wasm32")]
+    pub(crate) canvas_element: Option<web_sys::HtmlCanvasElement>,
+    pub doc: Document,
+    history: History,
+    timeline: Result<Timeline, String>,
+    view: View,
+    fitted: bool,
+    cache: MeshCache,
+    version: u64,
+    frames: u64,
+    panic_requested: bool,
+    /// Live vertex count of the mesh shown, for (document version, step).
+    vertex_count: Option<((u64, u64), usize)>,
+    // Drawing.
+    tool: Tool,
+    drawing: Vec<Point>,
+    selection: Option<Selection>,
+    dragging: Option<usize>,
+    snap_to_grid: bool,
+    overlays: Overlays,
+    shading: Shading,
+    // Stepping.
+    playing: bool,
+    speed: f64,
+    play_acc: f64,
+    running: bool,
+    step_n: u32,
+    // Panels.
+    side: SideTab,
+    lfs: Option<(u64, LocalFeatureSize)>,
+    phi: Option<(u64, f64)>,
+    stats: Option<((u64, u64), Stats)>,
+    message: Option<String>,
+    /// The document changed and must be saved (before the next refinement run).
+    dirty: bool,
+    widgets: BTreeMap<String, [f32; 4]>,
+    highlight: Highlight,
+    canvas_rect: Rect,
+    pointer_world: Option<Point>,
+    /// The angle being typed in the number field.
+    angle_text: Option<String>,
+    /// What this instance shares with its page (snapshot, commands, events).
+    shared: Arc<Shared>,
+    /// Embed / link settings: which panels, editable, persistence.
+    settings: Settings,
+    /// The example the document came from, while unedited (for Share).
+    example: Option<String>,
+    /// The page's URL (for Share links).
+    base_url: String,
+    /// Share dialog contents: the link and the embed snippet.
+    share: Option<(String, String)>,
+    /// Events already handed to subscribers (the timeline position).
+    reported: u64,
+    breakpoints: Breakpoints,
+    /// Running toward a breakpoint (in slices per frame).
+    to_breakpoint: bool,
+    inspected: Option<Inspected>,
+    /// The lesson open, with its step range.
+    lesson: Option<(usize, u64, u64)>,
+}
+
+impl RefineryApp {
+    /// Starts with the saved document, if any, else the sample.
+    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        Self::new_embedded(cc, Arc::new(Shared::default()), None).unwrap_or_else(|(app, _)| *app)
+    }
+
+    /// Starts an instance with its own shared state and, for embeds and links, options.
+    /// Invalid options give the app anyway (with the default document) and the error.
+    #[allow(clippy::result_large_err)]
+    pub fn new_embedded(
+        cc: &eframe::CreationContext<'_>,
+        shared: Arc<Shared>,
+        config: Option<EmbedConfig>,
+    ) -> Result<Self, (Box<Self>, String)> {
+        let _ = shared.ctx.set(cc.egui_ctx.clone());
+        // The full app persists; an embed or a link only if its options say so.
+        let settings = match &config {
+            None => Ok(Settings::default()),
+            Some(c) => c.settings(&Document::default().params),
+        };
+        let persist = settings.as_ref().map(|s| s.persist).unwrap_or(false);
+        let saved = if persist {
+            cc.storage
+                .and_then(|s| eframe::get_value::<Document>(s, STORAGE_KEY))
+        } else {
+            None
+        };
+        let mut app = Self::with_document(saved.unwrap_or_default());
+        app.shared = shared;
+        match settings {
+            Ok(s) if config.is_none() => {
+                app.settings = s; // the full app: the saved document as it is
+                Ok(app)
+            }
+            Ok(s) => {
+                app.apply_settings(s, config.as_ref());
+                Ok(app)
+            }
+            Err(e) => {
+                app.settings.persist = false;
+                Err((Box::new(app), e))
+            }
+        }
+    }
+
+    /// Applies validated options: document, panels, first step, autoplay.
+    pub fn apply_settings(&mut self, s: Settings, config: Option<&EmbedConfig>) {
+        let mut doc = self.doc.clone();
+        if let Some(p) = s.pslg.clone() {
+            doc.pslg = p;
+            self.fitted = false;
+        }
+        doc.params = s.params.clone();
+        if doc != self.doc {
+            self.doc = doc;
+            self.rebuild();
+        }
+        self.example = config.and_then(|c| c.example.clone());
+        if let Ok(t) = &mut self.timeline {
+            if s.step > 0 {
+                t.seek(s.step);
+            }
+        }
+        self.playing = s.autoplay;
+        self.speed = s.speed;
+        if !s.editable {
+            self.tool = Tool::Select;
+        }
+        self.settings = s;
+    }
+
+    /// This instance's shared state.
+    pub fn shared(&self) -> &Arc<Shared> {
+        &self.shared
+    }
+
+    pub fn with_document(doc: Document) -> Self {
+        let mut app = RefineryApp {
+            #[cfg(target_arch = "wasm32")]
+            canvas_element: None,
+            doc,
+            history: History::default(),
+            timeline: Err(String::new()),
+            view: View::default(),
+            fitted: false,
+            cache: MeshCache::default(),
+            version: 0,
+            frames: 0,
+            panic_requested: false,
+            vertex_count: None,
+            tool: Tool::Select,
+            drawing: Vec::new(),
+            selection: None,
+            dragging: None,
+            snap_to_grid: false,
+            overlays: Overlays::default(),
+            shading: Shading::Plain,
+            playing: false,
+            speed: 20.0,
+            play_acc: 0.0,
+            running: false,
+            step_n: 10,
+            side: SideTab::Log,
+            lfs: None,
+            phi: None,
+            stats: None,
+            message: None,
+            dirty: false,
+            widgets: BTreeMap::new(),
+            highlight: Highlight::default(),
+            canvas_rect: Rect::NOTHING,
+            pointer_world: None,
+            angle_text: None,
+            shared: Arc::new(Shared::default()),
+            settings: Settings::default(),
+            example: None,
+            base_url: String::new(),
+            share: None,
+            reported: 0,
+            breakpoints: Breakpoints::default(),
+            to_breakpoint: false,
+            inspected: None,
+            lesson: None,
+        };
+        app.rebuild();
+        app
+    }
+
+    /// Recomputes the CDT from the document (after any change of input or parameters); the
+    /// view is kept.
+    pub fn rebuild(&mut self) {
+        self.version += 1;
+        self.running = false;
+        self.playing = false;
+        self.timeline = Refiner::new(&self.doc.pslg, self.doc.params.clone())
+            .map(Timeline::new)
+            .map_err(|e| e.to_string());
+        self.reported = 0;
+    }
+
+    /// Applies an edit of the document: recorded for undo, saved, and refinement restarts.
+    pub fn edit(&mut self, f: impl FnOnce(&mut Document)) {
+        let before = self.doc.clone();
+        let pslg_before = self.doc.pslg.clone();
+        f(&mut self.doc);
+        if self.doc != before {
+            if self.doc.pslg != pslg_before {
+                self.example = None;
+            }
+            self.history.record(before);
+            self.dirty = true;
+            self.rebuild();
+        }
+    }
+
+    /// Replaces the document (an example, an import): undoable, and the view is fitted.
+    pub fn load(&mut self, doc: Document) {
+        self.edit(|d| *d = doc);
+        self.selection = None;
+        self.drawing.clear();
+        self.fitted = false;
+    }
+
+    pub fn undo(&mut self) {
+        if self.history.undo(&mut self.doc) {
+            self.dirty = true;
+            self.selection = None;
+            self.rebuild();
+        }
+    }
+
+    pub fn redo(&mut self) {
+        if self.history.redo(&mut self.doc) {
+            self.dirty = true;
+            self.selection = None;
+            self.rebuild();
+        }
+    }
+
+    pub fn timeline(&self) -> Option<&Timeline> {
+        self.timeline.as_ref().ok()
+    }
+
+    pub fn view(&self) -> View {
+        self.view
+    }
+
+    pub fn view_mut(&mut self) -> &mut View {
+        &mut self.view
+    }
+
+    pub fn tool(&self) -> Tool {
+        self.tool
+    }
+
+    pub fn set_tool(&mut self, t: Tool) {
+        self.tool = t;
+        self.drawing.clear();
+    }
+
+    /// Imports a Triangle `.poly` (or `.node`) text; errors name the line and leave the
+    /// drawing as it was.
+    pub fn import(&mut self, name: &str, text: &str) {
+        if let Some(e) = text.strip_prefix('\u{0}') {
+            self.message = Some(format!("{name}: could not be read: {e}"));
+            return;
+        }
+        let parsed = if name.to_ascii_lowercase().ends_with(".node") {
+            refinery_engine::poly::parse_node(text)
+        } else {
+            refinery_engine::poly::parse_poly(text, None)
+        };
+        match parsed {
+            Ok(f) => {
+                let params = self.doc.params.clone();
+                self.load(Document {
+                    pslg: f.pslg,
+                    params,
+                });
+                self.message = Some(format!("Imported {name}."));
+            }
+            Err(e) => self.message = Some(format!("{name}: {e} (the drawing is unchanged)")),
+        }
+    }
+
+    /// Makes the next frame panic (to test the page's panic display).
+    pub fn request_panic(&mut self) {
+        self.panic_requested = true;
+    }
+
+    fn stats(&mut self) -> Option<&Stats> {
+        let t = self.timeline.as_ref().ok()?;
+        let key = (self.version, t.position());
+        if self.stats.as_ref().is_none_or(|s| s.0 != key) {
+            self.stats = Some((key, stats::compute(t)));
+        }
+        self.stats.as_ref().map(|s| &s.1)
+    }
+
+    /// φ, the smallest input angle of this input inside the domain (Table 1).
+    fn phi(&mut self) -> Option<f64> {
+        if self.phi.as_ref().is_none_or(|p| p.0 != self.version) {
+            let r = Refiner::new(
+                &self.doc.pslg,
+                refinery_engine::Params {
+                    corner_lop: false,
+                    ..self.doc.params.clone()
+                },
+            )
+            .ok()?;
+            self.phi = Some((self.version, smallest_domain_angle(r.mesh())));
+        }
+        self.phi.map(|p| p.1)
+    }
+
+    fn lfs(&mut self) -> Option<&LocalFeatureSize> {
+        if self.lfs.as_ref().is_none_or(|l| l.0 != self.version) {
+            self.lfs = Some((self.version, LocalFeatureSize::new(&self.doc.pslg)));
+        }
+        self.lfs.as_ref().map(|l| &l.1)
+    }
+
+    fn remember(&mut self, name: &str, r: &egui::Response) {
+        let rc = r.rect;
+        self.widgets.insert(
+            name.to_string(),
+            [rc.min.x, rc.min.y, rc.width(), rc.height()],
+        );
+    }
+
+    /// Saves the document now if it changed (before the refinement that follows the edit
+    /// runs), so a crash or a reload never loses the drawing.
+    fn save_now(&mut self, frame: Option<&mut eframe::Frame>) {
+        if !self.dirty || !self.settings.persist {
+            self.dirty = false;
+            return;
+        }
+        if let Some(storage) = frame.and_then(|f| f.storage_mut()) {
+            eframe::set_value(storage, STORAGE_KEY, &self.doc);
+            storage.flush();
+        }
+        self.dirty = false;
+    }
+
+    /// The whole UI (also driven by tests).
+    pub fn ui_root(&mut self, ui: &mut egui::Ui) {
+        if self.panic_requested {
+            panic!("refinery: panic requested for testing");
+        }
+        self.frames += 1;
+        self.apply_commands();
+        if let Some((name, text)) = crate::files::take_import(&self.shared) {
+            self.import(&name, &text);
+        }
+        let dropped: Vec<egui::DroppedFileHandle> = ui.input(|i| i.raw.dropped_files.clone());
+        for f in dropped {
+            let name = f
+                .path()
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            match crate::files::read_dropped(&f, &self.shared) {
+                Some(Ok(t)) => self.import(&name, &t),
+                Some(Err(e)) => self.message = Some(format!("{name}: could not be read: {e}")),
+                None => {} // read in the background (web)
+            }
+        }
+        if !ui.ctx().egui_wants_keyboard_input() {
+            self.shortcuts(ui);
+        }
+        self.advance(ui);
+        egui::Panel::top("controls").show(ui, |ui| self.controls(ui));
+        egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
+        if self.settings.show_params {
+            egui::Panel::left("parameters")
+                .default_size(260.0)
+                .show(ui, |ui| self.parameters(ui));
+        }
+        if self.settings.show_side {
+            egui::Panel::right("side")
+                .resizable(true)
+                .default_size(260.0)
+                .show(ui, |ui| self.side_panel(ui));
+        }
+        egui::CentralPanel::no_frame().show(ui, |ui| self.canvas(ui));
+        self.share_window(ui);
+        self.report_events();
+        let snap = self.snapshot();
+        if let Ok(mut g) = self.shared.snapshot.lock() {
+            *g = snap.clone();
+        }
+        export::publish(snap);
+    }
+
+    /// The canvas rectangle (screen points) of the last frame.
+    pub fn canvas_rect(&self) -> Rect {
+        self.canvas_rect
+    }
+
+    /// Is the document waiting to be saved? (For tests of persistence.)
+    pub fn needs_save(&self) -> bool {
+        self.dirty
+    }
+}
+
+/// The vertices and segments an input error names (drawn in red).
+#[derive(Default)]
+struct Culprit {
+    vertices: Vec<usize>,
+    segments: Vec<usize>,
+}
+
+fn culprit_of(msg: &str) -> Culprit {
+    // Messages name "vertex N" and "segment N" (see `InputError`).
+    let mut c = Culprit::default();
+    let words: Vec<&str> = msg
+        .split(|ch: char| !ch.is_alphanumeric())
+        .filter(|w| !w.is_empty())
+        .collect();
+    for w in words.windows(2) {
+        if let Ok(n) = w[1].parse::<usize>() {
+            match w[0] {
+                "vertex" | "vertices" => c.vertices.push(n),
+                "segment" | "segments" => c.segments.push(n),
+                _ => {}
+            }
+        }
+    }
+    c
+}
+
+impl eframe::App for RefineryApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        #[cfg(target_arch = "wasm32")]
+        {
+            self.base_url = frame.info().web_info.location.url.clone();
+        }
+        self.ui_root(ui);
+        self.save_now(Some(frame));
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        if self.settings.persist {
+            eframe::set_value(storage, STORAGE_KEY, &self.doc);
+        }
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn raw_input_hook(&mut self, ctx: &egui::Context, raw_input: &mut egui::RawInput) {
+        if let Some(c) = &self.canvas_element {
+            crate::dpi::fit_backing_store(c, ctx, raw_input);
+        }
+    }
+
+    fn persist_egui_memory(&self) -> bool {
+        self.settings.persist
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(&mut *self)
+    }
+}

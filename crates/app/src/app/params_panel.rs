@@ -1,0 +1,235 @@
+//! The Parameters panel: the angle and B, φ and Table 1's bound, the area bound, the budget,
+//! encroachment, the small-angle strategies, splitting, the interior bound, the queue, the view.
+
+use super::*;
+
+impl RefineryApp {
+    pub(super) fn parameters(&mut self, ui: &mut egui::Ui) {
+        egui::ScrollArea::vertical().show(ui, |ui| self.parameters_inner(ui));
+    }
+
+    pub(super) fn parameters_inner(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Parameters");
+        let phi = self.phi();
+        let before = self.doc.params.clone();
+        let mut p = self.doc.params.clone();
+        ui.horizontal(|ui| {
+            ui.add(egui::Slider::new(&mut p.min_angle, 0.0..=45.0).text("min angle (°)"));
+        });
+        ui.horizontal(|ui| {
+            let label = ui.label("angle (°)");
+            // A text field: type the bound exactly (Enter or leaving the field applies it).
+            if self.angle_text.is_none() {
+                self.angle_text = Some(format!("{}", p.min_angle));
+            }
+            let text = self.angle_text.get_or_insert_with(String::new);
+            let r = ui
+                .add(egui::TextEdit::singleline(text).desired_width(60.0))
+                .labelled_by(label.id);
+            if r.lost_focus() || (r.changed() && ui.input(|i| i.key_pressed(Key::Enter))) {
+                match text.trim().trim_end_matches('°').parse::<f64>() {
+                    Ok(v) if (0.0..=60.0).contains(&v) => p.min_angle = v,
+                    _ => self.message = Some(format!("'{text}' is not an angle between 0 and 60")),
+                }
+                self.angle_text = None;
+            } else if !r.has_focus() && text.parse::<f64>().ok() != Some(p.min_angle) {
+                self.angle_text = None;
+            }
+        });
+        let b = refinery_engine::geometry::ratio_bound_for_angle(p.min_angle);
+        ui.label(format!("B = {b:.3} (circumradius / shortest edge)"));
+        if let Some(phi) = phi {
+            let h = (phi.min(60.0) / 2.0).to_radians().sin();
+            let (circle, lens) = (
+                (h / 2f64.sqrt()).asin().to_degrees(),
+                ((3f64.sqrt() / 2.0) * h).asin().to_degrees(),
+            );
+            if phi < 60.0 {
+                ui.label(
+                    RichText::new(format!(
+                        "Smallest input angle φ = {phi:.2}°: the Terminator guarantees \
+                         {circle:.2}° with circles, {lens:.2}° with lenses (Table 1)."
+                    ))
+                    .small(),
+                );
+            } else {
+                ui.label(
+                    RichText::new(format!(
+                        "Smallest input angle φ = {phi:.1}° >= 60°: Ruppert terminates up to \
+                         20.7°, lenses to 25.7°, Chew to 26.5° (§3.3, §4.2, §6.4)."
+                    ))
+                    .small(),
+                );
+            }
+        }
+        if p.min_angle > 34.0 {
+            ui.label(
+                RichText::new(
+                    "Above about 34° refinement is not expected to terminate: the Steiner \
+                     budget will end it.",
+                )
+                .color(Color32::from_rgb(200, 110, 0)),
+            );
+        }
+        let mut use_area = p.max_area.is_some();
+        if ui.checkbox(&mut use_area, "maximum area").changed() {
+            p.max_area = if use_area { Some(0.01) } else { None };
+        }
+        if let Some(a) = &mut p.max_area {
+            ui.add(
+                egui::Slider::new(a, 1e-6..=10.0)
+                    .logarithmic(true)
+                    .text("area"),
+            );
+        }
+        let mut budget = p.max_steiner.unwrap_or(200_000);
+        ui.add(
+            egui::Slider::new(&mut budget, 10..=5_000_000)
+                .logarithmic(true)
+                .text("Steiner budget"),
+        );
+        p.max_steiner = Some(budget);
+        ui.separator();
+        ui.label("Encroachment");
+        for (e, name, tip) in [
+            (
+                Encroachment::DiametralCircle,
+                "diametral circles",
+                "Ruppert (§3)",
+            ),
+            (
+                Encroachment::DiametralLens,
+                "diametral lenses",
+                "§6.4, Fig. 32",
+            ),
+            (
+                Encroachment::Chew,
+                "Chew's rule (§4)",
+                "A subsegment is encroached only when a skinny triangle's circumcenter lies \
+                 beyond it; free vertices in its diametral circle are deleted first",
+            ),
+        ] {
+            let r = ui
+                .radio_value(&mut p.encroachment, e, name)
+                .on_hover_text(tip);
+            self.remember(name, &r);
+        }
+        ui.label("Small angles");
+        let mut term = p.terminator.is_some();
+        let r = ui
+            .checkbox(&mut term, "the Terminator (§6.3)")
+            .on_hover_text(
+                "Concentric shells plus SPLITPERMITTED: splits at small input angles that would \
+             create shorter edges are declined",
+            );
+        self.remember("the Terminator (§6.3)", &r);
+        if r.changed() {
+            p.terminator = term.then(TerminatorOptions::default);
+        }
+        if let Some(o) = &mut p.terminator {
+            ui.horizontal_wrapped(|ui| {
+                for (flag, name, tip) in [
+                    (
+                        &mut o.a,
+                        "A",
+                        "r_min >= d: no edge shorter than an existing one",
+                    ),
+                    (&mut o.b, "B", "the triangle is too large"),
+                    (&mut o.c, "C", "the length is not a power of two"),
+                    (&mut o.d, "D", "a cluster at each end"),
+                    (&mut o.e, "E", "a shorter subsegment in the cluster"),
+                    (&mut o.f, "F", "no ancestor on the same segment"),
+                ] {
+                    ui.checkbox(flag, name).on_hover_text(tip);
+                }
+            });
+            let mut edge = o.radius == RadiusRule::ShortestEdge;
+            if ui
+                .checkbox(&mut edge, "d = shortest edge (§6.5)")
+                .on_hover_text("Compare r_min with the triangle's shortest edge instead of r_g")
+                .changed()
+            {
+                o.radius = if edge {
+                    RadiusRule::ShortestEdge
+                } else {
+                    RadiusRule::Grandparent
+                };
+            }
+        } else {
+            ui.checkbox(&mut p.shells, "concentric shells (§6.2)")
+                .on_hover_text(
+                    "Split subsegments at small input angles on power-of-two shells, and leave \
+                 triangles whose small angle is an input angle alone",
+                );
+        }
+        ui.checkbox(&mut p.corner_lop, "corner-lopping (§6.1)")
+            .on_hover_text(
+                "Cut small input angles off with shields of radius lfs/3, fill with fans",
+            );
+        ui.label("Splitting");
+        ui.checkbox(&mut p.range_restricted, "range-restricted lengths (§7.3)");
+        ui.checkbox(&mut p.offcenter, "off-centers (Üngör)")
+            .on_hover_text("Insert the off-center when it is nearer the shortest edge");
+        ui.horizontal(|ui| {
+            let l = ui.label("interior bound (§7.2)");
+            let combo = egui::ComboBox::from_id_salt("interior")
+                .selected_text(match p.interior {
+                    None => "off",
+                    Some(InteriorBound::SegmentFree) => "B = 1 away from segments",
+                    Some(InteriorBound::RadiusGuarded) => "guarded splits",
+                })
+                .show_ui(ui, |ui| {
+                    for (v, name) in [
+                        (None, "off"),
+                        (Some(InteriorBound::SegmentFree), "B = 1 away from segments"),
+                        (Some(InteriorBound::RadiusGuarded), "guarded splits"),
+                    ] {
+                        ui.selectable_value(&mut p.interior, v, name);
+                    }
+                });
+            combo.response.labelled_by(l.id);
+        });
+        ui.label("Queue order");
+        for (q, name) in [
+            (QueueOrder::Buckets, "64 buckets"),
+            (QueueOrder::Heap, "heap (worst first)"),
+            (QueueOrder::Fifo, "FIFO"),
+        ] {
+            ui.radio_value(&mut p.queue, q, name);
+        }
+        if p != before {
+            // Changing a parameter restarts from the CDT and keeps the view.
+            self.edit(|d| d.params = p);
+        }
+        ui.separator();
+        ui.heading("View");
+        ui.horizontal_wrapped(|ui| {
+            ui.label("shading");
+            ui.radio_value(&mut self.shading, Shading::Plain, "plain");
+            ui.radio_value(&mut self.shading, Shading::Quality, "quality");
+            ui.radio_value(&mut self.shading, Shading::Lfs, "lfs");
+            ui.radio_value(&mut self.shading, Shading::Density, "size / lfs")
+                .on_hover_text(
+                    "Density against the local feature size (§3.2, Theorem 8): dark where \
+                     triangles are much smaller than the input's features need",
+                );
+        });
+        ui.checkbox(&mut self.overlays.radii, "insertion radii");
+        ui.checkbox(&mut self.overlays.parents, "parent -> child (Fig. 11)");
+        ui.checkbox(&mut self.overlays.kinds, "vertex kinds");
+        ui.checkbox(&mut self.overlays.rejected, "all rejected circumcenters");
+        if let Ok(t) = &self.timeline {
+            let notes = t.current().notes();
+            if !notes.is_empty() {
+                ui.separator();
+                ui.label(RichText::new("Input repairs").strong());
+                for n in notes.iter().take(20) {
+                    ui.label(RichText::new(n.to_string()).small());
+                }
+                if notes.len() > 20 {
+                    ui.label(format!("… and {} more", notes.len() - 20));
+                }
+            }
+        }
+    }
+}

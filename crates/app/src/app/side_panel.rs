@@ -1,0 +1,126 @@
+//! The side tabs: Log (every event in a sentence, click to go there) and Statistics.
+
+use super::*;
+
+impl RefineryApp {
+    pub(super) fn side_panel(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            for (tab, name) in [
+                (SideTab::Log, "Log"),
+                (SideTab::Stats, "Statistics"),
+                (SideTab::Debugger, "Debugger"),
+                (SideTab::Lessons, "Lessons"),
+                (SideTab::Legend, "Legend"),
+            ] {
+                let r = ui.selectable_label(self.side == tab, name);
+                self.remember(name, &r);
+                if r.clicked() {
+                    self.side = tab;
+                }
+            }
+        });
+        ui.separator();
+        match self.side {
+            SideTab::Log => self.log(ui),
+            SideTab::Stats => self.stats_panel(ui),
+            SideTab::Debugger => self.debugger_panel(ui),
+            SideTab::Lessons => self.lessons_panel(ui),
+            SideTab::Legend => {
+                for (name, c) in colors::LEGEND {
+                    ui.horizontal(|ui| {
+                        let (r, p) = ui.allocate_painter(egui::vec2(14.0, 14.0), Sense::hover());
+                        p.rect_filled(r.rect, 2.0, c.to_opaque());
+                        ui.label(name);
+                    });
+                }
+            }
+        }
+    }
+
+    pub(super) fn log(&mut self, ui: &mut egui::Ui) {
+        let Ok(t) = &mut self.timeline else {
+            return;
+        };
+        let n = t.events().len();
+        let pos = t.position() as usize;
+        let row_h = ui.text_style_height(&egui::TextStyle::Body) * 2.6;
+        let mut jump = None;
+        egui::ScrollArea::vertical()
+            .auto_shrink([false, false])
+            .show_rows(ui, row_h, n, |ui, range| {
+                for i in range {
+                    let ev = &t.events()[i];
+                    let current = i + 1 == pos;
+                    let text = RichText::new(format!("{}. {}", i + 1, ev.describe()));
+                    let text = if current { text.strong() } else { text };
+                    let r = ui
+                        .add(egui::Label::new(text).sense(Sense::click()).truncate())
+                        .on_hover_text(format!("{}\n{}", ev.describe(), ev.pseudocode_line()));
+                    ui.label(RichText::new(ev.pseudocode_line()).weak().small());
+                    if r.clicked() {
+                        jump = Some(i as u64 + 1);
+                    }
+                }
+            });
+        if let Some(j) = jump {
+            t.seek(j);
+        }
+    }
+
+    pub(super) fn stats_panel(&mut self, ui: &mut egui::Ui) {
+        let Some(s) = self.stats().cloned() else {
+            return;
+        };
+        egui::Grid::new("stats").num_columns(2).show(ui, |ui| {
+            for (k, v) in [
+                ("vertices", s.vertices.to_string()),
+                ("triangles", s.triangles.to_string()),
+                ("Steiner vertices", s.steiner.to_string()),
+                ("rejected circumcenters", s.rejected.to_string()),
+                ("deleted vertices", s.deleted.to_string()),
+                ("smallest angle", format!("{:.2}°", s.min_angle)),
+                ("largest angle", format!("{:.2}°", s.max_angle)),
+                ("below the bound", s.below_bound.to_string()),
+                (
+                    "finished",
+                    s.stop.clone().unwrap_or_else(|| "not yet".into()),
+                ),
+            ] {
+                ui.label(k);
+                ui.label(v);
+                ui.end_row();
+            }
+        });
+        ui.label(s.why_line());
+        ui.label(RichText::new("Triangles by smallest angle").strong());
+        let bars: Vec<egui_plot::Bar> = s
+            .histogram
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| {
+                let x = i as f64 * stats::BIN + stats::BIN / 2.0;
+                let below = (x + stats::BIN / 2.0) <= self.doc.params.min_angle;
+                egui_plot::Bar::new(x, c as f64)
+                    .width(stats::BIN * 0.9)
+                    .fill(if below {
+                        Color32::from_rgb(230, 110, 90)
+                    } else {
+                        Color32::from_rgb(110, 150, 210)
+                    })
+            })
+            .collect();
+        egui_plot::Plot::new("histogram")
+            .height(160.0)
+            .allow_drag(false)
+            .allow_zoom(false)
+            .allow_scroll(false)
+            .x_axis_label("smallest angle (°)")
+            .show(ui, |pu| {
+                pu.bar_chart(egui_plot::BarChart::new("triangles", bars));
+                pu.vline(
+                    egui_plot::VLine::new("bound", self.doc.params.min_angle)
+                        .color(Color32::from_rgb(200, 60, 40)),
+                );
+            });
+    }
+}

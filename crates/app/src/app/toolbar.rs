@@ -1,0 +1,281 @@
+//! The toolbar: the File and Examples menus, the drawing tools and the stepping controls.
+
+use super::*;
+
+impl RefineryApp {
+    pub(super) fn status(&self, ui: &mut egui::Ui) {
+        if let Some(m) = &self.message {
+            ui.label(RichText::new(m).small());
+        }
+        match &self.timeline {
+            Ok(t) => match t.last_event() {
+                Some(ev) => {
+                    ui.label(RichText::new(ev.pseudocode_line()).weak());
+                    ui.label(ev.describe());
+                }
+                None => {
+                    ui.label("The constrained Delaunay triangulation of the input. Press Step.");
+                }
+            },
+            Err(e) => {
+                ui.label(RichText::new(format!("Input error: {e}")).color(colors::ERROR));
+            }
+        }
+    }
+
+    pub(super) fn share_window(&mut self, ui: &mut egui::Ui) {
+        let Some((link, snippet)) = self.share.clone() else {
+            return;
+        };
+        let mut open = true;
+        egui::Window::new("Share")
+            .open(&mut open)
+            .default_width(520.0)
+            .show(ui.ctx(), |ui| {
+                ui.label("A link to this drawing and these settings:");
+                let mut l = link.clone();
+                ui.add(
+                    egui::TextEdit::multiline(&mut l)
+                        .desired_rows(2)
+                        .desired_width(f32::INFINITY),
+                );
+                if ui.button("Copy link").clicked() {
+                    ui.ctx().copy_text(link.clone());
+                }
+                ui.label("The snippet to paste into a course page:");
+                let mut s = snippet.clone();
+                ui.add(
+                    egui::TextEdit::multiline(&mut s)
+                        .desired_rows(4)
+                        .desired_width(f32::INFINITY),
+                );
+                if ui.button("Copy snippet").clicked() {
+                    ui.ctx().copy_text(snippet.clone());
+                }
+            });
+        if !open {
+            self.share = None;
+        }
+    }
+
+    pub(super) fn file_menu(&mut self, ui: &mut egui::Ui) {
+        let open = ui.button("Open .poly…");
+        self.remember("Open .poly…", &open);
+        if open.clicked() {
+            crate::files::open_dialog();
+            ui.close();
+        }
+        ui.label(RichText::new("or drop a .poly / .node file on the page").small());
+        if ui.button("Save drawing as .poly").clicked() {
+            let text = refinery_engine::poly::write_poly(&self.doc.pslg, 1);
+            self.message = Some(crate::files::save("drawing.poly", &text, "text/plain"));
+            ui.close();
+        }
+        if let Ok(t) = &self.timeline {
+            let r = t.current();
+            let out = || {
+                refinery_engine::poly::output_mesh(
+                    r,
+                    &self.doc.pslg,
+                    refinery_engine::poly::OutputParts::default(),
+                )
+            };
+            if ui.button("Export mesh as .node/.ele").clicked() {
+                let m = out();
+                let node = refinery_engine::poly::write_node(&m, 1);
+                let ele = refinery_engine::poly::write_ele(&m, 1, false);
+                let a = crate::files::save("mesh.node", &node, "text/plain");
+                let b = crate::files::save("mesh.ele", &ele, "text/plain");
+                self.message = Some(format!("{a} {b}"));
+                ui.close();
+            }
+            if ui.button("Export mesh as SVG").clicked() {
+                let svg = refinery_engine::poly::write_svg(&out(), 1200.0);
+                self.message = Some(crate::files::save("mesh.svg", &svg, "image/svg+xml"));
+                ui.close();
+            }
+            if ui.button("Export mesh as PNG").clicked() {
+                let svg = refinery_engine::poly::write_svg(&out(), 1200.0);
+                self.message = Some(crate::files::save_png("mesh.png", &svg));
+                ui.close();
+            }
+        }
+        ui.separator();
+        let empty = ui.button("Empty canvas");
+        self.remember("Empty canvas", &empty);
+        if empty.clicked() {
+            let params = self.doc.params.clone();
+            self.load(Document {
+                pslg: Pslg::default(),
+                params,
+            });
+            ui.close();
+        }
+    }
+
+    pub(super) fn examples_menu(&mut self, ui: &mut egui::Ui) {
+        for ex in crate::gallery::examples() {
+            let r = ui.button(ex.name).on_hover_text(ex.about);
+            self.remember(ex.name, &r);
+            if r.clicked() {
+                self.load(Document {
+                    pslg: ex.pslg,
+                    params: ex.params,
+                });
+                self.example = Some(ex.name.to_string());
+                self.message = Some(format!("{}: {}", ex.name, ex.about));
+                ui.close();
+            }
+        }
+    }
+
+    pub(super) fn controls(&mut self, ui: &mut egui::Ui) {
+        if self.settings.show_tools {
+            self.tools_row(ui);
+        }
+        self.step_rows(ui);
+    }
+
+    pub(super) fn tools_row(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            ui.heading("Refinery");
+            ui.separator();
+            let f = ui.menu_button("File", |ui| self.file_menu(ui));
+            self.remember("File", &f.response);
+            let e = ui.menu_button("Examples", |ui| self.examples_menu(ui));
+            self.remember("Examples", &e.response);
+            ui.separator();
+            let undo = ui
+                .add_enabled(self.history.can_undo(), egui::Button::new("Undo"))
+                .on_hover_text("Ctrl+Z");
+            self.remember("Undo", &undo);
+            if undo.clicked() {
+                self.undo();
+            }
+            let redo = ui
+                .add_enabled(self.history.can_redo(), egui::Button::new("Redo"))
+                .on_hover_text("Ctrl+Shift+Z");
+            self.remember("Redo", &redo);
+            if redo.clicked() {
+                self.redo();
+            }
+            ui.separator();
+            for (t, name, tip) in Tool::ALL {
+                let r = ui.selectable_label(self.tool == t, name).on_hover_text(tip);
+                self.remember(name, &r);
+                if r.clicked() {
+                    self.set_tool(t);
+                }
+            }
+            ui.separator();
+            let r = ui.checkbox(&mut self.snap_to_grid, "Snap");
+            self.remember("Snap", &r);
+            if r.changed() && self.snap_to_grid {
+                self.overlays.grid = true;
+            }
+            ui.checkbox(&mut self.overlays.grid, "Grid");
+            if ui
+                .button("Fit")
+                .on_hover_text("Fit the drawing to the view")
+                .clicked()
+            {
+                self.fitted = false;
+            }
+            let share = ui
+                .button("Share")
+                .on_hover_text("A link and an embed snippet for this drawing and settings");
+            self.remember("Share", &share);
+            if share.clicked() {
+                self.share = Some(crate::embed::share(
+                    &self.doc,
+                    self.example.as_deref(),
+                    &self.base_url,
+                ));
+            }
+        });
+    }
+
+    pub(super) fn step_rows(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            let Ok(t) = &mut self.timeline else {
+                ui.label(RichText::new("Fix the input to refine it.").color(colors::ERROR));
+                return;
+            };
+            let clicked =
+                |ui: &mut egui::Ui, name: &str, tip: &str, w: &mut BTreeMap<String, [f32; 4]>| {
+                    let r = ui.button(name).on_hover_text(tip);
+                    let rc = r.rect;
+                    w.insert(
+                        name.to_string(),
+                        [rc.min.x, rc.min.y, rc.width(), rc.height()],
+                    );
+                    r.clicked()
+                };
+            if clicked(ui, "Reset", "Back to the CDT (Home)", &mut self.widgets) {
+                t.seek(0);
+                self.playing = false;
+            }
+            if clicked(ui, "Back", "One step back (<-)", &mut self.widgets) {
+                t.back();
+            }
+            if clicked(ui, "Step", "One step (->)", &mut self.widgets) {
+                t.step();
+            }
+            let n = self.step_n;
+            if clicked(ui, &format!("Step ×{n}"), "Shift+->", &mut self.widgets) {
+                for _ in 0..n {
+                    t.step();
+                }
+            }
+            let n_label = ui.label("N");
+            ui.add(egui::DragValue::new(&mut self.step_n).range(1..=100_000))
+                .labelled_by(n_label.id)
+                .on_hover_text("N, the number of steps of Step ×N");
+            let play = if self.playing { "Pause" } else { "Play" };
+            if clicked(ui, play, "Play or pause (K)", &mut self.widgets) {
+                self.playing = !self.playing;
+            }
+            ui.add(
+                egui::Slider::new(&mut self.speed, 1.0..=2000.0)
+                    .logarithmic(true)
+                    .text("steps/s"),
+            );
+            if self.running {
+                if clicked(ui, "Cancel", "Stop running", &mut self.widgets) {
+                    self.running = false;
+                }
+                ui.spinner();
+            } else if clicked(ui, "Run to end", "End", &mut self.widgets) {
+                self.running = true;
+            }
+        });
+        if let Ok(t) = &mut self.timeline {
+            ui.horizontal(|ui| {
+                let known = t.known_steps().max(t.position());
+                let mut pos = t.position();
+                let finished = t
+                    .events()
+                    .last()
+                    .is_some_and(|e| matches!(e, refinery_engine::Event::Finished(_)));
+                let label = if finished {
+                    format!("step {pos} of {known}")
+                } else {
+                    format!("step {pos} of {known}+")
+                };
+                let l = ui.label(label);
+                ui.spacing_mut().slider_width = (ui.available_width() - 20.0).max(100.0);
+                let r = ui
+                    .add(egui::Slider::new(&mut pos, 0..=known.max(1)).show_value(false))
+                    .labelled_by(l.id);
+                let rc = r.rect;
+                self.widgets.insert(
+                    "timeline".into(),
+                    [rc.min.x, rc.min.y, rc.width(), rc.height()],
+                );
+                if r.changed() {
+                    t.seek(pos);
+                }
+            });
+        }
+    }
+}

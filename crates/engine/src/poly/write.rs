@@ -1,0 +1,413 @@
+//! Writing Triangle's formats: `.poly` of a PSLG, and the mesh as `.node`, `.ele`, `.edge`,
+//! `.neigh`, the output `.poly`, and SVG.
+
+use super::*;
+
+/// Writes a PSLG as a `.poly` file numbered from `base`.
+pub fn write_poly(p: &Pslg, base: usize) -> String {
+    let mut s = String::new();
+    let nm = usize::from(!p.vertex_markers.is_empty());
+    let _ = writeln!(s, "{} 2 0 {nm}", p.vertices.len());
+    for (i, v) in p.vertices.iter().enumerate() {
+        if nm == 1 {
+            let _ = writeln!(
+                s,
+                "{} {} {} {}",
+                i + base,
+                v.x,
+                v.y,
+                p.vertex_markers.get(i).copied().unwrap_or(0)
+            );
+        } else {
+            let _ = writeln!(s, "{} {} {}", i + base, v.x, v.y);
+        }
+    }
+    let sm = usize::from(!p.segment_markers.is_empty());
+    let _ = writeln!(s, "{} {sm}", p.segments.len());
+    for (i, g) in p.segments.iter().enumerate() {
+        if sm == 1 {
+            let _ = writeln!(
+                s,
+                "{} {} {} {}",
+                i + base,
+                g[0] + base,
+                g[1] + base,
+                p.segment_markers.get(i).copied().unwrap_or(0)
+            );
+        } else {
+            let _ = writeln!(s, "{} {} {}", i + base, g[0] + base, g[1] + base);
+        }
+    }
+    let _ = writeln!(s, "{}", p.holes.len());
+    for (i, h) in p.holes.iter().enumerate() {
+        let _ = writeln!(s, "{} {} {}", i + base, h.x, h.y);
+    }
+    if !p.regions.is_empty() {
+        let _ = writeln!(s, "{}", p.regions.len());
+        for (i, r) in p.regions.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "{} {} {} {} {}",
+                i + base,
+                r.at.x,
+                r.at.y,
+                r.attribute,
+                r.max_area.unwrap_or(-1.0)
+            );
+        }
+    }
+    s
+}
+
+/// A refined mesh in output numbering: the vertices kept and the triangles over them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutputMesh {
+    pub points: Vec<Point>,
+    pub markers: Vec<i32>,
+    pub triangles: Vec<[usize; 3]>,
+    /// Regional attribute of each triangle (0 without regions).
+    pub attributes: Vec<f64>,
+    /// For each triangle, the neighbour opposite each of its corners (`None` on the
+    /// boundary). Empty unless asked for ([`OutputParts::neighbors`]).
+    pub neighbors: Vec<[Option<u32>; 3]>,
+    /// Every edge once, with its boundary marker (the segment's, 1 for an unmarked segment
+    /// on the boundary, 0 for an ordinary edge). Empty unless asked for
+    /// ([`OutputParts::edges`]).
+    pub edges: Vec<([u32; 2], i32)>,
+    /// The subsegments (edges on segments), with their markers.
+    pub subsegments: Vec<([usize; 2], i32)>,
+}
+
+/// Which optional parts of the output to collect (they cost memory on large meshes).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct OutputParts {
+    pub edges: bool,
+    pub neighbors: bool,
+}
+
+impl OutputParts {
+    pub const ALL: OutputParts = OutputParts {
+        edges: true,
+        neighbors: true,
+    };
+}
+
+/// Collects the output mesh: every input vertex (as Triangle keeps them) and every live
+/// Steiner vertex, renumbered densely; triangles counterclockwise.
+pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh {
+    let m: &Mesh = r.mesh();
+    let n = m.points.len();
+    let mut map = vec![usize::MAX; n];
+    let mut points = Vec::new();
+    let mut markers = Vec::new();
+    // Boundary markers of segments, by segment.
+    let seg_marker = |s: u32| -> i32 {
+        let seg = r.segments()[s as usize];
+        if seg.input == NONE {
+            1
+        } else {
+            let mk = input
+                .segment_markers
+                .get(seg.input as usize)
+                .copied()
+                .unwrap_or(0);
+            if mk == 0 {
+                1
+            } else {
+                mk
+            }
+        }
+    };
+    let mut on_seg = vec![0i32; n];
+    for t in m.triangles() {
+        for k in 0..3 {
+            let e = 3 * t + k;
+            let s = m.seg[e as usize];
+            if s != NONE {
+                let mk = seg_marker(s);
+                for v in [m.org(e), m.dest(e)] {
+                    if on_seg[v as usize] == 0 {
+                        on_seg[v as usize] = mk;
+                    }
+                }
+            }
+        }
+    }
+    for v in 0..n {
+        let info = r.vertex_info(v as u32);
+        let alive = m.vert_edge[v] != NONE;
+        let keep = match info.kind {
+            VertexKind::Input => true,
+            _ => alive && info.deleted.is_none(),
+        };
+        if !keep {
+            continue;
+        }
+        map[v] = points.len();
+        points.push(m.points[v]);
+        let inp = r.vertex_input(v as u32);
+        let mk = if inp != NONE {
+            let given = input.vertex_markers.get(inp as usize).copied().unwrap_or(0);
+            if given != 0 {
+                given
+            } else {
+                on_seg[v]
+            }
+        } else {
+            on_seg[v]
+        };
+        markers.push(mk);
+    }
+    let mut triangles = Vec::with_capacity(m.num_triangles());
+    let mut attributes = Vec::with_capacity(m.num_triangles());
+    let tri_index: Vec<u32> = if parts.neighbors {
+        let mut ix = vec![NONE; m.num_slots()];
+        for (i, t) in m.triangles().enumerate() {
+            ix[t as usize] = i as u32;
+        }
+        ix
+    } else {
+        Vec::new()
+    };
+    let mut neighbors = Vec::with_capacity(if parts.neighbors {
+        m.num_triangles()
+    } else {
+        0
+    });
+    let mut edges = Vec::new();
+    let mut subsegments = Vec::new();
+    for t in m.triangles() {
+        let mut nb = [None; 3];
+        for k in 0..3u32 {
+            let e = 3 * t + k;
+            let tw = m.twin[e as usize];
+            if parts.neighbors {
+                // Edge k runs from corner k to corner k+1: it is opposite corner k+2.
+                nb[((k + 2) % 3) as usize] = (tw != NONE).then(|| tri_index[(tw / 3) as usize]);
+            }
+            if tw == NONE || e < tw {
+                let s = m.seg[e as usize];
+                if s == NONE && !parts.edges {
+                    continue;
+                }
+                let ends = [map[m.org(e) as usize], map[m.dest(e) as usize]];
+                let marker = if s != NONE { seg_marker(s) } else { 0 };
+                if parts.edges {
+                    edges.push((ends.map(|x| x as u32), marker));
+                }
+                if s != NONE {
+                    subsegments.push((ends, marker));
+                }
+            }
+        }
+        if parts.neighbors {
+            neighbors.push(nb);
+        }
+    }
+    for t in m.triangles() {
+        let [a, b, c] = m.tri[t as usize];
+        triangles.push([map[a as usize], map[b as usize], map[c as usize]]);
+        let reg = m.region[t as usize];
+        attributes.push(if reg == 0 {
+            0.0
+        } else {
+            input
+                .regions
+                .get(reg as usize - 1)
+                .map_or(0.0, |r| r.attribute)
+        });
+    }
+    OutputMesh {
+        points,
+        markers,
+        triangles,
+        attributes,
+        neighbors,
+        edges,
+        subsegments,
+    }
+}
+
+/// Formats a coordinate the way Triangle does: shortest round-trip decimal.
+fn fmt_f(x: f64) -> String {
+    let s = format!("{x:?}");
+    s.strip_suffix(".0").map(str::to_string).unwrap_or(s)
+}
+
+/// Writes a `.node` file (with boundary markers).
+pub fn write_node(m: &OutputMesh, base: usize) -> String {
+    let mut s = String::with_capacity(m.points.len() * 40);
+    let _ = writeln!(s, "{} 2 0 1", m.points.len());
+    for (i, p) in m.points.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{} {} {} {}",
+            i + base,
+            fmt_f(p.x),
+            fmt_f(p.y),
+            m.markers[i]
+        );
+    }
+    let _ = writeln!(s, "# Generated by refinery");
+    s
+}
+
+/// Writes a `.ele` file (with the regional attribute if `with_attributes`).
+pub fn write_ele(m: &OutputMesh, base: usize, with_attributes: bool) -> String {
+    let mut s = String::with_capacity(m.triangles.len() * 32);
+    let _ = writeln!(
+        s,
+        "{} 3 {}",
+        m.triangles.len(),
+        usize::from(with_attributes)
+    );
+    for (i, t) in m.triangles.iter().enumerate() {
+        if with_attributes {
+            let _ = writeln!(
+                s,
+                "{} {} {} {} {}",
+                i + base,
+                t[0] + base,
+                t[1] + base,
+                t[2] + base,
+                fmt_f(m.attributes[i])
+            );
+        } else {
+            let _ = writeln!(
+                s,
+                "{} {} {} {}",
+                i + base,
+                t[0] + base,
+                t[1] + base,
+                t[2] + base
+            );
+        }
+    }
+    let _ = writeln!(s, "# Generated by refinery");
+    s
+}
+
+/// Writes an `.edge` file (every edge, with boundary markers).
+pub fn write_edge(m: &OutputMesh, base: usize) -> String {
+    let mut s = String::with_capacity(m.edges.len() * 24);
+    let _ = writeln!(s, "{} 1", m.edges.len());
+    for (i, (e, mk)) in m.edges.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{} {} {} {mk}",
+            i + base,
+            e[0] as usize + base,
+            e[1] as usize + base
+        );
+    }
+    let _ = writeln!(s, "# Generated by refinery");
+    s
+}
+
+/// Writes a `.neigh` file: for each triangle the neighbours opposite its three corners, `-1`
+/// where there is none.
+pub fn write_neigh(m: &OutputMesh, base: usize) -> String {
+    let mut s = String::with_capacity(m.neighbors.len() * 32);
+    let _ = writeln!(s, "{} 3", m.neighbors.len());
+    let f = |n: Option<u32>| n.map_or(-1, |x| x as i64 + base as i64);
+    for (i, nb) in m.neighbors.iter().enumerate() {
+        let _ = writeln!(s, "{} {} {} {}", i + base, f(nb[0]), f(nb[1]), f(nb[2]));
+    }
+    let _ = writeln!(s, "# Generated by refinery");
+    s
+}
+
+/// Writes the output `.poly` file as Triangle does: no vertices (they are in the `.node`),
+/// the subsegments with their markers, and the holes (and regions) of the input.
+pub fn write_output_poly(m: &OutputMesh, input: &Pslg, base: usize) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "0 2 0 1");
+    let _ = writeln!(s, "{} 1", m.subsegments.len());
+    for (i, (e, mk)) in m.subsegments.iter().enumerate() {
+        let _ = writeln!(s, "{} {} {} {mk}", i + base, e[0] + base, e[1] + base);
+    }
+    let _ = writeln!(s, "{}", input.holes.len());
+    for (i, h) in input.holes.iter().enumerate() {
+        let _ = writeln!(s, "{} {} {}", i + base, fmt_f(h.x), fmt_f(h.y));
+    }
+    if !input.regions.is_empty() {
+        let _ = writeln!(s, "{}", input.regions.len());
+        for (i, r) in input.regions.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "{} {} {} {} {}",
+                i + base,
+                fmt_f(r.at.x),
+                fmt_f(r.at.y),
+                fmt_f(r.attribute),
+                fmt_f(r.max_area.unwrap_or(-1.0))
+            );
+        }
+    }
+    let _ = writeln!(s, "# Generated by refinery");
+    s
+}
+
+/// Draws the mesh as an SVG picture (triangles, subsegments in bold), `width` pixels wide.
+pub fn write_svg(m: &OutputMesh, width: f64) -> String {
+    let mut s = String::new();
+    if m.points.is_empty() {
+        let _ = writeln!(s, "<svg xmlns=\"http://www.w3.org/2000/svg\"/>");
+        return s;
+    }
+    let (mut lo, mut hi) = (m.points[0], m.points[0]);
+    for p in &m.points {
+        lo.x = lo.x.min(p.x);
+        lo.y = lo.y.min(p.y);
+        hi.x = hi.x.max(p.x);
+        hi.y = hi.y.max(p.y);
+    }
+    let span = (hi.x - lo.x).max(hi.y - lo.y).max(f64::MIN_POSITIVE);
+    let k = width / span;
+    let height = ((hi.y - lo.y) * k).max(1.0);
+    let pad = 4.0;
+    let x = |p: Point| (p.x - lo.x) * k + pad;
+    let y = |p: Point| (hi.y - p.y) * k + pad;
+    let _ = writeln!(
+        s,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0}\" height=\"{:.0}\" viewBox=\"0 0 {:.2} {:.2}\">",
+        width + 2.0 * pad,
+        height + 2.0 * pad,
+        width + 2.0 * pad,
+        height + 2.0 * pad
+    );
+    let _ = writeln!(
+        s,
+        "<g fill=\"#dee8f5\" stroke=\"#5a6e8c\" stroke-width=\"0.5\" stroke-linejoin=\"round\">"
+    );
+    for t in &m.triangles {
+        let [a, b, c] = t.map(|i| m.points[i]);
+        let _ = writeln!(
+            s,
+            "<polygon points=\"{:.3},{:.3} {:.3},{:.3} {:.3},{:.3}\"/>",
+            x(a),
+            y(a),
+            x(b),
+            y(b),
+            x(c),
+            y(c)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "</g>\n<g stroke=\"#14141e\" stroke-width=\"1.6\" stroke-linecap=\"round\">"
+    );
+    for (e, _) in &m.subsegments {
+        let (a, b) = (m.points[e[0]], m.points[e[1]]);
+        let _ = writeln!(
+            s,
+            "<line x1=\"{:.3}\" y1=\"{:.3}\" x2=\"{:.3}\" y2=\"{:.3}\"/>",
+            x(a),
+            y(a),
+            x(b),
+            y(b)
+        );
+    }
+    let _ = writeln!(s, "</g>\n</svg>");
+    s
+}
