@@ -63,7 +63,7 @@ impl Refiner {
 
     /// The point inserted to split a bad triangle: its circumcenter, or with
     /// [`Params::offcenter`] Üngör's off-center as Triangle 1.6 computes it — on the bisector
-    /// of the shortest edge `pq`, at `0.475·sqrt((1+cos²θ)/(1−cos²θ))·|pq|` from its
+    /// of the shortest edge `pq`, at `0.475·sqrt((1+cos θ)/(1−cos θ))·|pq| = 0.475·cot(θ/2)·|pq|` from its
     /// midpoint, when that is nearer than the circumcenter. Returns the point and whether it
     /// is the off-center.
     pub fn insertion_point(&self, t: TriId) -> Option<(Point, bool)> {
@@ -75,8 +75,10 @@ impl Refiner {
         let s = tri_shape(pts[0], pts[1], pts[2]);
         let k = s.shortest_edge;
         let (p, q) = (pts[k], pts[(k + 1) % 3]);
-        let cos2 = self.params.min_angle.to_radians().cos().powi(2);
-        let off = 0.475 * ((1.0 + cos2) / (1.0 - cos2)).sqrt();
+        // Triangle 1.6: offconstant = 0.475·sqrt((1 + cos θ)/(1 − cos θ)) = 0.475·cot(θ/2),
+        // with cos θ itself (Triangle squares its `goodangle` only afterwards).
+        let cos = self.params.min_angle.to_radians().cos();
+        let off = 0.475 * ((1.0 + cos) / (1.0 - cos)).sqrt();
         let d = q.sub(p);
         // The triangle is counterclockwise, so its third vertex is left of p -> q.
         let o = Point::new(p.x + 0.5 * d.x - off * d.y, p.y + 0.5 * d.y + off * d.x);
