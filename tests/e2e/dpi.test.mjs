@@ -18,6 +18,18 @@ after(async () => {
 
 const RATIOS = [1, 1.5, 2, 3];
 
+/** Waits until the layout has settled: the same canvas rectangle on two different frames
+ *  (egui sizes its panels over the first frames; on a busy machine a read can come early). */
+async function settled(page, pred, what) {
+  let a = await waitState(page, (t) => pred(t) && t.frames >= 3, what);
+  for (let k = 0; ; k++) {
+    await page.mouse.move(2 + (k % 2), 2); // an event, so egui draws another frame
+    const b = await waitState(page, (t) => pred(t) && t.frames > a.frames, what);
+    if (JSON.stringify(b.canvas) === JSON.stringify(a.canvas)) return b;
+    a = b;
+  }
+}
+
 test("the app's layout in CSS pixels does not depend on the device pixel ratio", async () => {
   const layouts = {};
   for (const dpr of RATIOS) {
@@ -25,7 +37,7 @@ test("the app's layout in CSS pixels does not depend on the device pixel ratio",
       deviceScaleFactor: dpr });
     const page = await context.newPage();
     await page.goto(`${server.url}/index.html`);
-    let s = await waitState(page, (t) => t.started && t.triangles > 0 && t.widgets
+    let s = await settled(page, (t) => t.started && t.triangles > 0 && t.widgets
       && t.widgets["Vertex"], `the app to start at ratio ${dpr}`);
     const backing = await page.evaluate(() => {
       const c = document.getElementById("refinery_canvas");
@@ -36,7 +48,7 @@ test("the app's layout in CSS pixels does not depend on the device pixel ratio",
       && Math.abs(backing.h - backing.cssH * dpr) <= 2,
       `ratio ${dpr}: backing store ${backing.w}x${backing.h} for ${backing.cssW}x${backing.cssH} CSS px`);
     layouts[dpr] = { canvas: s.canvas, vertex: s.widgets["Vertex"] };
-    if (dpr === 2) await page.screenshot({ path: artifact("dpi-2-app.png") });
+    await page.screenshot({ path: artifact(`dpi-${dpr}-app.png`) });
 
     // A click at the exported canvas centre lands there: the Vertex tool adds a vertex at
     // the view's centre (the world point drawn at the canvas centre).

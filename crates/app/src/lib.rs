@@ -13,6 +13,7 @@ pub mod export;
 pub mod files;
 pub mod gallery;
 pub mod lessons;
+pub mod player;
 pub mod stats;
 
 #[cfg(target_arch = "wasm32")]

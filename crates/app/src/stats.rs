@@ -1,8 +1,7 @@
 //! Statistics of the mesh shown: counts, angles, a histogram, and why the triangles that
 //! are still below the bound are there.
 
-use refinery_engine::geometry::{angles_deg, min_angle_deg, tri_shape};
-use refinery_engine::trace::{Event, Unsplittable};
+use refinery_engine::geometry::{angles_deg, min_angle_deg};
 use refinery_engine::{Stop, Timeline};
 use serde::Serialize;
 
@@ -78,21 +77,10 @@ pub fn compute(t: &Timeline) -> Stats {
         min_angle: f64::INFINITY,
         ..Default::default()
     };
-    let upto = t.position() as usize;
-    let mut declined_tris: Vec<[u32; 3]> = Vec::new();
-    let mut precision_tris: Vec<[u32; 3]> = Vec::new();
-    for ev in t.events().iter().take(upto) {
-        match ev {
-            Event::DeclineSplit { tri, .. } => declined_tris.push(sorted(*tri)),
-            Event::Unsplittable {
-                what: Unsplittable::Triangle(tri),
-                ..
-            } => precision_tris.push(sorted(*tri)),
-            _ => {}
-        }
-    }
-    declined_tris.sort_unstable();
-    precision_tris.sort_unstable();
+    let upto = (t.position() as usize).min(t.events().len());
+    let events = &t.events()[..upto];
+    let diagnoser = refinery_engine::diagnose::Diagnoser::new(events, upto);
+    let mut below = refinery_engine::diagnose::BelowBound::default();
     for tr in m.triangles() {
         let [a, b, c] = m.tri_points(tr);
         let ang = angles_deg(a, b, c);
@@ -102,23 +90,14 @@ pub fn compute(t: &Timeline) -> Stats {
         let bin = ((mn / BIN) as usize).min(s.histogram.len() - 1);
         s.histogram[bin] += 1;
         if mn < bound - 1e-9 {
-            s.below_bound += 1;
-            let key = sorted(m.triangle(tr));
-            let shape = tri_shape(a, b, c);
-            if r.assess(tr).is_none()
-                || (r.params().terminator.is_some()
-                    && r.non_input_ratio(tr, &shape) <= r.ratio_bound())
-            {
-                s.input_angle += 1;
-            } else if declined_tris.binary_search(&key).is_ok() {
-                s.declined += 1;
-            } else if precision_tris.binary_search(&key).is_ok() {
-                s.precision += 1;
-            } else {
-                s.pending += 1;
-            }
+            below.add(&diagnoser.why(r, events, tr));
         }
     }
+    s.below_bound = below.below_bound;
+    s.input_angle = below.input_angle;
+    s.declined = below.declined;
+    s.precision = below.precision;
+    s.pending = below.pending;
     if !s.min_angle.is_finite() {
         s.min_angle = 0.0;
     }
@@ -139,9 +118,4 @@ pub fn compute(t: &Timeline) -> Stats {
         Stop::StepLimit => "step limit".to_string(),
     });
     s
-}
-
-fn sorted(mut t: [u32; 3]) -> [u32; 3] {
-    t.sort_unstable();
-    t
 }

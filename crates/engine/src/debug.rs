@@ -2,9 +2,9 @@
 //! breakpoints, the insertion-radius flow graph (Figs. 13, 17, 35), a vertex's ancestry
 //! (Fig. 11), and why a triangle of the mesh is still bad.
 
-use crate::mesh::{TriId, VertexId};
+use crate::mesh::VertexId;
 use crate::refine::{Refiner, VertexKind};
-use crate::trace::{Event, Parent, Unsplittable};
+use crate::trace::{Event, Parent};
 use serde::{Deserialize, Serialize};
 
 /// A condition to stop at.
@@ -203,86 +203,4 @@ pub fn ancestry(r: &Refiner, v: VertexId) -> Vec<Parent> {
     out
 }
 
-/// Why a triangle of the mesh is (still) below the bound.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub enum WhyBad {
-    /// It meets the bounds.
-    NotBad,
-    /// Its small angle is an input angle between two segments: it cannot be improved (§6.2,
-    /// Fig. A.1 Line 8).
-    InputAngle,
-    /// The Terminator declined the split its circumcenter asked for, at this step, because
-    /// of these failed conditions (§6.3).
-    Declined { step: u64, detail: String },
-    /// It could not be split in double precision, at this step.
-    Precision { step: u64 },
-    /// The Steiner budget ended refinement first.
-    Budget,
-    /// Refinement has not reached it yet.
-    Queued,
-}
-
-/// Why triangle `t` of the current mesh is bad, from the events up to the current step.
-pub fn why_bad(r: &Refiner, events: &[Event], t: TriId) -> WhyBad {
-    let m = r.mesh();
-    if !m.is_alive(t) {
-        return WhyBad::NotBad;
-    }
-    let [a, b, c] = m.tri_points(t);
-    let below = crate::geometry::min_angle_deg(a, b, c) < r.params().min_angle - 1e-9;
-    if !below && r.assess(t).is_none() {
-        return WhyBad::NotBad;
-    }
-    if below && r.assess(t).is_none() {
-        return WhyBad::InputAngle;
-    }
-    let mut key = m.tri[t as usize];
-    key.sort_unstable();
-    let upto = (r.steps() as usize).min(events.len());
-    for (i, ev) in events[..upto].iter().enumerate().rev() {
-        let same = |x: &[VertexId; 3]| {
-            let mut y = *x;
-            y.sort_unstable();
-            y == key
-        };
-        match ev {
-            Event::DeclineSplit { tri, .. } if same(tri) => {
-                return WhyBad::Declined {
-                    step: i as u64 + 1,
-                    detail: ev.describe(),
-                };
-            }
-            Event::Unsplittable {
-                what: Unsplittable::Triangle(tri),
-                ..
-            } if same(tri) => return WhyBad::Precision { step: i as u64 + 1 },
-            _ => {}
-        }
-    }
-    match r.summary().map(|s| s.stop) {
-        Some(crate::trace::Stop::SteinerBudget) | Some(crate::trace::Stop::StepLimit) => {
-            WhyBad::Budget
-        }
-        _ => WhyBad::Queued,
-    }
-}
-
-impl WhyBad {
-    /// One sentence.
-    pub fn describe(&self) -> String {
-        match self {
-            WhyBad::NotBad => "This triangle meets the bounds.".into(),
-            WhyBad::InputAngle => "Its small angle is an input angle between two segments; no \
-                                   refinement can improve it (§6.2)."
-                .into(),
-            WhyBad::Declined { step, detail } => {
-                format!("The Terminator declined to split it at step {step}: {detail}")
-            }
-            WhyBad::Precision { step } => {
-                format!("At step {step} it could not be split in double precision.")
-            }
-            WhyBad::Budget => "The Steiner budget ended refinement before it was split.".into(),
-            WhyBad::Queued => "It is still in the queue: refinement has not reached it yet.".into(),
-        }
-    }
-}
+pub use crate::diagnose::{why_bad, WhyBad};

@@ -10,6 +10,7 @@
 //!   interior bound (§7), corner-lopping (§6.1) and off-centers.
 //! - [`cluster`]: subsegment clusters (§6.3). [`split`]: shells and legal lengths.
 //! - [`lfs`]: the local feature size of a PSLG (§3.2).
+//! - [`debug`]: breakpoints, the flow graph, ancestry. [`diagnose`]: why a triangle is still bad.
 //! - [`queue`]: the bad-triangle queue (FIFO, heap, the 64 buckets of Appendix A).
 //! - [`trace`]: the event stream. [`timeline`]: checkpoints and replay to step back.
 //! - [`poly`]: Triangle's `.poly`/`.node`/`.ele` text formats (parsing and writing strings;
@@ -23,6 +24,7 @@ pub mod build;
 pub mod cdt;
 pub mod cluster;
 pub mod debug;
+pub mod diagnose;
 pub mod geometry;
 pub mod lfs;
 pub mod lop;

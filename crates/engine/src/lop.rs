@@ -32,6 +32,8 @@ pub enum Lopped {
     Planned {
         initial: InitialMesh,
         corners: Vec<LopCorner>,
+        /// φ of the original input (Table 1), measured before lopping.
+        phi: f64,
     },
     /// The plan did not account for the domain exactly: the original CDT, with a note.
     Skipped(InitialMesh),
@@ -108,6 +110,7 @@ pub fn build_lopped(pslg: &Pslg, opts: &BuildOptions) -> Result<Lopped, InputErr
     Ok(Lopped::Planned {
         initial: im,
         corners,
+        phi: crate::cluster::smallest_domain_angle(&orig.mesh),
     })
 }
 

@@ -173,6 +173,32 @@ pub enum InputError {
     Triangulation(String),
 }
 
+/// The input items an [`InputError`] is about, as data (the app draws them in red).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Culprit {
+    pub vertices: Vec<usize>,
+    pub segments: Vec<usize>,
+    pub holes: Vec<usize>,
+    pub regions: Vec<usize>,
+}
+
+impl InputError {
+    /// The vertices, segments, holes and regions this error names.
+    pub fn culprit(&self) -> Culprit {
+        let mut c = Culprit::default();
+        match *self {
+            InputError::NonFiniteVertex { index, .. } => c.vertices.push(index),
+            InputError::SegmentVertexOutOfRange { index, .. } => c.segments.push(index),
+            InputError::NonFiniteHole { index } => c.holes.push(index),
+            InputError::NonFiniteRegion { index } | InputError::BadRegionArea { index, .. } => {
+                c.regions.push(index)
+            }
+            _ => {}
+        }
+        c
+    }
+}
+
 /// Something in the input that was repaired, reported so the user knows what was meshed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum InputNote {

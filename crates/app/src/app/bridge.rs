@@ -34,42 +34,19 @@ impl RefineryApp {
                         Err(e) => self.message = Some(e),
                     }
                 }
-                Command::Step(n) => {
-                    if let Ok(t) = &mut self.timeline {
-                        for _ in 0..n.min(crate::embed::MAX_STEP) {
-                            if let refinery_engine::Event::Finished(_) = t.step() {
-                                break;
-                            }
-                        }
-                    }
-                }
-                Command::Back(n) => {
-                    if let Ok(t) = &mut self.timeline {
-                        let p = t.position().saturating_sub(n);
-                        t.seek(p);
-                    }
-                }
-                Command::Seek(n) => {
-                    if let Ok(t) = &mut self.timeline {
-                        t.seek(n.min(crate::embed::MAX_STEP));
-                    }
-                }
-                Command::Run => self.running = true,
-                Command::Reset => {
-                    if let Ok(t) = &mut self.timeline {
-                        t.seek(0);
-                    }
-                    self.playing = false;
-                    self.running = false;
-                }
-                Command::Play(on) => self.playing = on,
+                Command::Step(n) => self.player.step(n),
+                Command::Back(n) => self.player.back(n),
+                Command::Seek(n) => self.player.seek(n),
+                Command::Run => self.player.run_to_end(),
+                Command::Reset => self.player.reset(),
+                Command::Play(on) => self.player.play(on),
             }
         }
     }
 
     /// Hands the events of the steps taken since the last frame to subscribers.
     pub(super) fn report_events(&mut self) {
-        let Ok(t) = &self.timeline else {
+        let Ok(t) = &self.player.timeline else {
             return;
         };
         let pos = t.position();
@@ -136,15 +113,15 @@ impl RefineryApp {
             frames: self.frames,
             tool: format!("{:?}", self.tool),
             undo: self.history.undo_len(),
-            playing: self.playing,
-            running: self.running,
+            playing: self.player.is_playing(),
+            running: self.player.is_running(),
             highlight: self.highlight.clone(),
             widgets: self.widgets.clone(),
             stats,
             message: self.message.clone(),
             ..Default::default()
         };
-        match &self.timeline {
+        match &self.player.timeline {
             Ok(t) => {
                 let r = t.current();
                 let key = (self.version, t.position());

@@ -65,7 +65,7 @@ impl RefineryApp {
             None
         };
         let mut highlight = Highlight::default();
-        match &self.timeline {
+        match &self.player.timeline {
             Ok(t) => {
                 let r = t.current();
                 painter.add(self.cache.shape(
@@ -96,7 +96,7 @@ impl RefineryApp {
             }
             Err(e) => {
                 // Draw the input so the user sees what is wrong, the culprit in red.
-                let culprit = culprit_of(e);
+                let culprit = &self.culprit;
                 let g = &self.doc.pslg;
                 let pts: Vec<Pos2> = g
                     .vertices
@@ -133,7 +133,7 @@ impl RefineryApp {
         }
         self.highlight = highlight;
         // The inspected vertex's ancestry (Fig. 11), drawn as a chain of arrows.
-        if let (Some(Inspected::Vertex(v)), Ok(t)) = (&self.inspected, &self.timeline) {
+        if let (Some(Inspected::Vertex(v)), Ok(t)) = (&self.inspected, &self.player.timeline) {
             let r = t.current();
             let mut at = r.mesh().point(*v);
             painter.circle_stroke(
@@ -265,7 +265,7 @@ impl RefineryApp {
                 self.edit(|d| d.pslg.holes.push(w));
             }
             Tool::Inspect if primary_click => {
-                if let Ok(t) = &self.timeline {
+                if let Ok(t) = &self.player.timeline {
                     let r = t.current();
                     let m = r.mesh();
                     let near = m

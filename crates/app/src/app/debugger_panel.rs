@@ -59,7 +59,7 @@ impl RefineryApp {
                 b.near = on.then_some((x, y, r.abs()));
             });
             if let Some(Inspected::Vertex(v)) = &self.inspected {
-                if let Ok(t) = &self.timeline {
+                if let Ok(t) = &self.player.timeline {
                     let p = t.current().mesh().pt(*v);
                     if ui.button("region around the inspected vertex").clicked() {
                         let r = self.breakpoints.near.map_or(0.05, |n| n.2);
@@ -73,7 +73,12 @@ impl RefineryApp {
                 self.widgets
                     .insert("Run to breakpoint".into(), [rc.min.x, rc.min.y, rc.width(), rc.height()]);
                 if r.clicked() {
-                    self.to_breakpoint = true;
+                    let bps = self.breakpoints.list();
+                    if bps.is_empty() {
+                        self.message = Some("Set a breakpoint first.".into());
+                    } else {
+                        self.player.run_to_breakpoint(bps);
+                    }
                 }
                 if ui
                     .button("Step over cascade")
@@ -85,13 +90,13 @@ impl RefineryApp {
             });
             ui.separator();
             ui.label(RichText::new("Insertion-radius flow graph (Figs. 13, 17)").strong());
-            if let Ok(t) = &self.timeline {
+            if let Ok(t) = &self.player.timeline {
                 let g = refinery_engine::debug::flow_graph(t.current());
                 flow_graph_ui(ui, &g, t.current());
                 ui.separator();
                 ui.label(RichText::new("Insertion radii over the steps (log scale)").strong());
                 if let Some(step) = radius_plot(ui, t.current()) {
-                    if let Ok(t) = &mut self.timeline {
+                    if let Ok(t) = &mut self.player.timeline {
                         t.seek(step);
                     }
                 }
@@ -99,7 +104,7 @@ impl RefineryApp {
             ui.separator();
             ui.label(RichText::new("Inspect").strong());
             ui.label(RichText::new("Choose the Inspect tool and click a vertex or a triangle.").small());
-            if let (Some(ins), Ok(t)) = (&self.inspected, &self.timeline) {
+            if let (Some(ins), Ok(t)) = (&self.inspected, &self.player.timeline) {
                 let r = t.current();
                 match ins {
                     Inspected::Vertex(v) => {
@@ -140,17 +145,7 @@ impl RefineryApp {
     /// Steps until the cascade of subsegment splits (and deletions) that follows the current
     /// event is over.
     pub(super) fn step_over_cascade(&mut self) {
-        let Ok(t) = &mut self.timeline else {
-            return;
-        };
-        for _ in 0..1_000_000 {
-            let ev = t.step();
-            match ev {
-                refinery_engine::Event::Finished(_) => break,
-                _ if t.current().seg_queue().next().is_none() => break,
-                _ => {}
-            }
-        }
+        self.player.step_over_cascade();
     }
 }
 

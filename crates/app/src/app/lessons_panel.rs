@@ -18,7 +18,7 @@ impl RefineryApp {
                 }
                 if open {
                     ui.label(RichText::new(l.text).small());
-                    if let (Some((_, a, b)), Ok(t)) = (self.lesson, &mut self.timeline) {
+                    if let (Some((_, a, b)), Ok(t)) = (self.lesson, &mut self.player.timeline) {
                         ui.label(format!("steps {a}–{b}; now at {}", t.position()));
                         ui.horizontal(|ui| {
                             if ui.button("Start").clicked() {
@@ -47,7 +47,7 @@ impl RefineryApp {
         };
         self.load(doc);
         self.example = Some(l.example.to_string());
-        if let Ok(t) = &mut self.timeline {
+        if let Ok(t) = &mut self.player.timeline {
             t.seek(a);
         }
         self.lesson = Some((i, a, b));

@@ -27,7 +27,6 @@ use crate::embed::{EmbedConfig, Settings};
 use crate::export::{self, Command, Shared, StateSnapshot, ViewSnapshot};
 use crate::stats::{self, Stats};
 use egui::{Color32, Key, Modifiers, Pos2, Rect, RichText, Sense, Stroke};
-use refinery_engine::cluster::smallest_domain_angle;
 use refinery_engine::lfs::LocalFeatureSize;
 use refinery_engine::{
     Encroachment, InteriorBound, Point, Pslg, QueueOrder, RadiusRule, Refiner, TerminatorOptions,
@@ -162,12 +161,15 @@ impl Breakpoints {
 
 /// The app.
 pub struct RefineryApp {
+    /// The timeline and the motion along it.
+    player: crate::player::Player,
+    /// What the input error (if any) names: drawn in red.
+    culprit: refinery_engine::pslg::Culprit,
     /// The page's canvas (web): its backing store is kept at the device's resolution.
     #[cfg(target_arch = "wasm32")]
     pub(crate) canvas_element: Option<web_sys::HtmlCanvasElement>,
     pub doc: Document,
     history: History,
-    timeline: Result<Timeline, String>,
     view: View,
     fitted: bool,
     cache: MeshCache,
@@ -185,15 +187,10 @@ pub struct RefineryApp {
     overlays: Overlays,
     shading: Shading,
     // Stepping.
-    playing: bool,
-    speed: f64,
-    play_acc: f64,
-    running: bool,
     step_n: u32,
     // Panels.
     side: SideTab,
     lfs: Option<(u64, LocalFeatureSize)>,
-    phi: Option<(u64, f64)>,
     stats: Option<((u64, u64), Stats)>,
     message: Option<String>,
     /// The document changed and must be saved (before the next refinement run).
@@ -217,8 +214,6 @@ pub struct RefineryApp {
     /// Events already handed to subscribers (the timeline position).
     reported: u64,
     breakpoints: Breakpoints,
-    /// Running toward a breakpoint (in slices per frame).
-    to_breakpoint: bool,
     inspected: Option<Inspected>,
     /// The lesson open, with its step range.
     lesson: Option<(usize, u64, u64)>,
@@ -282,13 +277,11 @@ impl RefineryApp {
             self.rebuild();
         }
         self.example = config.and_then(|c| c.example.clone());
-        if let Ok(t) = &mut self.timeline {
-            if s.step > 0 {
-                t.seek(s.step);
-            }
+        if s.step > 0 {
+            self.player.seek(s.step);
         }
-        self.playing = s.autoplay;
-        self.speed = s.speed;
+        self.player.play(s.autoplay);
+        self.player.speed = s.speed;
         if !s.editable {
             self.tool = Tool::Select;
         }
@@ -302,11 +295,12 @@ impl RefineryApp {
 
     pub fn with_document(doc: Document) -> Self {
         let mut app = RefineryApp {
+            player: Default::default(),
+            culprit: Default::default(),
             #[cfg(target_arch = "wasm32")]
             canvas_element: None,
             doc,
             history: History::default(),
-            timeline: Err(String::new()),
             view: View::default(),
             fitted: false,
             cache: MeshCache::default(),
@@ -321,14 +315,9 @@ impl RefineryApp {
             snap_to_grid: false,
             overlays: Overlays::default(),
             shading: Shading::Plain,
-            playing: false,
-            speed: 20.0,
-            play_acc: 0.0,
-            running: false,
             step_n: 10,
             side: SideTab::Log,
             lfs: None,
-            phi: None,
             stats: None,
             message: None,
             dirty: false,
@@ -344,7 +333,6 @@ impl RefineryApp {
             share: None,
             reported: 0,
             breakpoints: Breakpoints::default(),
-            to_breakpoint: false,
             inspected: None,
             lesson: None,
         };
@@ -356,11 +344,13 @@ impl RefineryApp {
     /// view is kept.
     pub fn rebuild(&mut self) {
         self.version += 1;
-        self.running = false;
-        self.playing = false;
-        self.timeline = Refiner::new(&self.doc.pslg, self.doc.params.clone())
+        let timeline = Refiner::new(&self.doc.pslg, self.doc.params.clone())
             .map(Timeline::new)
-            .map_err(|e| e.to_string());
+            .map_err(|e| {
+                self.culprit = e.culprit();
+                e.to_string()
+            });
+        self.player.load(timeline);
         self.reported = 0;
     }
 
@@ -404,7 +394,7 @@ impl RefineryApp {
     }
 
     pub fn timeline(&self) -> Option<&Timeline> {
-        self.timeline.as_ref().ok()
+        self.player.timeline.as_ref().ok()
     }
 
     pub fn view(&self) -> View {
@@ -455,7 +445,7 @@ impl RefineryApp {
     }
 
     fn stats(&mut self) -> Option<&Stats> {
-        let t = self.timeline.as_ref().ok()?;
+        let t = self.player.timeline.as_ref().ok()?;
         let key = (self.version, t.position());
         if self.stats.as_ref().is_none_or(|s| s.0 != key) {
             self.stats = Some((key, stats::compute(t)));
@@ -463,20 +453,14 @@ impl RefineryApp {
         self.stats.as_ref().map(|s| &s.1)
     }
 
-    /// φ, the smallest input angle of this input inside the domain (Table 1).
-    fn phi(&mut self) -> Option<f64> {
-        if self.phi.as_ref().is_none_or(|p| p.0 != self.version) {
-            let r = Refiner::new(
-                &self.doc.pslg,
-                refinery_engine::Params {
-                    corner_lop: false,
-                    ..self.doc.params.clone()
-                },
-            )
-            .ok()?;
-            self.phi = Some((self.version, smallest_domain_angle(r.mesh())));
-        }
-        self.phi.map(|p| p.1)
+    /// φ, the smallest input angle of this input inside the domain (Table 1), as the engine
+    /// measured it.
+    fn phi(&self) -> Option<f64> {
+        self.player
+            .timeline
+            .as_ref()
+            .ok()
+            .map(|t| t.current().input_angle())
     }
 
     fn lfs(&mut self) -> Option<&LocalFeatureSize> {
@@ -567,32 +551,6 @@ impl RefineryApp {
     pub fn needs_save(&self) -> bool {
         self.dirty
     }
-}
-
-/// The vertices and segments an input error names (drawn in red).
-#[derive(Default)]
-struct Culprit {
-    vertices: Vec<usize>,
-    segments: Vec<usize>,
-}
-
-fn culprit_of(msg: &str) -> Culprit {
-    // Messages name "vertex N" and "segment N" (see `InputError`).
-    let mut c = Culprit::default();
-    let words: Vec<&str> = msg
-        .split(|ch: char| !ch.is_alphanumeric())
-        .filter(|w| !w.is_empty())
-        .collect();
-    for w in words.windows(2) {
-        if let Ok(n) = w[1].parse::<usize>() {
-            match w[0] {
-                "vertex" | "vertices" => c.vertices.push(n),
-                "segment" | "segments" => c.segments.push(n),
-                _ => {}
-            }
-        }
-    }
-    c
 }
 
 impl eframe::App for RefineryApp {

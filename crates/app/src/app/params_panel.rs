@@ -218,7 +218,7 @@ impl RefineryApp {
         ui.checkbox(&mut self.overlays.parents, "parent -> child (Fig. 11)");
         ui.checkbox(&mut self.overlays.kinds, "vertex kinds");
         ui.checkbox(&mut self.overlays.rejected, "all rejected circumcenters");
-        if let Ok(t) = &self.timeline {
+        if let Ok(t) = &self.player.timeline {
             let notes = t.current().notes();
             if !notes.is_empty() {
                 ui.separator();

@@ -53,15 +53,14 @@ impl RefineryApp {
         if esc {
             self.drawing.clear();
             self.selection = None;
-            self.running = false;
-            self.playing = false;
+            self.player.cancel();
         }
     }
 
     pub(super) fn step_shortcuts(&mut self, ui: &egui::Ui) {
-        let Ok(t) = &mut self.timeline else {
+        if self.player.timeline.is_err() {
             return;
-        };
+        }
         // Count every press: several can arrive within one frame.
         let (step, many, back, reset, end, play) = ui.input_mut(|i| {
             let m = Modifiers::NONE;
@@ -74,81 +73,29 @@ impl RefineryApp {
                 i.count_and_consume_key(m, Key::K) > 0,
             )
         });
-        for _ in 0..step + many * self.step_n as usize {
-            t.step();
-        }
-        for _ in 0..back {
-            t.back();
-        }
+        let p = &mut self.player;
+        p.step(step as u64 + many as u64 * self.step_n as u64);
+        p.back(back as u64);
         if reset {
-            t.seek(0);
+            p.reset();
         }
         if end {
-            self.running = true;
+            p.run_to_end();
         }
         if play {
-            self.playing = !self.playing;
+            p.play(!p.is_playing());
         }
     }
 
-    /// Play and Run to end advance in slices per frame, so the UI stays responsive.
+    /// Play and the runs advance in slices per frame, so the UI stays responsive.
     pub(super) fn advance(&mut self, ui: &egui::Ui) {
-        let Ok(t) = &mut self.timeline else {
+        if *self.player.motion() == crate::player::Motion::Still {
             return;
-        };
-        if self.to_breakpoint {
-            let bps = self.breakpoints.list();
-            let start = web_time::Instant::now();
-            let mut stop = bps.is_empty();
-            while !stop && start.elapsed().as_secs_f64() < 0.012 {
-                for _ in 0..64 {
-                    let ev = t.step();
-                    let r = t.current();
-                    if bps.iter().any(|b| b.hit(r, r.steps(), &ev)) {
-                        self.message = Some(format!(
-                            "Breakpoint at step {}: {}",
-                            r.steps(),
-                            ev.describe()
-                        ));
-                        stop = true;
-                        break;
-                    }
-                    if let refinery_engine::Event::Finished(_) = ev {
-                        self.message = Some("No breakpoint hit before the end.".into());
-                        stop = true;
-                        break;
-                    }
-                }
-            }
-            if stop {
-                self.to_breakpoint = false;
-            }
-            ui.ctx().request_repaint();
-        } else if self.running {
-            let start = web_time::Instant::now();
-            while !t.current().is_done() && start.elapsed().as_secs_f64() < 0.012 {
-                for _ in 0..64 {
-                    if let refinery_engine::Event::Finished(_) = t.step() {
-                        break;
-                    }
-                }
-            }
-            if t.current().is_done() {
-                self.running = false;
-            }
-            ui.ctx().request_repaint();
-        } else if self.playing {
-            let dt = ui.input(|i| i.stable_dt).min(0.1) as f64;
-            self.play_acc += dt * self.speed;
-            let n = self.play_acc.floor() as usize;
-            self.play_acc -= n as f64;
-            for _ in 0..n {
-                if let refinery_engine::Event::Finished(_) = t.step() {
-                    self.playing = false;
-                    break;
-                }
-            }
-            ui.ctx().request_repaint();
         }
+        let dt = ui.input(|i| i.stable_dt) as f64;
+        if let Some(m) = self.player.advance(dt, 0.012) {
+            self.message = Some(m);
+        }
+        ui.ctx().request_repaint();
     }
 }

@@ -38,7 +38,7 @@ impl RefineryApp {
     }
 
     pub(super) fn log(&mut self, ui: &mut egui::Ui) {
-        let Ok(t) = &mut self.timeline else {
+        let Ok(t) = &mut self.player.timeline else {
             return;
         };
         let n = t.events().len();

@@ -7,7 +7,7 @@ impl RefineryApp {
         if let Some(m) = &self.message {
             ui.label(RichText::new(m).small());
         }
-        match &self.timeline {
+        match &self.player.timeline {
             Ok(t) => match t.last_event() {
                 Some(ev) => {
                     ui.label(RichText::new(ev.pseudocode_line()).weak());
@@ -71,7 +71,7 @@ impl RefineryApp {
             self.message = Some(crate::files::save("drawing.poly", &text, "text/plain"));
             ui.close();
         }
-        if let Ok(t) = &self.timeline {
+        if let Ok(t) = &self.player.timeline {
             let r = t.current();
             let out = || {
                 refinery_engine::poly::output_mesh(
@@ -197,10 +197,11 @@ impl RefineryApp {
 
     pub(super) fn step_rows(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
-            let Ok(t) = &mut self.timeline else {
+            if self.player.timeline.is_err() {
                 ui.label(RichText::new("Fix the input to refine it.").color(colors::ERROR));
                 return;
-            };
+            }
+            let p = &mut self.player;
             let clicked =
                 |ui: &mut egui::Ui, name: &str, tip: &str, w: &mut BTreeMap<String, [f32; 4]>| {
                     let r = ui.button(name).on_hover_text(tip);
@@ -212,44 +213,43 @@ impl RefineryApp {
                     r.clicked()
                 };
             if clicked(ui, "Reset", "Back to the CDT (Home)", &mut self.widgets) {
-                t.seek(0);
-                self.playing = false;
+                p.reset();
             }
             if clicked(ui, "Back", "One step back (<-)", &mut self.widgets) {
-                t.back();
+                p.back(1);
             }
             if clicked(ui, "Step", "One step (->)", &mut self.widgets) {
-                t.step();
+                p.step(1);
             }
             let n = self.step_n;
             if clicked(ui, &format!("Step ×{n}"), "Shift+->", &mut self.widgets) {
-                for _ in 0..n {
-                    t.step();
-                }
+                p.step(n as u64);
             }
             let n_label = ui.label("N");
             ui.add(egui::DragValue::new(&mut self.step_n).range(1..=100_000))
                 .labelled_by(n_label.id)
                 .on_hover_text("N, the number of steps of Step ×N");
-            let play = if self.playing { "Pause" } else { "Play" };
+            let p = &mut self.player;
+            let playing = p.is_playing();
+            let play = if playing { "Pause" } else { "Play" };
             if clicked(ui, play, "Play or pause (K)", &mut self.widgets) {
-                self.playing = !self.playing;
+                p.play(!playing);
             }
             ui.add(
-                egui::Slider::new(&mut self.speed, 1.0..=2000.0)
+                egui::Slider::new(&mut p.speed, 1.0..=2000.0)
                     .logarithmic(true)
                     .text("steps/s"),
             );
-            if self.running {
+            if p.is_running() {
                 if clicked(ui, "Cancel", "Stop running", &mut self.widgets) {
-                    self.running = false;
+                    p.cancel();
                 }
                 ui.spinner();
             } else if clicked(ui, "Run to end", "End", &mut self.widgets) {
-                self.running = true;
+                p.run_to_end();
             }
         });
-        if let Ok(t) = &mut self.timeline {
+        if let Ok(t) = &mut self.player.timeline {
             ui.horizontal(|ui| {
                 let known = t.known_steps().max(t.position());
                 let mut pos = t.position();

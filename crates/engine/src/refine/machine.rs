@@ -24,9 +24,15 @@ impl Refiner {
         // Corner-lopping (§6.1) refines a modified PSLG X' and fills the corners at the end.
         if params.corner_lop {
             return match crate::lop::build_lopped(pslg, &opts)? {
-                crate::lop::Lopped::Planned { initial, corners } => {
+                crate::lop::Lopped::Planned {
+                    initial,
+                    corners,
+                    phi,
+                } => {
                     let pending = corners.iter().map(|c| c.area).sum();
-                    Self::from_initial(initial, corners.into(), pending, pslg, params)
+                    let mut r = Self::from_initial(initial, corners.into(), pending, pslg, params)?;
+                    r.input_angle = phi;
+                    Ok(r)
                 }
                 crate::lop::Lopped::Skipped(initial) => {
                     Self::from_initial(initial, VecDeque::new(), 0.0, pslg, params)
@@ -45,6 +51,7 @@ impl Refiner {
         pslg: &Pslg,
         params: Params,
     ) -> Result<Refiner, InputError> {
+        let input_angle = crate::cluster::smallest_domain_angle(&built.mesh);
         let InitialMesh {
             mesh,
             segments,
@@ -131,6 +138,7 @@ impl Refiner {
             new_tris: Vec::new(),
             lops,
             lopped_pending,
+            input_angle,
         };
         // Lines 3–5: test each subsegment of the initial triangulation for encroachment.
         for t in 0..r.mesh.num_slots() as u32 {

@@ -156,12 +156,20 @@ pub struct Refiner {
     /// Corners still to fill (corner-lopping, §6.1), and the area they will give back.
     lops: VecDeque<LopCorner>,
     lopped_pending: f64,
+    /// φ, the smallest input angle measured through the domain (Table 1), of the input as
+    /// given (before any lopping).
+    input_angle: f64,
 }
 
 impl Refiner {
     /// The parameters of this run (fixed: a change means a new refiner).
     pub fn params(&self) -> &Params {
         &self.params
+    }
+    /// φ, the smallest angle between two input segments measured through the domain, capped
+    /// at 180° (Table 1's argument), computed once on the initial CDT.
+    pub fn input_angle(&self) -> f64 {
+        self.input_angle
     }
     pub fn mesh(&self) -> &Mesh {
         &self.mesh
