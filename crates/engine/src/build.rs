@@ -98,8 +98,56 @@ pub fn build(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
 fn build_raw(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError> {
     validate_basic(pslg)?;
     let mut notes = Vec::new();
+    let Merged {
+        points,
+        input_map,
+        mut vertex_input,
+    } = merge_duplicates(pslg, &mut notes)?;
+    let (segs, seg_src) = clean_segments(pslg, &input_map, &mut notes);
+    let (cdt, handle) = spade_cdt(&points, &vertex_input, &segs)?;
+    let (mut mesh, constraint_keys, input_radius) =
+        copy_mesh(&cdt, &handle, &points, &mut vertex_input)?;
+    let segments = mark_segments(
+        &mut mesh,
+        constraint_keys,
+        opts,
+        (&segs, &seg_src),
+        &vertex_input,
+        &mut notes,
+    );
+    carve_domain(&mut mesh, pslg, opts, &mut notes)?;
+    let domain_area = mesh
+        .triangles()
+        .map(|t| {
+            let [a, b, c] = mesh.tri_points(t);
+            signed_area(a, b, c)
+        })
+        .sum();
+    Ok(InitialMesh {
+        mesh,
+        segments,
+        vertex_input,
+        input_map,
+        notes,
+        domain_area,
+        input_radius,
+    })
+}
 
-    // 1. Merge exact duplicates (deterministically: sort by coordinates, keep the first).
+type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
+
+/// The input's vertices with exact duplicates merged (deterministically: sorted by
+/// coordinates, the first kept).
+struct Merged {
+    points: Vec<Point>,
+    /// For each input vertex, its mesh vertex.
+    input_map: Vec<VertexId>,
+    /// For each mesh vertex, its input vertex.
+    vertex_input: Vec<u32>,
+}
+
+/// Phase 1: merge exact duplicates.
+fn merge_duplicates(pslg: &Pslg, notes: &mut Vec<InputNote>) -> Result<Merged, InputError> {
     let n_in = pslg.vertices.len();
     let mut order: Vec<usize> = (0..n_in).collect();
     order.sort_by(|&i, &j| {
@@ -144,8 +192,20 @@ fn build_raw(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
             count: points.len(),
         });
     }
+    Ok(Merged {
+        points,
+        input_map,
+        vertex_input,
+    })
+}
 
-    // 2. Segments in mesh numbering; drop degenerate and repeated ones.
+/// Phase 2: the segments in mesh numbering (with the input segment each comes from),
+/// degenerate and repeated ones dropped.
+fn clean_segments(
+    pslg: &Pslg,
+    input_map: &[VertexId],
+    notes: &mut Vec<InputNote>,
+) -> (Vec<[usize; 2]>, Vec<usize>) {
     let mut segs: Vec<[usize; 2]> = Vec::new();
     let mut seg_src: Vec<usize> = Vec::new();
     {
@@ -185,8 +245,17 @@ fn build_raw(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
             }
         }
     }
+    (segs, seg_src)
+}
 
-    // 3. spade: bulk load, then the conflicting constraints one at a time with splits.
+/// Phase 3: spade's CDT of the vertices (inserted in BRIO order) and the segments (those
+/// that cross nothing first, then the others split where they cross). Returns the CDT and
+/// each vertex's handle.
+fn spade_cdt(
+    points: &[Point],
+    vertex_input: &[u32],
+    segs: &[[usize; 2]],
+) -> Result<(Cdt, Vec<FixedVertexHandle>), InputError> {
     let verts: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p.x, p.y)).collect();
     for (index, p) in points.iter().enumerate() {
         let tiny = |c: f64| c != 0.0 && c.abs() < spade::MIN_ALLOWED_VALUE;
@@ -209,9 +278,8 @@ fn build_raw(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
     // vertices along a closed curve, i.e. on every polygon (measured: 3.3 s for a smooth
     // 30,000-gon), and a plain Hilbert order is slow there too (every new vertex lands
     // outside the hull of the previous ones); randomized rounds keep insertion O(n log n).
-    let order = brio_order(&points);
-    let mut cdt: ConstrainedDelaunayTriangulation<Point2<f64>> =
-        ConstrainedDelaunayTriangulation::new();
+    let order = brio_order(points);
+    let mut cdt: Cdt = ConstrainedDelaunayTriangulation::new();
     let mut handle = vec![FixedVertexHandle::from_index(0); points.len()];
     for &i in &order {
         handle[i] = cdt
@@ -227,7 +295,7 @@ fn build_raw(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
     }
     // Segments: those that cross nothing first; the others split where they cross.
     let mut conflicts: Vec<[usize; 2]> = Vec::new();
-    for &[a, b] in &segs {
+    for &[a, b] in segs {
         let added = cdt.try_add_constraint(handle[a], handle[b]);
         if added.is_empty() && !cdt.exists_constraint(handle[a], handle[b]) {
             conflicts.push([a, b]);
@@ -241,8 +309,18 @@ fn build_raw(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
             count: points.len(),
         });
     }
+    Ok((cdt, handle))
+}
 
-    // 4. Copy into the engine's mesh.
+/// Phase 4: the CDT copied into the engine's mesh (our vertices first, in input order, then
+/// those spade made at crossings), twins linked. Returns the mesh, the constraint edges'
+/// keys and the input vertices' insertion radii (the shortest incident edge, §3.3).
+fn copy_mesh(
+    cdt: &Cdt,
+    handle: &[FixedVertexHandle],
+    points: &[Point],
+    vertex_input: &mut Vec<u32>,
+) -> Result<(Mesh, Vec<u64>, Vec<f64>), InputError> {
     // Mesh numbering: our vertices first (in input order), then those spade made at
     // crossings, in spade's order.
     let mut mesh = Mesh::default();
@@ -250,7 +328,7 @@ fn build_raw(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
     for (i, h) in handle.iter().enumerate() {
         to_mesh[h.index()] = i as u32;
     }
-    for p in &points {
+    for p in points {
         mesh.add_vertex(*p);
     }
     for v in cdt.vertices() {
@@ -315,8 +393,19 @@ fn build_raw(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
         input_radius[a] = input_radius[a].min(d);
         input_radius[b] = input_radius[b].min(d);
     }
+    Ok((mesh, constraint_keys, input_radius))
+}
 
-    // 5. Segments: constraint edges, plus the hull when asked.
+/// Phase 5: the segments are the constraint edges, plus the hull when it is meshed; every
+/// half-edge on one is marked, and each is traced back to its input segment.
+fn mark_segments(
+    mesh: &mut Mesh,
+    constraint_keys: Vec<u64>,
+    opts: &BuildOptions,
+    (segs, seg_src): (&[[usize; 2]], &[usize]),
+    vertex_input: &[u32],
+    notes: &mut Vec<InputNote>,
+) -> Vec<Segment> {
     let mut seg_keys = constraint_keys;
     if opts.convex_hull || opts.keep_exterior {
         for t in 0..mesh.num_slots() as u32 {
@@ -348,17 +437,19 @@ fn build_raw(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
             }
         }
     }
-    trace_input_segments(
-        &segs,
-        &seg_src,
-        &mesh,
-        &mut segments,
-        &vertex_input,
-        &mut notes,
-    );
+    trace_input_segments(segs, seg_src, mesh, &mut segments, vertex_input, notes);
+    segments
+}
 
-    // 6. The domain: flood fill from the hull (unless kept) and from each hole point,
-    // never crossing a segment (§7.1, Fig. A.3).
+/// Phase 6: the domain. Flood fill from the hull (unless kept) and from each hole point,
+/// never crossing a segment (§7.1, Fig. A.3); regions by flood fill from their points, later
+/// regions taking precedence; what lies outside is removed.
+fn carve_domain(
+    mesh: &mut Mesh,
+    pslg: &Pslg,
+    opts: &BuildOptions,
+    notes: &mut Vec<InputNote>,
+) -> Result<(), InputError> {
     let slots = mesh.num_slots();
     let mut dead = vec![false; slots];
     let mut stack: Vec<TriId> = Vec::new();
@@ -438,22 +529,7 @@ fn build_raw(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
         return Err(InputError::EmptyDomain);
     }
     mesh.rebuild_vert_edges();
-    let domain_area = mesh
-        .triangles()
-        .map(|t| {
-            let [a, b, c] = mesh.tri_points(t);
-            signed_area(a, b, c)
-        })
-        .sum();
-    Ok(InitialMesh {
-        mesh,
-        segments,
-        vertex_input,
-        input_map,
-        notes,
-        domain_area,
-        input_radius,
-    })
+    Ok(())
 }
 
 /// BRIO (Amenta, Choi, Rote): a deterministic shuffle split into rounds of doubling size, each
