@@ -638,3 +638,52 @@ pub fn grid_spacing(view: &View) -> f64 {
 pub fn snap(p: Point, g: f64) -> Point {
     Point::new((p.x / g).round() * g, (p.y / g).round() * g)
 }
+
+/// The ancestry of vertex `v` (Fig. 11): a ring around it and an arrow from each ancestor to
+/// its child, back to an input vertex.
+pub fn ancestry_shapes(r: &Refiner, v: u32, rect: Rect, view: &View) -> Vec<Shape> {
+    let stroke = Stroke::new(2.0, colors::PARENT);
+    let mut out = Vec::new();
+    let mut at = r.mesh().point(v);
+    out.push(Shape::circle_stroke(
+        view.to_screen(rect, at.unwrap_or_default()),
+        7.0,
+        stroke,
+    ));
+    for p in refinery_engine::debug::ancestry(r, v) {
+        let from = match p {
+            Parent::Vertex(q) => r.mesh().point(q),
+            Parent::Rejected(q) => r.rejected().get(q as usize).map(|x| x.at),
+        };
+        if let (Some(f), Some(a)) = (from, at) {
+            let (fs, to) = (view.to_screen(rect, f), view.to_screen(rect, a));
+            out.extend(arrow(fs, to, stroke));
+            out.push(Shape::circle_stroke(
+                fs,
+                4.0,
+                Stroke::new(1.5, colors::PARENT),
+            ));
+        }
+        at = from;
+    }
+    out
+}
+
+/// An arrow from `a` to `b` (as egui's `Painter::arrow` draws it: a shaft and two barbs).
+fn arrow(a: Pos2, b: Pos2, stroke: Stroke) -> [Shape; 3] {
+    let v = b - a;
+    let tip = v.length() * 0.25;
+    let dir = v.normalized();
+    let rot = |d: egui::Vec2, ang: f32| {
+        let (s, c) = ang.sin_cos();
+        egui::vec2(c * d.x - s * d.y, s * d.x + c * d.y)
+    };
+    [
+        Shape::line_segment([a, b], stroke),
+        Shape::line_segment([b, b - tip * rot(dir, std::f32::consts::FRAC_PI_6)], stroke),
+        Shape::line_segment(
+            [b, b - tip * rot(dir, -std::f32::consts::FRAC_PI_6)],
+            stroke,
+        ),
+    ]
+}

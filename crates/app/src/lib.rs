@@ -7,6 +7,7 @@
 pub mod app;
 pub mod canvas;
 pub mod colors;
+pub mod derived;
 pub mod doc;
 pub mod embed;
 pub mod export;

@@ -125,14 +125,9 @@ impl RefineryApp {
             Ok(t) => {
                 let r = t.current();
                 let key = (self.version, t.position());
-                s.vertices = match self.vertex_count {
-                    Some((k, n)) if k == key => n,
-                    _ => {
-                        let n = r.mesh().num_live_vertices();
-                        self.vertex_count = Some((key, n));
-                        n
-                    }
-                };
+                s.vertices = self
+                    .derived
+                    .vertex_count(key, || r.mesh().num_live_vertices());
                 s.triangles = r.mesh().num_triangles();
                 s.step = t.position();
                 s.known_steps = t.known_steps();

@@ -134,27 +134,12 @@ impl RefineryApp {
         self.highlight = highlight;
         // The inspected vertex's ancestry (Fig. 11), drawn as a chain of arrows.
         if let (Some(Inspected::Vertex(v)), Ok(t)) = (&self.inspected, &self.player.timeline) {
-            let r = t.current();
-            let mut at = r.mesh().point(*v);
-            painter.circle_stroke(
-                self.view.to_screen(rect, at.unwrap_or_default()),
-                7.0,
-                Stroke::new(2.0, colors::PARENT),
-            );
-            for p in refinery_engine::debug::ancestry(r, *v) {
-                let from = match p {
-                    refinery_engine::trace::Parent::Vertex(q) => r.mesh().point(q),
-                    refinery_engine::trace::Parent::Rejected(q) => {
-                        r.rejected().get(q as usize).map(|x| x.at)
-                    }
-                };
-                if let (Some(f), Some(a)) = (from, at) {
-                    let (fs, as_) = (self.view.to_screen(rect, f), self.view.to_screen(rect, a));
-                    painter.arrow(fs, as_ - fs, Stroke::new(2.0, colors::PARENT));
-                    painter.circle_stroke(fs, 4.0, Stroke::new(1.5, colors::PARENT));
-                }
-                at = from;
-            }
+            painter.extend(crate::canvas::ancestry_shapes(
+                t.current(),
+                *v,
+                rect,
+                &self.view,
+            ));
         }
         // Holes, selection, the polyline being drawn.
         for h in &self.doc.pslg.holes {

@@ -176,8 +176,8 @@ pub struct RefineryApp {
     version: u64,
     frames: u64,
     panic_requested: bool,
-    /// Live vertex count of the mesh shown, for (document version, step).
-    vertex_count: Option<((u64, u64), usize)>,
+    /// Statistics, vertex count and lfs of what is shown, by (document version, step).
+    derived: crate::derived::Derived,
     // Drawing.
     tool: Tool,
     drawing: Vec<Point>,
@@ -190,8 +190,6 @@ pub struct RefineryApp {
     step_n: u32,
     // Panels.
     side: SideTab,
-    lfs: Option<(u64, LocalFeatureSize)>,
-    stats: Option<((u64, u64), Stats)>,
     message: Option<String>,
     /// The document changed and must be saved (before the next refinement run).
     dirty: bool,
@@ -307,7 +305,7 @@ impl RefineryApp {
             version: 0,
             frames: 0,
             panic_requested: false,
-            vertex_count: None,
+            derived: Default::default(),
             tool: Tool::Select,
             drawing: Vec::new(),
             selection: None,
@@ -317,8 +315,6 @@ impl RefineryApp {
             shading: Shading::Plain,
             step_n: 10,
             side: SideTab::Log,
-            lfs: None,
-            stats: None,
             message: None,
             dirty: false,
             widgets: BTreeMap::new(),
@@ -447,10 +443,7 @@ impl RefineryApp {
     fn stats(&mut self) -> Option<&Stats> {
         let t = self.player.timeline.as_ref().ok()?;
         let key = (self.version, t.position());
-        if self.stats.as_ref().is_none_or(|s| s.0 != key) {
-            self.stats = Some((key, stats::compute(t)));
-        }
-        self.stats.as_ref().map(|s| &s.1)
+        Some(self.derived.stats(key, || stats::compute(t)))
     }
 
     /// φ, the smallest input angle of this input inside the domain (Table 1), as the engine
@@ -464,10 +457,11 @@ impl RefineryApp {
     }
 
     fn lfs(&mut self) -> Option<&LocalFeatureSize> {
-        if self.lfs.as_ref().is_none_or(|l| l.0 != self.version) {
-            self.lfs = Some((self.version, LocalFeatureSize::new(&self.doc.pslg)));
-        }
-        self.lfs.as_ref().map(|l| &l.1)
+        let pslg = &self.doc.pslg;
+        Some(
+            self.derived
+                .lfs(self.version, || LocalFeatureSize::new(pslg)),
+        )
     }
 
     fn remember(&mut self, name: &str, r: &egui::Response) {
