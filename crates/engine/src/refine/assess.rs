@@ -13,7 +13,7 @@ impl Refiner {
     /// [`InteriorBound::SegmentFree`] the bound is B = 1 for triangles without segment
     /// vertices; with [`InteriorBound::RadiusGuarded`] triangles between 1 and B are queued
     /// as `soft` (§7.2).
-    pub fn assess(&self, t: TriId) -> Option<BadTri> {
+    pub(crate) fn assess(&self, t: TriId) -> Option<BadTri> {
         let [a, b, c] = self.mesh.tri_points(t);
         let s = tri_shape(a, b, c);
         let large = self.area_limit(t).is_some_and(|m| s.area > m);
@@ -50,7 +50,7 @@ impl Refiner {
 
     /// Does triangle `t` have a corner below 60° between two subsegments, i.e. an input angle
     /// between two segments? Such a triangle cannot be improved by splitting it (§6.2).
-    pub fn bears_small_input_angle(&self, t: TriId) -> bool {
+    pub(crate) fn bears_small_input_angle(&self, t: TriId) -> bool {
         let m = &self.mesh;
         let pts = m.tri_points(t);
         (0..3u32).any(|k| {
@@ -91,14 +91,6 @@ impl Refiner {
             return f64::INFINITY;
         }
         worst
-    }
-
-    /// The triangles that are bad right now.
-    pub fn bad_triangles(&self) -> Vec<BadTri> {
-        self.mesh
-            .triangles()
-            .filter_map(|t| self.assess(t))
-            .collect()
     }
 
     /// Is triangle `t` larger than its area bound (δ(t) of Fig. A.1)?

@@ -7,7 +7,7 @@ use super::*;
 impl Refiner {
     /// Which vertex, if any, encroaches upon the subsegment of half-edge `e`: the apex of
     /// either triangle beside it (Appendix A, Fig. A.4), the nearer to the midpoint.
-    pub fn encroacher(&self, e: EdgeId) -> Option<VertexId> {
+    pub(crate) fn encroacher(&self, e: EdgeId) -> Option<VertexId> {
         let (x, y) = (self.mesh.org(e), self.mesh.dest(e));
         let (px, py) = (self.mesh.pt(x), self.mesh.pt(y));
         let m = px.midpoint(py);
@@ -87,7 +87,7 @@ impl Refiner {
 
     /// Free vertices strictly inside the diametral circle of subsegment `e` and visible from
     /// its midpoint (§4.1, §6.4, Fig. A.2 Line 40), in increasing id order.
-    pub fn free_vertices_to_delete(&self, e: EdgeId) -> Vec<VertexId> {
+    pub(crate) fn free_vertices_to_delete(&self, e: EdgeId) -> Vec<VertexId> {
         let (x, y) = (
             self.mesh.pt(self.mesh.org(e)),
             self.mesh.pt(self.mesh.dest(e)),

@@ -13,7 +13,7 @@ impl Refiner {
     /// - else with range-restricted splitting (§7.3), a subsegment of illegal length is split
     ///   so that both pieces are legal;
     /// - else at its midpoint.
-    pub fn split_point(&self, s: &SubsegRef) -> (Point, SplitKind) {
+    pub(crate) fn split_point(&self, s: &SubsegRef) -> (Point, SplitKind) {
         let (x, y) = (self.mesh.pt(s.ends[0]), self.mesh.pt(s.ends[1]));
         let m = x.midpoint(y);
         let is_apex = |v: VertexId| self.apex.get(v as usize).copied().unwrap_or(false);
@@ -66,7 +66,7 @@ impl Refiner {
     /// of the shortest edge `pq`, at `0.475·sqrt((1+cos θ)/(1−cos θ))·|pq| = 0.475·cot(θ/2)·|pq|` from its
     /// midpoint, when that is nearer than the circumcenter. Returns the point and whether it
     /// is the off-center.
-    pub fn insertion_point(&self, t: TriId) -> Option<(Point, bool)> {
+    pub(crate) fn insertion_point(&self, t: TriId) -> Option<(Point, bool)> {
         let pts = self.mesh.tri_points(t);
         let cc = circumcenter(pts[0], pts[1], pts[2])?;
         if !self.params.offcenter || self.params.min_angle <= 0.0 {

@@ -4,7 +4,7 @@ use super::*;
 
 impl Refiner {
     /// Statistics of the mesh as it stands.
-    pub fn compute_summary(&self, stop: Stop) -> Summary {
+    pub(crate) fn compute_summary(&self, stop: Stop) -> Summary {
         // The smallest angle from the largest radius-edge ratio (sin θ = 1 / (2 ratio)) and the
         // largest from the smallest cosine (law of cosines at the longest edge): one
         // trigonometric call at the end instead of three per triangle (atan2 is a software
