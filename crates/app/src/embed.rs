@@ -220,6 +220,13 @@ impl EmbedConfig {
                 params.set(name, v)?;
             }
         }
+        if params.encroachment == refinery_engine::Encroachment::Chew && params.terminator.is_some()
+        {
+            return Err(format!(
+                "encroachment=\"chew\" with terminator: {}",
+                refinery_engine::InputError::ChewWithTerminator
+            ));
+        }
         if self.budget.is_some() && params.max_steiner.is_none_or(|b| b > MAX_BUDGET) {
             return Err(format!("budget: at most {MAX_BUDGET}"));
         }

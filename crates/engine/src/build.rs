@@ -301,9 +301,23 @@ fn spade_cdt(
             conflicts.push([a, b]);
         }
     }
-    for [a, b] in conflicts {
-        cdt.add_constraint_and_split(handle[a], handle[b], |p| p);
-    }
+    // spade's splitting path can fail an internal assertion when the split points it rounds
+    // land badly (seen at coordinates near 1e9 with features near 1e-4, found by the
+    // robustness tests). Natively that panic is caught and the input refused with a message;
+    // in wasm panics abort, and the app's crash screen keeps the drawing (it is saved first).
+    let split_all = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        for [a, b] in conflicts {
+            cdt.add_constraint_and_split(handle[a], handle[b], |p| p);
+        }
+        cdt
+    }));
+    let cdt = split_all.map_err(|_| {
+        InputError::Triangulation(
+            "crossing segments could not be split in double precision (the crossings are \
+             too close to each other for the coordinates' magnitude)"
+                .into(),
+        )
+    })?;
     if cdt.num_inner_faces() == 0 {
         return Err(InputError::AllCollinear {
             count: points.len(),

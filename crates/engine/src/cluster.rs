@@ -66,7 +66,14 @@ pub fn cluster_at(m: &Mesh, apex: VertexId, other: VertexId) -> Option<Cluster> 
             if m.is_subsegment(p) {
                 let w = m.org(p);
                 if w == other {
-                    closed = true; // all the way round: the whole star is one cluster
+                    // All the way round. If the closing gap (from the last member back to the
+                    // subsegment itself) is small too, the whole star is one cluster and that
+                    // gap is one of its angles (φ_min must count it, §6.3); otherwise the
+                    // clockwise walk stops at the same gap.
+                    if sweep <= CLUSTER_ANGLE {
+                        closed = true;
+                        ccw.push((w, sweep));
+                    }
                     break;
                 }
                 if sweep > CLUSTER_ANGLE {
@@ -108,7 +115,7 @@ pub fn cluster_at(m: &Mesh, apex: VertexId, other: VertexId) -> Option<Cluster> 
     }
     let mut members: Vec<VertexId> = cw.iter().rev().map(|c| c.0).collect();
     members.push(other);
-    members.extend(ccw.iter().map(|c| c.0));
+    members.extend(ccw.iter().map(|c| c.0).filter(|&w| w != other));
     let min_angle = cw
         .iter()
         .chain(ccw.iter())

@@ -125,9 +125,10 @@ pub fn kind_index(k: VertexKind) -> usize {
     }
 }
 
-/// The paper's worst-case multiplier for an arrow (Figs. 13, 17): free → free ×B, free →
-/// segment ×1/√2 (circles; ×√3/2 with lenses, §6.4; ×cos θ for Chew, Lemma 5), segment →
-/// segment ×1/(2 cos α) for input angle α ≥ 60°, input → segment ×1.
+/// The paper's worst-case multiplier for an arrow (Figs. 13, 17): any → free ×B (Lemma 2);
+/// free → segment ×1/√2 (circles, Lemma 3; ×√3/2 with lenses, §6.4; ×cos θ for Chew,
+/// Lemma 5); segment → segment ×1/(2 cos α) for α ≥ 45° or ×sin α for α ≤ 45° (Lemma 3, α
+/// the angle between the segments); input → segment: r ≥ lfs (Lemma 3's first case).
 pub fn paper_multiplier(parent: usize, child: usize, r: &Refiner) -> Option<String> {
     use crate::geometry::Encroachment;
     match (parent, child) {
@@ -137,8 +138,8 @@ pub fn paper_multiplier(parent: usize, child: usize, r: &Refiner) -> Option<Stri
             Encroachment::DiametralLens => "×√3/2".to_string(),
             Encroachment::Chew => "×cos θ".to_string(),
         }),
-        (1, 1) => Some("×1/(2 cos α)".to_string()),
-        (0, 1) => Some("×1".to_string()),
+        (1, 1) => Some("×1/(2 cos α) (α ≥ 45°), ×sin α (α ≤ 45°)".to_string()),
+        (0, 1) => Some("r ≥ lfs".to_string()),
         _ => None,
     }
 }

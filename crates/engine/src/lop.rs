@@ -156,17 +156,30 @@ pub fn fill_corner(mesh: &mut Mesh, segments: &mut Vec<Segment>, c: &LopCorner) 
             mesh.link(pair[0].1, pair[1].1);
         }
     }
-    // Spokes along input segments are subsegments of new segments (apex to the circle).
+    // Spokes along input segments are subsegments of new segments (apex to the circle). They
+    // are looked up among the fan's own spokes: when the lopped sectors are not adjacent (an
+    // apex with exterior sectors between them) the apex's star is several fans, and a walk
+    // around it from one half-edge would miss the others.
     for &(p, input) in &c.spokes {
-        if let Some(e) = mesh.find_undirected(a, p) {
-            let id = segments.len() as u32;
-            segments.push(Segment { a, b: p, input });
-            mesh.seg[e as usize] = id;
-            let tw = mesh.twin[e as usize];
-            if tw != NONE {
-                mesh.seg[tw as usize] = id;
-            }
+        let Some(&(_, _, e)) = spokes.iter().find(|&&(x, y, _)| x == p || y == p) else {
+            continue;
+        };
+        let id = segments.len() as u32;
+        segments.push(Segment { a, b: p, input });
+        mesh.seg[e as usize] = id;
+        let tw = mesh.twin[e as usize];
+        if tw != NONE {
+            mesh.seg[tw as usize] = id;
         }
+    }
+    // Several fans at the apex: its star cannot be walked from one half-edge (see
+    // `Mesh::pinched`). A single fan has at most two spokes on the boundary.
+    let open = spokes
+        .iter()
+        .filter(|&&(_, _, e)| mesh.twin[e as usize] == NONE)
+        .count();
+    if open > 2 {
+        mesh.pinched[a as usize] = true;
     }
     let mut stack: Vec<EdgeId> = fan.iter().flat_map(|&t| [3 * t + 1, 3 * t + 2]).collect();
     let mut changed = Vec::new();

@@ -169,6 +169,12 @@ pub enum InputError {
          (close the outline with segments, or mesh the convex hull with -c)"
     )]
     EmptyDomain,
+    #[error(
+        "Chew's rule with the Terminator is not offered: §6.4 shows the combination either \
+         fails to terminate or leaves arbitrarily skinny triangles (Fig. 31), and Table 1 \
+         gives it no bound; use the Terminator with lenses or circles"
+    )]
+    ChewWithTerminator,
     #[error("the constrained Delaunay triangulation could not be built: {0}")]
     Triangulation(String),
 }

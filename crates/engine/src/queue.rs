@@ -15,8 +15,9 @@ pub enum QueueOrder {
     Fifo,
     /// Worst circumradius-to-shortest-edge ratio first (a binary heap).
     Heap,
-    /// The 64 FIFO buckets of Appendix A: buckets by ratio on a log scale, one extra bucket
-    /// for good-but-too-large triangles, the worst nonempty bucket first.
+    /// The 64 FIFO queues of Appendix A: one for good-quality triangles (ratio at most 0.8,
+    /// angles above about 39°) that are only too large, the other 63 by ratio interval on a
+    /// log scale (skinny and too-large triangles alike), the worst nonempty queue first.
     #[default]
     Buckets,
 }
@@ -62,21 +63,24 @@ impl Ord for HeapEntry {
     }
 }
 
-/// Number of quality buckets (plus one for good-but-too-large triangles).
+/// Number of FIFO queues of the bucket order (Appendix A): 64 in all.
 pub const BUCKETS: usize = 64;
 
-/// The bucket of a ratio: bucket 63 holds the worst triangles. Ratios at or below
-/// `1/sqrt(3)` (equilateral) map to bucket 0; each bucket spans a factor of 2^(1/4) in the
-/// ratio, so bucket 63 starts at a ratio of about 3e4 (angles below ~1e-3°).
+/// Ratios at or below this share bucket 0, the queue of good-quality triangles (Appendix A:
+/// "roughly smaller than 0.8, corresponding to a minimum angle of about 39°").
+pub const GOOD_RATIO: f64 = 0.8;
+
+/// The queue of a circumradius-to-shortest-edge ratio: 0 for good quality (at most
+/// [`GOOD_RATIO`]), then 1..=63 by ratio, each spanning a factor of 2^(1/4); bucket 63 starts
+/// at a ratio of about 3.5e4 (angles below ~1e-3°) and holds the worst.
 pub fn bucket_of(ratio: f64) -> usize {
-    let base = 1.0 / 3f64.sqrt();
-    if ratio.is_nan() || ratio <= base {
+    if ratio.is_nan() || ratio <= GOOD_RATIO {
         return 0;
     }
     if !ratio.is_finite() {
         return BUCKETS - 1;
     }
-    let b = ((ratio / base).log2() * 4.0) as usize;
+    let b = 1 + ((ratio / GOOD_RATIO).log2() * 4.0) as usize;
     b.min(BUCKETS - 1)
 }
 
@@ -85,8 +89,8 @@ pub enum TriQueue {
     Fifo(VecDeque<BadTri>),
     Heap(BinaryHeap<HeapEntry>, u64),
     Buckets {
-        skinny: Box<[VecDeque<BadTri>; BUCKETS]>,
-        large: VecDeque<BadTri>,
+        queues: Box<[VecDeque<BadTri>; BUCKETS]>,
+        /// Bit b is set when queue b is nonempty.
         mask: u64,
     },
 }
@@ -97,8 +101,7 @@ impl TriQueue {
             QueueOrder::Fifo => TriQueue::Fifo(VecDeque::new()),
             QueueOrder::Heap => TriQueue::Heap(BinaryHeap::new(), 0),
             QueueOrder::Buckets => TriQueue::Buckets {
-                skinny: Box::new(std::array::from_fn(|_| VecDeque::new())),
-                large: VecDeque::new(),
+                queues: Box::new(std::array::from_fn(|_| VecDeque::new())),
                 mask: 0,
             },
         }
@@ -121,18 +124,10 @@ impl TriQueue {
                     item,
                 })
             }
-            TriQueue::Buckets {
-                skinny,
-                large,
-                mask,
-            } => {
-                if item.too_large_only {
-                    large.push_back(item);
-                } else {
-                    let b = bucket_of(item.ratio);
-                    skinny[b].push_back(item);
-                    *mask |= 1u64 << b;
-                }
+            TriQueue::Buckets { queues, mask } => {
+                let b = bucket_of(item.ratio);
+                queues[b].push_back(item);
+                *mask |= 1u64 << b;
             }
         }
     }
@@ -141,21 +136,16 @@ impl TriQueue {
         match self {
             TriQueue::Fifo(q) => q.pop_front(),
             TriQueue::Heap(h, _) => h.pop().map(|e| e.item),
-            TriQueue::Buckets {
-                skinny,
-                large,
-                mask,
-            } => {
-                if *mask != 0 {
-                    let b = 63 - mask.leading_zeros() as usize;
-                    let item = skinny[b].pop_front();
-                    if skinny[b].is_empty() {
-                        *mask &= !(1u64 << b);
-                    }
-                    item
-                } else {
-                    large.pop_front()
+            TriQueue::Buckets { queues, mask } => {
+                if *mask == 0 {
+                    return None;
                 }
+                let b = 63 - mask.leading_zeros() as usize;
+                let item = queues[b].pop_front();
+                if queues[b].is_empty() {
+                    *mask &= !(1u64 << b);
+                }
+                item
             }
         }
     }
@@ -164,9 +154,7 @@ impl TriQueue {
         match self {
             TriQueue::Fifo(q) => q.len(),
             TriQueue::Heap(h, _) => h.len(),
-            TriQueue::Buckets { skinny, large, .. } => {
-                skinny.iter().map(|q| q.len()).sum::<usize>() + large.len()
-            }
+            TriQueue::Buckets { queues, .. } => queues.iter().map(|q| q.len()).sum::<usize>(),
         }
     }
 
@@ -183,11 +171,10 @@ impl TriQueue {
                 v.sort_by(|a, b| b.cmp(a));
                 v.into_iter().map(|e| e.item).collect()
             }
-            TriQueue::Buckets { skinny, large, .. } => skinny
+            TriQueue::Buckets { queues, .. } => queues
                 .iter()
                 .rev()
                 .flat_map(|q| q.iter().copied())
-                .chain(large.iter().copied())
                 .collect(),
         }
     }
@@ -219,8 +206,14 @@ mod test {
             ..bt(0.6, 4)
         });
         q.push(bt(3.0, 5));
+        // Too large, but not of good quality: queued by its ratio (Appendix A).
+        q.push(BadTri {
+            too_large_only: true,
+            soft: false,
+            ..bt(2.0, 6)
+        });
         let order: Vec<u32> = std::iter::from_fn(|| q.pop()).map(|b| b.tri).collect();
-        assert_eq!(order, vec![2, 5, 1, 3, 4]);
+        assert_eq!(order, vec![2, 5, 6, 1, 3, 4]);
     }
 
     #[test]
@@ -253,5 +246,7 @@ mod test {
         }
         assert_eq!(bucket_of(f64::INFINITY), BUCKETS - 1);
         assert_eq!(bucket_of(0.1), 0);
+        assert_eq!(bucket_of(0.8), 0, "good quality: the one queue of its own");
+        assert_eq!(bucket_of(0.81), 1);
     }
 }

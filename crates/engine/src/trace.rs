@@ -56,8 +56,8 @@ pub enum DeclineWhy {
         apex: VertexId,
         cluster_angle: f64,
     },
-    /// §7.2's second strategy: the midpoint's insertion radius `radius` (half the length)
-    /// would be below the triangle's shortest edge `shortest`.
+    /// §7.2's second strategy: the new vertex's insertion radius `radius` (from its split
+    /// point to the nearer end) would be below the triangle's shortest edge `shortest`.
     InteriorRadius { radius: f64, shortest: f64 },
 }
 
@@ -400,7 +400,7 @@ fn describe_decline(d: &DeclinedSplit) -> String {
                 .join(", ")
         ),
         DeclineWhy::InteriorRadius { radius, shortest } => format!(
-            "Subsegment {} not split: its midpoint's insertion radius {radius:.4} would be \
+            "Subsegment {} not split: the new vertex's insertion radius {radius:.4} would be \
              below the triangle's shortest edge {shortest:.4} (§7.2).",
             seg_name(&d.subsegment)
         ),

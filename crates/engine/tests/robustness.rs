@@ -112,7 +112,8 @@ pub fn random_params(rng: &mut Rng, budget: usize) -> Params {
         Encroachment::DiametralLens,
         Encroachment::Chew,
     ][rng.below(3)];
-    let terminator = if rng.below(2) == 0 {
+    // Chew's rule with the Terminator is refused (§6.4, Fig. 31): never drawn together.
+    let terminator = if rng.below(2) == 0 && encroachment != Encroachment::Chew {
         let bits = rng.below(64);
         Some(TerminatorOptions {
             a: bits & 1 != 0,

@@ -113,14 +113,31 @@ impl RefineryApp {
                 .radio_value(&mut p.encroachment, e, name)
                 .on_hover_text(tip);
             self.remember(name, &r);
+            if r.changed() && e == Encroachment::Chew && p.terminator.is_some() {
+                // §6.4: the Chew–Terminator combination is unsatisfactory (Fig. 31).
+                p.terminator = None;
+                self.message = Some(
+                    "The Terminator was turned off: it is not combined with Chew's rule (§6.4, \
+                     Fig. 31)."
+                        .into(),
+                );
+            }
         }
         ui.label("Small angles");
         let mut term = p.terminator.is_some();
+        let chew = p.encroachment == Encroachment::Chew;
         let r = ui
-            .checkbox(&mut term, "the Terminator (§6.3)")
+            .add_enabled(
+                !chew,
+                egui::Checkbox::new(&mut term, "the Terminator (§6.3)"),
+            )
             .on_hover_text(
                 "Concentric shells plus SPLITPERMITTED: splits at small input angles that would \
              create shorter edges are declined",
+            )
+            .on_disabled_hover_text(
+                "Not with Chew's rule: §6.4 shows the combination may not terminate or leaves \
+                 arbitrarily skinny triangles (Fig. 31), and Table 1 gives it no bound",
             );
         self.remember("the Terminator (§6.3)", &r);
         if r.changed() {

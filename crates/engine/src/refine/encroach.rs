@@ -85,9 +85,21 @@ impl Refiner {
         }
     }
 
-    /// Free vertices strictly inside the diametral circle of subsegment `e` and visible from
-    /// its midpoint (§4.1, §6.4, Fig. A.2 Line 40), in increasing id order.
-    pub(crate) fn free_vertices_to_delete(&self, e: EdgeId) -> Vec<VertexId> {
+    /// Free vertices inside the diametral circle of subsegment `e` and visible from the
+    /// vertex about to split it at `from` (§4.1, §6.4, Fig. A.2 Line 40; with shells the split
+    /// point is not the midpoint), in increasing id order.
+    pub(crate) fn free_vertices_to_delete(&self, e: EdgeId, from: Point) -> Vec<VertexId> {
+        self.in_diametral_circle_visible(e, from, |k| k == VertexKind::Free)
+    }
+
+    /// Vertices of the kinds `keep` accepts inside the diametral circle of subsegment `e`
+    /// (its ends excluded) and visible from `from`, a point on `e`, in increasing id order.
+    fn in_diametral_circle_visible(
+        &self,
+        e: EdgeId,
+        from: Point,
+        keep: impl Fn(VertexKind) -> bool,
+    ) -> Vec<VertexId> {
         let (x, y) = (
             self.mesh.pt(self.mesh.org(e)),
             self.mesh.pt(self.mesh.dest(e)),
@@ -107,7 +119,9 @@ impl Refiner {
             for k in 0..3 {
                 let h = 3 * t + k;
                 let w = self.mesh.org(h);
-                if self.info[w as usize].kind == VertexKind::Free
+                if keep(self.info[w as usize].kind)
+                    && w != self.mesh.org(e)
+                    && w != self.mesh.dest(e)
                     && in_diametral_circle(x, y, self.mesh.pt(w))
                     && !found.contains(&w)
                 {
@@ -140,8 +154,56 @@ impl Refiner {
             } else {
                 return false;
             };
-            matches!(self.mesh.walk(start, m, pw), Walk::Found(_))
+            matches!(self.mesh.walk(start, from, pw), Walk::Found(_))
         });
         found
+    }
+
+    /// The parent of the vertex splitting subsegment `e` at `at` because rejected
+    /// circumcenter `rid` lies beyond it, under Chew's rule (Lemma 5, §4.1), after the
+    /// deletions of Line 40: the closest input or segment vertex inside the diametral circle
+    /// and visible from `at`; else a vertex u of the skinny triangle inside the circle — one
+    /// within r_v = |s|/2 of an end of `s` (the nearest such), else the most recently
+    /// inserted (Fig. 16). Falls back to the rejected circumcenter when neither exists.
+    pub(super) fn chew_parent(&self, e: EdgeId, at: Point, rid: u32) -> Parent {
+        let (a, b) = (self.mesh.org(e), self.mesh.dest(e));
+        let (x, y) = (self.mesh.pt(a), self.mesh.pt(b));
+        let remaining = self.in_diametral_circle_visible(e, at, |k| k != VertexKind::Free);
+        if let Some(&p) = remaining.iter().min_by(|&&u, &&w| {
+            self.mesh
+                .pt(u)
+                .dist2(at)
+                .total_cmp(&self.mesh.pt(w).dist2(at))
+                .then(u.cmp(&w))
+        }) {
+            return Parent::Vertex(p);
+        }
+        let Some(rej) = self.rejected.get(rid as usize) else {
+            return Parent::Rejected(rid);
+        };
+        let m = x.midpoint(y);
+        let rv = x.dist(y) / 2.0;
+        let inside: Vec<VertexId> = rej
+            .tri
+            .iter()
+            .copied()
+            .filter(|&u| u != a && u != b)
+            .filter(|&u| self.mesh.pt(u).dist(m) <= rv * (1.0 + 1e-12))
+            .collect();
+        let end_dist = |u: VertexId| {
+            let p = self.mesh.pt(u);
+            p.dist(x).min(p.dist(y))
+        };
+        if let Some(&u) = inside
+            .iter()
+            .filter(|&&u| end_dist(u) <= rv)
+            .min_by(|&&u, &&w| end_dist(u).total_cmp(&end_dist(w)).then(u.cmp(&w)))
+        {
+            return Parent::Vertex(u);
+        }
+        match inside.iter().max() {
+            Some(&u) => Parent::Vertex(u),
+            None => Parent::Rejected(rid),
+        }
     }
 }

@@ -16,6 +16,9 @@ impl Refiner {
                 return Err(InputError::BadMaxArea { area: a });
             }
         }
+        if params.encroachment == Encroachment::Chew && params.terminator.is_some() {
+            return Err(InputError::ChewWithTerminator);
+        }
         if !(0.0..=60.0).contains(&params.min_angle) {
             return Err(InputError::BadMinAngle {
                 angle: params.min_angle,

@@ -158,8 +158,10 @@ pub enum InteriorBound {
     /// for the others.
     SegmentFree,
     /// Try every triangle with ratio above 1; when its circumcenter encroaches, split only
-    /// subsegments whose midpoint's insertion radius (half the length) is at least the
-    /// triangle's shortest edge. Triangles above the chosen bound are split as usual.
+    /// the subsegments whose new vertex's insertion radius (the split point's distance to the
+    /// nearer end; half the length for a midpoint) is at least the triangle's shortest edge.
+    /// The guard applies to every such triangle, above the chosen bound too (§7.2), so near
+    /// segments only the base bound of the encroachment rule is guaranteed.
     RadiusGuarded,
 }
 

@@ -21,7 +21,7 @@ impl Refiner {
         // Line 40 (lenses, Chew): delete the free vertices in the diametral circle that are
         // visible from the split point, one per step (§4.1, §6.4).
         if self.params.encroachment.deletes() {
-            if let Some(&w) = self.free_vertices_to_delete(e).first() {
+            if let Some(&w) = self.free_vertices_to_delete(e, m).first() {
                 let at = self.mesh.pt(w);
                 let mut changed = std::mem::take(&mut self.new_tris);
                 if self.mesh.delete_vertex(w, &mut changed) {
@@ -79,6 +79,12 @@ impl Refiner {
         // The insertion radius is the shortest edge the new vertex gets (Fig. 10): the
         // nearest vertex of its cavity's boundary.
         let radius = self.cavity_radius(m);
+        // The parent (§3.3): the encroaching vertex, or the rejected circumcenter; under
+        // Chew's rule the vertex Lemma 5 names.
+        let parent = match (self.params.encroachment, entry.by) {
+            (Encroachment::Chew, Parent::Rejected(rid)) => self.chew_parent(e, m, rid),
+            (_, by) => by,
+        };
         let v = self.mesh.add_vertex(m);
         let reason = match entry.by {
             Parent::Vertex(p) => SplitReason::EncroachedByVertex(p),
@@ -88,7 +94,7 @@ impl Refiner {
         // subsegment are extremely skinny that can leave a fan edge not locally Delaunay (a
         // convex quadrilateral, so a flip restores it). Always re-legalize after a split: it
         // costs a few exact incircle tests (found by the robustness tests).
-        self.commit_vertex(v, VertexKind::Segment, Some(entry.by), radius, true);
+        self.commit_vertex(v, VertexKind::Segment, Some(parent), radius, true);
         self.info[v as usize].seg = sub.seg;
         // Lines 46–49: the two halves may be encroached by their other apices.
         for end in sub.ends {

@@ -10,13 +10,21 @@ impl Refiner {
     ///   apex (an input vertex shared with another segment), at the power of two from that
     ///   apex that splits it most evenly (if both ends are apices, the lower-numbered one's
     ///   shells are used, as §6.2 allows either);
+    ///   — with range-restricted splitting too, only at an apex where the subsegment is in a
+    ///   cluster (§6.3): elsewhere §7.3's rules apply (§7.3);
     /// - else with range-restricted splitting (§7.3), a subsegment of illegal length is split
     ///   so that both pieces are legal;
     /// - else at its midpoint.
     pub(crate) fn split_point(&self, s: &SubsegRef) -> (Point, SplitKind) {
         let (x, y) = (self.mesh.pt(s.ends[0]), self.mesh.pt(s.ends[1]));
         let m = x.midpoint(y);
-        let is_apex = |v: VertexId| self.apex.get(v as usize).copied().unwrap_or(false);
+        let other = |v: VertexId| if v == s.ends[0] { s.ends[1] } else { s.ends[0] };
+        let is_apex = |v: VertexId| {
+            self.apex.get(v as usize).copied().unwrap_or(false)
+                && (!self.params.range_restricted
+                    || crate::cluster::cluster_at(&self.mesh, v, other(v))
+                        .is_some_and(|c| c.is_cluster()))
+        };
         // A deterministic choice of the "first" end, independent of the edge's direction.
         let lo_first = s.ends[0] < s.ends[1];
         if self.params.uses_shells() {

@@ -135,11 +135,15 @@ impl Refiner {
             if !self.splittable(&s) {
                 continue; // declined for precision: do not put t back for it
             }
-            // §7.2, second strategy: a triangle that meets the chosen bound may only split
-            // subsegments whose midpoint's insertion radius is at least its shortest edge.
-            if bad.soft {
+            // §7.2, second strategy: every triangle whose ratio exceeds 1 is tried, and a
+            // subsegment it encroaches upon is split only if the new vertex's insertion radius
+            // is at least the triangle's shortest edge. That radius is what the split really
+            // gives: the distance from the split point (a midpoint, a shell point or a
+            // range-restricted piece) to the nearer end.
+            if self.params.interior == Some(InteriorBound::RadiusGuarded) && bad.ratio > 1.0 {
                 let (x, y) = (self.mesh.pt(s.ends[0]), self.mesh.pt(s.ends[1]));
-                let radius = x.dist(y) / 2.0;
+                let (p, _) = self.split_point(&s);
+                let radius = p.dist(x).min(p.dist(y));
                 if radius < shape.shortest {
                     declined.push(DeclinedSplit {
                         subsegment: s,

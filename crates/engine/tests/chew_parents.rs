@@ -1,0 +1,136 @@
+//! Chew's second algorithm, Lemma 5: the parent of a midpoint inserted because a rejected
+//! circumcenter c lies beyond a subsegment s is the closest input or segment vertex left
+//! inside the diametral circle of s and visible from the new vertex, else a vertex u of the
+//! skinny triangle inside the circle (one within |s|/2 of an end, the nearest; else the most
+//! recent) — not c. The parents are recomputed here from the state before each split with
+//! geometry of the test's own (visibility by segment crossings, distances), and the
+//! debugger's flow graph must agree with the arrows and ratios those parents give.
+
+mod common;
+
+use refinery_engine::debug::{flow_graph, kind_index};
+use refinery_engine::trace::{Parent, SplitReason};
+use refinery_engine::{Encroachment, Event, Params, Point, Refiner, VertexKind};
+
+fn orient(a: Point, b: Point, c: Point) -> f64 {
+    (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)
+}
+
+/// Does the open segment p–q cross subsegment a–b (properly)?
+fn crosses(p: Point, q: Point, a: Point, b: Point) -> bool {
+    let (d1, d2) = (orient(a, b, p), orient(a, b, q));
+    let (d3, d4) = (orient(p, q, a), orient(p, q, b));
+    d1 * d2 < 0.0 && d3 * d4 < 0.0
+}
+
+fn expected_parent(r: &Refiner, ends: [u32; 2], at: Point, rid: u32) -> Parent {
+    let m = r.mesh();
+    let (x, y) = (m.pt(ends[0]), m.pt(ends[1]));
+    let mid = Point::new((x.x + y.x) / 2.0, (x.y + y.y) / 2.0);
+    let rv = x.dist(y) / 2.0;
+    let subsegs: Vec<(Point, Point)> = m
+        .subsegments()
+        .map(|e| (m.pt(m.org(e)), m.pt(m.dest(e))))
+        .collect();
+    let visible = |p: Point| !subsegs.iter().any(|&(a, b)| crosses(at, p, a, b));
+    let mut best: Option<(f64, u32)> = None;
+    for v in m.live_vertices() {
+        if ends.contains(&v) || r.vertex_info(v).kind == VertexKind::Free {
+            continue;
+        }
+        let p = m.pt(v);
+        if p.dist(mid) < rv && visible(p) {
+            let d = p.dist(at);
+            if best.is_none_or(|b| (d, v) < b) {
+                best = Some((d, v));
+            }
+        }
+    }
+    if let Some((_, v)) = best {
+        return Parent::Vertex(v);
+    }
+    let tri = r.rejected()[rid as usize].tri;
+    let inside: Vec<u32> = tri
+        .iter()
+        .copied()
+        .filter(|u| !ends.contains(u) && m.pt(*u).dist(mid) <= rv * (1.0 + 1e-12))
+        .collect();
+    let end_dist = |u: u32| m.pt(u).dist(x).min(m.pt(u).dist(y));
+    let near: Option<u32> = inside
+        .iter()
+        .copied()
+        .filter(|&u| end_dist(u) <= rv)
+        .min_by(|&u, &w| end_dist(u).total_cmp(&end_dist(w)).then(u.cmp(&w)));
+    match near.or(inside.iter().copied().max()) {
+        Some(u) => Parent::Vertex(u),
+        None => Parent::Rejected(rid),
+    }
+}
+
+#[test]
+fn lemma5_parents_and_the_flow_graph() {
+    let mut differ = 0;
+    for (case, angle) in [
+        ("nonconvex_L", 26.0),
+        ("annulus_64", 25.0),
+        ("star_random_20", 24.0),
+    ] {
+        let p = common::case(case);
+        let params = Params {
+            min_angle: angle,
+            encroachment: Encroachment::Chew,
+            max_steiner: Some(50_000),
+            ..Params::default()
+        };
+        let mut r = Refiner::new(&p, params).expect("valid");
+        loop {
+            let before = r.clone();
+            match r.step() {
+                Event::Finished(_) => break,
+                Event::SplitSubsegment {
+                    subsegment,
+                    at,
+                    vertex,
+                    reason: SplitReason::EncroachedByRejected(rid),
+                    ..
+                } => {
+                    let want = expected_parent(&before, subsegment.ends, at, rid);
+                    let got = r.vertex_info(vertex).parent;
+                    assert_eq!(got, Some(want), "{case}: vertex {vertex}'s parent");
+                    if matches!(want, Parent::Vertex(_)) {
+                        differ += 1;
+                    }
+                }
+                _ => {}
+            }
+        }
+        // The flow graph from the parents, recomputed.
+        let mut ratios: [[Vec<f64>; 3]; 3] = Default::default();
+        for (v, info) in r.vertex_infos().iter().enumerate() {
+            let Some(par) = info.parent else { continue };
+            let (pk, rp) = match par {
+                Parent::Vertex(q) => (r.vertex_info(q).kind, r.vertex_info(q).radius),
+                Parent::Rejected(q) => (VertexKind::Free, r.rejected()[q as usize].radius),
+            };
+            if rp > 0.0 && rp.is_finite() && info.radius.is_finite() {
+                ratios[kind_index(pk)][kind_index(info.kind)].push(info.radius / rp);
+            }
+            let _ = v;
+        }
+        let g = flow_graph(&r);
+        for i in 0..3 {
+            for j in 0..3 {
+                let v = &mut ratios[i][j];
+                v.sort_by(f64::total_cmp);
+                assert_eq!(g.arrows[i][j].count, v.len(), "{case}: arrow {i} -> {j}");
+                if let Some(&lo) = v.first() {
+                    assert_eq!(g.arrows[i][j].min_ratio, lo, "{case}: arrow {i} -> {j}");
+                }
+            }
+        }
+    }
+    assert!(
+        differ > 10,
+        "only {differ} splits had a Lemma 5 parent other than c"
+    );
+}
