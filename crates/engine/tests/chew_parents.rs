@@ -106,7 +106,7 @@ fn lemma5_parents_and_the_flow_graph() {
         }
         // The flow graph from the parents, recomputed.
         let mut ratios: [[Vec<f64>; 3]; 3] = Default::default();
-        for (v, info) in r.vertex_infos().iter().enumerate() {
+        for info in r.vertex_infos() {
             let Some(par) = info.parent else { continue };
             let (pk, rp) = match par {
                 Parent::Vertex(q) => (r.vertex_info(q).kind, r.vertex_info(q).radius),
@@ -115,12 +115,10 @@ fn lemma5_parents_and_the_flow_graph() {
             if rp > 0.0 && rp.is_finite() && info.radius.is_finite() {
                 ratios[kind_index(pk)][kind_index(info.kind)].push(info.radius / rp);
             }
-            let _ = v;
         }
         let g = flow_graph(&r);
-        for i in 0..3 {
-            for j in 0..3 {
-                let v = &mut ratios[i][j];
+        for (i, row) in ratios.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate() {
                 v.sort_by(f64::total_cmp);
                 assert_eq!(g.arrows[i][j].count, v.len(), "{case}: arrow {i} -> {j}");
                 if let Some(&lo) = v.first() {
