@@ -2,6 +2,12 @@
 //! the engine checks its own mesh (`-C`), and `shared/tools/check_mesh.py` checks the written
 //! `.node`/`.ele` independently (orientation, coverage, conformity, constrained Delaunay).
 //! Cases whose input angles are all 60° or more must also complete (Theorem 4).
+//!
+//! The quality claims are asserted on check_mesh.py's JSON report (`--min-angle`,
+//! `--max-area`, `--json`), not on the engine's own checker: no triangle below the bound
+//! where the algorithm guarantees it (Ruppert, lenses and Chew on inputs whose angles are
+//! all 60° or more; the Terminator away from small input angles), Table 1's bound on the
+//! smallest angle for the Terminator, and the area bound always.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -57,12 +63,107 @@ fn cases() -> Vec<Case> {
     out
 }
 
+/// What the paper guarantees of a run, asserted on the independent checker's report.
+#[derive(Clone, Copy, PartialEq)]
+enum Claim {
+    /// Ruppert's algorithm (circles, lenses, shells, Chew): no triangle below the requested
+    /// angle on inputs without small angles (Theorem 4 and its variants).
+    Ruppert,
+    /// The Terminator: none below the requested angle away from small input angles, and
+    /// Table 1's bound (circles or lenses) on every triangle (Theorem 12).
+    Terminator { lenses: bool },
+    /// Corner-lopping and other comparison modes: validity and the area bound only.
+    Validity,
+}
+
+/// The requested angle and area of a switch string like `-pq30a0.01CS1000`.
+fn requested(switches: &str) -> (f64, Option<f64>) {
+    let num = |after: char| -> Option<f64> {
+        let i = switches.find(after)?;
+        let rest = &switches[i + 1..];
+        let b = rest.as_bytes();
+        let mut end = 0;
+        while end < b.len() && (b[end].is_ascii_digit() || b[end] == b'.') {
+            end += 1;
+        }
+        // An exponent (as the CLI reads it): e, an optional sign, digits.
+        if end < b.len() && b[end] == b'e' {
+            let mut j = end + 1;
+            if j < b.len() && (b[j] == b'-' || b[j] == b'+') {
+                j += 1;
+            }
+            if j < b.len() && b[j].is_ascii_digit() {
+                while j < b.len() && b[j].is_ascii_digit() {
+                    j += 1;
+                }
+                end = j;
+            }
+        }
+        rest[..end].parse().ok()
+    };
+    (num('q').unwrap_or(20.0), num('a'))
+}
+
+fn assert_report(
+    c: &Case,
+    json: &str,
+    switches: &str,
+    claim: Claim,
+    complete: bool,
+) -> Result<(), String> {
+    let v: serde_json::Value =
+        serde_json::from_str(json).map_err(|e| format!("{}: report: {e}", c.name))?;
+    let q = &v["quality"];
+    let n = |k: &str| q[k].as_u64().unwrap_or(u64::MAX);
+    let (angle, area) = requested(switches);
+    let fail = |what: String| Err(format!("{} ({switches}): check_mesh.py: {what}", c.name));
+    if area.is_some() && complete && n("n_above_max_area") != 0 {
+        return fail(format!(
+            "{} triangles above the area bound",
+            n("n_above_max_area")
+        ));
+    }
+    match claim {
+        Claim::Ruppert if !c.small_angle && complete => {
+            if n("n_below_requested") != 0 {
+                return fail(format!(
+                    "{} triangles below {angle}° (min {})",
+                    n("n_below_requested"),
+                    q["min_angle_deg"]
+                ));
+            }
+        }
+        Claim::Terminator { lenses } if complete => {
+            if n("n_below_requested_not_near_small_angle") != 0 {
+                return fail(format!(
+                    "{} triangles below {angle}° away from small input angles",
+                    n("n_below_requested_not_near_small_angle")
+                ));
+            }
+            let t = &q["theorem12"];
+            let key = if lenses {
+                "n_triangles_below_lens_bound"
+            } else {
+                "n_triangles_below_circle_bound"
+            };
+            if let Some(k) = t[key].as_u64() {
+                if k != 0 {
+                    return fail(format!("{k} triangles below Table 1's bound ({t})"));
+                }
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
 fn run_case(
     dir: &Path,
     c: &Case,
     switches: &str,
     extra: &[&str],
     converge: bool,
+    claim: Claim,
 ) -> Result<(), String> {
     let poly = dir.join(format!("{}.poly", c.name));
     std::fs::copy(shared().join(format!("cases/{}.poly", c.name)), &poly)
@@ -78,16 +179,26 @@ fn run_case(
     if !out.status.success() {
         return Err(format!("{}: refinery failed: {stderr}", c.name));
     }
-    if (converge || !c.small_angle) && !stdout.contains("refinement completed") {
+    let complete = stdout.contains("refinement completed");
+    if (converge || !c.small_angle) && !complete {
         return Err(format!("{}: did not complete: {stdout}", c.name));
     }
-    let check = Command::new("python3")
+    let (angle, area) = requested(switches);
+    let report = dir.join(format!("{}.report.json", c.name));
+    let mut check = Command::new("python3");
+    check
         .arg(shared().join("tools/check_mesh.py"))
         .arg(&poly)
         .arg(dir.join(format!("{}.1", c.name)))
-        .arg("--quiet")
-        .output()
-        .map_err(|e| format!("python3: {e}"))?;
+        .arg("--min-angle")
+        .arg(angle.to_string())
+        .arg("--json")
+        .arg(&report)
+        .arg("--quiet");
+    if let Some(a) = area {
+        check.arg("--max-area").arg(a.to_string());
+    }
+    let check = check.output().map_err(|e| format!("python3: {e}"))?;
     if !check.status.success() {
         return Err(format!(
             "{}: check_mesh.py failed: {}{}",
@@ -96,12 +207,13 @@ fn run_case(
             String::from_utf8_lossy(&check.stderr)
         ));
     }
-    Ok(())
+    let json = std::fs::read_to_string(&report).map_err(|e| format!("{}: {e}", c.name))?;
+    assert_report(c, &json, switches, claim, complete)
 }
 
 /// Runs every case; with `converge`, every one must end with empty queues (not by the
 /// budget), small input angles or not.
-fn run_all(tag: &str, switches: &str, extra: &[&str], converge: bool) {
+fn run_all(tag: &str, switches: &str, extra: &[&str], converge: bool, claim: Claim) {
     let dir = tmpdir(tag);
     let all = cases();
     let (tx, rx) = std::sync::mpsc::channel();
@@ -112,7 +224,7 @@ fn run_all(tag: &str, switches: &str, extra: &[&str], converge: bool) {
             let dir = &dir;
             s.spawn(move || {
                 for c in chunk {
-                    if let Err(e) = run_case(dir, c, switches, extra, converge) {
+                    if let Err(e) = run_case(dir, c, switches, extra, converge, claim) {
                         let _ = tx.send(e);
                     }
                 }
@@ -132,22 +244,40 @@ fn run_all(tag: &str, switches: &str, extra: &[&str], converge: bool) {
 
 #[test]
 fn all_cases_ruppert_circles_20_7() {
-    run_all("circles", "-pq20.7CS150000", &[], false);
+    run_all("circles", "-pq20.7CS150000", &[], false, Claim::Ruppert);
 }
 
 #[test]
 fn all_cases_ruppert_lenses_25() {
-    run_all("lenses", "-pq25CS150000", &["--lens"], false);
+    run_all(
+        "lenses",
+        "-pq25CS150000",
+        &["--lens"],
+        false,
+        Claim::Ruppert,
+    );
 }
 
 #[test]
 fn all_cases_with_concentric_shells_20_7() {
-    run_all("shells", "-pq20.7CS150000", &["--shells"], false);
+    run_all(
+        "shells",
+        "-pq20.7CS150000",
+        &["--shells"],
+        false,
+        Claim::Ruppert,
+    );
 }
 
 #[test]
 fn all_cases_terminator_circles_33_converge() {
-    run_all("term-circles", "-pq33CS400000", &["--terminator"], true);
+    run_all(
+        "term-circles",
+        "-pq33CS400000",
+        &["--terminator"],
+        true,
+        Claim::Terminator { lenses: false },
+    );
 }
 
 #[test]
@@ -157,6 +287,7 @@ fn all_cases_terminator_lenses_33_converge() {
         "-pq33CS400000",
         &["--terminator", "--lens"],
         true,
+        Claim::Terminator { lenses: true },
     );
 }
 
@@ -165,12 +296,18 @@ fn all_cases_chew_25() {
     // Chew's rule alone: every case without small input angles must complete. (Chew with
     // the Terminator is the combination §6.4 calls unsatisfactory; on fan_uneven_24 it ends
     // at the precision floor, so it is not required to converge here.)
-    run_all("chew", "-pq25CS150000", &["--chew"], false);
+    run_all("chew", "-pq25CS150000", &["--chew"], false, Claim::Ruppert);
 }
 
 #[test]
 fn all_cases_corner_lopping_20_7_converge() {
-    run_all("lop", "-pq20.7CS400000", &["--corner-lop"], true);
+    run_all(
+        "lop",
+        "-pq20.7CS400000",
+        &["--corner-lop"],
+        true,
+        Claim::Validity,
+    );
 }
 
 #[test]
@@ -180,6 +317,7 @@ fn all_cases_range_restricted_offcenter_terminator_30_converge() {
         "-pq30CS400000",
         &["--terminator", "--range-restricted", "--offcenter"],
         true,
+        Claim::Terminator { lenses: false },
     );
 }
 
@@ -257,4 +395,37 @@ fn writes_every_triangle_format() {
     let trace = std::fs::read_to_string(dir.join("trace.jsonl")).expect("trace");
     assert!(trace.lines().last().is_some_and(|l| l.contains("Finished")));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn all_cases_area_bound_met_terminator_lenses_30() {
+    // An area bound in each input's units: its bounding box over 300.
+    let dir = tmpdir("area");
+    let mut failures = Vec::new();
+    for c in cases() {
+        let text =
+            std::fs::read_to_string(shared().join(format!("cases/{}.poly", c.name))).expect("case");
+        let f = refinery_engine::poly::parse_poly(&text, None).expect("cases parse");
+        let Some((lo, hi)) = f.pslg.bbox() else {
+            continue;
+        };
+        let area = (hi.x - lo.x) * (hi.y - lo.y) / 300.0;
+        if !(area > 0.0 && area.is_finite()) {
+            continue;
+        }
+        let switches = format!("-pq30a{area:e}CS400000");
+        let extra = ["--terminator", "--lens"];
+        if let Err(e) = run_case(
+            &dir,
+            &c,
+            &switches,
+            &extra,
+            true,
+            Claim::Terminator { lenses: true },
+        ) {
+            failures.push(e);
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
