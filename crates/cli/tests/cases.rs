@@ -124,14 +124,12 @@ fn assert_report(
         ));
     }
     match claim {
-        Claim::Ruppert if !c.small_angle && complete => {
-            if n("n_below_requested") != 0 {
-                return fail(format!(
-                    "{} triangles below {angle}° (min {})",
-                    n("n_below_requested"),
-                    q["min_angle_deg"]
-                ));
-            }
+        Claim::Ruppert if !c.small_angle && complete && n("n_below_requested") != 0 => {
+            return fail(format!(
+                "{} triangles below {angle}° (min {})",
+                n("n_below_requested"),
+                q["min_angle_deg"]
+            ));
         }
         Claim::Terminator { lenses } if complete => {
             if n("n_below_requested_not_near_small_angle") != 0 {
