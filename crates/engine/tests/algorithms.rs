@@ -364,12 +364,21 @@ fn interior_bound_strategies() {
         );
         assert!(s.complete, "case {i}: {s:?}");
         let m = r.mesh();
+        // A vertex in a segment's interior, by the test's own geometry: within a relative
+        // 1e-12 of an input segment, and not one of its ends.
+        let in_segment_interior = |q: refinery_engine::Point| {
+            p.segments.iter().any(|&[u, w]| {
+                let (x, y) = (p.vertices[u], p.vertices[w]);
+                let (dx, dy) = (y.x - x.x, y.y - x.y);
+                let l2 = dx * dx + dy * dy;
+                let t = ((q.x - x.x) * dx + (q.y - x.y) * dy) / l2;
+                let (px, py) = (x.x + t * dx - q.x, x.y + t * dy - q.y);
+                t > 1e-9 && t < 1.0 - 1e-9 && (px * px + py * py) <= 1e-24 * l2.max(1.0)
+            })
+        };
         for t in m.triangles() {
             let [a, b, c] = m.tri_points(t);
-            let on_segment = m
-                .triangle(t)
-                .iter()
-                .any(|&v| r.vertex_info(v).kind == VertexKind::Segment);
+            let on_segment = [a, b, c].iter().any(|&q| in_segment_interior(q));
             let want = if on_segment { 20.7 } else { 30.0 };
             assert!(
                 min_angle_deg(a, b, c) >= want - 1e-6,
