@@ -14,7 +14,8 @@ use refinery_engine::{Encroachment, Params, QueueOrder, Refiner};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: refinery -[pq[angle]a[area]cQCVzS[n]] [--lens|--chew] [--terminator[=CONDS]] [...] FILE[.poly|.node]
+const USAGE: &str =
+    "usage: refinery -[pq[angle]a[area]cQCVzS[n]eAnP] [algorithm switches] FILE[.poly|.node]
 
   -p           read a PSLG (.poly): segments, holes, regions
   -q[angle]    quality mesh with no angle below [angle] degrees (default 20)
@@ -29,12 +30,23 @@ const USAGE: &str = "usage: refinery -[pq[angle]a[area]cQCVzS[n]] [--lens|--chew
   -C           check the final mesh (conformity, orientation, constrained Delaunay, area)
   -V           verbose: statistics
   -Q           quiet
-  --lens       diametral lenses instead of circles (Shewchuk 2002, section 6.4)
-  --shells     split subsegments at small input angles on concentric shells and leave
-               triangles with small input angles alone (section 6.2)
+Triangle's -r -o -Y -D -j -v -i -F -l -s -u -X -O -L -I -g -B -E -N -T are not implemented:
+each is an error.
+
+Algorithm. By default the engine's best: the Terminator (section 6.3) with lenses tied to
+the angle bound (a vertex encroaches when it sees a subsegment at 180-2*angle degrees or more,
+as Triangle does; the diametral lens of section 6.4 at 30), off-centers and Triangle's
+shortest-edge-first queue. The switches below change that; --ruppert starts from plain
+Ruppert instead (diametral circles, circumcenters, Appendix A's 64 queues).
+  --ruppert    plain Ruppert's algorithm (section 3) as the starting point
+  --circles    diametral circles
+  --lens       diametral lenses (section 6.4)
+  --bound-lens lenses tied to the angle bound (the default)
   --chew       Chew's second algorithm: a subsegment is encroached only when a skinny
                triangle's circumcenter lies beyond it; free vertices in its diametral
-               circle are deleted before it is split (section 4)
+               circle are deleted before it is split (section 4); never with the Terminator
+  --shells     split subsegments at small input angles on concentric shells and leave
+               triangles with small input angles alone (section 6.2)
   --terminator[=CONDS]
                the Terminator (section 6.3): concentric shells, and subsegment splits at
                small input angles declined unless one of the conditions CONDS holds
@@ -49,7 +61,10 @@ const USAGE: &str = "usage: refinery -[pq[angle]a[area]cQCVzS[n]] [--lens|--chew
                fans afterwards (section 6.1; a comparison mode)
   --offcenter  insert off-centers (Ungor; as Triangle 1.6) instead of circumcenters when
                nearer to the shortest edge
-  --queue=Q    order of bad triangles: fifo, heap, buckets (default)
+  --mpw        Miller, Pav and Walkington's rule as Triangle applies it: a skinny triangle
+               whose shortest edge has both ends on one shell around an apex is not split
+  --queue=Q    order of bad triangles: shortest (Triangle's), buckets (Appendix A), heap,
+               fifo
   --trace=FILE write every refinement event to FILE as JSON lines
   --svg[=FILE] draw the mesh as SVG (default FILE: the output name with .svg)
 ";
@@ -74,7 +89,13 @@ struct Options {
     interior: Option<refinery_engine::InteriorBound>,
     corner_lop: bool,
     offcenter: bool,
-    queue: QueueOrder,
+    mpw: bool,
+    /// Start from plain Ruppert (circles, circumcenters, Appendix A's queue) instead of the
+    /// engine's best.
+    ruppert: bool,
+    circles: bool,
+    bound_lens: bool,
+    queue: Option<QueueOrder>,
     trace: Option<String>,
     svg: Option<Option<String>>,
     edges: bool,
@@ -117,6 +138,10 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
         if let Some(long) = a.strip_prefix("--") {
             match long.split_once('=') {
                 None if long == "lens" => o.lens = true,
+                None if long == "circles" => o.circles = true,
+                None if long == "bound-lens" => o.bound_lens = true,
+                None if long == "ruppert" => o.ruppert = true,
+                None if long == "mpw" => o.mpw = true,
                 None if long == "shells" => o.shells = true,
                 None if long == "chew" => o.chew = true,
                 None if long == "terminator" => o.terminator = Some(Default::default()),
@@ -142,7 +167,9 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                 Some(("trace", f)) => o.trace = Some(f.to_string()),
                 None if long == "svg" => o.svg = Some(None),
                 Some(("svg", f)) => o.svg = Some(Some(f.to_string())),
-                Some(("queue", q)) => o.queue = q.parse().map_err(|e| format!("--queue: {e}"))?,
+                Some(("queue", q)) => {
+                    o.queue = Some(q.parse().map_err(|e| format!("--queue: {e}"))?)
+                }
                 _ => return Err(format!("unknown option --{long}")),
             }
         } else if let Some(sw) = a.strip_prefix('-') {
@@ -176,8 +203,12 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                     'e' => o.edges = true,
                     'n' => o.neighbors = true,
                     'P' => o.no_poly = true,
-                    // Switches of Triangle's we accept and that change nothing here.
-                    'D' | 'Y' | 'j' => {}
+                    'r' | 'o' | 'Y' | 'D' | 'j' | 'v' | 'i' | 'F' | 'l' | 's' | 'u' | 'X' | 'O'
+                    | 'L' | 'I' | 'g' | 'B' | 'E' | 'N' | 'T' => {
+                        return Err(format!(
+                            "Triangle's switch -{c} is not implemented by refinery (see --help)"
+                        ))
+                    }
                     _ => return Err(format!("unknown switch -{c}")),
                 }
             }
@@ -187,10 +218,79 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
             return Err(format!("more than one input file ('{a}')"));
         }
     }
-    if o.lens && o.chew {
-        return Err("--lens and --chew are two encroachment rules: choose one".into());
+    if [o.lens, o.chew, o.circles, o.bound_lens]
+        .iter()
+        .filter(|&&x| x)
+        .count()
+        > 1
+    {
+        return Err(
+            "--circles, --lens, --bound-lens and --chew are encroachment rules: choose one".into(),
+        );
+    }
+    if o.chew && o.terminator.is_some() {
+        return Err(format!(
+            "--chew with --terminator: {}",
+            refinery_engine::InputError::ChewWithTerminator
+        ));
     }
     Ok(o)
+}
+
+/// The engine's best, the default of `-q` (chosen by `bench/mesher.py` against Triangle on
+/// inputs nobody tuned for): the Terminator (§6.3) with lenses tied to the angle bound (the
+/// diametral lens of §6.4 at 30°, as Triangle 1.6 tests encroachment), Üngör's off-centers
+/// and Triangle's shortest-edge-first queue. (Miller, Pav and Walkington's rule, `--mpw`,
+/// makes meshes about 1% smaller but leaves more triangles below the bound than Triangle on
+/// some inputs, so it is not on by default.)
+fn best() -> Params {
+    Params {
+        encroachment: Encroachment::BoundLens,
+        terminator: Some(Default::default()),
+        offcenter: true,
+        queue: QueueOrder::Shortest,
+        ..Params::default()
+    }
+}
+
+/// The parameters of a run: the engine's best (or plain Ruppert with `--ruppert`), then each
+/// algorithm switch on top.
+fn params_of(o: &Options, no_segments: bool) -> Params {
+    let mut p = if o.ruppert { Params::default() } else { best() };
+    p.min_angle = o.quality.unwrap_or(0.0);
+    p.max_area = o.area.flatten();
+    p.max_steiner = Some(o.steiner.unwrap_or(5_000_000));
+    // Without segments there is no boundary: mesh the hull as Triangle does for .node.
+    p.convex_hull = o.convex_hull || no_segments;
+    if o.circles {
+        p.encroachment = Encroachment::DiametralCircle;
+    }
+    if o.lens {
+        p.encroachment = Encroachment::DiametralLens;
+    }
+    if o.bound_lens {
+        p.encroachment = Encroachment::BoundLens;
+    }
+    if o.chew {
+        // Not with the Terminator (§6.4, Fig. 31).
+        p.encroachment = Encroachment::Chew;
+        p.terminator = None;
+    }
+    if o.terminator.is_some() {
+        p.terminator = o.terminator;
+    }
+    p.shells |= o.shells;
+    p.range_restricted |= o.range_restricted;
+    if o.interior.is_some() {
+        p.interior = o.interior;
+    }
+    p.corner_lop |= o.corner_lop;
+    p.offcenter |= o.offcenter;
+    p.mpw |= o.mpw;
+    if let Some(q) = o.queue {
+        p.queue = q;
+    }
+    p
 }
 
 /// Splits `box.1.poly` into (`box`, 1): outputs are numbered one higher.
@@ -238,28 +338,7 @@ fn run(o: &Options) -> Result<(), String> {
         pslg.holes.clear();
         pslg.regions.clear();
     }
-    let params = Params {
-        min_angle: o.quality.unwrap_or(0.0),
-        max_area: o.area.flatten(),
-        encroachment: if o.chew {
-            Encroachment::Chew
-        } else if o.lens {
-            Encroachment::DiametralLens
-        } else {
-            Encroachment::DiametralCircle
-        },
-        queue: o.queue,
-        max_steiner: Some(o.steiner.unwrap_or(5_000_000)),
-        // Without segments there is no boundary: mesh the hull as Triangle does for .node.
-        convex_hull: o.convex_hull || pslg.segments.is_empty(),
-        keep_exterior: false,
-        shells: o.shells,
-        terminator: o.terminator,
-        range_restricted: o.range_restricted,
-        interior: o.interior,
-        corner_lop: o.corner_lop,
-        offcenter: o.offcenter,
-    };
+    let params = params_of(o, pslg.segments.is_empty());
     if o.area.is_none() {
         for r in &mut pslg.regions {
             r.max_area = None; // regional area bounds apply only with -a (Triangle)

@@ -242,7 +242,13 @@ fn run_all(tag: &str, switches: &str, extra: &[&str], converge: bool, claim: Cla
 
 #[test]
 fn all_cases_ruppert_circles_20_7() {
-    run_all("circles", "-pq20.7CS150000", &[], false, Claim::Ruppert);
+    run_all(
+        "circles",
+        "-pq20.7CS150000",
+        &["--ruppert"],
+        false,
+        Claim::Ruppert,
+    );
 }
 
 #[test]
@@ -250,7 +256,7 @@ fn all_cases_ruppert_lenses_25() {
     run_all(
         "lenses",
         "-pq25CS150000",
-        &["--lens"],
+        &["--ruppert", "--lens"],
         false,
         Claim::Ruppert,
     );
@@ -261,7 +267,7 @@ fn all_cases_with_concentric_shells_20_7() {
     run_all(
         "shells",
         "-pq20.7CS150000",
-        &["--shells"],
+        &["--ruppert", "--shells"],
         false,
         Claim::Ruppert,
     );
@@ -272,7 +278,7 @@ fn all_cases_terminator_circles_33_converge() {
     run_all(
         "term-circles",
         "-pq33CS400000",
-        &["--terminator"],
+        &["--ruppert", "--terminator"],
         true,
         Claim::Terminator { lenses: false },
     );
@@ -283,7 +289,7 @@ fn all_cases_terminator_lenses_33_converge() {
     run_all(
         "term-lenses",
         "-pq33CS400000",
-        &["--terminator", "--lens"],
+        &["--ruppert", "--terminator", "--lens"],
         true,
         Claim::Terminator { lenses: true },
     );
@@ -294,7 +300,13 @@ fn all_cases_chew_25() {
     // Chew's rule alone: every case without small input angles must complete. (Chew with
     // the Terminator is the combination §6.4 calls unsatisfactory; on fan_uneven_24 it ends
     // at the precision floor, so it is not required to converge here.)
-    run_all("chew", "-pq25CS150000", &["--chew"], false, Claim::Ruppert);
+    run_all(
+        "chew",
+        "-pq25CS150000",
+        &["--ruppert", "--chew"],
+        false,
+        Claim::Ruppert,
+    );
 }
 
 #[test]
@@ -302,7 +314,7 @@ fn all_cases_corner_lopping_20_7_converge() {
     run_all(
         "lop",
         "-pq20.7CS400000",
-        &["--corner-lop"],
+        &["--ruppert", "--corner-lop"],
         true,
         Claim::Validity,
     );
@@ -313,7 +325,25 @@ fn all_cases_range_restricted_offcenter_terminator_30_converge() {
     run_all(
         "rr",
         "-pq30CS400000",
-        &["--terminator", "--range-restricted", "--offcenter"],
+        &[
+            "--ruppert",
+            "--terminator",
+            "--range-restricted",
+            "--offcenter",
+        ],
+        true,
+        Claim::Terminator { lenses: false },
+    );
+}
+
+#[test]
+fn all_cases_default_33_converge() {
+    // `refinery -pq33 FILE` with nothing else: the engine's best must finish on every case,
+    // and no triangle may stay below the bound away from small input angles.
+    run_all(
+        "default",
+        "-pq33CS400000",
+        &[],
         true,
         Claim::Terminator { lenses: false },
     );
@@ -412,7 +442,7 @@ fn all_cases_area_bound_met_terminator_lenses_30() {
             continue;
         }
         let switches = format!("-pq30a{area:e}CS400000");
-        let extra = ["--terminator", "--lens"];
+        let extra = ["--ruppert", "--terminator", "--lens"];
         if let Err(e) = run_case(
             &dir,
             &c,
@@ -426,4 +456,69 @@ fn all_cases_area_bound_met_terminator_lenses_30() {
     }
     let _ = std::fs::remove_dir_all(&dir);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn switches_not_implemented_are_errors_that_name_them() {
+    let dir = tmpdir("switches");
+    let p = dir.join("sq.poly");
+    std::fs::copy(shared().join("cases/square.poly"), &p).expect("copy");
+    for sw in ["-pqY", "-pqD", "-pqj", "-pqr", "-pqo2", "-pqv"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_refinery"))
+            .arg(sw)
+            .arg(&p)
+            .output()
+            .expect("runs");
+        let err = String::from_utf8_lossy(&out.stderr);
+        let letter = &sw[3..4];
+        assert!(!out.status.success(), "{sw} was accepted");
+        assert!(
+            err.contains(&format!("-{letter} is not implemented")),
+            "{sw}: {err}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_default_is_the_engines_best_and_ruppert_is_one_switch_away() {
+    let dir = tmpdir("default");
+    let count = |extra: &[&str]| -> usize {
+        let p = dir.join("in.poly");
+        std::fs::copy(shared().join("cases/random_smooth_1000.poly"), &p).expect("copy");
+        let out = Command::new(env!("CARGO_BIN_EXE_refinery"))
+            .arg("-pq33Q")
+            .args(extra)
+            .arg(&p)
+            .output()
+            .expect("runs");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let ele = std::fs::read_to_string(dir.join("in.1.ele")).expect("ele");
+        ele.split_whitespace()
+            .next()
+            .and_then(|s| s.parse().ok())
+            .expect("count")
+    };
+    let best = count(&[]);
+    let ruppert = count(&["--ruppert"]);
+    let explicit = count(&[
+        "--ruppert",
+        "--terminator",
+        "--bound-lens",
+        "--offcenter",
+        "--queue=shortest",
+    ]);
+    assert_eq!(
+        best, explicit,
+        "the default is the Terminator, bound lenses, off-centers, shortest first"
+    );
+    assert!(
+        (best as f64) < 0.8 * ruppert as f64,
+        "the default ({best}) is not much smaller than plain Ruppert ({ruppert})"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

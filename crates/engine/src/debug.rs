@@ -136,6 +136,7 @@ pub fn paper_multiplier(parent: usize, child: usize, r: &Refiner) -> Option<Stri
         (2, 1) => Some(match r.params().encroachment {
             Encroachment::DiametralCircle => "×1/√2".to_string(),
             Encroachment::DiametralLens => "×√3/2".to_string(),
+            Encroachment::BoundLens => "×cos θ".to_string(),
             Encroachment::Chew => "×cos θ".to_string(),
         }),
         (1, 1) => Some("×1/(2 cos α) (α ≥ 45°), ×sin α (α ≤ 45°)".to_string()),

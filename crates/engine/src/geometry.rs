@@ -202,6 +202,11 @@ pub enum Encroachment {
     /// (`(x - w)·(y - w) ≤ -|xw||yw|/2`). Free vertices in the diametral circle are deleted
     /// before the split.
     DiametralLens,
+    /// The lens tied to the angle bound, as Triangle 1.6 tests encroachment: a vertex
+    /// encroaches when it sees the subsegment at 180° − 2θ or more (θ the angle bound, taken
+    /// between 20.7° and 45°; 30° gives the diametral lens of §6.4). Free vertices in the
+    /// diametral circle are deleted before the split, as with lenses. Beyond the paper.
+    BoundLens,
     /// Chew's second algorithm (§4.1): no vertex encroaches by lying near a subsegment; a
     /// subsegment is encroached only when a skinny triangle and its circumcenter lie on
     /// opposite sides of it (found by the walk toward the circumcenter), or the circumcenter
@@ -220,10 +225,25 @@ impl Encroachment {
 /// A point exactly on the open subsegment always encroaches (it sees it at 180°).
 #[inline]
 pub fn encroaches(rule: Encroachment, x: Point, y: Point, w: Point) -> bool {
+    encroaches_at(rule, 30.0, x, y, w)
+}
+
+/// [`encroaches`] for an angle bound of `theta` degrees (used by [`Encroachment::BoundLens`]).
+#[inline]
+pub fn encroaches_at(rule: Encroachment, theta: f64, x: Point, y: Point, w: Point) -> bool {
     let u = x.sub(w);
     let v = y.sub(w);
     let d = u.dot(v);
     match rule {
+        Encroachment::BoundLens => {
+            if d > 0.0 {
+                return false;
+            }
+            // The angle at w is at least 180° − 2θ  <=>  cos ≤ −cos 2θ  <=>
+            // d² ≥ cos²(2θ)|u|²|v|²  (d ≤ 0, cos 2θ ≥ 0 for θ ≤ 45°).
+            let c = (2.0 * lens_theta(theta).to_radians()).cos();
+            d * d >= c * c * u.norm2() * v.norm2()
+        }
         Encroachment::DiametralCircle => d <= 0.0,
         Encroachment::DiametralLens => {
             if d > 0.0 {
@@ -234,6 +254,16 @@ pub fn encroaches(rule: Encroachment, x: Point, y: Point, w: Point) -> bool {
         }
         // Only a point on the open subsegment itself.
         Encroachment::Chew => d < 0.0 && orient2d(x, y, w) == 0.0,
+    }
+}
+
+/// The angle bound [`Encroachment::BoundLens`] uses: θ between 20.7° and 45° (below 20.7°
+/// the lens would let Ruppert's guarantee go; above 45° it would be wider than the circle).
+pub fn lens_theta(theta: f64) -> f64 {
+    if theta.is_finite() {
+        theta.clamp(20.7, 45.0)
+    } else {
+        30.0
     }
 }
 

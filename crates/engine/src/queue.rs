@@ -20,6 +20,9 @@ pub enum QueueOrder {
     /// log scale (skinny and too-large triangles alike), the worst nonempty queue first.
     #[default]
     Buckets,
+    /// Triangle 1.6's order: the triangles with the shortest shortest edge first (queues by
+    /// the square of that length on a √2 scale, FIFO within each), beyond the paper.
+    Shortest,
 }
 
 /// A bad triangle waiting to be split.
@@ -34,6 +37,8 @@ pub struct BadTri {
     /// True if the triangle meets the chosen bound and is queued only for the stronger
     /// interior bound of §7.2 (its splits are guarded).
     pub soft: bool,
+    /// The length of its shortest edge (the key of [`QueueOrder::Shortest`]).
+    pub shortest: f64,
 }
 
 /// An entry of the heap order (worst ratio first, then oldest).
@@ -84,6 +89,14 @@ pub fn bucket_of(ratio: f64) -> usize {
     b.min(BUCKETS - 1)
 }
 
+/// The queue of a shortest edge in Triangle's order: ⌊log_√2 (length²)⌋, smallest first.
+fn shortest_key(len: f64) -> i64 {
+    if len.is_nan() || len <= 0.0 || !len.is_finite() {
+        return i64::MIN;
+    }
+    (4.0 * len.log2()).floor() as i64
+}
+
 #[derive(Clone, Debug)]
 pub enum TriQueue {
     Fifo(VecDeque<BadTri>),
@@ -93,6 +106,7 @@ pub enum TriQueue {
         /// Bit b is set when queue b is nonempty.
         mask: u64,
     },
+    Shortest(std::collections::BTreeMap<i64, VecDeque<BadTri>>),
 }
 
 impl TriQueue {
@@ -104,6 +118,7 @@ impl TriQueue {
                 queues: Box::new(std::array::from_fn(|_| VecDeque::new())),
                 mask: 0,
             },
+            QueueOrder::Shortest => TriQueue::Shortest(Default::default()),
         }
     }
 
@@ -129,6 +144,10 @@ impl TriQueue {
                 queues[b].push_back(item);
                 *mask |= 1u64 << b;
             }
+            TriQueue::Shortest(q) => q
+                .entry(shortest_key(item.shortest))
+                .or_default()
+                .push_back(item),
         }
     }
 
@@ -147,6 +166,14 @@ impl TriQueue {
                 }
                 item
             }
+            TriQueue::Shortest(q) => {
+                let mut first = q.first_entry()?;
+                let item = first.get_mut().pop_front();
+                if first.get().is_empty() {
+                    first.remove();
+                }
+                item
+            }
         }
     }
 
@@ -155,6 +182,7 @@ impl TriQueue {
             TriQueue::Fifo(q) => q.len(),
             TriQueue::Heap(h, _) => h.len(),
             TriQueue::Buckets { queues, .. } => queues.iter().map(|q| q.len()).sum::<usize>(),
+            TriQueue::Shortest(q) => q.values().map(|x| x.len()).sum(),
         }
     }
 
@@ -176,6 +204,7 @@ impl TriQueue {
                 .rev()
                 .flat_map(|q| q.iter().copied())
                 .collect(),
+            TriQueue::Shortest(q) => q.values().flat_map(|x| x.iter().copied()).collect(),
         }
     }
 }
@@ -191,6 +220,7 @@ mod test {
             ratio,
             too_large_only: false,
             soft: false,
+            shortest: 1.0,
         }
     }
 

@@ -153,6 +153,7 @@ pub fn random_params(rng: &mut Rng, budget: usize) -> Params {
         ][rng.below(3)],
         corner_lop: rng.below(5) == 0,
         offcenter: rng.below(3) == 0,
+        mpw: false,
     }
 }
 

@@ -30,7 +30,7 @@ impl Refiner {
             }
             _ => self.ratio_bound,
         };
-        let skinny = ratio > bound;
+        let skinny = ratio > bound && !(self.params.mpw && self.on_one_shell(t, &s));
         let soft = !skinny
             && !large
             && self.params.interior == Some(InteriorBound::RadiusGuarded)
@@ -42,6 +42,7 @@ impl Refiner {
                 ratio,
                 too_large_only: !skinny && !soft,
                 soft,
+                shortest: s.shortest,
             })
         } else {
             None
@@ -110,5 +111,33 @@ impl Refiner {
             }
         }
         limit
+    }
+
+    /// Miller, Pav and Walkington's rule as Triangle 1.6 applies it (beyond the paper): the
+    /// shortest edge of triangle `t` joins two segment vertices on different segments that
+    /// meet at a vertex, at equal distances from it (within 0.1%): the edge subtends a small
+    /// input angle with both ends on one concentric shell, and splitting the triangle would
+    /// only start a cascade toward the apex. Such a skinny triangle is not split.
+    fn on_one_shell(&self, t: TriId, s: &crate::geometry::TriShape) -> bool {
+        let k = s.shortest_edge;
+        let v = self.mesh.tri[t as usize];
+        let (p, q) = (v[k], v[(k + 1) % 3]);
+        let (ip, iq) = (&self.info[p as usize], &self.info[q as usize]);
+        if ip.kind != VertexKind::Segment || iq.kind != VertexKind::Segment || ip.seg == iq.seg {
+            return false;
+        }
+        let (Some(sp), Some(sq)) = (
+            self.segments.get(ip.seg as usize),
+            self.segments.get(iq.seg as usize),
+        ) else {
+            return false;
+        };
+        let join = [sp.a, sp.b].into_iter().find(|&j| j == sq.a || j == sq.b);
+        let Some(j) = join else {
+            return false;
+        };
+        let pj = self.mesh.pt(j);
+        let (d1, d2) = (self.mesh.pt(p).dist2(pj), self.mesh.pt(q).dist2(pj));
+        d1 < 1.001 * d2 && d1 > 0.999 * d2
     }
 }

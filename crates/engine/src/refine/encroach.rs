@@ -5,6 +5,11 @@
 use super::*;
 
 impl Refiner {
+    /// Does `w` encroach upon the subsegment `x y` under this run's rule (and angle bound)?
+    pub(crate) fn encroaches(&self, x: Point, y: Point, w: Point) -> bool {
+        crate::geometry::encroaches_at(self.params.encroachment, self.params.min_angle, x, y, w)
+    }
+
     /// Which vertex, if any, encroaches upon the subsegment of half-edge `e`: the apex of
     /// either triangle beside it (Appendix A, Fig. A.4), the nearer to the midpoint.
     pub(crate) fn encroacher(&self, e: EdgeId) -> Option<VertexId> {
@@ -18,7 +23,7 @@ impl Refiner {
             }
             let w = self.mesh.apex(h);
             let pw = self.mesh.pt(w);
-            if encroaches(self.params.encroachment, px, py, pw) {
+            if self.encroaches(px, py, pw) {
                 let d = pw.dist2(m);
                 if best.is_none_or(|b| d < b.0) {
                     best = Some((d, w));

@@ -179,8 +179,7 @@ impl Refiner {
             let pv = self.mesh.pt(v);
             if self.mesh.is_subsegment(e)
                 && !self.is_declined(e)
-                && encroaches(
-                    self.params.encroachment,
+                && self.encroaches(
                     self.mesh.pt(self.mesh.org(e)),
                     self.mesh.pt(self.mesh.dest(e)),
                     pv,

@@ -40,8 +40,8 @@ use crate::build::{build, BuildOptions, InitialMesh, Segment};
 use crate::cdt::{Cavity, Scratch, Walk};
 use crate::cluster::{cluster_at, is_power_of_two, Cluster};
 use crate::geometry::{
-    angles_deg, circumcenter, encroaches, in_diametral_circle, orient2d, ratio_bound_for_angle,
-    tri_shape, Encroachment, Point,
+    angles_deg, circumcenter, in_diametral_circle, orient2d, ratio_bound_for_angle, tri_shape,
+    Encroachment, Point,
 };
 use crate::lop::LopCorner;
 use crate::mesh::{EdgeId, Mesh, TriId, VertexId, NONE};

@@ -46,6 +46,10 @@ pub struct Params {
     /// edge that makes a triangle of exactly the angle bound with it, when that point is
     /// nearer the edge than the circumcenter. Beyond the paper.
     pub offcenter: bool,
+    /// Miller, Pav and Walkington's rule, as Triangle 1.6 applies it: a skinny triangle whose
+    /// shortest edge joins two segments meeting at a vertex, both ends at the same distance
+    /// from it (one concentric shell), is not split. Beyond the paper.
+    pub mpw: bool,
 }
 
 /// The Terminator's options (§6.3): which of SPLITPERMITTED's conditions may permit a split,
@@ -181,6 +185,7 @@ impl Default for Params {
             interior: None,
             corner_lop: false,
             offcenter: false,
+            mpw: false,
         }
     }
 }
@@ -205,6 +210,7 @@ pub const PARAM_NAMES: &[&str] = &[
     "range-restricted",
     "offcenter",
     "corner-lop",
+    "mpw",
     "queue",
     "interior",
     "budget",
@@ -229,6 +235,7 @@ const ENCROACHMENTS: &[(&str, Encroachment)] = &[
     ("circles", Encroachment::DiametralCircle),
     ("lenses", Encroachment::DiametralLens),
     ("chew", Encroachment::Chew),
+    ("bound-lenses", Encroachment::BoundLens),
     ("circle", Encroachment::DiametralCircle),
     ("lens", Encroachment::DiametralLens),
 ];
@@ -237,6 +244,7 @@ const QUEUES: &[(&str, QueueOrder)] = &[
     ("buckets", QueueOrder::Buckets),
     ("heap", QueueOrder::Heap),
     ("fifo", QueueOrder::Fifo),
+    ("shortest", QueueOrder::Shortest),
 ];
 
 const INTERIORS: &[(&str, Option<InteriorBound>)] = &[
@@ -259,6 +267,7 @@ impl std::fmt::Display for Encroachment {
         f.write_str(match self {
             Encroachment::DiametralCircle => "circles",
             Encroachment::DiametralLens => "lenses",
+            Encroachment::BoundLens => "bound-lenses",
             Encroachment::Chew => "chew",
         })
     }
@@ -276,6 +285,7 @@ impl std::fmt::Display for QueueOrder {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {
             QueueOrder::Buckets => "buckets",
+            QueueOrder::Shortest => "shortest",
             QueueOrder::Heap => "heap",
             QueueOrder::Fifo => "fifo",
         })
@@ -380,6 +390,7 @@ impl Params {
             "range-restricted" => self.range_restricted = flag("range-restricted", v)?,
             "offcenter" => self.offcenter = flag("offcenter", v)?,
             "corner-lop" => self.corner_lop = flag("corner-lop", v)?,
+            "mpw" => self.mpw = flag("mpw", v)?,
             "queue" => self.queue = v.parse()?,
             "interior" => self.interior = choose("interior", v, INTERIORS)?,
             "budget" => {
@@ -418,6 +429,7 @@ impl Params {
             ("range-restricted", self.range_restricted),
             ("offcenter", self.offcenter),
             ("corner-lop", self.corner_lop),
+            ("mpw", self.mpw),
         ] {
             if on {
                 o.push((k, "true".into()));

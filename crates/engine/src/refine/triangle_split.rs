@@ -79,8 +79,7 @@ impl Refiner {
                 } else {
                     for &e in &self.cavity.boundary {
                         if self.mesh.is_subsegment(e)
-                            && encroaches(
-                                self.params.encroachment,
+                            && self.encroaches(
                                 self.mesh.pt(self.mesh.org(e)),
                                 self.mesh.pt(self.mesh.dest(e)),
                                 cc,

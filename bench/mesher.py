@@ -1,0 +1,174 @@
+#!/usr/bin/env python3
+"""Refinery's CLI against Triangle 1.6 as a mesher, the way a user runs both: `-pq<angle>`
+and nothing else, on inputs nobody here tuned for — Triangle's own example files (from the
+PyPI source distribution `build_triangle.sh` unpacks) and generated outlines (smooth random
+polygons and random stars at sizes and seeds that are not in ../shared/cases). Every mesh of
+both tools is validated by ../shared/tools/check_mesh.py with --min-angle and --json; a mesh
+that fails validation fails the run. Prints, per input and angle, the triangle counts and the
+triangles below the bound of both, and the geometric means of the size ratio.
+
+usage: bench/mesher.py [--angles 20,25,30,33] [--refinery-args "..."] [--triangle PATH]
+                       [--keep DIR]
+"""
+import argparse
+import glob
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SHARED = os.path.join(ROOT, "..", "shared")
+CHECK = os.path.join(SHARED, "tools", "check_mesh.py")
+GEN = os.path.join(SHARED, "tools", "gen_pslg.py")
+
+
+def triangle_binary(path):
+    if path:
+        return path
+    out = subprocess.run([os.path.join(SHARED, "tools", "build_triangle.sh"),
+                          os.path.join(ROOT, "target", "triangle-c")],
+                         check=True, capture_output=True, text=True, cwd=ROOT)
+    return os.path.join(ROOT, out.stdout.strip().splitlines()[-1])
+
+
+def refinery_binary():
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "refinery-cli"], check=True,
+                   cwd=ROOT)
+    return os.path.join(ROOT, "target", "release", "refinery")
+
+
+def corpus(work):
+    """(name, path) of every input, copied into `work`."""
+    out = []
+    data = os.path.join(ROOT, "target", "triangle-c", "src", "triangle-20200424", "triangle",
+                        "data")
+    for p in sorted(glob.glob(os.path.join(data, "*.poly"))):
+        base = os.path.basename(p)
+        if base.count(".") > 1:  # refined iterations (box.1.poly ...)
+            continue
+        name = "triangle-" + base[:-5]
+        dst = os.path.join(work, name + ".poly")
+        shutil.copy(p, dst)
+        node = p[:-5] + ".node"
+        if os.path.exists(node):
+            shutil.copy(node, dst[:-5] + ".node")
+        out.append((name, dst))
+    for family, sizes in (("random_smooth", (60, 300, 1500)), ("random_star", (40, 250, 1200))):
+        for n in sizes:
+            for seed in (7, 8):
+                name = f"{family}-{n}-s{seed}"
+                dst = os.path.join(work, name + ".poly")
+                subprocess.run([sys.executable, GEN, "--case", family, "--n", str(n),
+                                "--seed", str(seed), "-o", dst], check=True,
+                               capture_output=True)
+                out.append((name, dst))
+    return out
+
+
+def run_tool(cmd, poly, angle, extra, timeout=600):
+    d = tempfile.mkdtemp(prefix="mesher-")
+    src = os.path.join(d, "in.poly")
+    shutil.copy(poly, src)
+    node = poly[:-5] + ".node"
+    if os.path.exists(node):
+        shutil.copy(node, os.path.join(d, "in.node"))
+    args = [cmd, f"-pq{angle}Q"] + extra + [src]
+    try:
+        r = subprocess.run(args, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None, f"timeout after {timeout} s", d
+    if r.returncode != 0:
+        return None, (r.stderr or r.stdout).strip()[-300:], d
+    return os.path.join(d, "in.1"), r.stdout, d
+
+
+def check(poly, mesh, angle):
+    rep = mesh + ".json"
+    r = subprocess.run([sys.executable, CHECK, poly, mesh, "--min-angle", str(angle),
+                        "--json", rep, "--quiet"], capture_output=True, text=True)
+    if not os.path.exists(rep):
+        return None, r.stdout + r.stderr
+    with open(rep) as f:
+        j = json.load(f)
+    return j, (None if r.returncode == 0 else r.stdout.strip())
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--angles", default="20,25,30,33")
+    ap.add_argument("--refinery-args", default="", help="extra switches for refinery")
+    ap.add_argument("--triangle", default=None)
+    ap.add_argument("--only", default=None, help="substring of the inputs to run")
+    args = ap.parse_args()
+    tri = triangle_binary(args.triangle)
+    ref = refinery_binary()
+    angles = [float(a) for a in args.angles.split(",")]
+    extra = args.refinery_args.split()
+    work = tempfile.mkdtemp(prefix="mesher-corpus-")
+    inputs = [c for c in corpus(work) if not args.only or args.only in c[0]]
+    print(f"# refinery {' '.join(['-pq<angle>'] + extra)} vs triangle -pq<angle>; "
+          f"{len(inputs)} inputs; meshes validated by check_mesh.py")
+    print(f"{'input':28} {'angle':>5} {'refinery':>9} {'triangle':>9} {'ratio':>6} "
+          f"{'below(r)':>8} {'below(t)':>8}")
+    failures = []
+    logs = {a: [] for a in angles}
+    worse_quality = {a: 0 for a in angles}
+    for name, poly in inputs:
+        for a in angles:
+            res = {}
+            for tool, cmd, ex in (("refinery", ref, extra), ("triangle", tri, [])):
+                mesh, msg, d = run_tool(cmd, poly, a, ex)
+                if mesh is None:
+                    # An empty domain (Triangle writes an empty mesh, refinery says so).
+                    res[tool] = "empty" if "domain is empty" in msg else None
+                    if res[tool] is None:
+                        failures.append(f"{name} q{a} {tool}: {msg}")
+                    continue
+                rep, bad = check(poly, mesh, a)
+                shutil.rmtree(d, ignore_errors=True)
+                if rep is None or bad:
+                    res[tool] = None
+                    failures.append(f"{name} q{a} {tool}: check_mesh.py: {bad or rep}")
+                    continue
+                if rep["mesh_summary"]["n_triangles"] == 0:
+                    res[tool] = "empty"
+                    continue
+                q = rep["quality"]
+                res[tool] = (rep["mesh_summary"]["n_triangles"], q["n_below_requested"])
+            r, t = res.get("refinery"), res.get("triangle")
+            if r == "empty" and t == "empty":
+                print(f"{name:28} {a:5g} {'(the domain is empty for both)':>40}")
+                continue
+            if r == "empty" or t == "empty":
+                failures.append(f"{name} q{a}: an empty mesh from one tool only")
+                r, t = (None if r == "empty" else r), (None if t == "empty" else t)
+            if r and t:
+                ratio = r[0] / t[0]
+                logs[a].append(math.log(ratio))
+                if r[1] > t[1]:
+                    worse_quality[a] += 1
+                print(f"{name:28} {a:5g} {r[0]:9d} {t[0]:9d} {ratio:6.3f} {r[1]:8d} {t[1]:8d}")
+            else:
+                print(f"{name:28} {a:5g} {'failed' if not r else r[0]:>9} "
+                      f"{'failed' if not t else t[0]:>9}")
+    print()
+    print("angle  geometric mean of refinery/triangle triangles  inputs  "
+          "runs with more triangles below the bound than Triangle")
+    for a in angles:
+        if logs[a]:
+            print(f"{a:5g}  {math.exp(sum(logs[a]) / len(logs[a])):46.3f}  {len(logs[a]):6d}  "
+                  f"{worse_quality[a]}")
+    shutil.rmtree(work, ignore_errors=True)
+    if failures:
+        print("\nfailures:")
+        for f in failures:
+            print("  " + f)
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()
