@@ -212,3 +212,40 @@ fn lessons_open_at_their_first_step() {
     assert_eq!(t.position(), b);
     assert_eq!(t.last_event().expect("event").kind(), "decline");
 }
+
+#[test]
+fn a_small_input_angle_offers_the_terminator_in_one_click() {
+    // A wedge of 5° under plain Ruppert: the parameters say so and offer the Terminator.
+    let pslg = refinery_engine::Pslg {
+        vertices: vec![
+            refinery_engine::Point::new(0.0, 0.0),
+            refinery_engine::Point::new(1.0, 0.0),
+            refinery_engine::Point::new(5f64.to_radians().cos(), 5f64.to_radians().sin()),
+        ],
+        segments: vec![[0, 1], [1, 2], [2, 0]],
+        ..Default::default()
+    };
+    let doc = Document {
+        pslg,
+        ..Document::default()
+    };
+    assert!(doc.params.terminator.is_none());
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1400.0, 900.0))
+        .build_ui_state(
+            |ui, app: &mut RefineryApp| app.ui_root(ui),
+            RefineryApp::with_document(doc),
+        );
+    h.run();
+    h.get_by_label("Use the Terminator").click();
+    h.run();
+    assert!(
+        h.state().doc.params.terminator.is_some(),
+        "one click turned the Terminator on"
+    );
+    h.run();
+    assert!(
+        h.query_by_label("Use the Terminator").is_none(),
+        "the offer is gone once the Terminator is on"
+    );
+}

@@ -52,6 +52,24 @@ impl RefineryApp {
                     ))
                     .small(),
                 );
+                if p.terminator.is_none() && p.encroachment != Encroachment::Chew {
+                    ui.label(
+                        RichText::new(
+                            "With an input angle below 60° Ruppert's algorithm may not \
+                             terminate (Theorem 4 needs 60°): it can refine toward the apex \
+                             until the precision floor or the budget stops it.",
+                        )
+                        .small()
+                        .color(colors::ERROR),
+                    );
+                    let r = ui
+                        .button("Use the Terminator")
+                        .on_hover_text("Turn on the Terminator (§6.3): it terminates on any input");
+                    self.remember("Use the Terminator", &r);
+                    if r.clicked() {
+                        p.terminator = Some(TerminatorOptions::default());
+                    }
+                }
             } else {
                 ui.label(
                     RichText::new(format!(
