@@ -29,8 +29,7 @@ test("draw, choose lenses, step to a rejection, run, reload", async () => {
 
   // An empty canvas (File menu), then the polygon tool.
   await clickWidget(page, "File");
-  await page.waitForTimeout(500); // the menu's first frame is a sizing pass
-  await clickWidget(page, "Empty canvas");
+  await clickWidget(page, "Empty canvas"); // waits for the menu's settled layout
   let s = await waitState(page, (t) => t.input_vertices === 0, "an empty drawing");
   await clickWidget(page, "Polygon");
   s = await waitState(page, (t) => t.tool === "Polygon", "the polygon tool");
@@ -40,7 +39,10 @@ test("draw, choose lenses, step to a rejection, run, reload", async () => {
   for (const c of corners) {
     const [x, y] = toScreen(s, c);
     await page.mouse.click(x, y);
-    await page.waitForTimeout(350); // not a double click
+    // Not a double click: egui takes two clicks within 0.3 s as one double click, so the
+    // corners are clicked at least that far apart (a UI rule, not synchronisation: the
+    // state is awaited below).
+    await page.waitForTimeout(350);
   }
   const [fx, fy] = toScreen(s, corners[0]);
   await page.mouse.click(fx, fy);

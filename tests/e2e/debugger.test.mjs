@@ -25,9 +25,16 @@ test("breakpoint, flow graph, radius timeline, lessons", async () => {
   await clickWidget(page, "Run to breakpoint");
   const s = await waitState(page, (t) => t.last_event_kind === "reject", "the breakpoint");
   assert.ok(s.step > 0);
-  // It is the first rejection: step back once, no rejection before it in the log.
-  assert.match(s.message, /Breakpoint at step/);
+  assert.match(s.message, new RegExp(`Breakpoint at step ${s.step}:`));
   await page.screenshot({ path: artifact("debugger-flow-graph-and-radii.png") });
+  // It is the first rejection: stepping back one step at a time to the CDT, no earlier
+  // step is a rejection.
+  await page.mouse.click(s.canvas[0] + s.canvas[2] / 2, s.canvas[1] + s.canvas[3] / 2);
+  for (let k = s.step - 1; k >= 1; k--) {
+    await page.keyboard.press("ArrowLeft");
+    const t = await waitState(page, (x) => x.step === k, `step ${k}`);
+    assert.notEqual(t.last_event_kind, "reject", `step ${k} is an earlier rejection`);
+  }
   await clickWidget(page, "Lessons");
   for (const name of ["A rejected circumcenter", "The Terminator declines a split",
     "Mutual encroachment and concentric shells"]) {

@@ -24,21 +24,22 @@ async function widgetState(page, id) {
   return page.evaluate((id) => document.getElementById(id).refinery.state(), id);
 }
 
-/** Clicks a named control inside widget `id` (its rect is relative to the widget's canvas). */
+/** Clicks a named control inside widget `id` (its rect is relative to the widget's canvas)
+ *  once the widget has drawn it, then waits for the frames that process the click. */
 async function clickIn(page, id, name) {
-  let s;
-  for (let i = 0; i < 100; i++) {
-    s = await widgetState(page, id);
-    if (s.widgets && s.widgets[name]) break;
-    await page.waitForTimeout(50);
-  }
+  await page.waitForFunction(([id, name]) => {
+    const s = document.getElementById(id).refinery.state();
+    return s.widgets && s.widgets[name];
+  }, [id, name], { timeout: 60000 });
+  const s = await widgetState(page, id);
   const [x, y, w, h] = s.widgets[name];
   const box = await page.evaluate((id) => {
     const r = document.querySelector(`#${id} canvas`).getBoundingClientRect();
     return { x: r.left, y: r.top };
   }, id);
   await page.mouse.click(box.x + x + w / 2, box.y + y + h / 2);
-  await page.waitForTimeout(150);
+  await page.waitForFunction(([id, f]) => document.getElementById(id).refinery.state().frames >= f + 2,
+    [id, s.frames], { timeout: 60000 });
 }
 
 test("the course page: independent widgets, the JS API, errors in place", async () => {
@@ -95,8 +96,8 @@ test("the course page: independent widgets, the JS API, errors in place", async 
   assert.equal((await widgetState(page, "lenses")).step, 1, "running one widget leaves the other");
   // The autoplaying widget moves on its own.
   const tStep = (await widgetState(page, "terminator")).step;
-  await page.waitForTimeout(600);
-  assert.ok((await widgetState(page, "terminator")).step > tStep, "autoplay");
+  await page.waitForFunction((t) => document.getElementById("terminator").refinery.state().step > t,
+    tStep, { timeout: 60000 });
 
   // The JS API: subscribe, step, reset.
   const got = await page.evaluate(async () => {

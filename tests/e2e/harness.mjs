@@ -68,12 +68,28 @@ export function artifact(name) {
   return path.join(ARTIFACTS, name);
 }
 
-/** Clicks the centre of the named widget of the page's app, as last drawn. */
-export async function clickWidget(page, name, settle = 150) {
-  const s = await waitState(page, (t) => t.widgets && t.widgets[name], `widget "${name}"`);
-  const [x, y, w, h] = s.widgets[name];
+/** Waits until egui has drawn frames after `frames`: the input sent since was processed.
+ *  Moves the pointer off the widgets meanwhile, so that an idle app still draws. */
+export async function framesAfter(page, frames, n = 2) {
+  return waitState(page, (t) => t.frames >= frames + n, `${n} frames after frame ${frames}`);
+}
+
+/** Clicks the centre of the named widget of the page's app once its rectangle is settled
+ *  (the same on two frames: menus size themselves on their first frame), then waits until
+ *  the app has drawn the frames that process the click. Conditions only, no clock. */
+export async function clickWidget(page, name) {
+  let a = await waitState(page, (t) => t.widgets && t.widgets[name], `widget "${name}"`);
+  for (;;) {
+    await page.mouse.move(1, 1); // an event, so egui draws another frame
+    const b = await waitState(page, (t) => t.widgets && t.widgets[name] && t.frames > a.frames,
+      `widget "${name}"`);
+    if (JSON.stringify(b.widgets[name]) === JSON.stringify(a.widgets[name])) break;
+    a = b;
+  }
+  const [x, y, w, h] = a.widgets[name];
+  const before = (await state(page)).frames;
   await page.mouse.click(x + w / 2, y + h / 2);
-  await page.waitForTimeout(settle);
+  await framesAfter(page, before);
 }
 
 /** Screen position of a world point, from the exported view and canvas rectangle. */

@@ -24,7 +24,7 @@ async function openApp() {
 }
 
 test("the sample PSLG is triangulated and drawn", async () => {
-  const { page, s } = await openApp();
+  const { page, s, errors } = await openApp();
   assert.equal(s.panicked, false);
   // The square with a square hole: 8 vertices; its CDT restricted to the domain has 8
   // triangles (V + 2h - 2 with h = 1 hole).
@@ -34,11 +34,12 @@ test("the sample PSLG is triangulated and drawn", async () => {
   assert.equal(s.triangles, 8);
   assert.equal(s.error, null);
   await page.screenshot({ path: artifact("smoke-start.png") });
+  assert.deepEqual(errors, [], "no error on the page");
   await page.close();
 });
 
 test("dragging pans and the wheel zooms the canvas", async () => {
-  const { page, s } = await openApp();
+  const { page, s, errors } = await openApp();
   const before = s.view;
   // The canvas fills the area right of the parameter panel.
   await page.mouse.move(640, 360);
@@ -56,11 +57,12 @@ test("dragging pans and the wheel zooms the canvas", async () => {
   const zoomed = await waitState(page, (t) => t.view.scale > before.scale * 1.05, "zoom in");
   assert.ok(zoomed.view.scale > before.scale);
   await page.screenshot({ path: artifact("smoke-panned.png") });
+  assert.deepEqual(errors, [], "no error on the page");
   await page.close();
 });
 
 test("keyboard shortcuts step forward and back through the refinement", async () => {
-  const { page } = await openApp();
+  const { page, errors } = await openApp();
   await page.mouse.click(640, 360); // focus the canvas
   for (let i = 0; i < 3; i++) {
     await page.keyboard.press("ArrowRight");
@@ -77,6 +79,7 @@ test("keyboard shortcuts step forward and back through the refinement", async ()
   assert.equal(done.error, null);
   await page.keyboard.press("Home");
   await waitState(page, (t) => t.step === 0 && t.triangles === 8, "reset to the CDT");
+  assert.deepEqual(errors, [], "no error on the page");
   await page.close();
 });
 

@@ -117,7 +117,20 @@ fn draw_a_polygon_set_the_angle_step_and_read_log_and_statistics() {
     assert!(h
         .query_by_label("No triangle is below the angle bound.")
         .is_some());
-    assert!(h.query_by_label(&s.triangles.to_string()).is_some());
+    // The statistics table shows this mesh's counts in its rows: the value is the label
+    // right of its name on the same row, not just some label that equals the number.
+    for (name, value) in [
+        ("triangles", s.triangles.to_string()),
+        ("vertices", s.vertices.to_string()),
+        ("below the bound", "0".to_string()),
+    ] {
+        let key = h.get_by_label(name).rect();
+        let beside = h.query_all_by_label(&value).any(|n| {
+            let r = n.rect();
+            (r.center().y - key.center().y).abs() < 4.0 && r.min.x > key.max.x
+        });
+        assert!(beside, "the statistics row '{name}' does not show {value}");
+    }
 }
 
 #[test]

@@ -62,6 +62,16 @@ impl Timeline {
             .count() as u64
     }
 
+    /// The steps the checkpoints were taken at (for tests and the memory report).
+    pub fn checkpoint_steps(&self) -> Vec<u64> {
+        self.checkpoints.iter().map(|r| r.steps()).collect()
+    }
+
+    /// The number of steps between checkpoints (it doubles each time they are thinned).
+    pub fn checkpoint_interval(&self) -> u64 {
+        self.interval
+    }
+
     /// One step forward. Returns the event.
     pub fn step(&mut self) -> Event {
         let p = self.position() as usize;

@@ -82,7 +82,24 @@ fn breakpoints_land_on_the_first_matching_step() {
                     _ => false,
                 })
             }
-            _ => hit.map(|h| h as usize - 1),
+            Breakpoint::RadiusBelowParent => {
+                // From the events and the final refiner's records (ids are never reused):
+                // the first inserted vertex whose insertion radius is below its parent's.
+                let fin = full.current();
+                let parent_r = |v: u32| match fin.vertex_info(v).parent {
+                    Some(Parent::Vertex(q)) => Some(fin.vertex_info(q).radius),
+                    Some(Parent::Rejected(q)) => fin.rejected().get(q as usize).map(|x| x.radius),
+                    None => None,
+                };
+                events.iter().position(|e| match e {
+                    Event::SplitSubsegment { vertex, radius, .. }
+                    | Event::InsertCircumcenter { vertex, radius, .. } => {
+                        parent_r(*vertex).is_some_and(|rp| *radius < rp)
+                    }
+                    _ => false,
+                })
+            }
+            other => panic!("no independent expectation for {other:?}"),
         };
         assert_eq!(hit.map(|h| h as usize - 1), first, "{bp:?}");
         assert!(hit.is_some(), "{bp:?} never hit");
@@ -157,7 +174,15 @@ fn ancestry_ends_at_an_input_vertex_and_why_bad_has_a_reason() {
                 matches!(w, WhyBad::InputAngle | WhyBad::Declined { .. }),
                 "{w:?}"
             );
-            assert!(!w.describe().is_empty());
+            // The sentence gives that reason (and the step of a declined split).
+            let text = w.describe();
+            match &w {
+                WhyBad::InputAngle => assert!(text.contains("input angle"), "{text}"),
+                WhyBad::Declined { step, .. } => {
+                    assert!(text.contains(&format!("step {step}")), "{text}")
+                }
+                _ => unreachable!(),
+            }
             reasons += 1;
         }
     }

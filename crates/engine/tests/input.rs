@@ -242,3 +242,53 @@ fn bad_parameters_are_named() {
     )
     .is_err());
 }
+
+#[test]
+fn region_attributes_and_area_bounds_reach_the_output() {
+    // A square split by a segment at x = 0.5 into two regions: attribute 7 on the left
+    // (no area bound), attribute 3 and a bound of 0.001 on the right.
+    let p = Pslg {
+        vertices: vec![
+            Point::new(0.0, 0.0),
+            Point::new(0.5, 0.0),
+            Point::new(1.0, 0.0),
+            Point::new(1.0, 1.0),
+            Point::new(0.5, 1.0),
+            Point::new(0.0, 1.0),
+        ],
+        segments: vec![[0, 1], [1, 2], [2, 3], [3, 4], [4, 5], [5, 0], [1, 4]],
+        regions: vec![
+            refinery_engine::Region {
+                at: Point::new(0.25, 0.5),
+                attribute: 7.0,
+                max_area: None,
+            },
+            refinery_engine::Region {
+                at: Point::new(0.75, 0.5),
+                attribute: 3.0,
+                max_area: Some(0.001),
+            },
+        ],
+        ..Pslg::default()
+    };
+    let (r, s) = run_checked(&p, Params::default());
+    assert!(s.complete);
+    let out = refinery_engine::poly::output_mesh(&r, &p, Default::default());
+    let (mut left, mut right, mut big_left) = (0, 0, 0);
+    for (t, attr) in out.triangles.iter().zip(&out.attributes) {
+        let pts = t.map(|i| out.points[i]);
+        let cx = (pts[0].x + pts[1].x + pts[2].x) / 3.0;
+        let area = refinery_engine::geometry::signed_area(pts[0], pts[1], pts[2]);
+        if cx < 0.5 {
+            left += 1;
+            assert_eq!(*attr, 7.0, "left triangle at x = {cx}");
+            big_left += usize::from(area > 0.001);
+        } else {
+            right += 1;
+            assert_eq!(*attr, 3.0, "right triangle at x = {cx}");
+            assert!(area <= 0.001 + 1e-15, "right triangle of area {area}");
+        }
+    }
+    assert!(left > 0 && right > left, "{left} left, {right} right");
+    assert!(big_left > 0, "the left region has no area bound");
+}

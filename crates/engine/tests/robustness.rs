@@ -29,7 +29,14 @@ fn answer(p: &Pslg, params: Params, what: &str) -> Option<refinery_engine::Summa
             let s = r.run();
             r.check()
                 .unwrap_or_else(|e| panic!("{what}: final mesh invalid: {e}"));
-            assert!(!s.stop.describe().is_empty());
+            // The summary's sentence says how it stopped.
+            let why = s.stop.describe();
+            match s.stop {
+                Stop::Converged => assert!(why.contains("completed"), "{what}: {why}"),
+                Stop::SteinerBudget => assert!(why.contains("budget"), "{what}: {why}"),
+                Stop::PrecisionLimit => assert!(why.contains("precision"), "{what}: {why}"),
+                Stop::StepLimit => assert!(why.contains("step limit"), "{what}: {why}"),
+            }
             if s.complete {
                 assert_eq!(s.stop, Stop::Converged, "{what}");
                 assert_eq!(s.bad_remaining, 0, "{what}");
@@ -392,8 +399,17 @@ fn malformed_poly_files_are_errors_with_a_line() {
                 assert!(m.contains("line") || text.is_empty(), "{what}: {m}");
             }
             Ok(f) => {
-                // Parsed: then the engine must refuse it with a clear error or mesh it.
-                answer(&f.pslg, Params::default(), what);
+                // Parsed (the parser reads structure, not meaning): then the engine must
+                // refuse it, with an error that names the culprit. Malformed input is never
+                // meshed silently.
+                let e = Refiner::new(&f.pslg, Params::default())
+                    .err()
+                    .unwrap_or_else(|| panic!("{what}: a malformed file was meshed"));
+                let m = e.to_string();
+                assert!(
+                    m.contains("segment") || m.contains("vertex") || m.contains("vertices"),
+                    "{what}: {m}"
+                );
             }
         }
     }

@@ -21,7 +21,20 @@ fn every_kind_of_event_is_explained_and_consistent() {
     loop {
         let before_tris = r.mesh().num_triangles();
         let ev = r.step();
-        assert!(!ev.describe().is_empty());
+        // The sentence names what happened, with the ids of the event.
+        let text = ev.describe();
+        match &ev {
+            Event::SplitSubsegment { vertex, .. } => assert!(
+                text.starts_with("Subsegment") && text.contains(&format!("new vertex {vertex}")),
+                "{text}"
+            ),
+            Event::InsertCircumcenter { vertex, .. } => assert!(
+                text.contains("inserted as vertex") && text.contains(&format!("vertex {vertex}")),
+                "{text}"
+            ),
+            Event::RejectCircumcenter { .. } => assert!(text.contains("rejected"), "{text}"),
+            _ => assert!(!text.is_empty()),
+        }
         assert!(
             ev.pseudocode_line().starts_with("Fig. A.") || matches!(ev, Event::Unsplittable { .. })
         );
@@ -125,10 +138,35 @@ fn timeline_thins_checkpoints_on_long_runs() {
         ..Params::default()
     };
     let r = Refiner::new(&Pslg::square_with_hole(), p).expect("valid");
-    let mut t = Timeline::new(r);
+    let mut t = Timeline::new(r.clone());
     t.run();
     assert!(t.position() > 20_000);
     let end = t.position();
+    // Thinned: at most MAX_CHECKPOINTS, evenly spaced by an interval that doubled, the
+    // first at the start, none beyond the end, and more than half the allowance in use.
+    let steps = t.checkpoint_steps();
+    let k = t.checkpoint_interval();
+    assert!(
+        steps.len() <= Timeline::MAX_CHECKPOINTS,
+        "{} checkpoints",
+        steps.len()
+    );
+    assert!(steps.len() > Timeline::MAX_CHECKPOINTS / 2, "{steps:?}");
+    assert!(k > 1 && k.is_power_of_two(), "interval {k}");
+    assert!(
+        steps.iter().enumerate().all(|(i, &s)| s == i as u64 * k),
+        "{steps:?} with interval {k}"
+    );
+    assert!(*steps.last().expect("checkpoints") <= end);
+    // A checkpoint is the state a fresh replay reaches at its step.
+    let probe = steps[steps.len() / 2];
+    let mut fresh = Timeline::new(r);
+    fresh.seek(probe);
+    t.seek(probe);
+    assert!(
+        fresh.current().mesh() == t.current().mesh(),
+        "checkpoint at {probe}"
+    );
     t.seek(end - 3);
     t.current().check().expect("restored state is valid");
     t.seek(end);
