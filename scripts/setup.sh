@@ -42,6 +42,15 @@ setup_test() {
       rustup component add "$c"
     fi
   done
+  # The fuzz targets (fuzz/, run briefly by scripts/fuzz.sh) need nightly and cargo-fuzz.
+  if ! rustup toolchain list | grep -q '^nightly'; then
+    say "adding the nightly toolchain (for cargo-fuzz)"
+    rustup toolchain install nightly --profile minimal
+  fi
+  if ! cargo fuzz --version >/dev/null 2>&1; then
+    say "installing cargo-fuzz (about 1 minute)"
+    cargo install cargo-fuzz --locked
+  fi
   if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then
     say "installing Debian's chromium and chromium-driver"
     $SUDO apt-get update -qq

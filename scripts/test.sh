@@ -24,9 +24,17 @@ count() {
     END { print p + 0, f + 0 }' "$1"
 }
 
-# suite NAME KIND COMMAND...   KIND is "lint" (counts as one) or "tests" (counts its tests)
+# Tests skipped, ignored or left todo without a reason in log $1 (cargo prints
+# "... ignored" alone when #[ignore] has no reason; node prints "# SKIP" / "# TODO" with the
+# reason after it): prints their lines. A skip with a reason is reported, not failed.
+unexplained_skips() {
+  grep -E '^test .* \.\.\. ignored$|# (SKIP|TODO)[[:space:]]*$' "$1" || true
+}
+
+# suite NAME KIND MIN COMMAND...   KIND is "lint" (counts as one) or "tests" (counts its
+# tests; fewer than MIN passing, or any unexplained skip, fails the suite)
 suite() {
-  local name="$1" kind="$2"; shift 2
+  local name="$1" kind="$2" min="$3"; shift 3
   local log="$LOGS/$name.log" start=$SECONDS
   echo "==> $name: $*"
   "$@" >"$log" 2>&1
@@ -37,6 +45,15 @@ suite() {
   else
     read -r p f < <(count "$log")
     if [ $rc -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi   # a build failure counts as a failure
+    local skips; skips="$(unexplained_skips "$log")"
+    if [ -n "$skips" ]; then
+      echo "    skipped or ignored without a reason:"; echo "$skips" | sed 's/^/    | /'
+      f=$((f + $(echo "$skips" | wc -l))); rc=1
+    fi
+    if [ "$p" -lt "$min" ]; then
+      echo "    only $p tests passed, at least $min expected (a suite that runs nothing fails)"
+      f=$((f + 1)); rc=1
+    fi
   fi
   passed=$((passed + p)); failed=$((failed + f))
   if [ $rc -ne 0 ]; then
@@ -48,13 +65,14 @@ suite() {
   fi
 }
 
-suite fmt lint cargo fmt --all -- --check
-suite clippy-native lint cargo clippy --workspace --all-targets -- -D warnings
-suite clippy-wasm lint cargo clippy --target wasm32-unknown-unknown -p refinery-engine -p refinery-app -- -D warnings
-suite native tests cargo test --workspace --no-fail-fast
-suite web-bundle lint scripts/build-web.sh
-suite wasm tests wasm-pack --log-level warn test --headless --chrome crates/app
-suite browser tests node --test tests/e2e/
+suite fmt lint 0 cargo fmt --all -- --check
+suite clippy-native lint 0 cargo clippy --workspace --all-targets -- -D warnings
+suite clippy-wasm lint 0 cargo clippy --target wasm32-unknown-unknown -p refinery-engine -p refinery-app -- -D warnings
+suite native tests 100 cargo test --workspace --no-fail-fast
+suite fuzz lint 0 scripts/fuzz.sh 20
+suite web-bundle lint 0 scripts/build-web.sh
+suite wasm tests 3 wasm-pack --log-level warn test --headless --chrome crates/app
+suite browser tests 14 node --test tests/e2e/
 
 echo
 if [ ${#failed_suites[@]} -gt 0 ]; then

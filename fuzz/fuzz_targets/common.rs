@@ -66,9 +66,14 @@ impl FuzzParams {
                 Encroachment::DiametralCircle,
                 Encroachment::DiametralLens,
                 Encroachment::Chew,
-            ][self.rule as usize % 3],
-            queue: [QueueOrder::Fifo, QueueOrder::Heap, QueueOrder::Buckets]
-                [self.queue as usize % 3],
+                Encroachment::BoundLens,
+            ][self.rule as usize % 4],
+            queue: [
+                QueueOrder::Fifo,
+                QueueOrder::Heap,
+                QueueOrder::Buckets,
+                QueueOrder::Shortest,
+            ][self.queue as usize % 4],
             max_steiner: Some(budget),
             convex_hull: self.flags & 1 != 0,
             keep_exterior: false,
@@ -94,6 +99,7 @@ impl FuzzParams {
             },
             corner_lop: self.flags & 32 != 0,
             offcenter: self.flags & 64 != 0,
+            mpw: self.flags & 128 != 0,
         }
     }
 }

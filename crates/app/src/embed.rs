@@ -177,6 +177,8 @@ impl EmbedConfig {
                 ));
             }
             pslg = Some(f.pslg);
+            // No absolute area bound for an input in units of its own (`area` sets one).
+            params.max_area = None;
         } else if let Some(name) = &self.example {
             let ex = crate::gallery::examples();
             let found = ex

@@ -424,12 +424,19 @@ impl RefineryApp {
         };
         match parsed {
             Ok(f) => {
-                let params = self.doc.params.clone();
+                // An area bound is in the units of the drawing it was set for: an imported
+                // input starts without one (a quality mesh of the size its geometry needs).
+                let params = refinery_engine::Params {
+                    max_area: None,
+                    ..self.doc.params.clone()
+                };
                 self.load(Document {
                     pslg: f.pslg,
                     params,
                 });
-                self.message = Some(format!("Imported {name}."));
+                self.message = Some(format!(
+                    "Imported {name} (no area bound: set one in its units if you want one)."
+                ));
             }
             Err(e) => self.message = Some(format!("{name}: {e} (the drawing is unchanged)")),
         }
