@@ -83,6 +83,10 @@ test("draw, choose lenses, step to a rejection, run, reload", async () => {
   // Run to the end; the statistics agree with the mesh.
   await clickWidget(page, "Run to end");
   s = await waitState(page, (t) => t.done && !t.running, "the end of the refinement", 120000);
+  // The log follows: its rows in view include the last step.
+  s = await waitState(page, (t) => t.log_rows[0] <= t.step && t.step <= t.log_rows[1],
+    `the log to show step ${s.step}`);
+  assert.ok(s.log_rows[0] > 1, `the log scrolled (rows ${s.log_rows}, step ${s.step})`);
   await clickWidget(page, "Statistics");
   s = await state(page);
   assert.ok(s.stats, JSON.stringify(s));

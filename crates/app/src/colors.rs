@@ -62,3 +62,5 @@ pub fn lfs(v: f64, lo: f64, hi: f64) -> Color32 {
         (160.0 + 90.0 * t) as u8,
     )
 }
+/// The background of the log's row of the current step.
+pub const CURRENT_ROW: Color32 = Color32::from_rgb(255, 240, 190);

@@ -24,6 +24,9 @@ pub struct StateSnapshot {
     /// Steps known so far (the end, once run).
     pub known_steps: u64,
     pub done: bool,
+    /// The rows of the log in view (first and last step, 1-based; `[0, 0]` when the log is
+    /// not shown).
+    pub log_rows: [usize; 2],
     /// The view: world point at the centre of the canvas and pixels per unit.
     pub view: ViewSnapshot,
     /// Input error shown to the user, if any.

@@ -131,6 +131,11 @@ impl RefineryApp {
                 s.triangles = r.mesh().num_triangles();
                 s.step = t.position();
                 s.known_steps = t.known_steps();
+                s.log_rows = if self.side == SideTab::Log && self.settings.show_side {
+                    [self.log_rows.0, self.log_rows.1]
+                } else {
+                    [0, 0]
+                };
                 s.done = r.is_done();
                 if let Some(ev) = t.last_event() {
                     s.last_event_kind = Some(ev.kind().to_string());

@@ -161,6 +161,9 @@ impl Breakpoints {
 
 /// The app.
 pub struct RefineryApp {
+    /// The step the log last scrolled to, and the rows (1-based, inclusive) it shows.
+    log_followed: Option<usize>,
+    log_rows: (usize, usize),
     /// The timeline and the motion along it.
     player: crate::player::Player,
     /// What the input error (if any) names: drawn in red.
@@ -293,6 +296,8 @@ impl RefineryApp {
 
     pub fn with_document(doc: Document) -> Self {
         let mut app = RefineryApp {
+            log_followed: None,
+            log_rows: (0, 0),
             player: Default::default(),
             culprit: Default::default(),
             #[cfg(target_arch = "wasm32")]

@@ -45,23 +45,38 @@ impl RefineryApp {
         let pos = t.position() as usize;
         let row_h = ui.text_style_height(&egui::TextStyle::Body) * 2.6;
         let mut jump = None;
-        egui::ScrollArea::vertical()
-            .auto_shrink([false, false])
-            .show_rows(ui, row_h, n, |ui, range| {
-                for i in range {
-                    let ev = &t.events()[i];
-                    let current = i + 1 == pos;
-                    let text = RichText::new(format!("{}. {}", i + 1, ev.describe()));
-                    let text = if current { text.strong() } else { text };
-                    let r = ui
-                        .add(egui::Label::new(text).sense(Sense::click()).truncate())
-                        .on_hover_text(format!("{}\n{}", ev.describe(), ev.pseudocode_line()));
-                    ui.label(RichText::new(ev.pseudocode_line()).weak().small());
-                    if r.clicked() {
-                        jump = Some(i as u64 + 1);
-                    }
+        let mut area = egui::ScrollArea::vertical().auto_shrink([false, false]);
+        // The log follows the current step (after stepping, seeking or a run to the end): when
+        // the step changed, scroll so that its row is in view; otherwise scroll freely.
+        if self.log_followed != Some(pos) {
+            self.log_followed = Some(pos);
+            let full = row_h + ui.spacing().item_spacing.y;
+            let offset =
+                (pos.saturating_sub(1) as f32 * full - ui.available_height() / 2.0).max(0.0);
+            area = area.vertical_scroll_offset(offset);
+        }
+        let mut shown = (0, 0);
+        area.show_rows(ui, row_h, n, |ui, range| {
+            shown = (range.start + 1, range.end);
+            for i in range {
+                let ev = &t.events()[i];
+                let current = i + 1 == pos;
+                let text = RichText::new(format!("{}. {}", i + 1, ev.describe()));
+                let text = if current {
+                    text.strong().background_color(colors::CURRENT_ROW)
+                } else {
+                    text
+                };
+                let r = ui
+                    .add(egui::Label::new(text).sense(Sense::click()).truncate())
+                    .on_hover_text(format!("{}\n{}", ev.describe(), ev.pseudocode_line()));
+                ui.label(RichText::new(ev.pseudocode_line()).weak().small());
+                if r.clicked() {
+                    jump = Some(i as u64 + 1);
                 }
-            });
+            }
+        });
+        self.log_rows = shown;
         if let Some(j) = jump {
             t.seek(j);
         }
