@@ -125,7 +125,7 @@ pub fn kind_index(k: VertexKind) -> usize {
     }
 }
 
-/// The paper's worst-case multiplier for an arrow (Figs. 13, 17): any → free ×B (Lemma 2);
+/// The paper's worst-case multiplier for an arrow (Figs. 13, 17): any → free ×B (Lemma 3);
 /// free → segment ×1/√2 (circles, Lemma 3; ×√3/2 with lenses, §6.4; ×cos θ for Chew,
 /// Lemma 5); segment → segment ×1/(2 cos α) for α ≥ 45° or ×sin α for α ≤ 45° (Lemma 3, α
 /// the angle between the segments); input → segment: r ≥ lfs (Lemma 3's first case).

@@ -203,8 +203,8 @@ pub enum Encroachment {
     /// before the split.
     DiametralLens,
     /// The lens tied to the angle bound, as Triangle 1.6 tests encroachment: a vertex
-    /// encroaches when it sees the subsegment at 180° − 2θ or more (θ the angle bound, taken
-    /// between 20.7° and 45°; 30° gives the diametral lens of §6.4). Free vertices in the
+    /// encroaches when it sees the subsegment at 180° − 2θ or more (θ the angle bound, at most
+    /// 45°, the circle; 30° gives the diametral lens of §6.4). Free vertices in the
     /// diametral circle are deleted before the split, as with lenses. Beyond the paper.
     BoundLens,
     /// Chew's second algorithm (§4.1): no vertex encroaches by lying near a subsegment; a
@@ -257,11 +257,12 @@ pub fn encroaches_at(rule: Encroachment, theta: f64, x: Point, y: Point, w: Poin
     }
 }
 
-/// The angle bound [`Encroachment::BoundLens`] uses: θ between 20.7° and 45° (below 20.7°
-/// the lens would let Ruppert's guarantee go; above 45° it would be wider than the circle).
+/// The angle bound [`Encroachment::BoundLens`] uses: θ itself, as Triangle 1.6 (its lens
+/// is 180° − 2θ), up to 45°, where the lens is the diametral circle; above 45° Triangle's
+/// formula would narrow the region again (to the angle 2θ), so 45° is kept there.
 pub fn lens_theta(theta: f64) -> f64 {
     if theta.is_finite() {
-        theta.clamp(20.7, 45.0)
+        theta.clamp(0.0, 45.0)
     } else {
         30.0
     }

@@ -18,7 +18,7 @@ pub fn shell_distance(len: f64) -> f64 {
 
 /// The width of the legal ranges of §7.3: lengths `c·2^x` with `c` in `[1, √2)` for
 /// Ruppert's diametral circles, `[1, √3)` for diametral lenses and Chew's rule (Lemma 5:
-/// a midpoint's child is at least `r·cos 30°`).
+/// a midpoint's insertion radius is at least its parent's times `cos θ`, §7.3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LegalRange {
     Sqrt2,

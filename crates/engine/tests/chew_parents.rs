@@ -23,7 +23,7 @@ fn crosses(p: Point, q: Point, a: Point, b: Point) -> bool {
     d1 * d2 < 0.0 && d3 * d4 < 0.0
 }
 
-fn expected_parent(r: &Refiner, ends: [u32; 2], at: Point, rid: u32) -> Parent {
+fn expected_parent(r: &Refiner, ends: [u32; 2], at: Point, rid: u32, deleted: &[u32]) -> Parent {
     let m = r.mesh();
     let (x, y) = (m.pt(ends[0]), m.pt(ends[1]));
     let mid = Point::new((x.x + y.x) / 2.0, (x.y + y.y) / 2.0);
@@ -49,12 +49,27 @@ fn expected_parent(r: &Refiner, ends: [u32; 2], at: Point, rid: u32) -> Parent {
     if let Some((_, v)) = best {
         return Parent::Vertex(v);
     }
+    // Back to just before the deletions (the proof of Lemma 5, Fig. 16): the skinny
+    // triangle's corners and the vertices deleted for this split, on the triangle's side.
     let tri = r.rejected()[rid as usize].tri;
-    let inside: Vec<u32> = tri
+    let side = tri
+        .iter()
+        .map(|&u| orient(x, y, m.pt(u)))
+        .find(|o| *o != 0.0)
+        .unwrap_or(0.0);
+    let mut inside: Vec<u32> = tri
         .iter()
         .copied()
+        .chain(
+            deleted
+                .iter()
+                .copied()
+                .filter(|&w| orient(x, y, m.pt(w)) * side > 0.0),
+        )
         .filter(|u| !ends.contains(u) && m.pt(*u).dist(mid) <= rv * (1.0 + 1e-12))
         .collect();
+    inside.sort_unstable();
+    inside.dedup();
     let end_dist = |u: u32| m.pt(u).dist(x).min(m.pt(u).dist(y));
     let near: Option<u32> = inside
         .iter()
@@ -83,10 +98,16 @@ fn lemma5_parents_and_the_flow_graph() {
             ..Params::default()
         };
         let mut r = Refiner::new(&p, params).expect("valid");
+        // The free vertices deleted in front of each subsegment's split, from the trace.
+        let mut deleted_for: Vec<([u32; 2], u32)> = Vec::new();
+        let key = |e: [u32; 2]| [e[0].min(e[1]), e[0].max(e[1])];
         loop {
             let before = r.clone();
             match r.step() {
                 Event::Finished(_) => break,
+                Event::DeleteVertex {
+                    vertex, subsegment, ..
+                } => deleted_for.push((key(subsegment.ends), vertex)),
                 Event::SplitSubsegment {
                     subsegment,
                     at,
@@ -94,12 +115,23 @@ fn lemma5_parents_and_the_flow_graph() {
                     reason: SplitReason::EncroachedByRejected(rid),
                     ..
                 } => {
-                    let want = expected_parent(&before, subsegment.ends, at, rid);
+                    let k = key(subsegment.ends);
+                    let deleted: Vec<u32> = deleted_for
+                        .iter()
+                        .filter(|(e, _)| *e == k)
+                        .map(|&(_, w)| w)
+                        .collect();
+                    deleted_for.retain(|(e, _)| *e != k);
+                    let want = expected_parent(&before, subsegment.ends, at, rid, &deleted);
                     let got = r.vertex_info(vertex).parent;
                     assert_eq!(got, Some(want), "{case}: vertex {vertex}'s parent");
                     if matches!(want, Parent::Vertex(_)) {
                         differ += 1;
                     }
+                }
+                Event::SplitSubsegment { subsegment, .. } => {
+                    let k = key(subsegment.ends);
+                    deleted_for.retain(|(e, _)| *e != k);
                 }
                 _ => {}
             }

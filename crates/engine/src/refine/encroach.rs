@@ -165,11 +165,13 @@ impl Refiner {
     }
 
     /// The parent of the vertex splitting subsegment `e` at `at` because rejected
-    /// circumcenter `rid` lies beyond it, under Chew's rule (Lemma 5, §4.1), after the
+    /// circumcenter `rid` lies beyond it, under Chew's rule (§4.1; Lemma 5, §4.2), after the
     /// deletions of Line 40: the closest input or segment vertex inside the diametral circle
-    /// and visible from `at`; else a vertex u of the skinny triangle inside the circle — one
-    /// within r_v = |s|/2 of an end of `s` (the nearest such), else the most recently
-    /// inserted (Fig. 16). Falls back to the rejected circumcenter when neither exists.
+    /// and visible from `at`; else, as the proof of Lemma 5 goes back to just before the
+    /// deletions (Fig. 16), a vertex u inside the circle on the skinny triangle's side — its
+    /// corners and the free vertices deleted for this split — one within r_v = |s|/2 of an
+    /// end of `s` (the nearest such), else the most recently inserted. Falls back to the
+    /// rejected circumcenter when there is none.
     pub(super) fn chew_parent(&self, e: EdgeId, at: Point, rid: u32) -> Parent {
         let (a, b) = (self.mesh.org(e), self.mesh.dest(e));
         let (x, y) = (self.mesh.pt(a), self.mesh.pt(b));
@@ -188,13 +190,30 @@ impl Refiner {
         };
         let m = x.midpoint(y);
         let rv = x.dist(y) / 2.0;
-        let inside: Vec<VertexId> = rej
+        // The skinny triangle's side of s: where its corners not on s lie.
+        let side = rej
+            .tri
+            .iter()
+            .map(|&u| orient2d(x, y, self.mesh.pt(u)))
+            .find(|o| *o != 0.0)
+            .unwrap_or(0.0);
+        let key = sorted([a, b]);
+        let deleted = self
+            .deleted_for
+            .iter()
+            .filter(|(k, _)| *k == key)
+            .map(|&(_, w)| w)
+            .filter(|&w| orient2d(x, y, self.mesh.pt(w)) * side > 0.0);
+        let mut inside: Vec<VertexId> = rej
             .tri
             .iter()
             .copied()
+            .chain(deleted)
             .filter(|&u| u != a && u != b)
             .filter(|&u| self.mesh.pt(u).dist(m) <= rv * (1.0 + 1e-12))
             .collect();
+        inside.sort_unstable();
+        inside.dedup();
         let end_dist = |u: VertexId| {
             let p = self.mesh.pt(u);
             p.dist(x).min(p.dist(y))

@@ -142,6 +142,7 @@ impl Refiner {
             lops,
             lopped_pending,
             input_angle,
+            deleted_for: Vec::new(),
         };
         // Lines 3–5: test each subsegment of the initial triangulation for encroachment.
         for t in 0..r.mesh.num_slots() as u32 {

@@ -156,6 +156,9 @@ pub struct Refiner {
     /// Corners still to fill (corner-lopping, §6.1), and the area they will give back.
     lops: VecDeque<LopCorner>,
     lopped_pending: f64,
+    /// The free vertices deleted in front of a subsegment's split (Line 40), by its sorted
+    /// ends, until the split: Lemma 5 may name one of them the new vertex's parent.
+    deleted_for: Vec<((VertexId, VertexId), VertexId)>,
     /// φ, the smallest input angle measured through the domain (Table 1), of the input as
     /// given (before any lopping).
     input_angle: f64,

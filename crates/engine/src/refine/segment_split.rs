@@ -27,6 +27,7 @@ impl Refiner {
                 if self.mesh.delete_vertex(w, &mut changed) {
                     self.deleted += 1;
                     self.info[w as usize].deleted = Some(self.steps + 1);
+                    self.deleted_for.push((sorted(sub.ends), w));
                     // Lines 41–43, and the subsegments the new triangles expose.
                     for &t in &changed {
                         if self.phase == Phase::Refining {
@@ -85,6 +86,8 @@ impl Refiner {
             (Encroachment::Chew, Parent::Rejected(rid)) => self.chew_parent(e, m, rid),
             (_, by) => by,
         };
+        let key = sorted(sub.ends);
+        self.deleted_for.retain(|(k, _)| *k != key);
         let v = self.mesh.add_vertex(m);
         let reason = match entry.by {
             Parent::Vertex(p) => SplitReason::EncroachedByVertex(p),

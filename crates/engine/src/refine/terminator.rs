@@ -1,4 +1,4 @@
-//! The Terminator's SPLITPERMITTED (§6.3; Fig. A.2, Lines 26–35): subsegment clusters at
+//! The Terminator's SPLITPERMITTED (§6.3; Fig. A.2, Lines 27–35): subsegment clusters at
 //! an apex and conditions A–F.
 
 use super::*;

@@ -139,7 +139,12 @@ impl Refiner {
             // is at least the triangle's shortest edge. That radius is what the split really
             // gives: the distance from the split point (a midpoint, a shell point or a
             // range-restricted piece) to the nearer end.
-            if self.params.interior == Some(InteriorBound::RadiusGuarded) && bad.ratio > 1.0 {
+            // A triangle that is too large is split whatever the guard says (Line 21: δ(t)).
+            let too_large = bad.too_large_only || self.is_too_large(t);
+            if self.params.interior == Some(InteriorBound::RadiusGuarded)
+                && bad.ratio > 1.0
+                && !too_large
+            {
                 let (x, y) = (self.mesh.pt(s.ends[0]), self.mesh.pt(s.ends[1]));
                 let (p, _) = self.split_point(&s);
                 let radius = p.dist(x).min(p.dist(y));
