@@ -5,7 +5,8 @@
 // the drawing survived.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { startServer, launch, state, waitState, artifact, clickWidget, toScreen } from "./harness.mjs";
+import { startServer, launch, state, waitState, artifact, clickWidget, toScreen, appTimePast,
+  framesAfter } from "./harness.mjs";
 
 let server, browser;
 before(async () => {
@@ -38,11 +39,13 @@ test("draw, choose lenses, step to a rejection, run, reload", async () => {
   const corners = [[0.05, 0.05], [0.95, 0.1], [0.9, 0.6], [0.55, 0.45], [0.5, 0.95], [0.08, 0.8]];
   for (const c of corners) {
     const [x, y] = toScreen(s, c);
+    const before = await state(page);
     await page.mouse.click(x, y);
-    // Not a double click: egui takes two clicks within 0.3 s as one double click, so the
-    // corners are clicked at least that far apart (a UI rule, not synchronisation: the
-    // state is awaited below).
-    await page.waitForTimeout(350);
+    // Not a double click: egui takes two clicks within 0.3 s of its clock as one, so the
+    // next corner waits until the app's own time has moved on from the frame of this click
+    // (conditions on the export).
+    const clicked = await framesAfter(page, before.frames, 1);
+    await appTimePast(page, clicked.time, 0.35);
   }
   const [fx, fy] = toScreen(s, corners[0]);
   await page.mouse.click(fx, fy);

@@ -4,7 +4,7 @@
 // and the backing store has the device's resolution.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { startServer, launch, waitState, artifact, clickWidget } from "./harness.mjs";
+import { startServer, launch, waitState, artifact, clickWidget, settled } from "./harness.mjs";
 
 let server, browser;
 before(async () => {
@@ -18,18 +18,6 @@ after(async () => {
 
 const RATIOS = [1, 1.5, 2, 3];
 
-/** Waits until the layout has settled: the same canvas rectangle on two different frames
- *  (egui sizes its panels over the first frames; on a busy machine a read can come early). */
-async function settled(page, pred, what) {
-  let a = await waitState(page, (t) => pred(t) && t.frames >= 3, what);
-  for (let k = 0; ; k++) {
-    await page.mouse.move(2 + (k % 2), 2); // an event, so egui draws another frame
-    const b = await waitState(page, (t) => pred(t) && t.frames > a.frames, what);
-    if (JSON.stringify(b.canvas) === JSON.stringify(a.canvas)) return b;
-    a = b;
-  }
-}
-
 test("the app's layout in CSS pixels does not depend on the device pixel ratio", async () => {
   const layouts = {};
   for (const dpr of RATIOS) {
@@ -38,7 +26,7 @@ test("the app's layout in CSS pixels does not depend on the device pixel ratio",
     const page = await context.newPage();
     await page.goto(`${server.url}/index.html`);
     let s = await settled(page, (t) => t.started && t.triangles > 0 && t.widgets
-      && t.widgets["Vertex"], `the app to start at ratio ${dpr}`);
+      && t.widgets["Vertex"] && t.frames >= 3, (t) => t.canvas, `the app to start at ratio ${dpr}`);
     const backing = await page.evaluate(() => {
       const c = document.getElementById("refinery_canvas");
       const r = c.getBoundingClientRect();

@@ -99,22 +99,24 @@ test("the course page: independent widgets, the JS API, errors in place", async 
   await page.waitForFunction((t) => document.getElementById("terminator").refinery.state().step > t,
     tStep, { timeout: 60000 });
 
-  // The JS API: subscribe, step, reset.
-  const got = await page.evaluate(async () => {
+  // The JS API: subscribe, step, reset — each awaited as a condition on the page.
+  await page.evaluate(() => {
     const w = document.getElementById("ruppert").refinery;
-    const seen = [];
-    // Conditions, not the clock: wait for the three events, then for step 0.
-    const until = async (pred) => {
-      for (let i = 0; i < 6000 && !pred(); i++) await new Promise((r) => setTimeout(r, 10));
-    };
-    const off = w.on((e) => seen.push(e));
+    window.__seen = [];
+    window.__off = w.on((e) => window.__seen.push(e));
     w.step(3);
-    await until(() => seen.length >= 3);
-    off();
-    w.reset();
-    await until(() => w.state().step === 0);
-    return { seen, after: w.state().step };
   });
+  await page.waitForFunction(() => window.__seen.length >= 3, null, { timeout: 60000 });
+  await page.evaluate(() => {
+    window.__off();
+    document.getElementById("ruppert").refinery.reset();
+  });
+  await page.waitForFunction(() => document.getElementById("ruppert").refinery.state().step === 0,
+    null, { timeout: 60000 });
+  const got = await page.evaluate(() => ({
+    seen: window.__seen,
+    after: document.getElementById("ruppert").refinery.state().step,
+  }));
   assert.deepEqual(got.seen.map((e) => e.step), [3, 4, 5]);
   assert.ok(got.seen.every((e) => typeof e.text === "string" && e.kind), JSON.stringify(got.seen[0]));
   assert.equal(got.after, 0);

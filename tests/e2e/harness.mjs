@@ -74,22 +74,37 @@ export async function framesAfter(page, frames, n = 2) {
   return waitState(page, (t) => t.frames >= frames + n, `${n} frames after frame ${frames}`);
 }
 
-/** Clicks the centre of the named widget of the page's app once its rectangle is settled
- *  (the same on two frames: menus size themselves on their first frame), then waits until
- *  the app has drawn the frames that process the click. Conditions only, no clock. */
-export async function clickWidget(page, name) {
-  let a = await waitState(page, (t) => t.widgets && t.widgets[name], `widget "${name}"`);
-  for (;;) {
-    await page.mouse.move(1, 1); // an event, so egui draws another frame
-    const b = await waitState(page, (t) => t.widgets && t.widgets[name] && t.frames > a.frames,
-      `widget "${name}"`);
-    if (JSON.stringify(b.widgets[name]) === JSON.stringify(a.widgets[name])) break;
+/** Waits until `pred` holds and `pick(state)` is the same on two different frames (egui sizes
+ *  panels and menus over their first frames). Moves the pointer so an idle app draws. */
+export async function settled(page, pred, pick, what) {
+  let a = await waitState(page, pred, what);
+  for (let k = 0; ; k++) {
+    await page.mouse.move(1 + (k % 2), 1); // an event, so egui draws another frame
+    const b = await waitState(page, (t) => pred(t) && t.frames > a.frames, what);
+    if (JSON.stringify(pick(b)) === JSON.stringify(pick(a))) return b;
     a = b;
   }
+}
+
+/** Clicks the centre of the named widget of the page's app once its rectangle is settled,
+ *  then waits until the app has drawn the frames that process the click. Conditions only. */
+export async function clickWidget(page, name) {
+  const a = await settled(page, (t) => t.widgets && t.widgets[name], (t) => t.widgets[name],
+    `widget "${name}"`);
   const [x, y, w, h] = a.widgets[name];
   const before = (await state(page)).frames;
   await page.mouse.click(x + w / 2, y + h / 2);
   await framesAfter(page, before);
+}
+
+/** Waits until the app's own clock (egui's input time, in the state export) is `secs` past
+ *  `since`: for UI rules measured in time, such as two clicks not making a double click. */
+export async function appTimePast(page, since, secs) {
+  for (let k = 0; ; k++) {
+    await page.mouse.move(1 + (k % 2), 1); // an event, so egui draws another frame
+    const t = await state(page);
+    if (t.time >= since + secs) return t;
+  }
 }
 
 /** Screen position of a world point, from the exported view and canvas rectangle. */

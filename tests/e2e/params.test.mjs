@@ -51,21 +51,18 @@ test("Refinery.refine and setParams share the engine's vocabulary", async () => 
   assert.match(r.badValue, /encroachment="DiametralLens": expected one of circles, lenses, chew/);
   assert.match(r.badName, /unknown parameter "angel".*angle, area, encroachment, terminator/);
 
-  // The same object through a widget's setParams.
-  const w = await page.evaluate(async () => {
-    const until = async (pred) => {
-      for (let i = 0; i < 6000 && !pred(); i++) await new Promise((r) => setTimeout(r, 10));
-    };
-    const w = document.getElementById("ruppert").refinery;
-    w.setParams({ encroachment: "lenses", terminator: "on", angle: 30 });
-    await until(() => w.state().encroachment === "DiametralLens");
-    const ok = w.state();
-    w.setParams({ queue: "sideways" });
-    await until(() => (w.state().message || "").includes("queue"));
-    const bad = w.state();
-    return { enc: ok.encroachment, term: ok.terminator, angle: ok.min_angle_param,
-             message: bad.message, encAfter: bad.encroachment };
-  });
+  // The same object through a widget's setParams, each answer awaited as a condition.
+  const widget = () => document.getElementById("ruppert").refinery;
+  await page.evaluate(`(${widget})().setParams({ encroachment: "lenses", terminator: "on", angle: 30 })`);
+  await page.waitForFunction(`(${widget})().state().encroachment === "DiametralLens"`, null,
+    { timeout: 60000 });
+  const ok = await page.evaluate(`(${widget})().state()`);
+  await page.evaluate(`(${widget})().setParams({ queue: "sideways" })`);
+  await page.waitForFunction(`((${widget})().state().message || "").includes("queue")`, null,
+    { timeout: 60000 });
+  const bad = await page.evaluate(`(${widget})().state()`);
+  const w = { enc: ok.encroachment, term: ok.terminator, angle: ok.min_angle_param,
+              message: bad.message, encAfter: bad.encroachment };
   assert.equal(w.enc, "DiametralLens");
   assert.equal(w.term, "ABCDEF");
   assert.equal(w.angle, 30);

@@ -92,25 +92,13 @@ impl Default for Settings {
     }
 }
 
-fn flag(name: &str, v: &Option<String>, default: bool) -> Result<bool, String> {
-    match v.as_deref().map(str::trim) {
-        None => Ok(default),
-        Some("" | "1" | "true" | "yes" | "on") => Ok(true),
-        Some("0" | "false" | "no" | "off") => Ok(false),
-        Some(x) => Err(format!("{name}=\"{x}\": expected true or false")),
-    }
-}
+use refinery_engine::refine::params::number;
 
-fn number(name: &str, v: &str, lo: f64, hi: f64) -> Result<f64, String> {
-    let x: f64 = v
-        .trim()
-        .trim_end_matches('°')
-        .parse()
-        .map_err(|_| format!("{name}=\"{v}\": not a number"))?;
-    if !(x.is_finite() && x >= lo && x <= hi) {
-        return Err(format!("{name}=\"{v}\": must be between {lo} and {hi}"));
-    }
-    Ok(x)
+/// An optional boolean attribute (absent: `default`), in the parameters' text form.
+fn flag(name: &str, v: &Option<String>, default: bool) -> Result<bool, String> {
+    v.as_deref().map_or(Ok(default), |x| {
+        refinery_engine::refine::params::flag(name, x)
+    })
 }
 
 impl EmbedConfig {
@@ -222,13 +210,7 @@ impl EmbedConfig {
                 params.set(name, v)?;
             }
         }
-        if params.encroachment == refinery_engine::Encroachment::Chew && params.terminator.is_some()
-        {
-            return Err(format!(
-                "encroachment=\"chew\" with terminator: {}",
-                refinery_engine::InputError::ChewWithTerminator
-            ));
-        }
+        params.validate().map_err(|e| e.to_string())?;
         if self.budget.is_some() && params.max_steiner.is_none_or(|b| b > MAX_BUDGET) {
             return Err(format!("budget: at most {MAX_BUDGET}"));
         }

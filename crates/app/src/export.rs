@@ -45,6 +45,9 @@ pub struct StateSnapshot {
     /// The Terminator's enabled conditions, if it is on.
     pub terminator: Option<String>,
     pub frames: u64,
+    /// The app's clock at this frame, in seconds (egui's input time): what its double-click
+    /// detection measures, so tests can wait on it instead of sleeping.
+    pub time: f64,
     /// The canvas rectangle in CSS pixels: `[x, y, width, height]`.
     pub canvas: [f32; 4],
     pub tool: String,

@@ -228,12 +228,6 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
             "--circles, --lens, --bound-lens and --chew are encroachment rules: choose one".into(),
         );
     }
-    if o.chew && o.terminator.is_some() {
-        return Err(format!(
-            "--chew with --terminator: {}",
-            refinery_engine::InputError::ChewWithTerminator
-        ));
-    }
     Ok(o)
 }
 

@@ -76,46 +76,35 @@ enum Claim {
     Validity,
 }
 
-/// The requested angle and area of a switch string like `-pq30a0.01CS1000`.
-fn requested(switches: &str) -> (f64, Option<f64>) {
-    let num = |after: char| -> Option<f64> {
-        let i = switches.find(after)?;
-        let rest = &switches[i + 1..];
-        let b = rest.as_bytes();
-        let mut end = 0;
-        while end < b.len() && (b[end].is_ascii_digit() || b[end] == b'.') {
-            end += 1;
-        }
-        // An exponent (as the CLI reads it): e, an optional sign, digits.
-        if end < b.len() && b[end] == b'e' {
-            let mut j = end + 1;
-            if j < b.len() && (b[j] == b'-' || b[j] == b'+') {
-                j += 1;
-            }
-            if j < b.len() && b[j].is_ascii_digit() {
-                while j < b.len() && b[j].is_ascii_digit() {
-                    j += 1;
-                }
-                end = j;
-            }
-        }
-        rest[..end].parse().ok()
-    };
-    (num('q').unwrap_or(20.0), num('a'))
+/// The quality switches of a run: `-pq<angle>[a<area>]<rest>`, with the angle and the area
+/// kept as numbers for the checker (never parsed back from the string).
+#[derive(Clone, Copy)]
+struct Sw {
+    angle: f64,
+    area: Option<f64>,
+    rest: &'static str,
 }
 
-fn assert_report(
-    c: &Case,
-    json: &str,
-    switches: &str,
-    claim: Claim,
-    complete: bool,
-) -> Result<(), String> {
+impl Sw {
+    const fn q(angle: f64, rest: &'static str) -> Sw {
+        Sw {
+            angle,
+            area: None,
+            rest,
+        }
+    }
+    fn arg(&self) -> String {
+        let area = self.area.map(|a| format!("a{a:e}")).unwrap_or_default();
+        format!("-pq{}{area}{}", self.angle, self.rest)
+    }
+}
+
+fn assert_report(c: &Case, json: &str, sw: Sw, claim: Claim, complete: bool) -> Result<(), String> {
     let v: serde_json::Value =
         serde_json::from_str(json).map_err(|e| format!("{}: report: {e}", c.name))?;
     let q = &v["quality"];
     let n = |k: &str| q[k].as_u64().unwrap_or(u64::MAX);
-    let (angle, area) = requested(switches);
+    let (angle, area, switches) = (sw.angle, sw.area, sw.arg());
     let fail = |what: String| Err(format!("{} ({switches}): check_mesh.py: {what}", c.name));
     if area.is_some() && complete && n("n_above_max_area") != 0 {
         return fail(format!(
@@ -158,7 +147,7 @@ fn assert_report(
 fn run_case(
     dir: &Path,
     c: &Case,
-    switches: &str,
+    sw: Sw,
     extra: &[&str],
     converge: bool,
     claim: Claim,
@@ -167,7 +156,7 @@ fn run_case(
     std::fs::copy(shared().join(format!("cases/{}.poly", c.name)), &poly)
         .map_err(|e| e.to_string())?;
     let out = Command::new(env!("CARGO_BIN_EXE_refinery"))
-        .arg(switches)
+        .arg(sw.arg())
         .args(extra)
         .arg(&poly)
         .output()
@@ -181,7 +170,7 @@ fn run_case(
     if (converge || !c.small_angle) && !complete {
         return Err(format!("{}: did not complete: {stdout}", c.name));
     }
-    let (angle, area) = requested(switches);
+    let (angle, area) = (sw.angle, sw.area);
     let report = dir.join(format!("{}.report.json", c.name));
     let mut check = Command::new("python3");
     check
@@ -206,12 +195,12 @@ fn run_case(
         ));
     }
     let json = std::fs::read_to_string(&report).map_err(|e| format!("{}: {e}", c.name))?;
-    assert_report(c, &json, switches, claim, complete)
+    assert_report(c, &json, sw, claim, complete)
 }
 
 /// Runs every case; with `converge`, every one must end with empty queues (not by the
 /// budget), small input angles or not.
-fn run_all(tag: &str, switches: &str, extra: &[&str], converge: bool, claim: Claim) {
+fn run_all(tag: &str, sw: Sw, extra: &[&str], converge: bool, claim: Claim) {
     let dir = tmpdir(tag);
     let all = cases();
     let (tx, rx) = std::sync::mpsc::channel();
@@ -222,7 +211,7 @@ fn run_all(tag: &str, switches: &str, extra: &[&str], converge: bool, claim: Cla
             let dir = &dir;
             s.spawn(move || {
                 for c in chunk {
-                    if let Err(e) = run_case(dir, c, switches, extra, converge, claim) {
+                    if let Err(e) = run_case(dir, c, sw, extra, converge, claim) {
                         let _ = tx.send(e);
                     }
                 }
@@ -244,7 +233,7 @@ fn run_all(tag: &str, switches: &str, extra: &[&str], converge: bool, claim: Cla
 fn all_cases_ruppert_circles_20_7() {
     run_all(
         "circles",
-        "-pq20.7CS150000",
+        Sw::q(20.7, "CS150000"),
         &["--ruppert"],
         false,
         Claim::Ruppert,
@@ -255,7 +244,7 @@ fn all_cases_ruppert_circles_20_7() {
 fn all_cases_ruppert_lenses_25() {
     run_all(
         "lenses",
-        "-pq25CS150000",
+        Sw::q(25.0, "CS150000"),
         &["--ruppert", "--lens"],
         false,
         Claim::Ruppert,
@@ -266,7 +255,7 @@ fn all_cases_ruppert_lenses_25() {
 fn all_cases_with_concentric_shells_20_7() {
     run_all(
         "shells",
-        "-pq20.7CS150000",
+        Sw::q(20.7, "CS150000"),
         &["--ruppert", "--shells"],
         false,
         Claim::Ruppert,
@@ -277,7 +266,7 @@ fn all_cases_with_concentric_shells_20_7() {
 fn all_cases_terminator_circles_33_converge() {
     run_all(
         "term-circles",
-        "-pq33CS400000",
+        Sw::q(33.0, "CS400000"),
         &["--ruppert", "--terminator"],
         true,
         Claim::Terminator { lenses: false },
@@ -288,7 +277,7 @@ fn all_cases_terminator_circles_33_converge() {
 fn all_cases_terminator_lenses_33_converge() {
     run_all(
         "term-lenses",
-        "-pq33CS400000",
+        Sw::q(33.0, "CS400000"),
         &["--ruppert", "--terminator", "--lens"],
         true,
         Claim::Terminator { lenses: true },
@@ -302,7 +291,7 @@ fn all_cases_chew_25() {
     // at the precision floor, so it is not required to converge here.)
     run_all(
         "chew",
-        "-pq25CS150000",
+        Sw::q(25.0, "CS150000"),
         &["--ruppert", "--chew"],
         false,
         Claim::Ruppert,
@@ -313,7 +302,7 @@ fn all_cases_chew_25() {
 fn all_cases_corner_lopping_20_7_converge() {
     run_all(
         "lop",
-        "-pq20.7CS400000",
+        Sw::q(20.7, "CS400000"),
         &["--ruppert", "--corner-lop"],
         true,
         Claim::Validity,
@@ -324,7 +313,7 @@ fn all_cases_corner_lopping_20_7_converge() {
 fn all_cases_range_restricted_offcenter_terminator_30_converge() {
     run_all(
         "rr",
-        "-pq30CS400000",
+        Sw::q(30.0, "CS400000"),
         &[
             "--ruppert",
             "--terminator",
@@ -342,7 +331,7 @@ fn all_cases_default_33_converge() {
     // and no triangle may stay below the bound away from small input angles.
     run_all(
         "default",
-        "-pq33CS400000",
+        Sw::q(33.0, "CS400000"),
         &[],
         true,
         Claim::Terminator { lenses: false },
@@ -441,12 +430,15 @@ fn all_cases_area_bound_met_terminator_lenses_30() {
         if !(area > 0.0 && area.is_finite()) {
             continue;
         }
-        let switches = format!("-pq30a{area:e}CS400000");
+        let sw = Sw {
+            area: Some(area),
+            ..Sw::q(30.0, "CS400000")
+        };
         let extra = ["--ruppert", "--terminator", "--lens"];
         if let Err(e) = run_case(
             &dir,
             &c,
-            &switches,
+            sw,
             &extra,
             true,
             Claim::Terminator { lenses: true },

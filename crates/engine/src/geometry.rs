@@ -225,12 +225,13 @@ impl Encroachment {
 /// A point exactly on the open subsegment always encroaches (it sees it at 180°).
 #[inline]
 pub fn encroaches(rule: Encroachment, x: Point, y: Point, w: Point) -> bool {
-    encroaches_at(rule, 30.0, x, y, w)
+    encroaches_at(rule, bound_lens_cos2(30.0), x, y, w)
 }
 
-/// [`encroaches`] for an angle bound of `theta` degrees (used by [`Encroachment::BoundLens`]).
+/// [`encroaches`] with [`Encroachment::BoundLens`]'s constant `lens_cos2` =
+/// [`bound_lens_cos2`] of the angle bound (computed once per run, not per test).
 #[inline]
-pub fn encroaches_at(rule: Encroachment, theta: f64, x: Point, y: Point, w: Point) -> bool {
+pub fn encroaches_at(rule: Encroachment, lens_cos2: f64, x: Point, y: Point, w: Point) -> bool {
     let u = x.sub(w);
     let v = y.sub(w);
     let d = u.dot(v);
@@ -241,8 +242,7 @@ pub fn encroaches_at(rule: Encroachment, theta: f64, x: Point, y: Point, w: Poin
             }
             // The angle at w is at least 180° − 2θ  <=>  cos ≤ −cos 2θ  <=>
             // d² ≥ cos²(2θ)|u|²|v|²  (d ≤ 0, cos 2θ ≥ 0 for θ ≤ 45°).
-            let c = (2.0 * lens_theta(theta).to_radians()).cos();
-            d * d >= c * c * u.norm2() * v.norm2()
+            d * d >= lens_cos2 * u.norm2() * v.norm2()
         }
         Encroachment::DiametralCircle => d <= 0.0,
         Encroachment::DiametralLens => {
@@ -266,6 +266,11 @@ pub fn lens_theta(theta: f64) -> f64 {
     } else {
         30.0
     }
+}
+
+/// cos²(2θ) of [`lens_theta`]: the constant of the bound lens's test.
+pub fn bound_lens_cos2(theta: f64) -> f64 {
+    (2.0 * lens_theta(theta).to_radians()).cos().powi(2)
 }
 
 /// Is `w` strictly inside the diametral circle of `x y`?

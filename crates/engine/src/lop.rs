@@ -13,7 +13,7 @@
 use crate::build::{build, needs_repair, repair_crossings, BuildOptions, InitialMesh, Segment};
 use crate::geometry::Point;
 use crate::lfs::LocalFeatureSize;
-use crate::mesh::{prev, EdgeId, Mesh, TriId, VertexId, NONE};
+use crate::mesh::{prev, sorted_pair as sorted, EdgeId, Mesh, TriId, VertexId, NONE};
 use crate::pslg::{InputError, InputNote, Pslg};
 
 /// A lopped corner waiting for its fan (§6.1), in the refiner's vertex numbering.
@@ -377,8 +377,4 @@ fn interior_direction(im: &InitialMesh, a: VertexId, t: f64) -> bool {
     }
     m.for_each_out_edge(a, check);
     inside
-}
-
-fn sorted(e: [VertexId; 2]) -> (VertexId, VertexId) {
-    (e[0].min(e[1]), e[0].max(e[1]))
 }

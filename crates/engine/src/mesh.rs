@@ -18,6 +18,13 @@ pub type VertexId = u32;
 pub type TriId = u32;
 pub type EdgeId = u32;
 
+/// The ends of an undirected edge in a fixed order (smaller id first): a key for sets of
+/// edges.
+#[inline]
+pub fn sorted_pair(e: [VertexId; 2]) -> (VertexId, VertexId) {
+    (e[0].min(e[1]), e[0].max(e[1]))
+}
+
 /// The next half-edge counterclockwise in the same triangle.
 #[inline]
 pub fn next(e: EdgeId) -> EdgeId {

@@ -111,6 +111,7 @@ impl RefineryApp {
             encroachment: format!("{:?}", self.doc.params.encroachment),
             terminator: self.doc.params.terminator.map(|o| o.letters()),
             frames: self.frames,
+            time: self.time,
             tool: format!("{:?}", self.tool),
             undo: self.history.undo_len(),
             playing: self.player.is_playing(),

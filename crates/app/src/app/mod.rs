@@ -161,6 +161,8 @@ impl Breakpoints {
 
 /// The app.
 pub struct RefineryApp {
+    /// egui's input time of the current frame (exported for tests).
+    time: f64,
     /// The step the log last scrolled to, and the rows (1-based, inclusive) it shows.
     log_followed: Option<usize>,
     log_rows: (usize, usize),
@@ -296,6 +298,7 @@ impl RefineryApp {
 
     pub fn with_document(doc: Document) -> Self {
         let mut app = RefineryApp {
+            time: 0.0,
             log_followed: None,
             log_rows: (0, 0),
             player: Default::default(),
@@ -504,6 +507,7 @@ impl RefineryApp {
             panic!("refinery: panic requested for testing");
         }
         self.frames += 1;
+        self.time = ui.input(|i| i.time);
         self.apply_commands();
         if let Some((name, text)) = crate::files::take_import(&self.shared) {
             self.import(&name, &text);

@@ -7,7 +7,7 @@ use super::*;
 impl Refiner {
     /// Does `w` encroach upon the subsegment `x y` under this run's rule (and angle bound)?
     pub(crate) fn encroaches(&self, x: Point, y: Point, w: Point) -> bool {
-        crate::geometry::encroaches_at(self.params.encroachment, self.params.min_angle, x, y, w)
+        crate::geometry::encroaches_at(self.params.encroachment, self.lens_cos2, x, y, w)
     }
 
     /// Which vertex, if any, encroaches upon the subsegment of half-edge `e`: the apex of

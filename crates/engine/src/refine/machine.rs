@@ -11,19 +11,7 @@ impl Refiner {
             convex_hull: params.convex_hull,
             keep_exterior: params.keep_exterior,
         };
-        if let Some(a) = params.max_area {
-            if a.is_nan() || a <= 0.0 || !a.is_finite() {
-                return Err(InputError::BadMaxArea { area: a });
-            }
-        }
-        if params.encroachment == Encroachment::Chew && params.terminator.is_some() {
-            return Err(InputError::ChewWithTerminator);
-        }
-        if !(0.0..=60.0).contains(&params.min_angle) {
-            return Err(InputError::BadMinAngle {
-                angle: params.min_angle,
-            });
-        }
+        params.validate()?;
         // Corner-lopping (§6.1) refines a modified PSLG X' and fills the corners at the end.
         if params.corner_lop {
             return match crate::lop::build_lopped(pslg, &opts)? {
@@ -55,6 +43,7 @@ impl Refiner {
         params: Params,
     ) -> Result<Refiner, InputError> {
         let input_angle = crate::cluster::smallest_domain_angle(&built.mesh);
+        let lens_cos2 = crate::geometry::bound_lens_cos2(params.min_angle);
         let InitialMesh {
             mesh,
             segments,
@@ -143,6 +132,7 @@ impl Refiner {
             lopped_pending,
             input_angle,
             deleted_for: Vec::new(),
+            lens_cos2,
         };
         // Lines 3–5: test each subsegment of the initial triangulation for encroachment.
         for t in 0..r.mesh.num_slots() as u32 {

@@ -44,7 +44,7 @@ use crate::geometry::{
     Encroachment, Point,
 };
 use crate::lop::LopCorner;
-use crate::mesh::{EdgeId, Mesh, TriId, VertexId, NONE};
+use crate::mesh::{sorted_pair as sorted, EdgeId, Mesh, TriId, VertexId, NONE};
 use crate::pslg::{InputError, InputNote, Pslg};
 use crate::queue::{BadTri, QueueOrder, TriQueue};
 use crate::trace::{
@@ -159,6 +159,8 @@ pub struct Refiner {
     /// The free vertices deleted in front of a subsegment's split (Line 40), by its sorted
     /// ends, until the split: Lemma 5 may name one of them the new vertex's parent.
     deleted_for: Vec<((VertexId, VertexId), VertexId)>,
+    /// The bound lens's constant for this run's angle bound (see `geometry::encroaches_at`).
+    lens_cos2: f64,
     /// φ, the smallest input angle measured through the domain (Table 1), of the input as
     /// given (before any lopping).
     input_angle: f64,
@@ -252,8 +254,4 @@ impl Refiner {
     pub(super) fn is_current(&self, b: &BadTri) -> bool {
         self.mesh.is_alive(b.tri) && self.mesh.tri[b.tri as usize] == b.v
     }
-}
-
-fn sorted(e: [VertexId; 2]) -> (VertexId, VertexId) {
-    (e[0].min(e[1]), e[0].max(e[1]))
 }

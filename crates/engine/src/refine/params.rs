@@ -340,7 +340,9 @@ impl std::fmt::Display for TerminatorOptions {
     }
 }
 
-fn flag(name: &str, v: &str) -> Result<bool, String> {
+/// A boolean in the text form (`true`/`false`, `on`/`off`, `yes`/`no`, `1`/`0`; empty is
+/// true); the error names the option.
+pub fn flag(name: &str, v: &str) -> Result<bool, String> {
     match v.trim() {
         "" | "1" | "true" | "yes" | "on" => Ok(true),
         "0" | "false" | "no" | "off" => Ok(false),
@@ -348,7 +350,9 @@ fn flag(name: &str, v: &str) -> Result<bool, String> {
     }
 }
 
-fn number(name: &str, v: &str, lo: f64, hi: f64) -> Result<f64, String> {
+/// A number in `[lo, hi]` in the text form (a trailing `°` allowed); the error names the
+/// option and the range.
+pub fn number(name: &str, v: &str, lo: f64, hi: f64) -> Result<f64, String> {
     let x: f64 = v
         .trim()
         .trim_end_matches('°')
@@ -361,6 +365,27 @@ fn number(name: &str, v: &str, lo: f64, hi: f64) -> Result<f64, String> {
 }
 
 impl Params {
+    /// Can these parameters run? The area bound is a positive number, the angle is between 0
+    /// and 60 degrees, and Chew's rule is not combined with the Terminator (§6.4: the
+    /// combination may not terminate or leaves arbitrarily skinny triangles, Fig. 31).
+    pub fn validate(&self) -> Result<(), crate::pslg::InputError> {
+        use crate::pslg::InputError;
+        if let Some(a) = self.max_area {
+            if a.is_nan() || a <= 0.0 || !a.is_finite() {
+                return Err(InputError::BadMaxArea { area: a });
+            }
+        }
+        if self.encroachment == Encroachment::Chew && self.terminator.is_some() {
+            return Err(InputError::ChewWithTerminator);
+        }
+        if !(0.0..=60.0).contains(&self.min_angle) {
+            return Err(InputError::BadMinAngle {
+                angle: self.min_angle,
+            });
+        }
+        Ok(())
+    }
+
     /// Sets the parameter `name` (one of [`PARAM_NAMES`]; `_` may stand for `-`) from its
     /// text form. Unknown names and values are errors that list the valid ones.
     pub fn set(&mut self, name: &str, value: &str) -> Result<(), String> {

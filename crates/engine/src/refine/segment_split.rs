@@ -27,7 +27,9 @@ impl Refiner {
                 if self.mesh.delete_vertex(w, &mut changed) {
                     self.deleted += 1;
                     self.info[w as usize].deleted = Some(self.steps + 1);
-                    self.deleted_for.push((sorted(sub.ends), w));
+                    if self.params.encroachment == Encroachment::Chew {
+                        self.deleted_for.push((sorted(sub.ends), w));
+                    }
                     // Lines 41–43, and the subsegments the new triangles expose.
                     for &t in &changed {
                         if self.phase == Phase::Refining {
