@@ -67,6 +67,43 @@
     return o;
   }
 
+  /** A visible focus ring for keyboard users (the canvas draws none itself). */
+  function focusStyle() {
+    if (document.getElementById("refinery-focus-style")) return;
+    const st = document.createElement("style");
+    st.id = "refinery-focus-style";
+    st.textContent = ".refinery-canvas:focus{outline:none}" +
+      ".refinery-canvas:focus-visible{outline:3px solid #1a73e8;outline-offset:2px}";
+    document.head.appendChild(st);
+  }
+
+  /** A widget takes the page's gestures (wheel, swipe, pinch) only while it is in use: after
+   *  a tap or a click on it, or keyboard focus, until the user presses elsewhere on the page
+   *  or the focus leaves it. Until then a swipe over it scrolls the page. */
+  function engagement(el, canvas, handle) {
+    let engaged = null;
+    const set = (on) => {
+      if (on === engaged) return;
+      engaged = on;
+      handle.set_engaged(on);
+      canvas.style.touchAction = on ? "none" : "auto";
+      el.toggleAttribute("data-engaged", on);
+    };
+    set(false);
+    let down = null;
+    canvas.addEventListener("pointerdown", (e) => { down = { x: e.clientX, y: e.clientY }; }, true);
+    canvas.addEventListener("pointercancel", () => { down = null; }, true); // the page scrolled
+    canvas.addEventListener("pointerup", (e) => {
+      if (down && Math.hypot(e.clientX - down.x, e.clientY - down.y) < 12) set(true);
+      down = null;
+    }, true);
+    canvas.addEventListener("keydown", () => set(true), true);
+    document.addEventListener("pointerdown", (e) => { if (!el.contains(e.target)) set(false); }, true);
+    el.addEventListener("focusout", (e) => {
+      if (!e.relatedTarget || !el.contains(e.relatedTarget)) set(false);
+    });
+  }
+
   /** Mounts a widget into `el` with options (the data-* names, as strings or numbers). */
   async function mount(el, options) {
     const opts = Object.assign({}, options);
@@ -79,12 +116,15 @@
       }
     }
     el.classList.add("refinery-widget");
+    focusStyle();
     const canvas = document.createElement("canvas");
-    canvas.style.cssText = `display:block;width:100%;height:${height}px;outline:none`;
+    canvas.className = "refinery-canvas";
+    canvas.style.cssText = `display:block;width:100%;height:${height}px`;
     canvas.tabIndex = 0;
     el.appendChild(canvas);
     const m = await engine();
     const handle = new m.WebHandle();
+    engagement(el, canvas, handle);
     const t0 = performance.now();
     try {
       await handle.start_with(canvas, JSON.stringify(opts));

@@ -68,6 +68,17 @@ pub struct StateSnapshot {
     pub notes: Vec<String>,
     /// The last message shown (imports, exports).
     pub message: Option<String>,
+    /// `"wide"` or `"compact"` (phones, tablets in portrait, narrow widgets).
+    pub layout: crate::app::Layout,
+    /// The drawer open over the canvas in the compact layout: `"params"` or `"side"`.
+    pub drawer: Option<crate::app::Drawer>,
+    /// Touch-sized controls.
+    pub touch: bool,
+    /// The widget takes the page's gestures (always for the full app; for an embedded widget
+    /// after a tap or click on it, until the user interacts elsewhere on the page).
+    pub engaged: bool,
+    /// The status line's sentence, as the `aria-live` region announces it.
+    pub announcement: String,
 }
 
 #[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
@@ -114,6 +125,9 @@ pub struct Shared {
     /// Subscribers exist: record events.
     pub listening: std::sync::atomic::AtomicBool,
     pub ctx: OnceLock<egui::Context>,
+    /// Not engaged (set by the embed loader until the widget is tapped or clicked): the
+    /// page keeps its scroll, swipe and pinch gestures over the widget.
+    pub disengaged: std::sync::atomic::AtomicBool,
 }
 
 impl Shared {

@@ -20,6 +20,8 @@ pub mod stats;
 #[cfg(target_arch = "wasm32")]
 mod dpi;
 #[cfg(target_arch = "wasm32")]
+mod a11y;
+#[cfg(target_arch = "wasm32")]
 pub mod web;
 
 pub use app::{Document, RefineryApp};

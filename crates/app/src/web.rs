@@ -83,6 +83,17 @@ impl WebHandle {
         Ok(())
     }
 
+    /// Is the widget in use? The embed loader sets it: false until the widget is tapped or
+    /// clicked, false again when the user goes elsewhere on the page. While false the page
+    /// keeps its gestures over the widget (a course page scrolls past it with a swipe).
+    #[wasm_bindgen]
+    pub fn set_engaged(&self, on: bool) {
+        self.shared
+            .disengaged
+            .store(!on, std::sync::atomic::Ordering::Relaxed);
+        self.shared.request_repaint();
+    }
+
     /// Starts recording events for subscribers.
     #[wasm_bindgen]
     pub fn listen(&self, on: bool) {
@@ -157,13 +168,36 @@ impl WebHandle {
     ) -> Result<(), JsValue> {
         let shared = self.shared.clone();
         let element = canvas.clone();
+        // A widget that is not in use leaves the page its gestures: the pointer going down,
+        // moving, the wheel and pinches are not prevented (the page scrolls and zooms), and
+        // the app ignores them for its own pan and zoom. A release is always prevented, so a
+        // tap is never delivered twice (as touch and as the browser's emulated mouse).
+        let gate = self.shared.clone();
+        let options = eframe::WebOptions {
+            should_prevent_default: Box::new(move |ev: &egui::Event| {
+                let idle = gate.disengaged.load(std::sync::atomic::Ordering::Relaxed);
+                !(idle
+                    && matches!(
+                        ev,
+                        egui::Event::PointerButton { pressed: true, .. }
+                            | egui::Event::PointerMoved(_)
+                            | egui::Event::MouseWheel { .. }
+                            | egui::Event::Zoom(_)
+                            | egui::Event::Rotate(_)
+                            | egui::Event::Touch { .. }
+                    ))
+            }),
+            ..Default::default()
+        };
         self.runner
             .start(
                 canvas,
-                eframe::WebOptions::default(),
+                options,
                 Box::new(move |cc| {
                     let mut app =
                         RefineryApp::new_embedded(cc, shared, config).unwrap_or_else(|(a, _)| *a);
+                    app.live_element = crate::a11y::prepare(&element, &app.accessible_name());
+                    app.set_touch(crate::a11y::touch_screen());
                     app.canvas_element = Some(element);
                     Ok(Box::new(app))
                 }),

@@ -120,6 +120,11 @@ impl RefineryApp {
             widgets: self.widgets.clone(),
             stats,
             message: self.message.clone(),
+            layout: self.layout,
+            drawer: self.drawer,
+            touch: self.touch,
+            engaged: self.engaged,
+            announcement: self.announcement(),
             ..Default::default()
         };
         match &self.player.timeline {
@@ -148,5 +153,37 @@ impl RefineryApp {
             Err(e) => s.error = Some(e.clone()),
         }
         s
+    }
+
+    /// The status line's sentence (what the `aria-live` region says).
+    pub(super) fn announcement(&self) -> String {
+        match &self.player.timeline {
+            Ok(t) => match t.last_event() {
+                Some(ev) => ev.describe(),
+                None => CDT_SENTENCE.to_string(),
+            },
+            Err(e) => format!("Input error: {e}"),
+        }
+    }
+
+    /// Reads whether the widget is in use (the page's loader decides; the full app always).
+    pub(super) fn engagement(&mut self) {
+        self.engaged = !self
+            .shared
+            .disengaged
+            .load(std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// Mirrors the status line into the page's `aria-live` region when it changes (the
+    /// canvas is opaque to assistive technology).
+    pub(super) fn announce(&mut self, snap: &StateSnapshot) {
+        if self.announced == snap.announcement {
+            return;
+        }
+        self.announced = snap.announcement.clone();
+        #[cfg(target_arch = "wasm32")]
+        if let Some(live) = &self.live_element {
+            live.set_text_content(Some(&snap.announcement));
+        }
     }
 }

@@ -14,20 +14,29 @@ impl RefineryApp {
             }
             self.fitted = true;
         }
-        // Pan: middle or right drag, space + drag, or a drag on empty space with Select.
+        // Two fingers: pinch-zoom around the fingers and pan with them (and nothing else).
+        // Only while the widget is in use: otherwise the page keeps its gestures.
+        let multi = ui
+            .input(|i| i.multi_touch())
+            .filter(|m| rect.contains(m.center_pos) || resp.is_pointer_button_down_on());
+        if let Some(m) = multi {
+            if self.engaged {
+                self.view.pan(m.translation_delta);
+                self.view.zoom_at(rect, m.center_pos, m.zoom_delta as f64);
+            }
+        }
+        // Pan: middle or right drag, space + drag, a drag on empty space with Select, or a
+        // drag (one finger) with a drawing tool, whose taps draw.
         let space = ui.input(|i| i.key_down(Key::Space));
         let pan_button = resp.dragged_by(egui::PointerButton::Middle)
             || resp.dragged_by(egui::PointerButton::Secondary)
             || (space && resp.dragged_by(egui::PointerButton::Primary));
-        if pan_button
-            || (self.tool == Tool::Select
-                && self.dragging.is_none()
-                && resp.dragged_by(egui::PointerButton::Primary)
-                && !space)
-        {
+        let primary_pan =
+            resp.dragged_by(egui::PointerButton::Primary) && !space && self.dragging.is_none();
+        if multi.is_none() && self.engaged && (pan_button || primary_pan) {
             self.view.pan(resp.drag_delta());
         }
-        if let Some(pos) = resp.hover_pos() {
+        if let (Some(pos), None, true) = (resp.hover_pos(), multi, self.engaged) {
             let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta().y, i.zoom_delta()));
             let factor = zoom as f64 * (scroll as f64 / 200.0).exp();
             if factor != 1.0 {
@@ -45,10 +54,15 @@ impl RefineryApp {
             }
         };
         self.pointer_world = resp.hover_pos().map(|p| to_world(self, p));
-        if !space && self.settings.editable {
-            self.tool_input(&resp, rect, px, &to_world);
-        } else if resp.dragged_by(egui::PointerButton::Primary) && !pan_button {
-            self.view.pan(resp.drag_delta());
+        if !space && self.settings.editable && multi.is_none() {
+            if resp.long_touched() {
+                // A long press selects what is under the finger, whatever the tool.
+                if let Some(pos) = resp.interact_pointer_pos().or(resp.hover_pos()) {
+                    self.select_at(self.view.to_world(rect, pos), 8.0 * px);
+                }
+            } else {
+                self.tool_input(&resp, rect, px, &to_world);
+            }
         }
 
         // Drawing.
@@ -308,15 +322,20 @@ impl RefineryApp {
                         self.dragging = None;
                     }
                 } else if primary_click {
-                    let g = &self.doc.pslg;
-                    self.selection = doc::nearest_vertex(g, raw, snap_r)
-                        .map(Selection::Vertex)
-                        .or_else(|| doc::nearest_hole(g, raw, snap_r).map(Selection::Hole))
-                        .or_else(|| doc::nearest_segment(g, raw, snap_r).map(Selection::Segment));
+                    self.select_at(raw, snap_r);
                 }
             }
             _ => {}
         }
+    }
+
+    /// Selects the vertex, else the hole, else the segment within `r` of `p`.
+    fn select_at(&mut self, p: Point, r: f64) {
+        let g = &self.doc.pslg;
+        self.selection = doc::nearest_vertex(g, p, r)
+            .map(Selection::Vertex)
+            .or_else(|| doc::nearest_hole(g, p, r).map(Selection::Hole))
+            .or_else(|| doc::nearest_segment(g, p, r).map(Selection::Segment));
     }
 
     pub(super) fn finish_drawing(&mut self, snap_r: f64) {

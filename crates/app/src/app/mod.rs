@@ -11,6 +11,7 @@
 mod bridge;
 mod canvas_input;
 mod debugger_panel;
+mod layout;
 mod lessons_panel;
 mod params_panel;
 mod playback;
@@ -22,6 +23,7 @@ use crate::canvas::{
     Overlays, Shading, View,
 };
 pub use crate::doc::Document;
+pub use layout::{Drawer, Layout};
 use crate::doc::{self, History, Selection};
 use crate::embed::{EmbedConfig, Settings};
 use crate::export::{self, Command, Shared, StateSnapshot, ViewSnapshot};
@@ -36,6 +38,8 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 const STORAGE_KEY: &str = "refinery.document";
+/// The status line before the first step.
+const CDT_SENTENCE: &str = "The constrained Delaunay triangulation of the input. Press Step.";
 
 /// The drawing tools.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -220,6 +224,19 @@ pub struct RefineryApp {
     inspected: Option<Inspected>,
     /// The lesson open, with its step range.
     lesson: Option<(usize, u64, u64)>,
+    /// The arrangement for the window's size, and the drawer open over the canvas.
+    layout: Layout,
+    drawer: Option<Drawer>,
+    /// A touch screen (the page's coarse pointer, or a touch seen): larger buttons.
+    touch: bool,
+    touch_styled: bool,
+    /// The embedded widget is in use (tapped or clicked since it got the focus): only then
+    /// does it take the page's gestures (wheel, swipe, pinch) for its own pan and zoom.
+    engaged: bool,
+    /// The sentence last put in the `aria-live` region, and that region (web).
+    announced: String,
+    #[cfg(target_arch = "wasm32")]
+    pub(crate) live_element: Option<web_sys::Element>,
 }
 
 impl RefineryApp {
@@ -339,6 +356,14 @@ impl RefineryApp {
             breakpoints: Breakpoints::default(),
             inspected: None,
             lesson: None,
+            layout: Layout::Wide,
+            drawer: None,
+            touch: false,
+            touch_styled: false,
+            engaged: true,
+            announced: String::new(),
+            #[cfg(target_arch = "wasm32")]
+            live_element: None,
         };
         app.rebuild();
         app
@@ -529,8 +554,40 @@ impl RefineryApp {
             self.shortcuts(ui);
         }
         self.advance(ui);
-        egui::Panel::top("controls").show(ui, |ui| self.controls(ui));
-        egui::Panel::bottom("status").show(ui, |ui| self.status(ui));
+        self.arrange(ui.ctx());
+        self.engagement();
+        let compact = self.layout == Layout::Compact;
+        egui::Panel::top("controls").show(ui, |ui| {
+            if compact {
+                self.compact_bar(ui)
+            } else {
+                self.controls(ui)
+            }
+        });
+        egui::Panel::bottom("status").show(ui, |ui| {
+            if compact {
+                self.timeline_row(ui);
+            }
+            self.status(ui)
+        });
+        if compact {
+            egui::CentralPanel::no_frame().show(ui, |ui| self.canvas(ui));
+            self.drawer(ui);
+        } else {
+            self.wide_panels(ui);
+        }
+        self.share_window(ui);
+        self.report_events();
+        let snap = self.snapshot();
+        self.announce(&snap);
+        if let Ok(mut g) = self.shared.snapshot.lock() {
+            *g = snap.clone();
+        }
+        export::publish(snap);
+    }
+
+    /// The desktop layout: the parameters left, the side tabs right, the canvas between.
+    fn wide_panels(&mut self, ui: &mut egui::Ui) {
         if self.settings.show_params {
             egui::Panel::left("parameters")
                 .default_size(260.0)
@@ -543,13 +600,6 @@ impl RefineryApp {
                 .show(ui, |ui| self.side_panel(ui));
         }
         egui::CentralPanel::no_frame().show(ui, |ui| self.canvas(ui));
-        self.share_window(ui);
-        self.report_events();
-        let snap = self.snapshot();
-        if let Ok(mut g) = self.shared.snapshot.lock() {
-            *g = snap.clone();
-        }
-        export::publish(snap);
     }
 
     /// The canvas rectangle (screen points) of the last frame.

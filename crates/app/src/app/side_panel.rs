@@ -2,9 +2,12 @@
 
 use super::*;
 
+/// Lines of a log row's sentence before it ends with an ellipsis.
+const LOG_ROW_LINES: usize = 3;
+
 impl RefineryApp {
     pub(super) fn side_panel(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             for (tab, name) in [
                 (SideTab::Log, "Log"),
                 (SideTab::Stats, "Statistics"),
@@ -22,17 +25,22 @@ impl RefineryApp {
         ui.separator();
         match self.side {
             SideTab::Log => self.log(ui),
-            SideTab::Stats => self.stats_panel(ui),
+            SideTab::Stats => {
+                egui::ScrollArea::vertical().show(ui, |ui| self.stats_panel(ui));
+            }
             SideTab::Debugger => self.debugger_panel(ui),
             SideTab::Lessons => self.lessons_panel(ui),
             SideTab::Legend => {
-                for (name, c) in colors::LEGEND {
-                    ui.horizontal(|ui| {
-                        let (r, p) = ui.allocate_painter(egui::vec2(14.0, 14.0), Sense::hover());
-                        p.rect_filled(r.rect, 2.0, c.to_opaque());
-                        ui.label(name);
-                    });
-                }
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    for (name, c) in colors::LEGEND {
+                        ui.horizontal_wrapped(|ui| {
+                            let (r, p) =
+                                ui.allocate_painter(egui::vec2(14.0, 14.0), Sense::hover());
+                            p.rect_filled(r.rect, 2.0, c.to_opaque());
+                            ui.label(name);
+                        });
+                    }
+                });
             }
         }
     }
@@ -43,7 +51,7 @@ impl RefineryApp {
         };
         let n = t.events().len();
         let pos = t.position() as usize;
-        let row_h = ui.text_style_height(&egui::TextStyle::Body) * 2.6;
+        let row_h = ui.text_style_height(&egui::TextStyle::Body) * (LOG_ROW_LINES as f32 + 1.6);
         let mut jump = None;
         let mut area = egui::ScrollArea::vertical().auto_shrink([false, false]);
         // The log follows the current step (after stepping, seeking or a run to the end): when
@@ -67,8 +75,23 @@ impl RefineryApp {
                 } else {
                     text
                 };
+                // Wrapped to at most three lines (the row height is fixed for the virtual
+                // list); the whole sentence is in the tooltip.
+                let mut job = egui::text::LayoutJob::default();
+                text.append_to(
+                    &mut job,
+                    ui.style(),
+                    egui::FontSelection::Default,
+                    egui::Align::LEFT,
+                );
+                job.wrap = egui::text::TextWrapping {
+                    max_width: ui.available_width(),
+                    max_rows: LOG_ROW_LINES,
+                    break_anywhere: false,
+                    overflow_character: Some('…'),
+                };
                 let r = ui
-                    .add(egui::Label::new(text).sense(Sense::click()).truncate())
+                    .add(egui::Label::new(job).sense(Sense::click()))
                     .on_hover_text(format!("{}\n{}", ev.describe(), ev.pseudocode_line()));
                 ui.label(RichText::new(ev.pseudocode_line()).weak().small());
                 if r.clicked() {

@@ -14,7 +14,7 @@ impl RefineryApp {
                     ui.label(ev.describe());
                 }
                 None => {
-                    ui.label("The constrained Delaunay triangulation of the input. Press Step.");
+                    ui.label(CDT_SENTENCE);
                 }
             },
             Err(e) => {
@@ -249,6 +249,11 @@ impl RefineryApp {
                 p.run_to_end();
             }
         });
+        self.timeline_row(ui);
+    }
+
+    /// The step counter and the timeline slider (seek anywhere).
+    pub(super) fn timeline_row(&mut self, ui: &mut egui::Ui) {
         if let Ok(t) = &mut self.player.timeline {
             ui.horizontal(|ui| {
                 let known = t.known_steps().max(t.position());
