@@ -72,8 +72,9 @@
     if (document.getElementById("refinery-focus-style")) return;
     const st = document.createElement("style");
     st.id = "refinery-focus-style";
-    st.textContent = ".refinery-canvas:focus{outline:none}" +
-      ".refinery-canvas:focus-visible{outline:3px solid #1a73e8;outline-offset:2px}";
+    // !important: eframe sets the canvas's inline outline to none.
+    st.textContent = ".refinery-canvas:focus-visible{outline:3px solid #1a73e8 !important;" +
+      "outline-offset:2px}";
     document.head.appendChild(st);
   }
 
@@ -98,6 +99,11 @@
       down = null;
     }, true);
     canvas.addEventListener("keydown", () => set(true), true);
+    // Tab leaves the widget (egui would keep it for its own focus order and trap the
+    // keyboard in the page): the key never reaches eframe, the browser moves the focus.
+    el.addEventListener("keydown", (e) => {
+      if (e.key === "Tab" && !e.ctrlKey && !e.metaKey && !e.altKey) e.stopPropagation();
+    }, true);
     document.addEventListener("pointerdown", (e) => { if (!el.contains(e.target)) set(false); }, true);
     el.addEventListener("focusout", (e) => {
       if (!e.relatedTarget || !el.contains(e.relatedTarget)) set(false);

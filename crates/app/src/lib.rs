@@ -18,9 +18,9 @@ pub mod player;
 pub mod stats;
 
 #[cfg(target_arch = "wasm32")]
-mod dpi;
-#[cfg(target_arch = "wasm32")]
 mod a11y;
+#[cfg(target_arch = "wasm32")]
+mod dpi;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 

@@ -134,7 +134,10 @@ impl RefineryApp {
                         .min_size(egui::vec2(side, side)),
                 )
                 .ui(ui, |ui| self.overflow_menu(ui));
-                self.remember("Menu", &m.0.on_hover_text("File, examples, undo, view, share"));
+                self.remember(
+                    "Menu",
+                    &m.0.on_hover_text("File, examples, undo, view, share"),
+                );
                 let icon = tool_icon(self.tool);
                 let t = egui::containers::menu::MenuButton::from_button(
                     egui::Button::new(RichText::new(icon).size(17.0))
@@ -161,7 +164,8 @@ impl RefineryApp {
                 self.remember("Tool", &t.0.on_hover_text("The drawing tool"));
             }
             if self.player.timeline.is_ok() {
-                if !self.settings.show_tools && self.icon_button(ui, "⇤", "Reset", "Back to the CDT")
+                if !self.settings.show_tools
+                    && self.icon_button(ui, "⇤", "Reset", "Back to the CDT")
                 {
                     self.player.reset();
                 }
@@ -207,7 +211,11 @@ impl RefineryApp {
     }
 
     fn toggle_drawer(&mut self, d: Drawer) {
-        self.drawer = if self.drawer == Some(d) { None } else { Some(d) };
+        self.drawer = if self.drawer == Some(d) {
+            None
+        } else {
+            Some(d)
+        };
     }
 
     /// What the compact toolbar has no room for.
@@ -304,9 +312,12 @@ impl RefineryApp {
                                 Drawer::Params => "Parameters",
                                 Drawer::Side => "Panels",
                             });
-                            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-                                close = self.icon_button(ui, "×", "Close panel", "Close");
-                            });
+                            ui.with_layout(
+                                egui::Layout::right_to_left(egui::Align::Center),
+                                |ui| {
+                                    close = self.icon_button(ui, "×", "Close panel", "Close");
+                                },
+                            );
                         });
                         match d {
                             Drawer::Params => self.parameters(ui),

@@ -23,12 +23,12 @@ use crate::canvas::{
     Overlays, Shading, View,
 };
 pub use crate::doc::Document;
-pub use layout::{Drawer, Layout};
 use crate::doc::{self, History, Selection};
 use crate::embed::{EmbedConfig, Settings};
 use crate::export::{self, Command, Shared, StateSnapshot, ViewSnapshot};
 use crate::stats::{self, Stats};
 use egui::{Color32, Key, Modifiers, Pos2, Rect, RichText, Sense, Stroke};
+pub use layout::{Drawer, Layout};
 use refinery_engine::lfs::LocalFeatureSize;
 use refinery_engine::{
     Encroachment, InteriorBound, Point, Pslg, QueueOrder, RadiusRule, Refiner, TerminatorOptions,

@@ -1,0 +1,256 @@
+// Phones and tablets (#13), as a student opens the app or a course page: touch emulation at a
+// device scale of 2 on a 390x844 phone and an 820x1180 tablet. The canvas takes the screen,
+// controls are finger-sized, a pinch zooms around the fingers, a tap with the Vertex tool adds
+// a vertex where the finger was, and a swipe over a widget that is not in use scrolls the
+// page. Then the keyboard: Tab focuses a widget (with a visible ring), a step by keyboard is
+// announced in the widget's aria-live region. Waits on conditions of the state export only.
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { startServer, launch, waitState, artifact, toScreen } from "./harness.mjs";
+
+let server, browser;
+before(async () => {
+  server = await startServer();
+  browser = await launch();
+});
+after(async () => {
+  await browser?.close();
+  server?.stop();
+});
+
+const DEVICES = { phone: { width: 390, height: 844 }, tablet: { width: 820, height: 1180 } };
+
+async function touchContext(viewport) {
+  return browser.newContext({ viewport, deviceScaleFactor: 2, isMobile: true, hasTouch: true });
+}
+
+/** The app's state once it has started and laid out its controls. */
+async function appStarted(page) {
+  return waitState(page, (t) => t.started && t.frames >= 3 && t.widgets && t.widgets["Step"]
+    && t.canvas[2] > 0, "the app to start");
+}
+
+/** A widget's state, read through its element's JS API. */
+async function widgetState(page, id) {
+  return page.evaluate((id) => {
+    const el = document.getElementById(id);
+    return el && el.refinery ? el.refinery.state() : null;
+  }, id);
+}
+
+/** Waits until `pred` holds for the widget's state (polling, as `waitState`). */
+async function waitWidget(page, id, pred, what, timeout = 60000) {
+  const t0 = Date.now();
+  let s;
+  while (Date.now() - t0 < timeout) {
+    s = await widgetState(page, id);
+    if (s && pred(s)) return s;
+    await page.waitForTimeout(100);
+  }
+  throw new Error(`timed out waiting for ${what}; last state: ${JSON.stringify(s)}`);
+}
+
+/** Touch points through the DevTools protocol (real touch events, through the compositor). */
+async function touch(cdp, type, points) {
+  await cdp.send("Input.dispatchTouchEvent", {
+    type,
+    touchPoints: points.map(([x, y], id) => ({ x, y, id, radiusX: 4, radiusY: 4, force: 1 })),
+  });
+}
+
+for (const [name, viewport] of Object.entries(DEVICES)) {
+  test(`${name}: the app's canvas takes the screen and its controls are finger-sized`, async () => {
+    const context = await touchContext(viewport);
+    const page = await context.newPage();
+    await page.goto(`${server.url}/index.html`);
+    const s = await appStarted(page);
+    assert.equal(s.layout, "compact", `${name}: layout ${s.layout}`);
+    assert.ok(s.touch, `${name}: touch-sized controls`);
+    const [, , cw, ch] = s.canvas;
+    const share = (cw * ch) / (viewport.width * viewport.height);
+    assert.ok(share >= 0.5, `${name}: the canvas ${JSON.stringify(s.canvas)} covers ${share}`);
+    // The toolbar is one row, inside the screen, each control at least 40 CSS px.
+    const bar = ["Menu", "Tool", "Back", "Step", "Play", "Run to end", "Parameters", "Panels"];
+    const rows = new Set();
+    for (const b of bar) {
+      const r = s.widgets[b];
+      assert.ok(r, `${name}: the ${b} button is shown (${Object.keys(s.widgets)})`);
+      assert.ok(r[2] >= 40 && r[3] >= 40, `${name}: ${b} is ${r[2]}x${r[3]}`);
+      assert.ok(r[0] >= 0 && r[0] + r[2] <= viewport.width, `${name}: ${b} at x ${r[0]}`);
+      rows.add(Math.round(r[1]));
+    }
+    assert.equal(rows.size, 1, `${name}: the toolbar has ${rows.size} rows`);
+    await page.screenshot({ path: artifact(`touch-${name}-app.png`) });
+
+    // The parameters open as a drawer over the canvas, which keeps its size.
+    const [px, py, pw, ph] = s.widgets["Parameters"];
+    await page.touchscreen.tap(px + pw / 2, py + ph / 2);
+    const d = await waitState(page, (t) => t.drawer === "params" && t.widgets["drawer"],
+      "the parameters drawer");
+    assert.deepEqual(d.canvas, s.canvas, `${name}: the canvas moved when the drawer opened`);
+    await page.screenshot({ path: artifact(`touch-${name}-parameters.png`) });
+    await context.close();
+  });
+
+  test(`${name}: an embedded widget's canvas covers at least half of the widget`, async () => {
+    const context = await touchContext(viewport);
+    const page = await context.newPage();
+    await page.goto(`${server.url}/web/course.html`);
+    await page.evaluate(async () => {
+      await window.Refinery.ready;
+      const el = document.createElement("div");
+      el.id = "full";
+      document.body.appendChild(el);
+      await window.Refinery.mount(el, { example: "polygon-with-holes", angle: 25 });
+    });
+    for (const id of ["ruppert", "full"]) {
+      const s = await waitWidget(page, id, (t) => t.started && t.frames >= 2 && t.widgets
+        && t.widgets.Step && t.canvas[2] > 0, `widget ${id}`);
+      const box = await page.evaluate((id) => {
+        const r = document.getElementById(id).querySelector("canvas").getBoundingClientRect();
+        return { w: r.width, h: r.height };
+      }, id);
+      const share = (s.canvas[2] * s.canvas[3]) / (box.w * box.h);
+      assert.ok(share >= 0.5, `${name}, ${id}: canvas ${JSON.stringify(s.canvas)} in ${box.w}x${box.h}`);
+      assert.equal(s.layout, "compact", `${name}, ${id}`);
+      if (id === "ruppert") {
+        // A lesson widget: the canvas and one row of step controls.
+        const rows = new Set(["Reset", "Back", "Step", "Play", "Run to end"]
+          .map((b) => Math.round(s.widgets[b][1])));
+        assert.equal(rows.size, 1, `${name}: the lesson's step controls in one row`);
+        assert.ok(!s.widgets["Menu"] && !s.widgets["Parameters"], `${name}: lesson controls only`);
+      }
+    }
+    await page.evaluate(() => document.getElementById("ruppert").scrollIntoView());
+    await page.screenshot({ path: artifact(`touch-${name}-course.png`) });
+    await context.close();
+  });
+}
+
+test("phone: a pinch zooms around the fingers", async () => {
+  const context = await touchContext(DEVICES.phone);
+  const page = await context.newPage();
+  await page.goto(`${server.url}/index.html`);
+  const s0 = await appStarted(page);
+  const cdp = await context.newCDPSession(page);
+  const [cx, cy, cw, ch] = s0.canvas;
+  // Off the centre, so that zooming about the wrong point shows.
+  const mx = cx + cw * 0.3, my = cy + ch * 0.6;
+  const world = [s0.view.center_x + (mx - (cx + cw / 2)) / s0.view.scale,
+                 s0.view.center_y - (my - (cy + ch / 2)) / s0.view.scale];
+  let frames = s0.frames;
+  await touch(cdp, "touchStart", [[mx - 30, my], [mx + 30, my]]);
+  for (let k = 1; k <= 6; k++) {
+    const d = 30 + k * 15;
+    await touch(cdp, "touchMove", [[mx - d, my], [mx + d, my]]);
+    const t = await waitState(page, (t) => t.frames > frames, "a frame after the move");
+    frames = t.frames;
+  }
+  await touch(cdp, "touchEnd", []);
+  const s1 = await waitState(page, (t) => t.frames > frames + 1, "frames after the pinch");
+  const ratio = s1.view.scale / s0.view.scale;
+  assert.ok(ratio > 2 && ratio < 5, `the pinch (fingers 60 -> 240 px apart) zoomed ${ratio}x`);
+  const [sx, sy] = toScreen(s1, world);
+  assert.ok(Math.hypot(sx - mx, sy - my) <= 6,
+    `the point under the fingers moved from ${mx},${my} to ${sx},${sy}`);
+  await context.close();
+});
+
+test("phone: a tap with the Vertex tool adds a vertex where the finger was", async () => {
+  const context = await touchContext(DEVICES.phone);
+  const page = await context.newPage();
+  await page.goto(`${server.url}/index.html`);
+  let s = await appStarted(page);
+  const tap = async (r) => page.touchscreen.tap(r[0] + r[2] / 2, r[1] + r[3] / 2);
+  await tap(s.widgets["Tool"]);
+  s = await waitState(page, (t) => t.widgets["Vertex"] && t.widgets["Vertex"][3] >= 40,
+    "the tool menu, finger-sized");
+  await tap(s.widgets["Vertex"]);
+  s = await waitState(page, (t) => t.tool === "Vertex", "the Vertex tool");
+  const before = s.input_vertices;
+  const [cx, cy, cw, ch] = s.canvas;
+  const x = cx + cw * 0.5 + 17, y = cy + ch * 0.2; // above the drawing, off its vertices
+  await page.touchscreen.tap(x, y);
+  s = await waitState(page, (t) => t.input_vertices === before + 1, "the new vertex");
+  const v = s.drawing.vertices[s.drawing.vertices.length - 1];
+  const [vx, vy] = toScreen(s, [v.x, v.y]);
+  assert.ok(Math.hypot(vx - x, vy - y) <= 2, `tapped at ${x},${y}, vertex drawn at ${vx},${vy}`);
+  await context.close();
+});
+
+test("phone: a swipe over a lesson widget scrolls the page, and a tap then engages it", async () => {
+  const context = await touchContext(DEVICES.phone);
+  const page = await context.newPage();
+  await page.goto(`${server.url}/web/course.html`);
+  const s0 = await waitWidget(page, "ruppert", (t) => t.started && t.frames >= 2 && t.widgets
+    && t.widgets.Step, "the lesson widget");
+  assert.equal(s0.engaged, false, "a widget is not in use before it is touched");
+  await page.evaluate(() => window.scrollTo(0, document.getElementById("ruppert").offsetTop - 100));
+  const y0 = await page.evaluate(() => window.scrollY);
+  const r = await page.evaluate(() => {
+    const b = document.getElementById("ruppert").querySelector("canvas").getBoundingClientRect();
+    return { x: b.left + b.width / 2, top: b.top, bottom: b.bottom };
+  });
+  const cdp = await context.newCDPSession(page);
+  const yStart = r.bottom - 40, yEnd = r.top + 40; // the swipe stays on the widget's canvas
+  await touch(cdp, "touchStart", [[r.x, yStart]]);
+  for (let k = 1; k <= 10; k++) {
+    await touch(cdp, "touchMove", [[r.x, yStart + (yEnd - yStart) * k / 10]]);
+  }
+  await touch(cdp, "touchEnd", []);
+  await page.waitForFunction((y0) => window.scrollY > y0 + 100, y0, { timeout: 30000 });
+  const s1 = await widgetState(page, "ruppert");
+  assert.deepEqual(s1.view, s0.view, "the widget did not pan under the page's swipe");
+
+  // A tap on the widget engages it: its canvas then takes the gestures.
+  const b = await page.evaluate(() => {
+    const c = document.getElementById("ruppert").querySelector("canvas").getBoundingClientRect();
+    return { x: c.left + c.width / 2, y: c.top + c.height / 2 };
+  });
+  await page.touchscreen.tap(b.x, b.y);
+  await waitWidget(page, "ruppert", (t) => t.engaged, "the widget engaged by a tap");
+  const ta = await page.evaluate(() =>
+    getComputedStyle(document.getElementById("ruppert").querySelector("canvas")).touchAction);
+  assert.equal(ta, "none");
+  await context.close();
+});
+
+test("keyboard: Tab focuses a widget with a visible ring, a step is announced", async () => {
+  const context = await browser.newContext({ viewport: { width: 1000, height: 900 } });
+  const page = await context.newPage();
+  await page.goto(`${server.url}/web/course.html`);
+  await waitWidget(page, "ruppert", (t) => t.started && t.frames >= 2, "the first widget");
+  const canvasOf = (id) => `#${id} canvas`;
+  const label = await page.getAttribute(canvasOf("ruppert"), "aria-label");
+  assert.match(label, /polygon-with-holes/, `aria-label ${label}`);
+  // Tab from the top of the page reaches the first widget's canvas.
+  for (let k = 0; k < 20; k++) {
+    await page.keyboard.press("Tab");
+    const on = await page.evaluate(() => document.activeElement
+      && document.activeElement.closest("#ruppert") !== null);
+    if (on) break;
+  }
+  const focus = await page.evaluate(() => {
+    const c = document.activeElement;
+    const st = getComputedStyle(c);
+    return { id: c.closest("#ruppert") ? "ruppert" : null, outline: st.outlineStyle,
+             width: parseFloat(st.outlineWidth), tag: c.tagName };
+  });
+  assert.equal(focus.id, "ruppert", "Tab reached the widget");
+  assert.equal(focus.tag, "CANVAS");
+  assert.ok(focus.outline === "solid" && focus.width >= 2, `focus ring ${JSON.stringify(focus)}`);
+  await page.keyboard.press("ArrowRight");
+  const s = await waitWidget(page, "ruppert", (t) => t.step === 1 && t.last_event,
+    "the step by keyboard");
+  await page.waitForFunction((want) => {
+    const live = document.querySelector("#ruppert .refinery-live");
+    return live && live.textContent === want;
+  }, s.last_event, { timeout: 30000 });
+  const live = await page.evaluate(() => {
+    const l = document.querySelector("#ruppert .refinery-live");
+    return { text: l.textContent, aria: l.getAttribute("aria-live") };
+  });
+  assert.equal(live.aria, "polite");
+  assert.equal(live.text, s.last_event);
+  await context.close();
+});
