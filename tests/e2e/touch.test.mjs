@@ -6,7 +6,7 @@
 // announced in the widget's aria-live region. Waits on conditions of the state export only.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { startServer, launch, waitState, artifact, toScreen } from "./harness.mjs";
+import { startServer, launch, waitState, artifact, toScreen, state } from "./harness.mjs";
 
 let server, browser;
 before(async () => {
@@ -28,6 +28,27 @@ async function touchContext(viewport) {
 async function appStarted(page) {
   return waitState(page, (t) => t.started && t.frames >= 3 && t.widgets && t.widgets["Step"]
     && t.canvas[2] > 0, "the app to start");
+}
+
+/** The app's named control once its rectangle is the same on two frames (a menu is laid
+ *  out over its first frames). Frames are asked for through the page's handle (a repaint
+ *  request that changes nothing), since an emulated phone has no mouse to move. */
+async function settledControl(page, name) {
+  let a = await waitState(page, (t) => t.widgets && t.widgets[name], `control "${name}"`);
+  for (;;) {
+    await page.evaluate(() => window.refinery.handle.set_engaged(true));
+    const b = await waitState(page, (t) => t.frames > a.frames && t.widgets[name],
+      `control "${name}"`);
+    if (JSON.stringify(b.widgets[name]) === JSON.stringify(a.widgets[name])) return b;
+    a = b;
+  }
+}
+
+/** Taps the centre of the app's named control. */
+async function tapControl(page, name) {
+  const s = await settledControl(page, name);
+  const [x, y, w, h] = s.widgets[name];
+  await page.touchscreen.tap(x + w / 2, y + h / 2);
 }
 
 /** A widget's state, read through its element's JS API. */
@@ -83,8 +104,7 @@ for (const [name, viewport] of Object.entries(DEVICES)) {
     await page.screenshot({ path: artifact(`touch-${name}-app.png`) });
 
     // The parameters open as a drawer over the canvas, which keeps its size.
-    const [px, py, pw, ph] = s.widgets["Parameters"];
-    await page.touchscreen.tap(px + pw / 2, py + ph / 2);
+    await tapControl(page, "Parameters");
     const d = await waitState(page, (t) => t.drawer === "params" && t.widgets["drawer"],
       "the parameters drawer");
     assert.deepEqual(d.canvas, s.canvas, `${name}: the canvas moved when the drawer opened`);
@@ -161,11 +181,10 @@ test("phone: a tap with the Vertex tool adds a vertex where the finger was", asy
   const page = await context.newPage();
   await page.goto(`${server.url}/index.html`);
   let s = await appStarted(page);
-  const tap = async (r) => page.touchscreen.tap(r[0] + r[2] / 2, r[1] + r[3] / 2);
-  await tap(s.widgets["Tool"]);
-  s = await waitState(page, (t) => t.widgets["Vertex"] && t.widgets["Vertex"][3] >= 40,
-    "the tool menu, finger-sized");
-  await tap(s.widgets["Vertex"]);
+  await tapControl(page, "Tool");
+  s = await settledControl(page, "Vertex");
+  assert.ok(s.widgets["Vertex"][3] >= 40, `the tool menu's items are ${s.widgets["Vertex"]}`);
+  await tapControl(page, "Vertex");
   s = await waitState(page, (t) => t.tool === "Vertex", "the Vertex tool");
   const before = s.input_vertices;
   const [cx, cy, cw, ch] = s.canvas;
@@ -252,5 +271,33 @@ test("keyboard: Tab focuses a widget with a visible ring, a step is announced", 
   });
   assert.equal(live.aria, "polite");
   assert.equal(live.text, s.last_event);
+  await context.close();
+});
+
+test("phone: a long press selects the vertex under the finger, whatever the tool", async () => {
+  const context = await touchContext(DEVICES.phone);
+  const page = await context.newPage();
+  await page.goto(`${server.url}/index.html`);
+  let s = await appStarted(page);
+  // With the Vertex tool a tap would add a vertex; a long press selects instead.
+  await tapControl(page, "Tool");
+  await tapControl(page, "Vertex");
+  s = await waitState(page, (t) => t.tool === "Vertex", "the Vertex tool");
+  assert.equal(s.selection, null);
+  const k = 2; // the square's corner (1, 1)
+  const v = s.drawing.vertices[k];
+  const [x, y] = toScreen(s, [v.x, v.y]);
+  const cdp = await context.newCDPSession(page);
+  await touch(cdp, "touchStart", [[x - 3, y + 3]]);
+  const t0 = (await state(page)).time;
+  // Held still: the app keeps its clock running and selects after egui's long-press time.
+  s = await waitState(page, (t) => t.selection && t.selection.Vertex === k,
+    `vertex ${k} selected by the long press`);
+  assert.ok(s.time - t0 >= 0.7, `selected after ${s.time - t0} s, not by a tap`);
+  const frames = s.frames;
+  await touch(cdp, "touchEnd", []);
+  s = await waitState(page, (t) => t.frames > frames, "the frame of the release");
+  assert.equal(s.input_vertices, 8, "the long press added no vertex");
+  assert.deepEqual(s.selection, { Vertex: k });
   await context.close();
 });

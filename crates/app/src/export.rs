@@ -79,6 +79,9 @@ pub struct StateSnapshot {
     pub engaged: bool,
     /// The status line's sentence, as the `aria-live` region announces it.
     pub announcement: String,
+    /// What the Select tool or a long press selected: `{"Vertex": 3}`, `{"Segment": 0}`,
+    /// `{"Hole": 0}`.
+    pub selection: Option<crate::doc::Selection>,
 }
 
 #[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]

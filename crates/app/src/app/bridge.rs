@@ -125,6 +125,7 @@ impl RefineryApp {
             touch: self.touch,
             engaged: self.engaged,
             announcement: self.announcement(),
+            selection: self.selection,
             ..Default::default()
         };
         match &self.player.timeline {

@@ -55,6 +55,12 @@ impl RefineryApp {
         };
         self.pointer_world = resp.hover_pos().map(|p| to_world(self, p));
         if !space && self.settings.editable && multi.is_none() {
+            // A finger held still sends no events: keep drawing frames, so that the long
+            // press is noticed when it is one (egui decides by its clock).
+            if resp.is_pointer_button_down_on() && ui.input(|i| i.any_touches()) {
+                ui.ctx()
+                    .request_repaint_after(std::time::Duration::from_millis(100));
+            }
             if resp.long_touched() {
                 // A long press selects what is under the finger, whatever the tool.
                 if let Some(pos) = resp.interact_pointer_pos().or(resp.hover_pos()) {

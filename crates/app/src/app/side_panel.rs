@@ -125,7 +125,7 @@ impl RefineryApp {
                 ),
             ] {
                 ui.label(k);
-                ui.label(v);
+                ui.add(egui::Label::new(v).wrap());
                 ui.end_row();
             }
         });
