@@ -18,10 +18,11 @@
     "step", "autoplay", "speed", "mode", "panels", "editable", "height"];
 
   let modulePromise = null;
+  let wasm = null; // the module's exports (its memory)
   function engine() {
     if (!modulePromise) {
       modulePromise = import(new URL("pkg/refinery_app.js", base).href).then(async (m) => {
-        await m.default();
+        wasm = await m.default();
         return m;
       });
     }
@@ -205,5 +206,7 @@
   });
   /** Mounts the `div[data-refinery]` elements added since (e.g. by a page's script). */
   const scan = () => mountAll();
-  window.Refinery = { ready, mount, refine, scan };
+  /** Bytes of wasm memory the page's widgets and engine hold (0 before the first loads). */
+  const memoryBytes = () => (wasm && wasm.memory ? wasm.memory.buffer.byteLength : 0);
+  window.Refinery = { ready, mount, refine, scan, memoryBytes };
 })();

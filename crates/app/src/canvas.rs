@@ -117,6 +117,10 @@ type CacheKey = (u64, u64, [u64; 3], [u32; 4], Shading);
 pub struct MeshCache {
     key: Option<CacheKey>,
     shape: Option<Arc<EMesh>>,
+    /// When the shape was built and how long that took (for [`MeshCache::shape`]'s
+    /// `max_age`).
+    built: Option<web_time::Instant>,
+    build_secs: f64,
 }
 
 fn quad(m: &mut EMesh, a: Pos2, b: Pos2, half: f32, color: Color32) {
@@ -152,6 +156,12 @@ fn tri(m: &mut EMesh, p: [Pos2; 3], color: Color32) {
 
 impl MeshCache {
     /// The mesh as one shape in screen coordinates for this view; rebuilt on change.
+    /// The tessellation of `r` for this view. With `max_age`, a shape of an earlier step of
+    /// the same document and view is kept while younger than that many seconds, or than nine
+    /// times what building it took (so that drawing takes at most a tenth of a run): during a
+    /// run to the end the mesh changes every frame, and tessellating it each time would cost
+    /// more than refining it (#18).
+    #[allow(clippy::too_many_arguments)]
     pub fn shape(
         &mut self,
         r: &Refiner,
@@ -160,6 +170,7 @@ impl MeshCache {
         version: u64,
         shading: Shading,
         lfs: Option<&LocalFeatureSize>,
+        max_age: Option<f64>,
     ) -> Shape {
         let key = (
             version,
@@ -177,9 +188,22 @@ impl MeshCache {
             ],
             shading,
         );
-        if self.key != Some(key) || self.shape.is_none() {
+        let young = |c: &Self| {
+            max_age.is_some_and(|a| {
+                c.built
+                    .is_some_and(|b| b.elapsed().as_secs_f64() < a.max(9.0 * c.build_secs))
+            })
+        };
+        let same_but_step = self
+            .key
+            .is_some_and(|k| k.0 == key.0 && k.2 == key.2 && k.3 == key.3 && k.4 == key.4);
+        let keep = self.key == Some(key) || (same_but_step && young(self));
+        if !keep || self.shape.is_none() {
+            let t0 = web_time::Instant::now();
             self.shape = Some(Arc::new(build_mesh(r, rect, view, shading, lfs)));
             self.key = Some(key);
+            self.build_secs = t0.elapsed().as_secs_f64();
+            self.built = Some(web_time::Instant::now());
         }
         match &self.shape {
             Some(s) => Shape::mesh(s.clone()),

@@ -142,6 +142,9 @@ impl Player {
                 }
             }
             Motion::ToEnd | Motion::ToBreakpoint(_) | Motion::OverCascade => {
+                // A long run records sparsely: copying the mesh into dense checkpoints would
+                // cost more than refining it (see `Timeline`).
+                t.set_sparse(true);
                 let start = web_time::Instant::now();
                 let mut stop = false;
                 // At least one batch per frame, however busy the machine.
@@ -177,6 +180,7 @@ impl Player {
                         }
                     }
                 }
+                t.set_sparse(false);
                 if stop {
                     self.motion = Motion::Still;
                 }

@@ -6,16 +6,32 @@ use crate::trace::{Event, Summary};
 
 /// A recorded refinement that can move to any step, forward or back.
 ///
-/// Checkpoints are clones of the refiner every `interval` steps. When there are more than
-/// [`Timeline::MAX_CHECKPOINTS`], every other one is dropped and the interval doubles, so
-/// memory stays bounded while a step back costs at most one restore and `interval` replays.
-/// Replay is exact because refinement is deterministic (no hashing, no clocks).
+/// Checkpoints are clones of the refiner, kept sorted by step. While stepping (dense
+/// recording) one is taken every `interval` steps; when there are more than
+/// [`Timeline::MAX_CHECKPOINTS`], those off the doubled interval are dropped, so memory stays
+/// bounded while a step back costs one restore and at most `interval` replays. During a long
+/// run (sparse recording, [`Timeline::set_sparse`]) checkpoints are taken only at steps
+/// `256·2^k`: their clones cost about twice the final mesh in all, where dense ones would cost
+/// many times it (a run to the end would spend more time copying than refining). A step back
+/// replays from the nearest checkpoint before the target and leaves one within 256 steps of
+/// it, so the steps back that follow are short. Replay is exact because refinement is
+/// deterministic (no hashing, no clocks).
 #[derive(Clone, Debug)]
 pub struct Timeline {
     current: Refiner,
+    /// Sorted by step; the first is step 0.
     checkpoints: Vec<Refiner>,
     interval: u64,
     events: Vec<Event>,
+    sparse: bool,
+}
+
+/// The finest spacing of checkpoints, and the first geometric one.
+const BASE: u64 = 256;
+
+/// Is `step` one of the geometric checkpoints (256·2^k) that sparse recording keeps?
+fn geometric(step: u64) -> bool {
+    step >= BASE && step.is_multiple_of(BASE) && (step / BASE).is_power_of_two()
 }
 
 impl Timeline {
@@ -25,9 +41,16 @@ impl Timeline {
         Timeline {
             checkpoints: vec![start.clone()],
             current: start,
-            interval: 256,
+            interval: BASE,
             events: Vec::new(),
+            sparse: false,
         }
+    }
+
+    /// Sparse recording, for a long run: checkpoints only at steps 256·2^k (see the type's
+    /// documentation). Off again for stepping.
+    pub fn set_sparse(&mut self, on: bool) {
+        self.sparse = on;
     }
 
     pub fn current(&self) -> &Refiner {
@@ -67,13 +90,27 @@ impl Timeline {
         self.checkpoints.iter().map(|r| r.steps()).collect()
     }
 
-    /// The number of steps between checkpoints (it doubles each time they are thinned).
+    /// The number of steps between dense checkpoints (it doubles each time they are thinned).
     pub fn checkpoint_interval(&self) -> u64 {
         self.interval
     }
 
-    /// One step forward. Returns the event.
     pub fn step(&mut self) -> Event {
+        let ev = self.advance();
+        let pos = self.position();
+        let due = if self.sparse {
+            geometric(pos)
+        } else {
+            pos.is_multiple_of(self.interval)
+        };
+        if due {
+            self.checkpoint_here(false);
+        }
+        ev
+    }
+
+    /// One step, recorded, without a checkpoint.
+    fn advance(&mut self) -> Event {
         let p = self.position() as usize;
         let ev = self.current.step();
         if !matches!(ev, Event::Finished(_)) || self.events.len() == p {
@@ -84,24 +121,46 @@ impl Timeline {
                 self.events.push(ev.clone());
             }
         }
+        ev
+    }
+
+    /// Keeps a checkpoint of the current state (unless one exists at this step), then thins
+    /// (keeping this one too if `keep`).
+    fn checkpoint_here(&mut self, keep: bool) {
         let pos = self.position();
-        if pos.is_multiple_of(self.interval) && pos / self.interval == self.checkpoints.len() as u64
-        {
-            self.checkpoints.push(self.current.clone());
-            if self.checkpoints.len() > Self::MAX_CHECKPOINTS {
-                let kept: Vec<Refiner> = self.checkpoints.drain(..).step_by(2).collect();
-                self.checkpoints = kept;
+        if let Err(i) = self.checkpoints.binary_search_by_key(&pos, |r| r.steps()) {
+            self.checkpoints.insert(i, self.current.clone());
+            while self.checkpoints.len() > Self::MAX_CHECKPOINTS {
                 self.interval *= 2;
+                let iv = self.interval;
+                let before = self.checkpoints.len();
+                self.checkpoints.retain(|r| {
+                    let s = r.steps();
+                    s == 0 || (keep && s == pos) || s.is_multiple_of(iv) || geometric(s)
+                });
+                if self.checkpoints.len() == before && iv > pos {
+                    break; // only the geometric ones are left: at most log2 of the steps
+                }
             }
         }
-        ev
     }
 
     /// Moves to step `n` (clamped to the end of the refinement when going forward).
     pub fn seek(&mut self, n: u64) {
         if n < self.position() {
-            let k = ((n / self.interval) as usize).min(self.checkpoints.len() - 1);
+            let k = self
+                .checkpoints
+                .partition_point(|r| r.steps() <= n)
+                .saturating_sub(1);
             self.current = self.checkpoints[k].clone();
+            // Replay without checkpoints, but leave one within BASE steps of the target.
+            let near = n / BASE * BASE;
+            if near > self.position() {
+                while self.position() < near && !self.current.is_done() {
+                    self.advance();
+                }
+                self.checkpoint_here(true);
+            }
         }
         while self.position() < n && !self.current.is_done() {
             self.step();

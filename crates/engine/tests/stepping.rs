@@ -142,8 +142,9 @@ fn timeline_thins_checkpoints_on_long_runs() {
     t.run();
     assert!(t.position() > 20_000);
     let end = t.position();
-    // Thinned: at most MAX_CHECKPOINTS, evenly spaced by an interval that doubled, the
-    // first at the start, none beyond the end, and more than half the allowance in use.
+    // Thinned: at most MAX_CHECKPOINTS, on an interval that doubled (or at the geometric
+    // steps 256·2^k, which are kept), the first at the start, none beyond the end, and more
+    // than half the allowance in use.
     let steps = t.checkpoint_steps();
     let k = t.checkpoint_interval();
     assert!(
@@ -153,9 +154,17 @@ fn timeline_thins_checkpoints_on_long_runs() {
     );
     assert!(steps.len() > Timeline::MAX_CHECKPOINTS / 2, "{steps:?}");
     assert!(k > 1 && k.is_power_of_two(), "interval {k}");
+    let geometric = |s: u64| s >= 256 && s.is_multiple_of(256) && (s / 256).is_power_of_two();
     assert!(
-        steps.iter().enumerate().all(|(i, &s)| s == i as u64 * k),
+        steps.iter().all(|&s| s.is_multiple_of(k) || geometric(s)),
         "{steps:?} with interval {k}"
+    );
+    assert!(steps.windows(2).all(|w| w[0] < w[1]), "sorted: {steps:?}");
+    let dense = steps.iter().filter(|&&s| s.is_multiple_of(k)).count() as u64;
+    assert_eq!(
+        dense,
+        end / k + 1,
+        "every multiple of {k} up to {end}: {steps:?}"
     );
     assert!(*steps.last().expect("checkpoints") <= end);
     // A checkpoint is the state a fresh replay reaches at its step.
@@ -169,6 +178,50 @@ fn timeline_thins_checkpoints_on_long_runs() {
     );
     t.seek(end - 3);
     t.current().check().expect("restored state is valid");
+    t.seek(end);
+    assert!(t.current().is_done());
+}
+
+#[test]
+fn sparse_recording_keeps_geometric_checkpoints_and_steps_back_exactly() {
+    let p = Params {
+        min_angle: 25.0,
+        max_area: Some(2e-5),
+        ..Params::default()
+    };
+    let r = Refiner::new(&Pslg::square_with_hole(), p).expect("valid");
+    let mut t = Timeline::new(r.clone());
+    t.set_sparse(true);
+    t.run();
+    t.set_sparse(false);
+    let end = t.position();
+    assert!(end > 20_000);
+    // Only step 0 and the steps 256·2^k: a number that grows with the log of the run.
+    let steps = t.checkpoint_steps();
+    let want: Vec<u64> = std::iter::once(0)
+        .chain((0..).map(|k| 256u64 << k).take_while(|&s| s <= end))
+        .collect();
+    assert_eq!(steps, want, "a sparse run's checkpoints");
+    // A step back replays from the last of them and leaves one within 256 steps of the target.
+    t.back();
+    assert_eq!(t.position(), end - 1);
+    let near = (end - 1) / 256 * 256;
+    assert!(
+        t.checkpoint_steps().contains(&near),
+        "{:?} has no checkpoint at {near}",
+        t.checkpoint_steps()
+    );
+    // Every state reached is the one a fresh replay reaches.
+    for target in [end - 2, near - 1, end / 3] {
+        t.seek(target);
+        let mut fresh = Timeline::new(r.clone());
+        fresh.seek(target);
+        assert!(
+            fresh.current().mesh() == t.current().mesh(),
+            "step {target}"
+        );
+        assert_eq!(fresh.last_event(), t.last_event(), "step {target}");
+    }
     t.seek(end);
     assert!(t.current().is_done());
 }

@@ -83,8 +83,9 @@ impl RefineryApp {
     }
 
     pub(super) fn snapshot(&mut self) -> StateSnapshot {
-        // Statistics cost O(n) per step: computed while their tab is shown.
-        let stats = if self.side == SideTab::Stats {
+        // Statistics cost O(n) per step: computed while their tab is shown, not while a run
+        // to the end changes the mesh every frame.
+        let stats = if self.side == SideTab::Stats && !self.player.is_running() {
             self.stats().cloned()
         } else {
             None
@@ -132,9 +133,14 @@ impl RefineryApp {
             Ok(t) => {
                 let r = t.current();
                 let key = (self.version, t.position());
-                s.vertices = self
-                    .derived
-                    .vertex_count(key, || r.mesh().num_live_vertices());
+                // O(n): counted again once a run stops, not on every frame of it.
+                s.vertices = if self.player.is_running() {
+                    self.running_vertices
+                } else {
+                    self.derived
+                        .vertex_count(key, || r.mesh().num_live_vertices())
+                };
+                self.running_vertices = s.vertices;
                 s.triangles = r.mesh().num_triangles();
                 s.step = t.position();
                 s.known_steps = t.known_steps();

@@ -3,6 +3,10 @@
 
 use super::*;
 
+/// While a run to the end is in progress, the mesh is tessellated again at most this often
+/// (seconds); the status line and the step counter follow every frame.
+const RUN_REDRAW_SECS: f64 = 0.5;
+
 impl RefineryApp {
     pub(super) fn canvas(&mut self, ui: &mut egui::Ui) {
         let (resp, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
@@ -88,6 +92,8 @@ impl RefineryApp {
         match &self.player.timeline {
             Ok(t) => {
                 let r = t.current();
+                // While running to the end, the drawing follows at a low rate.
+                let max_age = self.player.is_running().then_some(RUN_REDRAW_SECS);
                 painter.add(self.cache.shape(
                     r,
                     rect,
@@ -95,6 +101,7 @@ impl RefineryApp {
                     self.version,
                     shading,
                     lfs.as_ref(),
+                    max_age,
                 ));
                 painter.extend(overlay_shapes(r, &self.overlays, rect, &self.view));
                 // Where the engine split crossing segments: a visible note on the drawing.

@@ -233,6 +233,10 @@ pub struct RefineryApp {
     /// The embedded widget is in use (tapped or clicked since it got the focus): only then
     /// does it take the page's gestures (wheel, swipe, pinch) for its own pan and zoom.
     engaged: bool,
+    /// How long the last slice of a run took (seconds; the rest of the frame is the rest).
+    last_slice: f64,
+    /// The vertex count last exported (kept while a run to the end is in progress).
+    running_vertices: usize,
     /// The sentence last put in the `aria-live` region, and that region (web).
     announced: String,
     #[cfg(target_arch = "wasm32")]
@@ -361,6 +365,8 @@ impl RefineryApp {
             touch: false,
             touch_styled: false,
             engaged: true,
+            last_slice: 0.0,
+            running_vertices: 0,
             announced: String::new(),
             #[cfg(target_arch = "wasm32")]
             live_element: None,

@@ -2,6 +2,12 @@
 
 use super::*;
 
+/// The share of wall time the engine gets during a run to the end.
+const RUN_SHARE: f64 = 0.9;
+/// The shortest and the longest slice of a run per frame (seconds).
+const RUN_SLICE_MIN: f64 = 0.15;
+const RUN_SLICE_MAX: f64 = 1.0;
+
 impl RefineryApp {
     /// Keyboard shortcuts: -> step, Shift+-> step ×N, <- back, Home reset, End run to the end,
     /// K play/pause, Ctrl+Z undo, Ctrl+Shift+Z redo, Delete, Enter, Esc, 1–5 tools.
@@ -92,10 +98,23 @@ impl RefineryApp {
         if *self.player.motion() == crate::player::Motion::Still {
             return;
         }
-        let dt = ui.input(|i| i.stable_dt) as f64;
-        if let Some(m) = self.player.advance(dt, 0.012) {
+        let (dt, frame) = ui.input(|i| (i.stable_dt as f64, i.unstable_dt as f64));
+        // The engine gets nearly the whole frame while running: its slice is
+        // RUN_SHARE / (1 - RUN_SHARE) times what the rest of the last frame cost (drawing,
+        // the panels, the browser: the frame's length less the last slice), within
+        // [RUN_SLICE_MIN, RUN_SLICE_MAX] seconds, so Cancel and the counters still answer a
+        // few times a second.
+        let rest = (frame - self.last_slice).max(0.0);
+        let budget = (rest * RUN_SHARE / (1.0 - RUN_SHARE)).clamp(RUN_SLICE_MIN, RUN_SLICE_MAX);
+        let t0 = web_time::Instant::now();
+        if let Some(m) = self.player.advance(dt, budget) {
             self.message = Some(m);
         }
+        self.last_slice = if self.player.is_running() {
+            t0.elapsed().as_secs_f64()
+        } else {
+            0.0
+        };
         ui.ctx().request_repaint();
     }
 }

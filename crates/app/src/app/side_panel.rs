@@ -106,6 +106,17 @@ impl RefineryApp {
     }
 
     pub(super) fn stats_panel(&mut self, ui: &mut egui::Ui) {
+        if self.player.is_running() {
+            // O(n) per step: not recomputed while the mesh changes every frame.
+            if let Ok(t) = &self.player.timeline {
+                ui.label(format!(
+                    "Running: step {}, {} triangles. The statistics follow when it stops.",
+                    t.position(),
+                    t.current().mesh().num_triangles()
+                ));
+            }
+            return;
+        }
         let Some(s) = self.stats().cloned() else {
             return;
         };

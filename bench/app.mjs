@@ -1,0 +1,115 @@
+// The app against the engine alone, in one headless Chromium page on the built bundle
+// (`scripts/build-web.sh` first): `node bench/app.mjs [AREA...]`. For each job (the square
+// with a hole, 30 degrees, the area bound given; by default ~1.8e5 and ~1e6 triangles, a Steiner budget of 2e6 for both) it prints
+// the engine alone (`Refinery.refine`, best of 3), a widget's Run to end on the same job (the
+// full app, its log and statistics, best of 3) and their ratio; then, on the largest job, one
+// step back and the wasm memory the widget holds. Last, the course page's first widget:
+// navigation to interactive. Prints one table; the README's figures come from it.
+import { startServer, launch } from "../tests/e2e/harness.mjs";
+
+const POLY = `8 2 0 0
+1 0 0
+2 1 0
+3 1 1
+4 0 1
+5 0.35 0.35
+6 0.65 0.35
+7 0.65 0.65
+8 0.35 0.65
+8 0
+1 1 2
+2 2 3
+3 3 4
+4 4 1
+5 5 6
+6 6 7
+7 7 8
+8 8 5
+1
+1 0.5 0.5
+`;
+const areas = process.argv.slice(2).map(Number);
+const jobs = areas.length ? areas : [8e-6, 1.4e-6];
+const server = await startServer();
+const browser = await launch();
+const rows = [];
+try {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+  await page.goto(`${server.url}/bench/app.html`);
+  await page.waitForFunction(() => window.Refinery, null, { timeout: 60000 });
+  await page.evaluate(() => window.Refinery.ready);
+  for (const area of jobs) {
+    const engine = [];
+    let triangles = 0;
+    for (let k = 0; k < 3; k++) {
+      const r = await page.evaluate(async ([poly, area]) => {
+        const t0 = performance.now();
+        const m = await window.Refinery.refine(poly, { angle: 30, area, budget: 2000000 });
+        return { ms: performance.now() - t0, triangles: m.triangles.length / 3, check: m.check };
+      }, [POLY, area]);
+      if (r.check !== "ok") throw new Error(`the engine's mesh fails its check: ${r.check}`);
+      engine.push(r.ms);
+      triangles = r.triangles;
+    }
+    const app = [];
+    let widgetTriangles = 0, back = null, memory = null;
+    for (let k = 0; k < 3; k++) {
+      const r = await page.evaluate(async ([poly, area, last]) => {
+        const el = document.getElementById("w");
+        el.innerHTML = "";
+        delete el.refinery;
+        const w = await window.Refinery.mount(el, { poly, angle: 30, area: String(area), budget: 2000000,
+          height: 700 });
+        await new Promise((res) => {
+          const f = () => (w.state().frames > 2 ? res() : setTimeout(f, 20));
+          f();
+        });
+        const t0 = performance.now();
+        w.run();
+        let s;
+        await new Promise((res) => {
+          const f = () => { s = w.state(); if (s.done) res(); else setTimeout(f, 20); };
+          f();
+        });
+        const ms = performance.now() - t0;
+        const out = { ms, triangles: s.triangles, step: s.step, back: null, memory: null };
+        if (last) {
+          const b0 = performance.now();
+          w.back(1);
+          await new Promise((res) => {
+            const f = () => (w.state().step === s.step - 1 ? res() : setTimeout(f, 5));
+            f();
+          });
+          out.back = performance.now() - b0;
+          out.memory = window.Refinery.memoryBytes();
+        }
+        w.destroy();
+        return out;
+      }, [POLY, area, k === 2]);
+      app.push(r.ms);
+      widgetTriangles = r.triangles;
+      if (r.back !== null) { back = r.back; memory = r.memory; }
+    }
+    if (widgetTriangles !== triangles) {
+      throw new Error(`the widget's mesh has ${widgetTriangles} triangles, the engine's ${triangles}`);
+    }
+    rows.push({ area, triangles, engine: Math.min(...engine), app: Math.min(...app), back, memory });
+  }
+  // The course page: navigation to the first widget drawn and answering.
+  const p2 = await browser.newPage({ viewport: { width: 1000, height: 900 } });
+  const t0 = Date.now();
+  await p2.goto(`${server.url}/web/course.html`);
+  await p2.waitForFunction(() => {
+    const el = document.getElementById("ruppert");
+    return el && el.refinery && el.refinery.state().frames > 0;
+  }, null, { timeout: 60000, polling: 10 });
+  const interactive = Date.now() - t0;
+  console.log("job (square with a hole, q30)   triangles  engine ms  app ms  app/engine  back ms  wasm MB");
+  for (const r of rows) {
+    console.log(`area ${String(r.area).padEnd(24)} ${String(r.triangles).padStart(9)}  ${r.engine.toFixed(0).padStart(9)}  ${r.app.toFixed(0).padStart(6)}  ${(r.app / r.engine).toFixed(2).padStart(10)}  ${r.back === null ? "" : r.back.toFixed(0).padStart(7)}  ${r.memory === null ? "" : (r.memory / 2 ** 20).toFixed(0).padStart(7)}`);
+  }
+  console.log(`course page: first widget interactive ${interactive} ms after navigation`);
+} finally {
+  await browser.close();
+  server.stop();
+}
