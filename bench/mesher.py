@@ -8,7 +8,6 @@ that fails validation fails the run. Prints, per input and angle, the triangle c
 triangles below the bound of both, and the geometric means of the size ratio.
 
 usage: bench/mesher.py [--angles 20,25,30,33] [--refinery-args "..."] [--triangle PATH]
-                       [--keep DIR]
 """
 import argparse
 import glob

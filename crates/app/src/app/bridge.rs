@@ -3,6 +3,9 @@
 
 use super::*;
 
+/// Events waiting for the page to take them, at most.
+const EVENT_BUFFER: usize = 50_000;
+
 impl RefineryApp {
     /// Applies the commands of the JavaScript API.
     pub(super) fn apply_commands(&mut self) {
@@ -58,28 +61,34 @@ impl RefineryApp {
             self.reported = pos;
             return;
         }
-        if pos > self.reported {
-            let evs = t.events();
-            let from = (self.reported as usize).min(evs.len());
-            let to = (pos as usize).min(evs.len());
-            if let Ok(mut g) = self.shared.events.lock() {
-                for (i, e) in evs[from..to].iter().enumerate() {
-                    let json = serde_json::json!({
-                        "step": from + i + 1,
-                        "kind": e.kind(),
-                        "text": e.describe(),
-                        "event": e,
-                    });
-                    g.push(json.to_string());
-                }
-                // Bounded: a page that never takes its events does not grow memory.
-                let n = g.len();
-                if n > 10_000 {
-                    g.drain(..n - 10_000);
-                }
+        if pos <= self.reported {
+            self.reported = pos;
+            return;
+        }
+        // Every step reaches the subscribers, in order: at most EVENT_BUFFER wait for the
+        // page to take them (it does every 50 ms); the rest follow on later frames, so a long
+        // run to the end loses none and a page that never takes them does not grow memory.
+        let evs = t.events();
+        let from = (self.reported as usize).min(evs.len());
+        let mut to = (pos as usize).min(evs.len());
+        if let Ok(mut g) = self.shared.events.lock() {
+            to = to.min(from + EVENT_BUFFER.saturating_sub(g.len()));
+            for (i, e) in evs[from..to].iter().enumerate() {
+                let json = serde_json::json!({
+                    "step": from + i + 1,
+                    "kind": e.kind(),
+                    "text": e.describe(),
+                    "event": e,
+                });
+                g.push(json.to_string());
             }
         }
-        self.reported = pos;
+        self.reported = to as u64;
+        if self.reported < pos {
+            if let Some(ctx) = self.shared.ctx.get() {
+                ctx.request_repaint_after(std::time::Duration::from_millis(50));
+            }
+        }
     }
 
     pub(super) fn snapshot(&mut self) -> StateSnapshot {

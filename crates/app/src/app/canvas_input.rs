@@ -12,12 +12,19 @@ impl RefineryApp {
         let (resp, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
         let rect = resp.rect;
         self.canvas_rect = rect;
-        if !self.fitted {
+        // Fit the drawing to the canvas when asked, and again while the canvas changes size
+        // before the user has moved the view (egui sizes the panels over the first frames).
+        if !self.fitted || (self.fit_rect != Some(rect) && !self.view_moved) {
             if let Some((lo, hi)) = self.doc.pslg.bbox() {
                 self.view.fit(rect, lo, hi);
             }
+            if !self.fitted {
+                self.view_moved = false;
+            }
             self.fitted = true;
+            self.fit_rect = Some(rect);
         }
+        let before = (self.view.center, self.view.scale);
         // Two fingers: pinch-zoom around the fingers and pan with them (and nothing else).
         // Only while the widget is in use: otherwise the page keeps its gestures.
         let multi = ui
@@ -46,6 +53,9 @@ impl RefineryApp {
             if factor != 1.0 {
                 self.view.zoom_at(rect, pos, factor);
             }
+        }
+        if (self.view.center, self.view.scale) != before {
+            self.view_moved = true;
         }
         let grid = grid_spacing(&self.view);
         let px = 1.0 / self.view.scale;

@@ -82,6 +82,8 @@ impl RefineryApp {
         if layout != self.layout {
             self.layout = layout;
             self.drawer = None;
+            // The canvas changed shape: fit the drawing to it again.
+            self.fitted = false;
             // Rectangles of the other layout's buttons are not on the screen any more.
             self.widgets.clear();
         }

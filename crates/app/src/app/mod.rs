@@ -181,6 +181,10 @@ pub struct RefineryApp {
     history: History,
     view: View,
     fitted: bool,
+    /// The canvas rectangle the view was last fitted to, and whether the user has panned or
+    /// zoomed since (then a new canvas size keeps the view).
+    fit_rect: Option<Rect>,
+    view_moved: bool,
     cache: MeshCache,
     version: u64,
     frames: u64,
@@ -330,6 +334,8 @@ impl RefineryApp {
             history: History::default(),
             view: View::default(),
             fitted: false,
+            fit_rect: None,
+            view_moved: false,
             cache: MeshCache::default(),
             version: 0,
             frames: 0,
@@ -436,7 +442,9 @@ impl RefineryApp {
         self.view
     }
 
+    /// The view, to move it (as the user would: a new canvas size then keeps it).
     pub fn view_mut(&mut self) -> &mut View {
+        self.view_moved = true;
         &mut self.view
     }
 
@@ -558,6 +566,11 @@ impl RefineryApp {
         }
         if !ui.ctx().egui_wants_keyboard_input() {
             self.shortcuts(ui);
+        }
+        // A command or a key may have moved back (a reset, then a run in the same frame):
+        // the subscribers hear the steps again from there.
+        if let Ok(t) = &self.player.timeline {
+            self.reported = self.reported.min(t.position());
         }
         self.advance(ui);
         self.arrange(ui.ctx());
