@@ -1,16 +1,17 @@
 #!/usr/bin/env python3
-"""Meshes the same inputs with the `refinery` CLI and with Triangle (the PyPI package
-`triangle`, which bundles Shewchuk's Triangle) in one run, and prints time, peak memory and
-triangle count side by side with the ratios. Every mesh refinery writes is checked by the
-engine (-C) and by ../shared/tools/check_mesh.py.
+"""Meshes the same inputs with the `refinery` CLI and with Triangle 1.6 (its C program built
+with -O3 from the PyPI source distribution's triangle.c, and the PyPI package's in-memory
+`triangulate` call) in one run, and prints time, peak memory and triangle count side by side
+with the ratios. Every mesh refinery writes is checked by the engine (-C), and every mesh of
+refinery and of Triangle by ../shared/tools/check_mesh.py: one that fails stops the run.
 
     python3 bench/compare.py            # all inputs
     python3 bench/compare.py --quick    # skip the largest inputs
 
-Every timing is the best of 3 runs. Times are wall-clock seconds of a whole process (read the .poly, mesh, write .node/.ele)
-for refinery, and of Triangle's `triangulate` call alone (in-memory, no file output; its
-Python process is excluded). Peak memory is the child process's maximum resident set size
-(for Triangle: its Python process, minus the same process before the call).
+Every timing is the best of 3 runs. Times are wall-clock seconds of a whole process (read the
+.poly, mesh, write .node/.ele) for refinery and for Triangle's program; Triangle's
+`triangulate` call is timed alone too (in memory, no file output). Peak memory is the process's
+maximum resident set size.
 """
 import argparse
 import os
@@ -95,19 +96,56 @@ def run_refinery(poly, switches, extra=(), check_flag="C"):
     return r
 
 
+def triangle_binary():
+    """Triangle 1.6's C program, built with -O3 from the PyPI sdist's triangle.c."""
+    out = subprocess.run([os.path.join(SHARED, "tools", "build_triangle.sh"),
+                          os.path.join(ROOT, "target", "triangle-c")],
+                         check=True, capture_output=True, text=True, cwd=ROOT)
+    return os.path.join(ROOT, out.stdout.strip().splitlines()[-1])
+
+
+def run_triangle_process(tri, poly, switches):
+    """Triangle as a whole process, like refinery: read the .poly, mesh, write .node/.ele
+    (in a directory of its own, so the outputs do not mix). Wall time and peak RSS."""
+    import json
+    import shutil
+    d = os.path.join(os.path.dirname(poly), "triangle-out")
+    os.makedirs(d, exist_ok=True)
+    dst = os.path.join(d, os.path.basename(poly))
+    shutil.copy(poly, dst)
+    p = subprocess.run([sys.executable, "-c", CLI_RUNNER, tri, switches + "Q", dst],
+                       capture_output=True, text=True)
+    r = json.loads(p.stdout)
+    if r["rc"] != 0:
+        raise RuntimeError(f"triangle failed on {poly}: {r['stderr']}")
+    stem = dst[:-5] + ".1"
+    with open(stem + ".ele") as f:
+        r["triangles"] = int(f.readline().split()[0])
+    r["stem"] = stem
+    r["poly"] = dst
+    return r
+
+
 def run_triangle(poly, switches):
+    """The PyPI package's triangulate() in memory, or None when the package is not installed
+    (the process column above does not need it)."""
     p = subprocess.run([sys.executable, "-c", TRIANGLE_RUNNER, poly, switches.lstrip("-")],
                        capture_output=True, text=True)
+    if p.returncode != 0 and "No module named 'triangle'" in p.stderr:
+        return None
     if p.returncode != 0:
         raise RuntimeError(f"triangle failed on {poly}: {p.stderr}")
     import json
     return json.loads(p.stdout)
 
 
-def check(poly, stem):
+def check(poly, stem, who):
+    """Validates a mesh with check_mesh.py; a mesh that fails fails the benchmark."""
     p = subprocess.run([sys.executable, os.path.join(SHARED, "tools", "check_mesh.py"), poly,
                         stem, "--quiet"], capture_output=True, text=True)
-    return "PASS" if p.returncode == 0 else "FAIL: " + p.stdout.strip()[-200:]
+    if p.returncode != 0:
+        sys.exit(f"{who}'s mesh of {poly} fails validation: {p.stdout.strip()[-400:]}")
+    return "PASS"
 
 
 def square(path):
@@ -157,17 +195,23 @@ SPADE = os.path.join(ROOT, "target", "release", "spade-refine")
 
 
 def run_spade(poly, angle, area):
+    """spade's CDT + refine, best of REPEAT runs (its own timing), with its peak RSS."""
     import json
     args = [SPADE, poly, str(angle)] + ([area] if area else [])
-    p = subprocess.run([sys.executable, "-c", CLI_RUNNER, *args], capture_output=True, text=True)
-    r = json.loads(p.stdout)
-    if r["rc"] != 0:
-        return None
-    q = subprocess.run(args, capture_output=True, text=True)
-    out = json.loads(q.stdout)
-    out["peak_kb"] = r["peak_kb"]
-    out["process_seconds"] = r["seconds"]
-    return out
+    best = None
+    for _ in range(REPEAT):
+        p = subprocess.run([sys.executable, "-c", CLI_RUNNER, *args], capture_output=True,
+                           text=True)
+        r = json.loads(p.stdout)
+        if r["rc"] != 0:
+            return None
+        q = subprocess.run(args, capture_output=True, text=True)
+        out = json.loads(q.stdout)
+        out["peak_kb"] = r["peak_kb"]
+        out["process_seconds"] = r["seconds"]
+        if best is None or out["cdt_seconds"] + out["refine_seconds"] < best["cdt_seconds"] + best["refine_seconds"]:
+            best = out
+    return best
 
 
 REPEAT = 3
@@ -223,41 +267,51 @@ def main():
             g.write(f.read())
         jobs.append((f"{case} q20.7 --terminator", dst, "-pq20.7", ("--terminator",)))
 
+    tri = triangle_binary()
     print(f"machine: {os.cpu_count()} cores; {time.strftime('%Y-%m-%d')}")
-    print("time: whole processes (read .poly, mesh, write .node/.ele) for refinery; Triangle's")
-    print("triangulate() call alone; spade: its CDT + refine (no file output). ratio = refinery / other.")
-    print(f"{'input':44} {'refinery s':>10} {'Triangle s':>10} {'ratio':>6} {'spade s':>8} {'ratio':>6}   "
+    print("time: whole processes (read .poly, mesh, write .node/.ele) for refinery and for Triangle's")
+    print("C program (-O3); 'Tri call' is the PyPI package's triangulate() in memory; spade: its CDT +")
+    print("refine (no file output). Best of 3 each; ratio = refinery / other. MB: peak RSS of the process.")
+    print("Every mesh of refinery and Triangle is validated by check_mesh.py; a failure stops the run.")
+    print(f"{'input':44} {'refinery s':>10} {'Triangle s':>10} {'ratio':>6} {'Tri call s':>10} {'spade s':>8} {'ratio':>6}   "
           f"{'ref MB':>7} {'Tri MB':>7} {'spd MB':>7}   {'refinery':>9} {'Triangle':>9} {'spade':>9}  "
-          f"{'us/tri ref':>10} {'us/tri spd':>10}  check")
+          f"{'us/tri ref':>10} {'us/tri spd':>10}")
     for name, poly, sw, extra in jobs:
         # Timed without -C (the engine's check is an extra pass), best of REPEAT; then checked.
         r = min((run_refinery(poly, sw, extra, check_flag="") for _ in range(REPEAT)),
                 key=lambda x: x["seconds"])
         run_refinery(poly, sw, extra, check_flag="C")
-        t = min((run_triangle(poly, sw) for _ in range(REPEAT)), key=lambda x: x["seconds"])
+        check(poly, r["stem"], "refinery")
+        t = min((run_triangle_process(tri, poly, sw) for _ in range(REPEAT)),
+                key=lambda x: x["seconds"])
+        check(t["poly"], t["stem"], "Triangle")
+        calls = [run_triangle(poly, sw) for _ in range(REPEAT)]
+        tc_s = min(c["seconds"] for c in calls) if all(calls) else float("nan")
         angle, area = parse_switches(sw)
         sp = run_spade(poly, angle, area) if not extra else None
-        ok = check(poly, r["stem"])
         cdt_ms, ref_ms = refinery_phases(poly, sw, extra)
         sp_s = (sp["cdt_seconds"] + sp["refine_seconds"]) if sp else float("nan")
         sp_tris = sp["triangles"] if sp else 0
         print(f"{name:44} {r['seconds']:10.3f} {t['seconds']:10.3f} {r['seconds'] / max(t['seconds'], 1e-9):6.2f} "
-              f"{sp_s:8.3f} {r['seconds'] / sp_s if sp else float('nan'):6.2f}   "
-              f"{r['peak_kb'] / 1024:7.1f} {t['delta_kb'] / 1024:7.1f} {(sp['peak_kb'] / 1024) if sp else float('nan'):7.1f}   "
+              f"{tc_s:10.3f} {sp_s:8.3f} {r['seconds'] / sp_s if sp else float('nan'):6.2f}   "
+              f"{r['peak_kb'] / 1024:7.1f} {t['peak_kb'] / 1024:7.1f} {(sp['peak_kb'] / 1024) if sp else float('nan'):7.1f}   "
               f"{r['triangles']:9d} {t['triangles']:9d} {sp_tris:9d}  "
               f"{1e3 * (cdt_ms + ref_ms) / max(r['triangles'], 1):10.3f} "
-              f"{(1e6 * sp_s / max(sp_tris, 1)) if sp else float('nan'):10.3f}  {ok}")
+              f"{(1e6 * sp_s / max(sp_tris, 1)) if sp else float('nan'):10.3f}")
         sys.stdout.flush()
 
     # The initial CDT alone: polygons of 1e4 and 1e5 vertices.
     print()
+    print("(refinery: its -V phase time of the CDT; Triangle: its whole -p process, best of 3)")
     print(f"{'initial CDT of a smooth polygon':44} {'refinery ms':>11} {'Triangle ms':>11} {'ratio':>6} {'spade ms':>9}")
     for n in [10000, 100000]:
         poly = os.path.join(tmp, f"smooth_{n}.poly")
         subprocess.run([sys.executable, os.path.join(SHARED, "tools", "gen_pslg.py"), "--case",
                         "random_smooth", "--n", str(n), "-o", poly], check=True, capture_output=True)
         cdt_ms, _ = refinery_phases(poly, "-p")
-        t = min((run_triangle(poly, "-p") for _ in range(REPEAT)), key=lambda x: x["seconds"])
+        t = min((run_triangle_process(tri, poly, "-p") for _ in range(REPEAT)),
+                key=lambda x: x["seconds"])
+        check(t["poly"], t["stem"], "Triangle")
         sp = run_spade(poly, 0.0, None) if n <= 10000 else None  # spade's bulk CDT is slow here
         sp_ms = 1e3 * sp["cdt_seconds"] if sp else float("nan")
         label = f"{n} vertices"

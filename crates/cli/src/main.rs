@@ -22,7 +22,7 @@ const USAGE: &str =
   -a[area]     maximum triangle area (regional bounds from the .poly apply with -a alone)
   -c           mesh the convex hull (its edges become segments)
   -S[n]        at most n Steiner vertices (default 5000000)
-  -z           number items from zero (the input's numbering wins, as in Triangle)
+  -z           number the output from zero (an input numbered from zero is anyway, as in Triangle)
   -A           write regional attributes into the .ele file
   -e           also write the edges (.edge)
   -n           also write the neighbours of each triangle (.neigh)

@@ -93,8 +93,45 @@ impl Refiner {
     /// Free vertices inside the diametral circle of subsegment `e` and visible from the
     /// vertex about to split it at `from` (§4.1, §6.4, Fig. A.2 Line 40; with shells the split
     /// point is not the midpoint), in increasing id order.
+    ///
+    /// With the lens tied to the angle bound (Triangle's test, the mesher's default) the
+    /// deletions are Triangle 1.6's instead ([`Refiner::free_apexes_to_delete`]).
     pub(crate) fn free_vertices_to_delete(&self, e: EdgeId, from: Point) -> Vec<VertexId> {
+        if self.params.encroachment == Encroachment::BoundLens {
+            return self.free_apexes_to_delete(e);
+        }
         self.in_diametral_circle_visible(e, from, |k| k == VertexKind::Free)
+    }
+
+    /// Triangle 1.6's deletions before a subsegment split (`splitencsegs`): on each side of
+    /// `e`, the apex of the triangle there, if it is a free vertex inside the diametral
+    /// circle and that triangle has no other subsegment (it spans no input angle at an end of
+    /// `e`); one per step, so the next apex is looked at after each deletion. The paper's rule
+    /// (every visible free vertex in the circle) deletes, when the interior was refined before
+    /// a long boundary subsegment became encroached (as with the shortest-edge-first queue and
+    /// an area bound), most of the interior again: quadratic work for nothing.
+    fn free_apexes_to_delete(&self, e: EdgeId) -> Vec<VertexId> {
+        let (x, y) = (
+            self.mesh.pt(self.mesh.org(e)),
+            self.mesh.pt(self.mesh.dest(e)),
+        );
+        let mut out = Vec::new();
+        for h in [e, self.mesh.twin[e as usize]] {
+            if h == NONE
+                || self.mesh.is_subsegment(crate::mesh::next(h))
+                || self.mesh.is_subsegment(crate::mesh::prev(h))
+            {
+                continue;
+            }
+            let w = self.mesh.apex(h);
+            if self.info[w as usize].kind == VertexKind::Free
+                && in_diametral_circle(x, y, self.mesh.pt(w))
+            {
+                out.push(w);
+            }
+        }
+        out.sort_unstable();
+        out
     }
 
     /// Vertices of the kinds `keep` accepts inside the diametral circle of subsegment `e`

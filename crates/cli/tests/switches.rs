@@ -1,0 +1,305 @@
+//! The switches and files a Triangle user touches, through the `refinery` binary, checked on
+//! the written files with geometry this test computes itself: `.node` input, `-c`, `-z`,
+//! `-A` with several regions, the content of `.neigh` and the markers of `.edge`, and the
+//! error exits (no such file, two files, conflicting switches).
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("refinery-sw-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d
+}
+
+fn refinery(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_refinery"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("runs")
+}
+
+fn ok(out: &Output) {
+    assert!(
+        out.status.success(),
+        "exit {:?}: {}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// The data lines of a Triangle file (comments and blank lines dropped), as numbers.
+fn rows(path: &Path) -> Vec<Vec<f64>> {
+    std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .lines()
+        .map(|l| l.split('#').next().unwrap_or(""))
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            l.split_whitespace()
+                .map(|t| t.parse::<f64>().expect("a number"))
+                .collect()
+        })
+        .collect()
+}
+
+/// A mesh read back: vertices by their number, triangles (numbers) with their attributes.
+struct Mesh {
+    first: usize,
+    points: BTreeMap<usize, (f64, f64)>,
+    triangles: Vec<[usize; 3]>,
+    attributes: Vec<Vec<f64>>,
+}
+
+/// `stem` plus `.ext` (a stem such as `box.1` has a dot of its own).
+fn with(stem: &Path, ext: &str) -> PathBuf {
+    PathBuf::from(format!("{}.{ext}", stem.display()))
+}
+
+fn read_mesh(stem: &Path) -> Mesh {
+    let node = rows(&with(stem, "node"));
+    let n = node[0][0] as usize;
+    let points: BTreeMap<usize, (f64, f64)> = node[1..=n]
+        .iter()
+        .map(|r| (r[0] as usize, (r[1], r[2])))
+        .collect();
+    let first = node[1][0] as usize;
+    let ele = rows(&with(stem, "ele"));
+    let (nt, na) = (ele[0][0] as usize, ele[0][2] as usize);
+    let triangles = ele[1..=nt]
+        .iter()
+        .map(|r| [r[1] as usize, r[2] as usize, r[3] as usize])
+        .collect();
+    let attributes = ele[1..=nt].iter().map(|r| r[4..4 + na].to_vec()).collect();
+    Mesh {
+        first,
+        points,
+        triangles,
+        attributes,
+    }
+}
+
+fn area(m: &Mesh, t: &[usize; 3]) -> f64 {
+    let (a, b, c) = (m.points[&t[0]], m.points[&t[1]], m.points[&t[2]]);
+    ((b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)) / 2.0
+}
+
+fn centroid(m: &Mesh, t: &[usize; 3]) -> (f64, f64) {
+    let p: Vec<(f64, f64)> = t.iter().map(|v| m.points[v]).collect();
+    (
+        (p[0].0 + p[1].0 + p[2].0) / 3.0,
+        (p[0].1 + p[1].1 + p[2].1) / 3.0,
+    )
+}
+
+fn total_area(m: &Mesh) -> f64 {
+    m.triangles.iter().map(|t| area(m, t)).sum()
+}
+
+#[test]
+fn a_node_file_is_triangulated_as_points_and_z_numbers_the_output_from_zero() {
+    let dir = tmpdir("node");
+    // A square's corners, its centre and two points on its sides, numbered from one.
+    std::fs::write(
+        dir.join("pts.node"),
+        "7 2 0 0\n1 0 0\n2 2 0\n3 2 2\n4 0 2\n5 1 1\n6 1 0\n7 0 1.5\n",
+    )
+    .expect("write");
+    ok(&refinery(&["-Q", "pts.node"], &dir));
+    let m = read_mesh(&dir.join("pts.1"));
+    assert_eq!(m.first, 1, "numbered as the input");
+    assert_eq!(m.points.len(), 7);
+    // Every triangle counterclockwise, the hull (the square) covered exactly, every input
+    // point a vertex: 2n - 2 - h = 14 - 2 - 6 = 6 triangles (h = 6 points on the hull).
+    assert!(m.triangles.iter().all(|t| area(&m, t) > 0.0));
+    assert!(
+        (total_area(&m) - 4.0).abs() < 1e-12,
+        "area {}",
+        total_area(&m)
+    );
+    assert_eq!(m.triangles.len(), 6);
+
+    ok(&refinery(&["-zQ", "pts.node"], &dir));
+    let z = read_mesh(&dir.join("pts.1"));
+    assert_eq!(z.first, 0, "-z numbers the output from zero");
+    assert!(z.points.contains_key(&0) && !z.points.contains_key(&7));
+    assert!(z.triangles.iter().flatten().all(|&v| v < 7));
+    assert!((total_area(&z) - 4.0).abs() < 1e-12);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn c_meshes_the_convex_hull_of_an_open_pslg() {
+    let dir = tmpdir("hull");
+    // An L of two segments and a lone point: no closed boundary. With -c the domain is the
+    // convex hull of the vertices.
+    let poly = "4 2 0 0\n1 0 0\n2 4 0\n3 4 3\n4 1 2\n2 0\n1 1 2\n2 2 3\n0\n";
+    std::fs::write(dir.join("l.poly"), poly).expect("write");
+    ok(&refinery(&["-pcq25Q", "l.poly"], &dir));
+    let m = read_mesh(&dir.join("l.1"));
+    // The hull of (0,0), (4,0), (4,3), (1,2) (convex in that order): shoelace area 8.5.
+    let want = {
+        let p = [(0.0, 0.0), (4.0, 0.0), (4.0, 3.0), (1.0, 2.0)];
+        let mut s = 0.0;
+        for i in 0..4 {
+            let (a, b) = (p[i], p[(i + 1) % 4]);
+            s += a.0 * b.1 - b.0 * a.1;
+        }
+        s / 2.0
+    };
+    assert!(
+        (total_area(&m) - want).abs() < 1e-9 * want,
+        "mesh area {} hull {want}",
+        total_area(&m)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_with_several_regions_writes_each_region_s_attribute_into_the_ele_file() {
+    let dir = tmpdir("regions");
+    // Two squares side by side, split by a segment at x = 1; region 7 on the left, 3 on the
+    // right, and an area bound for the right one only (-a without a number).
+    let poly = "6 2 0 0\n1 0 0\n2 1 0\n3 2 0\n4 2 1\n5 1 1\n6 0 1\n7 0\n\
+                1 1 2\n2 2 3\n3 3 4\n4 4 5\n5 5 6\n6 6 1\n7 2 5\n0\n\
+                2\n1 0.5 0.5 7 -1\n2 1.5 0.5 3 0.01\n";
+    std::fs::write(dir.join("two.poly"), poly).expect("write");
+    ok(&refinery(&["-pq30AaQ", "two.poly"], &dir));
+    let m = read_mesh(&dir.join("two.1"));
+    let (mut left, mut right) = (0.0, 0.0);
+    for (t, a) in m.triangles.iter().zip(&m.attributes) {
+        assert_eq!(a.len(), 1, "one attribute per triangle");
+        let (x, _) = centroid(&m, t);
+        let want = if x < 1.0 { 7.0 } else { 3.0 };
+        assert_eq!(a[0], want, "triangle {t:?} at x {x}");
+        if x < 1.0 {
+            left += area(&m, t);
+        } else {
+            right += area(&m, t);
+            assert!(
+                area(&m, t) <= 0.01 * (1.0 + 1e-9),
+                "right region's area bound"
+            );
+        }
+    }
+    assert!(
+        (left - 1.0).abs() < 1e-9 && (right - 1.0).abs() < 1e-9,
+        "{left} {right}"
+    );
+    // Without -A there is no attribute column.
+    ok(&refinery(&["-pq30aQ", "two.poly"], &dir));
+    assert_eq!(rows(&dir.join("two.1.ele"))[0][2], 0.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn neigh_names_the_triangle_across_each_edge_and_edge_carries_the_markers() {
+    let dir = tmpdir("neigh");
+    // A square with boundary markers 5 (bottom), 6 (right), 7 (top), 8 (left) and a hole.
+    let poly = "8 2 0 1\n1 0 0 0\n2 3 0 0\n3 3 3 0\n4 0 3 0\n5 1 1 0\n6 2 1 0\n7 2 2 0\n8 1 2 0\n\
+                8 1\n1 1 2 5\n2 2 3 6\n3 3 4 7\n4 4 1 8\n5 5 6 9\n6 6 7 9\n7 7 8 9\n8 8 5 9\n\
+                1\n1 1.5 1.5\n";
+    std::fs::write(dir.join("sq.poly"), poly).expect("write");
+    ok(&refinery(&["-pq25a0.2enQ", "sq.poly"], &dir));
+    let m = read_mesh(&dir.join("sq.1"));
+    let neigh = rows(&dir.join("sq.1.neigh"));
+    assert_eq!(neigh[0][0] as usize, m.triangles.len());
+    let first = m.first as i64;
+    let by_number: BTreeMap<i64, [usize; 3]> = m
+        .triangles
+        .iter()
+        .enumerate()
+        .map(|(i, t)| (i as i64 + first, *t))
+        .collect();
+    let mut boundary_edges = BTreeSet::new();
+    for r in &neigh[1..] {
+        let me = r[0] as i64;
+        let t = by_number[&me];
+        for k in 0..3 {
+            // Neighbour k is opposite vertex k: it shares the edge of the other two.
+            let edge: BTreeSet<usize> = [t[(k + 1) % 3], t[(k + 2) % 3]].into();
+            let n = r[1 + k] as i64;
+            if n == -1 {
+                boundary_edges.insert(edge.iter().copied().collect::<Vec<_>>());
+                continue;
+            }
+            let u = by_number[&n];
+            let shared: BTreeSet<usize> = u.iter().copied().filter(|v| edge.contains(v)).collect();
+            assert_eq!(shared, edge, "triangle {me} and its neighbour {n}");
+            // Symmetric: the neighbour names this triangle back.
+            let back = &neigh[(n - first) as usize + 1];
+            assert!(back[1..4].contains(&(me as f64)), "{n} does not name {me}");
+        }
+    }
+    // .edge: each edge once; boundary edges carry their segment's marker (by position),
+    // interior edges 0.
+    let edges = rows(&dir.join("sq.1.edge"));
+    let ne = edges[0][0] as usize;
+    assert_eq!(edges[0][1], 1.0, "with markers");
+    let mut seen = BTreeSet::new();
+    let mut on_boundary = 0;
+    for r in &edges[1..=ne] {
+        let (a, b, marker) = (r[1] as usize, r[2] as usize, r[3]);
+        assert!(seen.insert((a.min(b), a.max(b))), "edge {a}-{b} twice");
+        let (p, q) = (m.points[&a], m.points[&b]);
+        let mid = ((p.0 + q.0) / 2.0, (p.1 + q.1) / 2.0);
+        let want = if mid.1 == 0.0 {
+            5.0
+        } else if mid.0 == 3.0 {
+            6.0
+        } else if mid.1 == 3.0 {
+            7.0
+        } else if mid.0 == 0.0 {
+            8.0
+        } else if (1.0..=2.0).contains(&mid.0)
+            && (1.0..=2.0).contains(&mid.1)
+            && (mid.0 == 1.0 || mid.0 == 2.0 || mid.1 == 1.0 || mid.1 == 2.0)
+        {
+            9.0
+        } else {
+            0.0
+        };
+        assert_eq!(marker, want, "edge {a}-{b} at {mid:?}");
+        if want != 0.0 {
+            on_boundary += 1;
+            assert!(
+                boundary_edges.contains(&vec![a.min(b), a.max(b)]),
+                "boundary edge {a}-{b} has a neighbour in .neigh"
+            );
+        }
+    }
+    assert_eq!(
+        on_boundary,
+        boundary_edges.len(),
+        "the -1s of .neigh are the boundary"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn errors_exit_non_zero_and_say_what_is_wrong() {
+    let dir = tmpdir("errors");
+    std::fs::write(
+        dir.join("a.poly"),
+        "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n0\n",
+    )
+    .expect("write");
+    std::fs::copy(dir.join("a.poly"), dir.join("b.poly")).expect("copy");
+    for (args, want) in [
+        (vec!["-pq", "missing.poly"], "missing.poly"),
+        (vec!["-pq", "a.poly", "b.poly"], "more than one input file"),
+        (vec!["-pq", "--circles", "--lens", "a.poly"], "choose one"),
+        (vec!["-pq"], "usage: refinery"),
+    ] {
+        let out = refinery(&args, &dir);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(want), "{args:?}: {err}");
+        // Nothing written for a failed run.
+        assert!(!dir.join("a.1.ele").exists(), "{args:?} wrote a.1.ele");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
