@@ -71,10 +71,12 @@ test("back, play, setPslg and destroy on a mounted widget", async () => {
   await call("api", "play", false);
   s = await until("api", (t) => !t.playing, "paused");
   const at = s.step;
-  const frames = s.frames;
-  await call("api", "setParams", {}); // a frame, changing nothing
-  s = await until("api", (t) => t.frames >= frames + 3, "frames after the pause");
-  assert.equal(s.step, at, "no step while paused");
+  for (let k = 0; k < 3; k++) {
+    const f = s.frames;
+    await call("api", "setParams", {}); // a frame, changing nothing
+    s = await until("api", (t) => t.frames > f, "a frame after the pause");
+    assert.equal(s.step, at, "no step while paused");
+  }
 
   // A new PSLG: a triangle, from the CDT.
   await call("api", "setPslg", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n0\n");
