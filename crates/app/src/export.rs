@@ -82,6 +82,8 @@ pub struct StateSnapshot {
     /// What the Select tool or a long press selected: `{"Vertex": 3}`, `{"Segment": 0}`,
     /// `{"Hole": 0}`.
     pub selection: Option<crate::doc::Selection>,
+    /// What the Inspect tool shows: `{vertex, kind, ancestry}` or `{triangle, why}`.
+    pub inspected: Option<serde_json::Value>,
 }
 
 #[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]

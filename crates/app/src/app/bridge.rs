@@ -136,6 +136,7 @@ impl RefineryApp {
             engaged: self.engaged,
             announcement: self.announcement(),
             selection: self.selection,
+            inspected: self.inspection(),
             ..Default::default()
         };
         match &self.player.timeline {

@@ -59,8 +59,13 @@ impl RefineryApp {
                 b.near = on.then_some((x, y, r.abs()));
             });
             if let Some(Inspected::Vertex(v)) = &self.inspected {
-                if let Ok(t) = &self.player.timeline {
-                    let p = t.current().mesh().pt(*v);
+                if let Some(p) = self
+                    .player
+                    .timeline
+                    .as_ref()
+                    .ok()
+                    .and_then(|t| t.current().mesh().point(*v))
+                {
                     if ui.button("region around the inspected vertex").clicked() {
                         let r = self.breakpoints.near.map_or(0.05, |n| n.2);
                         self.breakpoints.near = Some((p.x, p.y, r));
@@ -80,11 +85,11 @@ impl RefineryApp {
                         self.player.run_to_breakpoint(bps);
                     }
                 }
-                if ui
+                let over = ui
                     .button("Step over cascade")
-                    .on_hover_text("Step until the subsegment splits that follow this event are done (Fig. A.2, lines 36–49)")
-                    .clicked()
-                {
+                    .on_hover_text("Step until the subsegment splits that follow this event are done (Fig. A.2, lines 36–49)");
+                self.remember("Step over cascade", &over);
+                if over.clicked() {
                     self.step_over_cascade();
                 }
             });
@@ -108,7 +113,10 @@ impl RefineryApp {
                 let r = t.current();
                 match ins {
                     Inspected::Vertex(v) => {
-                        let info = r.vertex_info(*v);
+                        let Some(info) = r.vertex_infos().get(*v as usize) else {
+                            ui.label(format!("Vertex {v} is not there at this step."));
+                            return;
+                        };
                         ui.label(format!("vertex {v}: {:?}, insertion radius {:.4e}", info.kind, info.radius));
                         for p in refinery_engine::debug::ancestry(r, *v) {
                             let line = match p {
@@ -140,6 +148,40 @@ impl RefineryApp {
                 }
             }
         });
+    }
+
+    /// What the Inspect tool shows, for the state export: a vertex with its ancestry (vertex
+    /// ids, `"r3"` for a rejected circumcenter), or a triangle with why it is still bad.
+    pub(super) fn inspection(&self) -> Option<serde_json::Value> {
+        let (ins, Ok(t)) = (self.inspected.as_ref()?, &self.player.timeline) else {
+            return None;
+        };
+        let r = t.current();
+        Some(match ins {
+            Inspected::Vertex(v) => {
+                let chain: Vec<serde_json::Value> = refinery_engine::debug::ancestry(r, *v)
+                    .into_iter()
+                    .map(|p| match p {
+                        refinery_engine::trace::Parent::Vertex(q) => serde_json::json!(q),
+                        refinery_engine::trace::Parent::Rejected(q) => {
+                            serde_json::json!(format!("r{q}"))
+                        }
+                    })
+                    .collect();
+                serde_json::json!({
+                    "vertex": v,
+                    "kind": r.vertex_infos().get(*v as usize).map(|i| format!("{:?}", i.kind)),
+                    "ancestry": chain,
+                })
+            }
+            Inspected::Triangle(tri) => {
+                let why = r
+                    .mesh()
+                    .find_triangle(*tri)
+                    .map(|x| refinery_engine::debug::why_bad(r, t.events(), x).describe());
+                serde_json::json!({ "triangle": tri, "why": why })
+            }
+        })
     }
 
     /// Steps until the cascade of subsegment splits (and deletions) that follows the current

@@ -41,6 +41,15 @@ const STORAGE_KEY: &str = "refinery.document";
 /// The status line before the first step.
 const CDT_SENTENCE: &str = "The constrained Delaunay triangulation of the input. Press Step.";
 
+/// Records the rectangle of the named control (for the state export).
+fn put_rect(widgets: &mut BTreeMap<String, [f32; 4]>, name: &str, r: &egui::Response) {
+    let rc = r.rect;
+    widgets.insert(
+        name.to_string(),
+        [rc.min.x, rc.min.y, rc.width(), rc.height()],
+    );
+}
+
 /// The drawing tools.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub enum Tool {
@@ -464,7 +473,8 @@ impl RefineryApp {
             self.message = Some(format!("{name}: could not be read: {e}"));
             return;
         }
-        let parsed = if name.to_ascii_lowercase().ends_with(".node") {
+        let points_only = name.to_ascii_lowercase().ends_with(".node");
+        let parsed = if points_only {
             refinery_engine::poly::parse_node(text)
         } else {
             refinery_engine::poly::parse_poly(text, None)
@@ -473,8 +483,11 @@ impl RefineryApp {
             Ok(f) => {
                 // An area bound is in the units of the drawing it was set for: an imported
                 // input starts without one (a quality mesh of the size its geometry needs).
+                // A .node file is points: as with Triangle, their convex hull is meshed.
                 let params = refinery_engine::Params {
                     max_area: None,
+                    convex_hull: self.doc.params.convex_hull
+                        || (points_only && f.pslg.segments.is_empty()),
                     ..self.doc.params.clone()
                 };
                 self.load(Document {
@@ -519,11 +532,7 @@ impl RefineryApp {
     }
 
     fn remember(&mut self, name: &str, r: &egui::Response) {
-        let rc = r.rect;
-        self.widgets.insert(
-            name.to_string(),
-            [rc.min.x, rc.min.y, rc.width(), rc.height()],
-        );
+        put_rect(&mut self.widgets, name, r);
     }
 
     /// Saves the document now if it changed (before the refinement that follows the edit
@@ -573,6 +582,12 @@ impl RefineryApp {
             self.reported = self.reported.min(t.position());
         }
         self.advance(ui);
+        // An inspected vertex inserted after the step shown is not there: forget it.
+        if let (Some(Inspected::Vertex(v)), Ok(t)) = (&self.inspected, &self.player.timeline) {
+            if *v as usize >= t.current().mesh().num_vertices() {
+                self.inspected = None;
+            }
+        }
         self.arrange(ui.ctx());
         self.engagement();
         let compact = self.layout == Layout::Compact;

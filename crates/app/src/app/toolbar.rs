@@ -66,7 +66,9 @@ impl RefineryApp {
             ui.close();
         }
         ui.label(RichText::new("or drop a .poly / .node file on the page").small());
-        if ui.button("Save drawing as .poly").clicked() {
+        let save = ui.button("Save drawing as .poly");
+        self.remember("Save drawing as .poly", &save);
+        if save.clicked() {
             let text = refinery_engine::poly::write_poly(&self.doc.pslg, 1);
             self.message = Some(crate::files::save("drawing.poly", &text, "text/plain"));
             ui.close();
@@ -80,7 +82,9 @@ impl RefineryApp {
                     refinery_engine::poly::OutputParts::default(),
                 )
             };
-            if ui.button("Export mesh as .node/.ele").clicked() {
+            let node_ele = ui.button("Export mesh as .node/.ele");
+            put_rect(&mut self.widgets, "Export mesh as .node/.ele", &node_ele);
+            if node_ele.clicked() {
                 let m = out();
                 let node = refinery_engine::poly::write_node(&m, 1);
                 let ele = refinery_engine::poly::write_ele(&m, 1, false);
@@ -89,12 +93,16 @@ impl RefineryApp {
                 self.message = Some(format!("{a} {b}"));
                 ui.close();
             }
-            if ui.button("Export mesh as SVG").clicked() {
+            let svg = ui.button("Export mesh as SVG");
+            put_rect(&mut self.widgets, "Export mesh as SVG", &svg);
+            if svg.clicked() {
                 let svg = refinery_engine::poly::write_svg(&out(), 1200.0);
                 self.message = Some(crate::files::save("mesh.svg", &svg, "image/svg+xml"));
                 ui.close();
             }
-            if ui.button("Export mesh as PNG").clicked() {
+            let png = ui.button("Export mesh as PNG");
+            put_rect(&mut self.widgets, "Export mesh as PNG", &png);
+            if png.clicked() {
                 let svg = refinery_engine::poly::write_svg(&out(), 1200.0);
                 self.message = Some(crate::files::save_png("mesh.png", &svg));
                 ui.close();
