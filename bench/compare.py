@@ -325,7 +325,9 @@ def main():
     subprocess.run(["bash", os.path.join(ROOT, "scripts", "build-web.sh")], cwd=ROOT, check=True,
                    capture_output=True)
     for n, a in [(1e5, "0.0000158"), (1e6, "0.00000158")]:
-        cdt_ms, ref_ms = refinery_phases(sq, f"-pq30a{a}")
+        # The same algorithm on both sides: Refinery.refine's defaults are plain Ruppert
+        # with circles, which the CLI gives with --ruppert.
+        cdt_ms, ref_ms = refinery_phases(sq, f"-pq30a{a}", ("--ruppert",))
         native = cdt_ms + ref_ms
         params = json.dumps({"min_angle": 30.0, "max_area": float(a)})
         p = subprocess.run(["node", os.path.join(ROOT, "bench", "wasm.mjs"), params, sq],
