@@ -343,18 +343,22 @@ fn xy(p: Point) -> [f64; 2] {
     [p.x, p.y]
 }
 
-/// The outline of the diametral lens of `a b` (§6.4, Fig. 32): two arcs of radius
-/// `|ab|/sqrt3` centred on the bisector at `|ab|/(2sqrt3)` from the segment.
-pub fn lens_outline(a: Point, b: Point, n: usize) -> Vec<Point> {
+/// The outline of a lens of `a b`: the points that see `a b` at `apex_deg` degrees or more
+/// (90 ≤ `apex_deg` < 180), bounded by two arcs through `a` and `b` of radius
+/// `|ab| / (2 sin apex)` centred on the bisector. 120° is the diametral lens of §6.4 (Fig. 32:
+/// radius `|ab|/sqrt3` at `|ab|/(2sqrt3)` from the segment); 180° − 2θ is Triangle's lens tied
+/// to the angle bound; 90° is the diametral circle.
+pub fn lens_outline(a: Point, b: Point, apex_deg: f64, n: usize) -> Vec<Point> {
     let mid = a.midpoint(b);
     let d = b.sub(a);
     let len = d.norm2().sqrt();
     if len == 0.0 {
         return vec![a];
     }
+    let apex = apex_deg.clamp(90.0, 179.0).to_radians();
     let nrm = Point::new(-d.y / len, d.x / len);
-    let r = len / 3f64.sqrt();
-    let off = len / (2.0 * 3f64.sqrt());
+    let r = len / (2.0 * apex.sin());
+    let off = len / 2.0 * (-apex.cos() / apex.sin());
     // Each disk's minor arc (120°) bulges away from its centre; a to b on one, back on the
     // other, closes the lens.
     let arc = |c: Point, from: Point, to: Point, out: &mut Vec<Point>| {
@@ -384,7 +388,14 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> (Vec<Sh
         kind: Some(ev.kind().to_string()),
         ..Highlight::default()
     };
-    let lens = r.params().encroachment == Encroachment::DiametralLens;
+    // The encroachment region drawn: the lens's apex angle, or none for the circle.
+    let lens = match r.params().encroachment {
+        Encroachment::DiametralLens => Some(120.0),
+        Encroachment::BoundLens => {
+            Some(180.0 - 2.0 * refinery_engine::geometry::lens_theta(r.params().min_angle))
+        }
+        _ => None,
+    };
     let m = r.mesh();
     let s = |p: Point| view.to_screen(rect, p);
     let vpos = |v: u32| m.point(v);
@@ -419,8 +430,8 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> (Vec<Sh
     };
     let region = |out: &mut Vec<Shape>, hl: &mut Highlight, ends: &[u32; 2], color: Color32| {
         if let (Some(a), Some(b)) = (vpos(ends[0]), vpos(ends[1])) {
-            if lens {
-                let pts: Vec<Pos2> = lens_outline(a, b, 16).into_iter().map(s).collect();
+            if let Some(apex) = lens {
+                let pts: Vec<Pos2> = lens_outline(a, b, apex, 16).into_iter().map(s).collect();
                 out.push(Shape::closed_line(pts, Stroke::new(1.0, color)));
                 hl.region = Some("lens".into());
             } else {
@@ -710,4 +721,41 @@ fn arrow(a: Pos2, b: Pos2, stroke: Stroke) -> [Shape; 3] {
             stroke,
         ),
     ]
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    /// The angle at `p` between `a` and `b`, in degrees.
+    fn seen(a: Point, b: Point, p: Point) -> f64 {
+        let (u, v) = (a.sub(p), b.sub(p));
+        (u.dot(v) / (u.norm2() * v.norm2()).sqrt())
+            .clamp(-1.0, 1.0)
+            .acos()
+            .to_degrees()
+    }
+
+    #[test]
+    fn a_lens_outline_sees_its_subsegment_at_the_apex_angle() {
+        let (a, b) = (Point::new(0.3, -0.2), Point::new(2.1, 0.9));
+        for apex in [90.0, 120.0, 130.0, 160.0] {
+            let pts = lens_outline(a, b, apex, 16);
+            assert_eq!(pts.len(), 32);
+            let mut sides = (0, 0);
+            for p in pts.iter().filter(|p| p.dist(a) > 1e-9 && p.dist(b) > 1e-9) {
+                let s = seen(a, b, *p);
+                assert!((s - apex).abs() < 1e-6, "apex {apex}: a point sees {s}");
+                if refinery_engine::geometry::orient2d(a, b, *p) > 0.0 {
+                    sides.0 += 1;
+                } else {
+                    sides.1 += 1;
+                }
+            }
+            assert!(
+                sides.0 >= 14 && sides.1 >= 14,
+                "apex {apex}: both arcs {sides:?}"
+            );
+        }
+    }
 }
