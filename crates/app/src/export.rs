@@ -82,6 +82,8 @@ pub struct StateSnapshot {
     /// What the Select tool or a long press selected: `{"Vertex": 3}`, `{"Segment": 0}`,
     /// `{"Hole": 0}`.
     pub selection: Option<crate::doc::Selection>,
+    /// Why the last save of the drawing failed, while it has not succeeded since.
+    pub save_error: Option<String>,
     /// What the Inspect tool shows: `{vertex, kind, ancestry}` or `{triangle, why}`.
     pub inspected: Option<serde_json::Value>,
 }

@@ -137,6 +137,7 @@ impl RefineryApp {
             announcement: self.announcement(),
             selection: self.selection,
             inspected: self.inspection(),
+            save_error: self.save_error.clone(),
             ..Default::default()
         };
         match &self.player.timeline {

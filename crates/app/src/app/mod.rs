@@ -41,6 +41,49 @@ const STORAGE_KEY: &str = "refinery.document";
 /// The status line before the first step.
 const CDT_SENTENCE: &str = "The constrained Delaunay triangulation of the input. Press Step.";
 
+/// The encoded form eframe stores a value in (captured, so that what was stored can be read
+/// back and compared).
+#[derive(Default)]
+struct Capture(Option<String>);
+
+impl eframe::Storage for Capture {
+    fn get_string(&self, _key: &str) -> Option<String> {
+        self.0.clone()
+    }
+    fn set_string(&mut self, _key: &str, value: String) {
+        self.0 = Some(value);
+    }
+    fn remove_string(&mut self, _key: &str) {
+        self.0 = None;
+    }
+    fn flush(&mut self) {}
+}
+
+/// Saves `doc` and reads it back: a browser's storage that is full (`QuotaExceededError`)
+/// keeps the previous value and only logs a warning, so the failure is found by comparing.
+/// On failure the last good drawing is still stored; the error says what to do.
+fn save_checked(storage: &mut dyn eframe::Storage, doc: &Document) -> Result<(), String> {
+    let mut c = Capture::default();
+    eframe::set_value(&mut c, STORAGE_KEY, doc);
+    let Some(text) = c.0 else {
+        return Err("the drawing could not be encoded for saving".into());
+    };
+    let len = text.len();
+    storage.set_string(STORAGE_KEY, text.clone());
+    storage.flush();
+    if storage.get_string(STORAGE_KEY).as_deref() == Some(text.as_str()) {
+        Ok(())
+    } else {
+        Err(format!(
+            "Not saved: the drawing ({} vertices, {:.1} MB) does not fit in the browser's \
+             storage. The last drawing that fit is kept for the next visit; download this \
+             one as .poly to keep it.",
+            doc.pslg.vertices.len(),
+            len as f64 / 1e6
+        ))
+    }
+}
+
 /// Records the rectangle of the named control (for the state export).
 fn put_rect(widgets: &mut BTreeMap<String, [f32; 4]>, name: &str, r: &egui::Response) {
     let rc = r.rect;
@@ -248,6 +291,8 @@ pub struct RefineryApp {
     engaged: bool,
     /// How long the last slice of a run took (seconds; the rest of the frame is the rest).
     last_slice: f64,
+    /// Why the last save failed (shown until a save succeeds).
+    save_error: Option<String>,
     /// The vertex count last exported (kept while a run to the end is in progress).
     running_vertices: usize,
     /// The sentence last put in the `aria-live` region, and that region (web).
@@ -381,6 +426,7 @@ impl RefineryApp {
             touch_styled: false,
             engaged: true,
             last_slice: 0.0,
+            save_error: None,
             running_vertices: 0,
             announced: String::new(),
             #[cfg(target_arch = "wasm32")]
@@ -543,8 +589,7 @@ impl RefineryApp {
             return;
         }
         if let Some(storage) = frame.and_then(|f| f.storage_mut()) {
-            eframe::set_value(storage, STORAGE_KEY, &self.doc);
-            storage.flush();
+            self.save_error = save_checked(storage, &self.doc).err();
         }
         self.dirty = false;
     }
@@ -659,7 +704,7 @@ impl eframe::App for RefineryApp {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         if self.settings.persist {
-            eframe::set_value(storage, STORAGE_KEY, &self.doc);
+            self.save_error = save_checked(storage, &self.doc).err();
         }
     }
 

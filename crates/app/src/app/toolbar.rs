@@ -3,7 +3,18 @@
 use super::*;
 
 impl RefineryApp {
-    pub(super) fn status(&self, ui: &mut egui::Ui) {
+    pub(super) fn status(&mut self, ui: &mut egui::Ui) {
+        if let Some(e) = self.save_error.clone() {
+            ui.horizontal_wrapped(|ui| {
+                ui.label(RichText::new(e).color(colors::ERROR));
+                let r = ui.button("Download .poly");
+                self.remember("Download .poly", &r);
+                if r.clicked() {
+                    let text = refinery_engine::poly::write_poly(&self.doc.pslg, 1);
+                    self.message = Some(crate::files::save("drawing.poly", &text, "text/plain"));
+                }
+            });
+        }
         if let Some(m) = &self.message {
             ui.label(RichText::new(m).small());
         }
