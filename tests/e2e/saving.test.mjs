@@ -55,3 +55,35 @@ test("a refused save is shown with a download, and the last saved drawing surviv
   assert.equal(s.save_error, null);
   await context.close();
 });
+
+test("a drawing of 1e5 vertices is saved and is there after a reload", async () => {
+  const n = 100000;
+  // A wavy closed outline of n vertices (a user's dropped file), coordinates in the hundreds.
+  const lines = [`${n} 2 0 0`];
+  for (let i = 0; i < n; i++) {
+    const t = (2 * Math.PI * i) / n;
+    const r = 300 + 20 * Math.sin(7 * t) + 5 * Math.cos(31 * t);
+    lines.push(`${i + 1} ${(r * Math.cos(t)).toFixed(6)} ${(r * Math.sin(t)).toFixed(6)}`);
+  }
+  lines.push(`${n} 0`);
+  for (let i = 0; i < n; i++) lines.push(`${i + 1} ${i + 1} ${((i + 1) % n) + 1}`);
+  lines.push("0");
+  const poly = lines.join("\n") + "\n";
+  const context = await browser.newContext({ viewport: { width: 1440, height: 900 } });
+  const page = await context.newPage();
+  await page.goto(`${server.url}/index.html`);
+  await waitState(page, (t) => t.started && t.frames >= 2, "the app");
+  await page.evaluate((t) => window.refinery.importText("big.poly", t), poly);
+  let s = await waitState(page, (t) => t.input_vertices === n && t.triangles > 0, "the import",
+    180000);
+  assert.equal(s.save_error, null, "saved");
+  const stored = await page.evaluate(() => (localStorage.getItem("refinery.document.v2") || "").length);
+  assert.ok(stored > 0 && stored < 5e6, `${stored} characters stored`);
+  const first = s.drawing.vertices[12345];
+  await page.reload();
+  s = await waitState(page, (t) => t.started && t.input_vertices === n, "the drawing after the reload",
+    180000);
+  assert.equal(s.input_segments, n);
+  assert.deepEqual(s.drawing.vertices[12345], first);
+  await context.close();
+});

@@ -246,3 +246,188 @@ mod test {
         assert_eq!(g.segments, vec![[1, 0]]);
     }
 }
+
+/// The stored form of a [`Document`]: the vertices (f64 pairs) and the segments (u32 pairs)
+/// packed little-endian and base64-encoded — about 21 characters per vertex and 11 per
+/// segment instead of about 46 and 14 as RON — so that a drawing of 1e5 vertices fits in a
+/// browser's local storage; the rest as it is.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Stored {
+    pub version: u32,
+    pub vertices: String,
+    pub segments: String,
+    /// The PSLG without its vertices and segments (markers, holes, regions).
+    pub rest: Pslg,
+    pub params: refinery_engine::Params,
+}
+
+impl Stored {
+    pub const VERSION: u32 = 2;
+
+    pub fn pack(doc: &Document) -> Stored {
+        let mut v = Vec::with_capacity(doc.pslg.vertices.len() * 16);
+        for p in &doc.pslg.vertices {
+            v.extend_from_slice(&p.x.to_le_bytes());
+            v.extend_from_slice(&p.y.to_le_bytes());
+        }
+        let mut s = Vec::with_capacity(doc.pslg.segments.len() * 8);
+        for [a, b] in &doc.pslg.segments {
+            s.extend_from_slice(&(*a as u32).to_le_bytes());
+            s.extend_from_slice(&(*b as u32).to_le_bytes());
+        }
+        Stored {
+            version: Self::VERSION,
+            vertices: base64::encode(&v),
+            segments: base64::encode(&s),
+            rest: Pslg {
+                vertices: Vec::new(),
+                segments: Vec::new(),
+                ..doc.pslg.clone()
+            },
+            params: doc.params.clone(),
+        }
+    }
+
+    /// The document back, or why the stored text is not one (then the app starts with the
+    /// default document; it never trusts a damaged store).
+    pub fn unpack(self) -> Result<Document, String> {
+        if self.version != Self::VERSION {
+            return Err(format!("stored document version {}", self.version));
+        }
+        let v = base64::decode(&self.vertices).ok_or("damaged vertices")?;
+        let s = base64::decode(&self.segments).ok_or("damaged segments")?;
+        if v.len() % 16 != 0 || s.len() % 8 != 0 {
+            return Err("damaged lengths".into());
+        }
+        let f = |b: &[u8]| f64::from_le_bytes(b.try_into().expect("8 bytes"));
+        let u = |b: &[u8]| u32::from_le_bytes(b.try_into().expect("4 bytes")) as usize;
+        let vertices: Vec<Point> = v
+            .chunks_exact(16)
+            .map(|c| Point::new(f(&c[..8]), f(&c[8..])))
+            .collect();
+        let segments: Vec<[usize; 2]> = s
+            .chunks_exact(8)
+            .map(|c| [u(&c[..4]), u(&c[4..])])
+            .collect();
+        if segments.iter().flatten().any(|&i| i >= vertices.len()) {
+            return Err("a segment names a vertex that is not there".into());
+        }
+        Ok(Document {
+            pslg: Pslg {
+                vertices,
+                segments,
+                ..self.rest
+            },
+            params: self.params,
+        })
+    }
+}
+
+/// Base64 (standard alphabet, padded), for [`Stored`].
+mod base64 {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+    pub fn encode(data: &[u8]) -> String {
+        let mut out = String::with_capacity(data.len().div_ceil(3) * 4);
+        for c in data.chunks(3) {
+            let n = (c[0] as u32) << 16
+                | (*c.get(1).unwrap_or(&0) as u32) << 8
+                | *c.get(2).unwrap_or(&0) as u32;
+            for k in 0..4 {
+                if k <= c.len() {
+                    out.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);
+                } else {
+                    out.push('=');
+                }
+            }
+        }
+        out
+    }
+
+    pub fn decode(text: &str) -> Option<Vec<u8>> {
+        let b = text.as_bytes();
+        if b.len() % 4 != 0 {
+            return None;
+        }
+        let val = |c: u8| -> Option<u32> {
+            Some(match c {
+                b'A'..=b'Z' => c - b'A',
+                b'a'..=b'z' => c - b'a' + 26,
+                b'0'..=b'9' => c - b'0' + 52,
+                b'+' => 62,
+                b'/' => 63,
+                _ => return None,
+            } as u32)
+        };
+        let mut out = Vec::with_capacity(b.len() / 4 * 3);
+        for (i, q) in b.chunks(4).enumerate() {
+            let last = i + 1 == b.len() / 4;
+            let pad = q.iter().rev().take_while(|&&c| c == b'=').count();
+            if pad > 2 || (pad > 0 && !last) {
+                return None;
+            }
+            let mut n = 0u32;
+            for &c in &q[..4 - pad] {
+                n = n << 6 | val(c)?;
+            }
+            n <<= 6 * pad as u32;
+            let bytes = [(n >> 16) as u8, (n >> 8) as u8, n as u8];
+            out.extend_from_slice(&bytes[..3 - pad]);
+        }
+        Some(out)
+    }
+
+    #[cfg(test)]
+    mod test {
+        #[test]
+        fn round_trips_every_length() {
+            for n in 0..40u8 {
+                let data: Vec<u8> = (0..n).map(|i| i.wrapping_mul(37).wrapping_add(n)).collect();
+                let e = super::encode(&data);
+                assert_eq!(e.len() % 4, 0);
+                assert_eq!(super::decode(&e).as_deref(), Some(&data[..]), "{n} bytes");
+            }
+            assert_eq!(super::encode(b"Man"), "TWFu");
+            assert_eq!(super::encode(b"Ma"), "TWE=");
+            assert_eq!(super::decode("TW=u"), None);
+            assert_eq!(super::decode("TWF"), None);
+        }
+    }
+}
+
+#[cfg(test)]
+mod stored_test {
+    use super::*;
+
+    #[test]
+    fn the_packed_form_round_trips_and_refuses_damage() {
+        let mut doc = Document::default();
+        doc.pslg.vertices.push(Point::new(1.0 / 3.0, -2.5e-300));
+        doc.pslg.segments.push([0, 8]);
+        doc.params.min_angle = 27.5;
+        let st = Stored::pack(&doc);
+        assert_eq!(st.clone().unpack(), Ok(doc.clone()), "bit-exact round trip");
+        // Far smaller than the RON of the document for large drawings: 16 bytes a vertex.
+        assert_eq!(
+            st.vertices.len(),
+            (doc.pslg.vertices.len() * 16).div_ceil(3) * 4
+        );
+        let mut bad = st.clone();
+        bad.segments = Stored::pack(&Document {
+            pslg: Pslg {
+                vertices: vec![Point::new(0.0, 0.0)],
+                segments: vec![[0, 500]],
+                ..Pslg::default()
+            },
+            params: Params::default(),
+        })
+        .segments;
+        assert!(bad.unpack().is_err(), "a segment to a missing vertex");
+        let mut cut = st.clone();
+        cut.vertices.truncate(cut.vertices.len() - 4);
+        assert!(cut.unpack().is_err(), "a cut vertex list");
+        let mut v = st;
+        v.version = 1;
+        assert!(v.unpack().is_err());
+    }
+}

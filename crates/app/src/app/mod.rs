@@ -37,7 +37,11 @@ use refinery_engine::{
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
+/// Where the drawing was stored before 2026-12-15 (RON of the `Document`); read if the
+/// packed form is absent.
 const STORAGE_KEY: &str = "refinery.document";
+/// Where the drawing is stored: [`doc::Stored`], the vertices and segments packed.
+const STORED_KEY: &str = "refinery.document.v2";
 /// The status line before the first step.
 const CDT_SENTENCE: &str = "The constrained Delaunay triangulation of the input. Press Step.";
 
@@ -64,14 +68,18 @@ impl eframe::Storage for Capture {
 /// On failure the last good drawing is still stored; the error says what to do.
 fn save_checked(storage: &mut dyn eframe::Storage, doc: &Document) -> Result<(), String> {
     let mut c = Capture::default();
-    eframe::set_value(&mut c, STORAGE_KEY, doc);
+    eframe::set_value(&mut c, STORED_KEY, &doc::Stored::pack(doc));
     let Some(text) = c.0 else {
         return Err("the drawing could not be encoded for saving".into());
     };
     let len = text.len();
-    storage.set_string(STORAGE_KEY, text.clone());
+    storage.set_string(STORED_KEY, text.clone());
     storage.flush();
-    if storage.get_string(STORAGE_KEY).as_deref() == Some(text.as_str()) {
+    if storage.get_string(STORED_KEY).as_deref() == Some(text.as_str()) {
+        // The older, larger form is not needed any more.
+        if storage.get_string(STORAGE_KEY).is_some() {
+            storage.remove_string(STORAGE_KEY);
+        }
         Ok(())
     } else {
         Err(format!(
@@ -323,8 +331,11 @@ impl RefineryApp {
         };
         let persist = settings.as_ref().map(|s| s.persist).unwrap_or(false);
         let saved = if persist {
-            cc.storage
-                .and_then(|s| eframe::get_value::<Document>(s, STORAGE_KEY))
+            cc.storage.and_then(|s| {
+                eframe::get_value::<doc::Stored>(s, STORED_KEY)
+                    .and_then(|st| st.unpack().ok())
+                    .or_else(|| eframe::get_value::<Document>(s, STORAGE_KEY))
+            })
         } else {
             None
         };
