@@ -2,43 +2,24 @@
 // destroy on a widget from a direct Refinery.mount; Refinery.refine rejecting a bad .poly
 // with its line; a widget loading its outline through data-src (same origin) and meshing it
 // in the outline's own units. Waits on conditions of the state export only.
-import { test, before, after } from "node:test";
+import { test, before } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs";
 import path from "node:path";
-import { startServer, launch, ROOT } from "./harness.mjs";
+import { useBrowser, widgetState, waitWidget, ROOT } from "./harness.mjs";
 
-let server, browser, page;
+const env = useBrowser();
+let page;
 before(async () => {
-  server = await startServer();
-  browser = await launch();
-  page = await browser.newPage({ viewport: { width: 1000, height: 900 } });
-  await page.goto(`${server.url}/bench/app.html`);
+  await env.ready;
+  page = await env.browser.newPage({ viewport: { width: 1000, height: 900 } });
+  await page.goto(`${env.server.url}/bench/app.html`);
   await page.waitForFunction(() => window.Refinery, null, { timeout: 60000 });
   await page.evaluate(() => window.Refinery.ready);
 });
-after(async () => {
-  await browser?.close();
-  server?.stop();
-});
 
-async function widgetState(id) {
-  return page.evaluate((id) => {
-    const el = document.getElementById(id);
-    return el && el.refinery ? el.refinery.state() : null;
-  }, id);
-}
-
-async function until(id, pred, what) {
-  const t0 = Date.now();
-  let s;
-  while (Date.now() - t0 < 60000) {
-    s = await widgetState(id);
-    if (s && pred(s)) return s;
-    await page.waitForTimeout(50);
-  }
-  throw new Error(`${id}: timed out waiting for ${what}; last: step ${s && s.step}`);
-}
+const state = (id) => widgetState(page, id);
+const until = (id, pred, what) => waitWidget(page, id, pred, what);
 
 const call = (id, fn, ...args) => page.evaluate(([id, fn, args]) =>
   document.getElementById(id).refinery[fn](...args), [id, fn, args]);

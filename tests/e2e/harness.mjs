@@ -7,6 +7,7 @@ import path from "node:path";
 import fs from "node:fs";
 import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
+import { before, after } from "node:test";
 
 export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..", "..");
 export const ARTIFACTS = path.join(ROOT, "tests", "artifacts");
@@ -112,4 +113,45 @@ export function toScreen(s, [wx, wy]) {
   const [cx, cy, cw, ch] = s.canvas;
   return [cx + cw / 2 + (wx - s.view.center_x) * s.view.scale,
           cy + ch / 2 - (wy - s.view.center_y) * s.view.scale];
+}
+
+/** A static server and headless Chromium for the test file that calls this (started before
+ *  its tests, stopped after them): `const env = useBrowser()`, then `env.server.url` and
+ *  `env.browser` (in a `before` of the file: after `await env.ready`). */
+export function useBrowser() {
+  const env = {};
+  // Started at once, so that a file's own `before` can await `env.ready` whatever the order
+  // its hooks run in.
+  env.ready = (async () => {
+    env.server = await startServer();
+    env.browser = await launch();
+    return env;
+  })();
+  before(() => env.ready);
+  after(async () => {
+    await env.ready.catch(() => {});
+    await env.browser?.close();
+    env.server?.stop();
+  });
+  return env;
+}
+
+/** The state of the widget mounted on the element with this id (its JS API), or null. */
+export async function widgetState(page, id) {
+  return page.evaluate((id) => {
+    const el = document.getElementById(id);
+    return el && el.refinery ? el.refinery.state() : null;
+  }, id);
+}
+
+/** Waits until `pred` holds for the widget's state (polling, as `waitState`). */
+export async function waitWidget(page, id, pred, what, timeout = 60000) {
+  const t0 = Date.now();
+  let s;
+  while (Date.now() - t0 < timeout) {
+    s = await widgetState(page, id);
+    if (s && pred(s)) return s;
+    await page.waitForTimeout(50);
+  }
+  throw new Error(`${id}: timed out waiting for ${what}; last state: ${JSON.stringify(s)}`);
 }

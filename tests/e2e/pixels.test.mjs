@@ -4,9 +4,9 @@
 // app's own record of what it drew; the colours are the legend's (crates/app/src/colors.rs).
 // Five event kinds: a circumcenter inserted, a circumcenter rejected with the subsegment it
 // encroaches, a subsegment split, a free vertex deleted (Chew), a split declined (Terminator).
-import { test, before, after } from "node:test";
+import { test, before } from "node:test";
 import assert from "node:assert/strict";
-import { startServer, launch, artifact } from "./harness.mjs";
+import { useBrowser, widgetState, waitWidget, artifact } from "./harness.mjs";
 
 const COLORS = {
   new_vertex: [30, 150, 60],
@@ -16,18 +16,14 @@ const COLORS = {
   declined: [40, 110, 220],
 };
 
-let server, browser, page;
+const env = useBrowser();
+let page;
 before(async () => {
-  server = await startServer();
-  browser = await launch();
-  page = await browser.newPage({ viewport: { width: 1000, height: 900 }, deviceScaleFactor: 1 });
-  await page.goto(`${server.url}/web/course.html`);
+  await env.ready;
+  page = await env.browser.newPage({ viewport: { width: 1000, height: 900 }, deviceScaleFactor: 1 });
+  await page.goto(`${env.server.url}/web/course.html`);
   await page.waitForFunction(() => window.Refinery, null, { timeout: 60000 });
   await page.evaluate(() => window.Refinery.ready);
-});
-after(async () => {
-  await browser?.close();
-  server?.stop();
 });
 
 /** Mounts a lesson-mode widget (400 px high) at the top of the page; returns its id. */
@@ -44,20 +40,8 @@ async function mount(id, options) {
   return id;
 }
 
-async function widgetState(id) {
-  return page.evaluate((id) => document.getElementById(id).refinery.state(), id);
-}
-
-async function until(id, pred, what) {
-  const t0 = Date.now();
-  let s;
-  while (Date.now() - t0 < 60000) {
-    s = await widgetState(id);
-    if (s && pred(s)) return s;
-    await page.waitForTimeout(50);
-  }
-  throw new Error(`${id}: timed out waiting for ${what}; last step ${s && s.step}`);
-}
+const state = (id) => widgetState(page, id);
+const until = (id, pred, what) => waitWidget(page, id, pred, what);
 
 /** Runs the widget's refinement from the CDT to the end, taking every event through the
  *  JS API's subscription; then shows the first event of `kind`. Returns the state there, that
@@ -81,7 +65,7 @@ async function showFirst(id, kind) {
     off();
     return seen;
   }, id);
-  const s0 = await widgetState(id);
+  const s0 = await state(id);
   const pos = new Map(s0.drawing.vertices.map((v, i) => [i, [v.x, v.y]]));
   let hit = null;
   for (const e of events) {

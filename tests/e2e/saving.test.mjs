@@ -1,29 +1,21 @@
 // Saving never fails silently (#18): with the browser's storage made to refuse the write (as
 // a full localStorage does, QuotaExceededError), the app says so at once, offers the drawing
 // as a .poly download, and the last drawing that was saved is still there after a reload.
-import { test, before, after } from "node:test";
+import { test } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs";
-import { startServer, launch, waitState, settled } from "./harness.mjs";
+import { useBrowser, waitState, settled } from "./harness.mjs";
 
-let server, browser;
-before(async () => {
-  server = await startServer();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  server?.stop();
-});
+const env = useBrowser();
 
 const TRIANGLE = "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n0\n";
 const PENTAGON = "5 2 0 0\n1 0 0\n2 2 0\n3 3 1\n4 1 3\n5 -1 1\n5 0\n1 1 2\n2 2 3\n3 3 4\n4 4 5\n5 5 1\n0\n";
 
 test("a refused save is shown with a download, and the last saved drawing survives", async () => {
-  const context = await browser.newContext({ viewport: { width: 1440, height: 900 },
+  const context = await env.browser.newContext({ viewport: { width: 1440, height: 900 },
     acceptDownloads: true });
   const page = await context.newPage();
-  await page.goto(`${server.url}/index.html`);
+  await page.goto(`${env.server.url}/index.html`);
   await waitState(page, (t) => t.started && t.frames >= 2, "the app");
   // A drawing that saves.
   await page.evaluate((t) => window.refinery.importText("triangle.poly", t), TRIANGLE);
@@ -69,9 +61,9 @@ test("a drawing of 1e5 vertices is saved and is there after a reload", async () 
   for (let i = 0; i < n; i++) lines.push(`${i + 1} ${i + 1} ${((i + 1) % n) + 1}`);
   lines.push("0");
   const poly = lines.join("\n") + "\n";
-  const context = await browser.newContext({ viewport: { width: 1440, height: 900 } });
+  const context = await env.browser.newContext({ viewport: { width: 1440, height: 900 } });
   const page = await context.newPage();
-  await page.goto(`${server.url}/index.html`);
+  await page.goto(`${env.server.url}/index.html`);
   await waitState(page, (t) => t.started && t.frames >= 2, "the app");
   await page.evaluate((t) => window.refinery.importText("big.poly", t), poly);
   let s = await waitState(page, (t) => t.input_vertices === n && t.triangles > 0, "the import",

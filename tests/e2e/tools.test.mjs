@@ -2,27 +2,19 @@
 // PNG) checked on the downloaded files against the state export, a .node import, the notice
 // for an invalid link, the Select, Polyline, Hole and Inspect tools, and Step over cascade.
 // Waits on conditions of the state export only.
-import { test, before, after } from "node:test";
+import { test } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs";
-import { startServer, launch, waitState, clickWidget, settled, toScreen, state, appTimePast }
+import { useBrowser, waitState, clickWidget, settled, toScreen, state, appTimePast }
   from "./harness.mjs";
 
-let server, browser;
-before(async () => {
-  server = await startServer();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  server?.stop();
-});
+const env = useBrowser();
 
 async function fresh(hash = "") {
-  const context = await browser.newContext({ viewport: { width: 1440, height: 900 },
+  const context = await env.browser.newContext({ viewport: { width: 1440, height: 900 },
     acceptDownloads: true });
   const page = await context.newPage();
-  await page.goto(`${server.url}/index.html${hash}`);
+  await page.goto(`${env.server.url}/index.html${hash}`);
   await settled(page, (t) => t.started && t.widgets && t.widgets["Vertex"] && t.frames >= 3,
     (t) => t.canvas, "the app");
   return { context, page };

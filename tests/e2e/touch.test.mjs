@@ -4,24 +4,16 @@
 // a vertex where the finger was, and a swipe over a widget that is not in use scrolls the
 // page. Then the keyboard: Tab focuses a widget (with a visible ring), a step by keyboard is
 // announced in the widget's aria-live region. Waits on conditions of the state export only.
-import { test, before, after } from "node:test";
+import { test } from "node:test";
 import assert from "node:assert/strict";
-import { startServer, launch, waitState, artifact, toScreen, state } from "./harness.mjs";
+import { useBrowser, widgetState, waitWidget, waitState, artifact, toScreen, state } from "./harness.mjs";
 
-let server, browser;
-before(async () => {
-  server = await startServer();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  server?.stop();
-});
+const env = useBrowser();
 
 const DEVICES = { phone: { width: 390, height: 844 }, tablet: { width: 820, height: 1180 } };
 
 async function touchContext(viewport) {
-  return browser.newContext({ viewport, deviceScaleFactor: 2, isMobile: true, hasTouch: true });
+  return env.browser.newContext({ viewport, deviceScaleFactor: 2, isMobile: true, hasTouch: true });
 }
 
 /** The app's state once it has started and laid out its controls. */
@@ -51,26 +43,6 @@ async function tapControl(page, name) {
   await page.touchscreen.tap(x + w / 2, y + h / 2);
 }
 
-/** A widget's state, read through its element's JS API. */
-async function widgetState(page, id) {
-  return page.evaluate((id) => {
-    const el = document.getElementById(id);
-    return el && el.refinery ? el.refinery.state() : null;
-  }, id);
-}
-
-/** Waits until `pred` holds for the widget's state (polling, as `waitState`). */
-async function waitWidget(page, id, pred, what, timeout = 60000) {
-  const t0 = Date.now();
-  let s;
-  while (Date.now() - t0 < timeout) {
-    s = await widgetState(page, id);
-    if (s && pred(s)) return s;
-    await page.waitForTimeout(100);
-  }
-  throw new Error(`timed out waiting for ${what}; last state: ${JSON.stringify(s)}`);
-}
-
 /** Touch points through the DevTools protocol (real touch events, through the compositor). */
 async function touch(cdp, type, points) {
   await cdp.send("Input.dispatchTouchEvent", {
@@ -83,7 +55,7 @@ for (const [name, viewport] of Object.entries(DEVICES)) {
   test(`${name}: the app's canvas takes the screen and its controls are finger-sized`, async () => {
     const context = await touchContext(viewport);
     const page = await context.newPage();
-    await page.goto(`${server.url}/index.html`);
+    await page.goto(`${env.server.url}/index.html`);
     const s = await appStarted(page);
     assert.equal(s.layout, "compact", `${name}: layout ${s.layout}`);
     assert.ok(s.touch, `${name}: touch-sized controls`);
@@ -115,7 +87,7 @@ for (const [name, viewport] of Object.entries(DEVICES)) {
   test(`${name}: an embedded widget's canvas covers at least half of the widget`, async () => {
     const context = await touchContext(viewport);
     const page = await context.newPage();
-    await page.goto(`${server.url}/web/course.html`);
+    await page.goto(`${env.server.url}/web/course.html`);
     await page.evaluate(async () => {
       await window.Refinery.ready;
       const el = document.createElement("div");
@@ -150,7 +122,7 @@ for (const [name, viewport] of Object.entries(DEVICES)) {
 test("phone: a pinch zooms around the fingers", async () => {
   const context = await touchContext(DEVICES.phone);
   const page = await context.newPage();
-  await page.goto(`${server.url}/index.html`);
+  await page.goto(`${env.server.url}/index.html`);
   const s0 = await appStarted(page);
   const cdp = await context.newCDPSession(page);
   const [cx, cy, cw, ch] = s0.canvas;
@@ -179,7 +151,7 @@ test("phone: a pinch zooms around the fingers", async () => {
 test("phone: a tap with the Vertex tool adds a vertex where the finger was", async () => {
   const context = await touchContext(DEVICES.phone);
   const page = await context.newPage();
-  await page.goto(`${server.url}/index.html`);
+  await page.goto(`${env.server.url}/index.html`);
   let s = await appStarted(page);
   await tapControl(page, "Tool");
   s = await settledControl(page, "Vertex");
@@ -200,7 +172,7 @@ test("phone: a tap with the Vertex tool adds a vertex where the finger was", asy
 test("phone: a swipe over a lesson widget scrolls the page, and a tap then engages it", async () => {
   const context = await touchContext(DEVICES.phone);
   const page = await context.newPage();
-  await page.goto(`${server.url}/web/course.html`);
+  await page.goto(`${env.server.url}/web/course.html`);
   const s0 = await waitWidget(page, "ruppert", (t) => t.started && t.frames >= 2 && t.widgets
     && t.widgets.Step, "the lesson widget");
   assert.equal(s0.engaged, false, "a widget is not in use before it is touched");
@@ -235,9 +207,9 @@ test("phone: a swipe over a lesson widget scrolls the page, and a tap then engag
 });
 
 test("keyboard: Tab focuses a widget with a visible ring, a step is announced", async () => {
-  const context = await browser.newContext({ viewport: { width: 1000, height: 900 } });
+  const context = await env.browser.newContext({ viewport: { width: 1000, height: 900 } });
   const page = await context.newPage();
-  await page.goto(`${server.url}/web/course.html`);
+  await page.goto(`${env.server.url}/web/course.html`);
   await waitWidget(page, "ruppert", (t) => t.started && t.frames >= 2, "the first widget");
   const canvasOf = (id) => `#${id} canvas`;
   const label = await page.getAttribute(canvasOf("ruppert"), "aria-label");
@@ -277,7 +249,7 @@ test("keyboard: Tab focuses a widget with a visible ring, a step is announced", 
 test("phone: a long press selects the vertex under the finger, whatever the tool", async () => {
   const context = await touchContext(DEVICES.phone);
   const page = await context.newPage();
-  await page.goto(`${server.url}/index.html`);
+  await page.goto(`${env.server.url}/index.html`);
   let s = await appStarted(page);
   // With the Vertex tool a tap would add a vertex; a long press selects instead.
   await tapControl(page, "Tool");
