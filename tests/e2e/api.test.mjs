@@ -51,8 +51,10 @@ test("back, play, setPslg and destroy on a mounted widget", async () => {
   s = await until("api", (t) => t.playing && t.step >= 5, "playing past step 5");
   await call("api", "play", false);
   s = await until("api", (t) => !t.playing, "paused");
+  // Paused for half a second of the app's clock (10 steps at its default 20 steps/s).
   const at = s.step;
-  for (let k = 0; k < 3; k++) {
+  const since = s.time;
+  while (s.time < since + 0.5) {
     const f = s.frames;
     await call("api", "setParams", {}); // a frame, changing nothing
     s = await until("api", (t) => t.frames > f, "a frame after the pause");

@@ -15,6 +15,15 @@ const COLORS = {
   deleted: [150, 60, 200],
   declined: [40, 110, 220],
 };
+/** Every other colour the canvas draws with (colors.rs, opaque forms) and its background: a
+ *  pixel has a colour only if that colour is the nearest of all of these, so that close
+ *  colours (the rejected red and the encroached red are 30 apart) cannot stand in for each
+ *  other. */
+const PALETTE = [...Object.values(COLORS), [222, 232, 245], [90, 110, 140], [20, 20, 30],
+  [200, 120, 0], [40, 120, 200], [120, 60, 160], [200, 30, 120], [232, 234, 240],
+  [230, 150, 40], [250, 250, 252], [255, 255, 255]];
+const isColour = (q, c, tol) => dist(q, c) <= tol
+  && PALETTE.every((o) => o === c || dist(q, o) > dist(q, c));
 
 const env = useBrowser();
 let page;
@@ -123,7 +132,7 @@ async function colourNear(id, s, p, c, r, shot, tol = 45) {
   for (let dx = -r; dx <= r; dx++) for (let dy = -r; dy <= r; dy++) pts.push([p[0] + dx, p[1] + dy]);
   const px = await pixels(id, pts, shot);
   const best = Math.min(...px.map((q) => dist(q, c)));
-  return { ok: best <= tol, best };
+  return { ok: px.some((q) => isColour(q, c, tol)), best };
 }
 
 /** The share of 16 directions around `p` in which the ring of radius `rad` (±1 px, for the
@@ -137,7 +146,7 @@ async function ringShare(id, p, rad, c, shot, tol = 60) {
   const px = await pixels(id, pts, shot);
   let hits = 0;
   for (let k = 0; k < 16; k++) {
-    if (px.slice(3 * k, 3 * k + 3).some((q) => dist(q, c) <= tol)) hits++;
+    if (px.slice(3 * k, 3 * k + 3).some((q) => isColour(q, c, tol))) hits++;
   }
   return hits / 16;
 }
@@ -147,7 +156,7 @@ test("a circumcenter inserted: the new vertex in its colour where the engine put
   const { s, ev } = await showFirst(id, "InsertCircumcenter");
   const p = screen(s, [ev.at.x, ev.at.y]);
   const [centre] = await pixels(id, [p], "pixels-insert.png");
-  assert.ok(dist(centre, COLORS.new_vertex) <= 45,
+  assert.ok(isColour(centre, COLORS.new_vertex, 45),
     `pixel ${centre} at the new vertex ${p}, want ${COLORS.new_vertex}`);
 });
 
@@ -173,7 +182,7 @@ test("a subsegment split: the new vertex on it and the subsegment in the encroac
   const { s, ev, pos } = await showFirst(id, "SplitSubsegment");
   const p = screen(s, [ev.at.x, ev.at.y]);
   const [centre] = await pixels(id, [p], "pixels-split.png");
-  assert.ok(dist(centre, COLORS.new_vertex) <= 45, `pixel ${centre} at the split point`);
+  assert.ok(isColour(centre, COLORS.new_vertex, 45), `pixel ${centre} at the split point`);
   const [a, b] = ev.subsegment.ends.map((v) => pos.get(v));
   const q = screen(s, [(3 * a[0] + b[0]) / 4, (3 * a[1] + b[1]) / 4]);
   const near = await colourNear(id, s, q, COLORS.encroached, 1, "pixels-split.png");

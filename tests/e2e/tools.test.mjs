@@ -47,11 +47,23 @@ test("the File menu's exports hold the mesh and the drawing shown", async () => 
 
   const poly = (await fromFileMenu(page, "Save drawing as .poly"))["drawing.poly"].toString();
   assert.equal(header(poly)[0], s.input_vertices, "the .poly's vertices");
+  // Its vertex lines are the drawing's coordinates.
+  const rows = poly.split("\n").filter((l) => l.trim() && !l.startsWith("#"))
+    .map((l) => l.trim().split(/\s+/).map(Number));
+  const verts = rows.slice(1, 1 + s.input_vertices).map((r) => ({ x: r[1], y: r[2] }));
+  assert.deepEqual(verts, s.drawing.vertices, "the .poly's vertices are the drawing's");
 
   const files = await fromFileMenu(page, "Export mesh as .node/.ele", 2);
   const node = files["mesh.node"].toString(), ele = files["mesh.ele"].toString();
   assert.equal(header(node)[0], s.vertices, ".node vertices");
   assert.equal(header(ele)[0], s.triangles, ".ele triangles");
+  const eleRows = ele.split("\n").filter((l) => l.trim() && !l.startsWith("#")).slice(1)
+    .map((l) => l.trim().split(/\s+/).map(Number));
+  assert.equal(eleRows.length, s.triangles, "one row per triangle");
+  const base = Number(node.split("\n").filter((l) => l.trim() && !l.startsWith("#"))[1].trim()
+    .split(/\s+/)[0]);
+  assert.ok(eleRows.every((r) => r.slice(1, 4).every((v) => v >= base && v < base + s.vertices)),
+    "every corner is a vertex of the .node");
 
   const svg = (await fromFileMenu(page, "Export mesh as SVG"))["mesh.svg"].toString();
   assert.match(svg, /^<svg|<\?xml/);
@@ -85,6 +97,10 @@ test("an invalid link opens the app without its settings and says so until close
   assert.ok(notice.shown, "the notice is shown after the app started");
   assert.match(notice.text, /invalid/);
   assert.match(notice.text, /angle/);
+  // Still there a while later (by the app's clock), until the user closes it.
+  await appTimePast(page, s.time, 3);
+  assert.notEqual(await page.evaluate(() => getComputedStyle(document.getElementById("notice")).display),
+    "none", "the notice went away by itself");
   await page.click("#notice_close");
   assert.equal(await page.evaluate(() => getComputedStyle(document.getElementById("notice")).display), "none");
   await context.close();
@@ -155,6 +171,8 @@ test("Inspect shows a vertex's ancestry back to the input; Step over cascade end
   assert.equal(s.inspected.kind, "Free");
   const chain = s.inspected.ancestry;
   assert.ok(chain.length >= 1, "it has a parent");
+  assert.ok(ev.tri.includes(chain[0]),
+    `the parent ${chain[0]} of a circumcenter is a vertex of its triangle ${ev.tri}`);
   const last = chain[chain.length - 1];
   assert.ok(typeof last === "number" && last < s.input_vertices,
     `the ancestry ${JSON.stringify(chain)} ends at an input vertex`);

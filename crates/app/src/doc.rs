@@ -405,9 +405,19 @@ mod stored_test {
         doc.pslg.vertices.push(Point::new(1.0 / 3.0, -2.5e-300));
         doc.pslg.segments.push([0, 8]);
         doc.params.min_angle = 27.5;
+        doc.pslg.vertices.push(Point::new(-0.0, 4.9e-324)); // a negative zero, a subnormal
         let st = Stored::pack(&doc);
-        assert_eq!(st.clone().unpack(), Ok(doc.clone()), "bit-exact round trip");
-        // Far smaller than the RON of the document for large drawings: 16 bytes a vertex.
+        let back = st.clone().unpack().expect("unpacks");
+        assert_eq!(back, doc);
+        let bits = |d: &Document| -> Vec<(u64, u64)> {
+            d.pslg
+                .vertices
+                .iter()
+                .map(|p| (p.x.to_bits(), p.y.to_bits()))
+                .collect()
+        };
+        assert_eq!(bits(&back), bits(&doc), "bit-exact round trip");
+        // 16 bytes a vertex, as base64.
         assert_eq!(
             st.vertices.len(),
             (doc.pslg.vertices.len() * 16).div_ceil(3) * 4

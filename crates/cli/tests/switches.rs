@@ -189,6 +189,13 @@ fn a_with_several_regions_writes_each_region_s_attribute_into_the_ele_file() {
         (left - 1.0).abs() < 1e-9 && (right - 1.0).abs() < 1e-9,
         "{left} {right}"
     );
+    // The left region has no area bound (-1): it is not held to the right one's.
+    assert!(
+        m.triangles
+            .iter()
+            .any(|t| centroid(&m, t).0 < 1.0 && area(&m, t) > 0.01),
+        "the left region was refined to the right region's bound"
+    );
     // Without -A there is no attribute column.
     ok(&refinery(&["-pq30aQ", "two.poly"], &dir));
     assert_eq!(rows(&dir.join("two.1.ele"))[0][2], 0.0);
@@ -299,7 +306,12 @@ fn errors_exit_non_zero_and_say_what_is_wrong() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(want), "{args:?}: {err}");
         // Nothing written for a failed run.
-        assert!(!dir.join("a.1.ele").exists(), "{args:?} wrote a.1.ele");
+        let mut left: Vec<String> = std::fs::read_dir(&dir)
+            .expect("dir")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .collect();
+        left.sort();
+        assert_eq!(left, ["a.poly", "b.poly"], "{args:?} wrote files");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -6,7 +6,7 @@
 //! of the subsegment, while it is a free vertex inside the diametral circle. Checked on the
 //! mesh just before each `DeleteVertex`, with geometry computed here.
 
-use refinery_engine::{Encroachment, Event, Params, Pslg, QueueOrder, Refiner};
+use refinery_engine::{Encroachment, Event, Params, Pslg, QueueOrder, Refiner, VertexKind};
 
 fn run_checking(params: Params, mut check: impl FnMut(&Refiner, &Event)) -> usize {
     let mut r = Refiner::new(&Pslg::square_with_hole(), params).expect("valid input");
@@ -47,6 +47,11 @@ fn with_the_bound_lens_only_an_apex_of_the_subsegment_is_deleted() {
             return;
         };
         let m = before.mesh();
+        assert_eq!(
+            before.vertex_info(*vertex).kind,
+            VertexKind::Free,
+            "{vertex} is free"
+        );
         let [a, b] = subsegment.ends;
         assert!(
             m.find_triangle([a, b, *vertex]).is_some(),
@@ -80,6 +85,11 @@ fn with_the_paper_s_lens_free_vertices_beyond_the_apexes_are_deleted_too() {
             return;
         };
         let m = before.mesh();
+        assert_eq!(
+            before.vertex_info(*vertex).kind,
+            VertexKind::Free,
+            "{vertex} is free"
+        );
         assert!(in_circle(m, subsegment.ends, *vertex));
         let [a, b] = subsegment.ends;
         if m.find_triangle([a, b, *vertex]).is_none() {
