@@ -82,48 +82,36 @@ print(json.dumps({"rc": p.returncode, "stderr": p.stderr, "seconds": t1 - t0,
 """
 
 
-def run_refinery(poly, switches, extra=(), check_flag="C"):
+def run_mesher(who, argv, poly):
+    """A mesher run as a whole process, `argv` then `poly`: wall time and peak RSS
+    (CLI_RUNNER), the triangle count of its `.1.ele` and the output stem."""
     import json
-    p = subprocess.run([sys.executable, "-c", CLI_RUNNER, CLI, switches + check_flag + "Q",
-                        *extra, poly], capture_output=True, text=True)
+    p = subprocess.run([sys.executable, "-c", CLI_RUNNER, *argv, poly], capture_output=True,
+                       text=True)
     r = json.loads(p.stdout)
     if r["rc"] != 0:
-        raise RuntimeError(f"refinery failed on {poly}: {r['stderr']}")
+        raise RuntimeError(f"{who} failed on {poly}: {r['stderr']}")
     stem = poly[:-5] + ".1"
     with open(stem + ".ele") as f:
         r["triangles"] = int(f.readline().split()[0])
     r["stem"] = stem
+    r["poly"] = poly
     return r
 
 
-def triangle_binary():
-    """Triangle 1.6's C program, built with -O3 from the PyPI sdist's triangle.c."""
-    out = subprocess.run([os.path.join(SHARED, "tools", "build_triangle.sh"),
-                          os.path.join(ROOT, "target", "triangle-c")],
-                         check=True, capture_output=True, text=True, cwd=ROOT)
-    return os.path.join(ROOT, out.stdout.strip().splitlines()[-1])
+def run_refinery(poly, switches, extra=(), check_flag="C"):
+    return run_mesher("refinery", [CLI, switches + check_flag + "Q", *extra], poly)
 
 
 def run_triangle_process(tri, poly, switches):
     """Triangle as a whole process, like refinery: read the .poly, mesh, write .node/.ele
     (in a directory of its own, so the outputs do not mix). Wall time and peak RSS."""
-    import json
     import shutil
     d = os.path.join(os.path.dirname(poly), "triangle-out")
     os.makedirs(d, exist_ok=True)
     dst = os.path.join(d, os.path.basename(poly))
     shutil.copy(poly, dst)
-    p = subprocess.run([sys.executable, "-c", CLI_RUNNER, tri, switches + "Q", dst],
-                       capture_output=True, text=True)
-    r = json.loads(p.stdout)
-    if r["rc"] != 0:
-        raise RuntimeError(f"triangle failed on {poly}: {r['stderr']}")
-    stem = dst[:-5] + ".1"
-    with open(stem + ".ele") as f:
-        r["triangles"] = int(f.readline().split()[0])
-    r["stem"] = stem
-    r["poly"] = dst
-    return r
+    return run_mesher("triangle", [tri, switches + "Q"], dst)
 
 
 def run_triangle(poly, switches):
@@ -267,7 +255,9 @@ def main():
             g.write(f.read())
         jobs.append((f"{case} q20.7 --terminator", dst, "-pq20.7", ("--terminator",)))
 
-    tri = triangle_binary()
+    # Built from the PyPI sdist's triangle.c with -O3, as bench/mesher.py does.
+    from mesher import triangle_binary
+    tri = triangle_binary(None)
     print(f"machine: {os.cpu_count()} cores; {time.strftime('%Y-%m-%d')}")
     print("time: whole processes (read .poly, mesh, write .node/.ele) for refinery and for Triangle's")
     print("C program (-O3); 'Tri call' is the PyPI package's triangulate() in memory; spade: its CDT +")

@@ -144,14 +144,22 @@ export async function widgetState(page, id) {
   }, id);
 }
 
-/** Waits until `pred` holds for the widget's state (polling, as `waitState`). */
+/** Waits until `pred` holds for the widget's state. The state changes only when the widget
+ *  draws a frame, so between checks this waits for the next frame (or for the widget to be
+ *  mounted), never for a time. */
 export async function waitWidget(page, id, pred, what, timeout = 60000) {
   const t0 = Date.now();
   let s;
-  while (Date.now() - t0 < timeout) {
+  for (;;) {
     s = await widgetState(page, id);
     if (s && pred(s)) return s;
-    await page.waitForTimeout(50);
+    const left = timeout - (Date.now() - t0);
+    const moved = left > 0 && await page.waitForFunction(([id, frames]) => {
+      const el = document.getElementById(id);
+      return !!(el && el.refinery) && el.refinery.state().frames !== frames;
+    }, [id, s ? s.frames : null], { timeout: left }).then(() => true, () => false);
+    if (!moved) {
+      throw new Error(`${id}: timed out waiting for ${what}; last state: ${JSON.stringify(s)}`);
+    }
   }
-  throw new Error(`${id}: timed out waiting for ${what}; last state: ${JSON.stringify(s)}`);
 }

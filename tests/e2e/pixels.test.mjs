@@ -57,23 +57,23 @@ const until = (id, pred, what) => waitWidget(page, id, pred, what);
  *  event as the engine reported it, and every vertex's position (the drawing's, then each
  *  inserted vertex's from the event that inserted it). */
 async function showFirst(id, kind) {
-  const events = await page.evaluate(async (id) => {
+  await page.evaluate((id) => {
     const w = document.getElementById(id).refinery;
     w.reset();
     const seen = [];
-    const off = w.on((e) => seen.push(e));
+    window.pixelEvents = { seen, off: w.on((e) => seen.push(e)) };
     w.run();
-    await new Promise((res) => {
-      const f = () => {
-        const s = w.state();
-        if (s.done && seen.length > 0 && seen[seen.length - 1].step >= s.step) res();
-        else setTimeout(f, 50);
-      };
-      f();
-    });
-    off();
-    return seen;
   }, id);
+  // Done, and every step of the run handed to the subscriber.
+  await page.waitForFunction((id) => {
+    const s = document.getElementById(id).refinery.state();
+    const { seen } = window.pixelEvents;
+    return s.done && seen.length > 0 && seen[seen.length - 1].step >= s.step;
+  }, id, { timeout: 60000 });
+  const events = await page.evaluate(() => {
+    window.pixelEvents.off();
+    return window.pixelEvents.seen;
+  });
   const s0 = await state(id);
   const pos = new Map(s0.drawing.vertices.map((v, i) => [i, [v.x, v.y]]));
   let hit = null;

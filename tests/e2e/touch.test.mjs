@@ -173,8 +173,16 @@ test("phone: a swipe over a lesson widget scrolls the page, and a tap then engag
   const context = await touchContext(DEVICES.phone);
   const page = await context.newPage();
   await page.goto(`${env.server.url}/web/course.html`);
-  const s0 = await waitWidget(page, "ruppert", (t) => t.started && t.frames >= 2 && t.widgets
+  let s0 = await waitWidget(page, "ruppert", (t) => t.started && t.frames >= 2 && t.widgets
     && t.widgets.Step, "the lesson widget");
+  // The view the widget settles on (it is fitted again while egui sizes its panels over the
+  // first frames): the same canvas and view on two frames in a row.
+  for (;;) {
+    const prev = s0;
+    await page.evaluate(() => document.getElementById("ruppert").refinery.setParams({}));
+    s0 = await waitWidget(page, "ruppert", (t) => t.frames > prev.frames, "a frame");
+    if (JSON.stringify([s0.canvas, s0.view]) === JSON.stringify([prev.canvas, prev.view])) break;
+  }
   assert.equal(s0.engaged, false, "a widget is not in use before it is touched");
   await page.evaluate(() => window.scrollTo(0, document.getElementById("ruppert").offsetTop - 100));
   const y0 = await page.evaluate(() => window.scrollY);

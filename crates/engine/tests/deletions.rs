@@ -8,15 +8,25 @@
 
 use refinery_engine::{Encroachment, Event, Params, Pslg, QueueOrder, Refiner, VertexKind};
 
-fn run_checking(params: Params, mut check: impl FnMut(&Refiner, &Event)) -> usize {
+/// Runs the refinement; for each deletion calls `check` with the refiner just before it, the
+/// deleted vertex (checked to have been free then) and the subsegment about to be split.
+fn run_checking(params: Params, mut check: impl FnMut(&Refiner, u32, [u32; 2])) -> usize {
     let mut r = Refiner::new(&Pslg::square_with_hole(), params).expect("valid input");
     let mut deletions = 0;
     loop {
         let before = r.clone();
         let ev = r.step();
-        if let Event::DeleteVertex { .. } = ev {
+        if let Event::DeleteVertex {
+            vertex, subsegment, ..
+        } = &ev
+        {
             deletions += 1;
-            check(&before, &ev);
+            assert_eq!(
+                before.vertex_info(*vertex).kind,
+                VertexKind::Free,
+                "{vertex} is free"
+            );
+            check(&before, *vertex, subsegment.ends);
         }
         if matches!(ev, Event::Finished(_)) {
             return deletions;
@@ -39,28 +49,14 @@ fn with_the_bound_lens_only_an_apex_of_the_subsegment_is_deleted() {
         offcenter: true,
         ..Params::default()
     };
-    let n = run_checking(params, |before, ev| {
-        let Event::DeleteVertex {
-            vertex, subsegment, ..
-        } = ev
-        else {
-            return;
-        };
+    let n = run_checking(params, |before, vertex, ends| {
         let m = before.mesh();
-        assert_eq!(
-            before.vertex_info(*vertex).kind,
-            VertexKind::Free,
-            "{vertex} is free"
-        );
-        let [a, b] = subsegment.ends;
+        let [a, b] = ends;
         assert!(
-            m.find_triangle([a, b, *vertex]).is_some(),
+            m.find_triangle([a, b, vertex]).is_some(),
             "deleted vertex {vertex} is not an apex of subsegment {a}-{b}"
         );
-        assert!(
-            in_circle(m, subsegment.ends, *vertex),
-            "{vertex} outside the circle"
-        );
+        assert!(in_circle(m, ends, vertex), "{vertex} outside the circle");
     });
     assert!(n > 0, "the case deletes something");
 }
@@ -77,22 +73,11 @@ fn with_the_paper_s_lens_free_vertices_beyond_the_apexes_are_deleted_too() {
         ..Params::default()
     };
     let mut beyond = 0;
-    run_checking(params, |before, ev| {
-        let Event::DeleteVertex {
-            vertex, subsegment, ..
-        } = ev
-        else {
-            return;
-        };
+    run_checking(params, |before, vertex, ends| {
         let m = before.mesh();
-        assert_eq!(
-            before.vertex_info(*vertex).kind,
-            VertexKind::Free,
-            "{vertex} is free"
-        );
-        assert!(in_circle(m, subsegment.ends, *vertex));
-        let [a, b] = subsegment.ends;
-        if m.find_triangle([a, b, *vertex]).is_none() {
+        assert!(in_circle(m, ends, vertex));
+        let [a, b] = ends;
+        if m.find_triangle([a, b, vertex]).is_none() {
             beyond += 1;
         }
     });

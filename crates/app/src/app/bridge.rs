@@ -133,8 +133,7 @@ impl RefineryApp {
             layout: self.layout,
             drawer: self.drawer,
             touch: self.touch,
-            engaged: self.engaged,
-            announcement: self.announcement(),
+            engaged: self.engaged(),
             selection: self.selection,
             inspected: self.inspection(),
             save_error: self.save_error.clone(),
@@ -166,30 +165,27 @@ impl RefineryApp {
                     s.last_event = Some(ev.describe());
                     s.last_event_data = serde_json::to_value(ev).ok();
                 }
+                // The status line's sentence, as the aria-live region says it.
+                s.announcement = s
+                    .last_event
+                    .clone()
+                    .unwrap_or_else(|| CDT_SENTENCE.to_string());
                 s.notes = r.notes().iter().map(|n| n.to_string()).collect();
             }
-            Err(e) => s.error = Some(e.clone()),
+            Err(e) => {
+                s.announcement = format!("Input error: {e}");
+                s.error = Some(e.clone());
+            }
         }
         s
     }
 
-    /// The status line's sentence (what the `aria-live` region says).
-    pub(super) fn announcement(&self) -> String {
-        match &self.player.timeline {
-            Ok(t) => match t.last_event() {
-                Some(ev) => ev.describe(),
-                None => CDT_SENTENCE.to_string(),
-            },
-            Err(e) => format!("Input error: {e}"),
-        }
-    }
-
-    /// Reads whether the widget is in use (the page's loader decides; the full app always).
-    pub(super) fn engagement(&mut self) {
-        self.engaged = !self
+    /// Is the widget in use? (The page's loader decides; the full app always is.)
+    pub(super) fn engaged(&self) -> bool {
+        !self
             .shared
             .disengaged
-            .load(std::sync::atomic::Ordering::Relaxed);
+            .load(std::sync::atomic::Ordering::Relaxed)
     }
 
     /// Mirrors the status line into the page's `aria-live` region when it changes (the

@@ -31,7 +31,7 @@ impl RefineryApp {
             .input(|i| i.multi_touch())
             .filter(|m| rect.contains(m.center_pos) || resp.is_pointer_button_down_on());
         if let Some(m) = multi {
-            if self.engaged {
+            if self.engaged() {
                 self.view.pan(m.translation_delta);
                 self.view.zoom_at(rect, m.center_pos, m.zoom_delta as f64);
             }
@@ -44,10 +44,10 @@ impl RefineryApp {
             || (space && resp.dragged_by(egui::PointerButton::Primary));
         let primary_pan =
             resp.dragged_by(egui::PointerButton::Primary) && !space && self.dragging.is_none();
-        if multi.is_none() && self.engaged && (pan_button || primary_pan) {
+        if multi.is_none() && self.engaged() && (pan_button || primary_pan) {
             self.view.pan(resp.drag_delta());
         }
-        if let (Some(pos), None, true) = (resp.hover_pos(), multi, self.engaged) {
+        if let (Some(pos), None, true) = (resp.hover_pos(), multi, self.engaged()) {
             let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta().y, i.zoom_delta()));
             let factor = zoom as f64 * (scroll as f64 / 200.0).exp();
             if factor != 1.0 {

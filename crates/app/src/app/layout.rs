@@ -115,14 +115,32 @@ impl RefineryApp {
         }
     }
 
+    /// The square icon button of the compact bar.
+    fn icon(&self, icon: &str) -> egui::Button<'static> {
+        let side = self.icon_side();
+        egui::Button::new(RichText::new(icon).size(17.0)).min_size(egui::vec2(side, side))
+    }
+
     /// A square icon button with a tooltip, remembered under `name` for tests.
     fn icon_button(&mut self, ui: &mut egui::Ui, icon: &str, name: &str, tip: &str) -> bool {
-        let side = self.icon_side();
-        let r = ui
-            .add(egui::Button::new(RichText::new(icon).size(17.0)).min_size(egui::vec2(side, side)))
-            .on_hover_text(tip);
+        let r = ui.add(self.icon(icon)).on_hover_text(tip);
         self.remember(name, &r);
         r.clicked()
+    }
+
+    /// A square icon button that opens a menu, remembered under `name` for tests.
+    fn icon_menu(
+        &mut self,
+        ui: &mut egui::Ui,
+        icon: &str,
+        name: &str,
+        tip: &str,
+        contents: impl FnOnce(&mut Self, &mut egui::Ui),
+    ) {
+        let button = self.icon(icon);
+        let (r, _) =
+            egui::containers::menu::MenuButton::from_button(button).ui(ui, |ui| contents(self, ui));
+        self.remember(name, &r.on_hover_text(tip));
     }
 
     /// The compact toolbar: one row (☰ menu, the tool, the step controls, the drawers).
@@ -130,40 +148,38 @@ impl RefineryApp {
         ui.horizontal(|ui| {
             ui.spacing_mut().item_spacing.x = 4.0;
             if self.settings.show_tools {
-                let side = self.icon_side();
-                let m = egui::containers::menu::MenuButton::from_button(
-                    egui::Button::new(RichText::new("≡").size(17.0))
-                        .min_size(egui::vec2(side, side)),
-                )
-                .ui(ui, |ui| self.overflow_menu(ui));
-                self.remember(
+                self.icon_menu(
+                    ui,
+                    "≡",
                     "Menu",
-                    &m.0.on_hover_text("File, examples, undo, view, share"),
+                    "File, examples, undo, view, share",
+                    |app, ui| app.overflow_menu(ui),
                 );
-                let icon = tool_icon(self.tool);
-                let t = egui::containers::menu::MenuButton::from_button(
-                    egui::Button::new(RichText::new(icon).size(17.0))
-                        .min_size(egui::vec2(side, side)),
-                )
-                .ui(ui, |ui| {
-                    for (t, name, tip) in Tool::ALL {
-                        let r = ui
-                            .add(
-                                egui::Button::selectable(
-                                    self.tool == t,
-                                    format!("{}  {name}", tool_icon(t)),
+                let side = self.icon_side();
+                self.icon_menu(
+                    ui,
+                    tool_icon(self.tool),
+                    "Tool",
+                    "The drawing tool",
+                    |app, ui| {
+                        for (t, name, tip) in Tool::ALL {
+                            let r = ui
+                                .add(
+                                    egui::Button::selectable(
+                                        app.tool == t,
+                                        format!("{}  {name}", tool_icon(t)),
+                                    )
+                                    .min_size(egui::vec2(140.0, side)),
                                 )
-                                .min_size(egui::vec2(140.0, side)),
-                            )
-                            .on_hover_text(tip);
-                        self.remember(name, &r);
-                        if r.clicked() {
-                            self.set_tool(t);
-                            ui.close();
+                                .on_hover_text(tip);
+                            app.remember(name, &r);
+                            if r.clicked() {
+                                app.set_tool(t);
+                                ui.close();
+                            }
                         }
-                    }
-                });
-                self.remember("Tool", &t.0.on_hover_text("The drawing tool"));
+                    },
+                );
             }
             if self.player.timeline.is_ok() {
                 if !self.settings.show_tools

@@ -294,9 +294,6 @@ pub struct RefineryApp {
     /// A touch screen (the page's coarse pointer, or a touch seen): larger buttons.
     touch: bool,
     touch_styled: bool,
-    /// The embedded widget is in use (tapped or clicked since it got the focus): only then
-    /// does it take the page's gestures (wheel, swipe, pinch) for its own pan and zoom.
-    engaged: bool,
     /// How long the last slice of a run took (seconds; the rest of the frame is the rest).
     last_slice: f64,
     /// Why the last save failed (shown until a save succeeds).
@@ -435,7 +432,6 @@ impl RefineryApp {
             drawer: None,
             touch: false,
             touch_styled: false,
-            engaged: true,
             last_slice: 0.0,
             save_error: None,
             running_vertices: 0,
@@ -645,7 +641,6 @@ impl RefineryApp {
             }
         }
         self.arrange(ui.ctx());
-        self.engagement();
         let compact = self.layout == Layout::Compact;
         egui::Panel::top("controls").show(ui, |ui| {
             if compact {
