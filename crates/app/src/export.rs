@@ -69,9 +69,9 @@ pub struct StateSnapshot {
     /// The last message shown (imports, exports).
     pub message: Option<String>,
     /// `"wide"` or `"compact"` (phones, tablets in portrait, narrow widgets).
-    pub layout: crate::app::Layout,
+    pub layout: crate::screen::Layout,
     /// The drawer open over the canvas in the compact layout: `"params"` or `"side"`.
-    pub drawer: Option<crate::app::Drawer>,
+    pub drawer: Option<crate::screen::Drawer>,
     /// Touch-sized controls.
     pub touch: bool,
     /// The widget takes the page's gestures (always for the full app; for an embedded widget

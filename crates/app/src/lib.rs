@@ -15,6 +15,7 @@ pub mod files;
 pub mod gallery;
 pub mod lessons;
 pub mod player;
+pub mod screen;
 pub mod stats;
 
 #[cfg(target_arch = "wasm32")]

@@ -155,7 +155,7 @@ impl RefineryApp {
                 s.step = t.position();
                 s.known_steps = t.known_steps();
                 s.log_rows = if self.side == SideTab::Log && self.settings.show_side {
-                    [self.log_rows.0, self.log_rows.1]
+                    [self.log.rows.0, self.log.rows.1]
                 } else {
                     [0, 0]
                 };

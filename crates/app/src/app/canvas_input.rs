@@ -7,6 +7,55 @@ use super::*;
 /// (seconds); the status line and the step counter follow every frame.
 const RUN_REDRAW_SECS: f64 = 0.5;
 
+/// The drawing tools.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum Tool {
+    Select,
+    Vertex,
+    Polyline,
+    Polygon,
+    Hole,
+    Inspect,
+}
+
+impl Tool {
+    pub const ALL: [(Tool, &'static str, &'static str); 6] = [
+        (
+            Tool::Select,
+            "Select",
+            "Select, move (drag) and delete vertices, segments, holes (1)",
+        ),
+        (Tool::Vertex, "Vertex", "Add vertices (2)"),
+        (
+            Tool::Polyline,
+            "Polyline",
+            "Click to add points; double-click or Enter to finish, Esc to cancel (3)",
+        ),
+        (
+            Tool::Polygon,
+            "Polygon",
+            "Click to add corners; double-click or Enter to close, Esc to cancel (4)",
+        ),
+        (
+            Tool::Hole,
+            "Hole",
+            "Place a hole marker: the region around it is not meshed (5)",
+        ),
+        (
+            Tool::Inspect,
+            "Inspect",
+            "Click a vertex for its ancestry (Fig. 11), a triangle for why it is still bad (6)",
+        ),
+    ];
+}
+
+/// What the Inspect tool points at.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) enum Inspected {
+    Vertex(u32),
+    Triangle([u32; 3]),
+}
+
 impl RefineryApp {
     pub(super) fn canvas(&mut self, ui: &mut egui::Ui) {
         let (resp, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());

@@ -3,17 +3,89 @@
 
 use super::*;
 
-impl RefineryApp {
-    pub(super) fn debugger_panel(&mut self, ui: &mut egui::Ui) {
+/// The debugger's breakpoints (checkboxes) and values.
+#[derive(Clone, Debug)]
+pub(super) struct Breakpoints {
+    rejected: bool,
+    split: bool,
+    split_segment: Option<u32>,
+    deleted: bool,
+    declined: bool,
+    radius_below: Option<f64>,
+    below_parent: bool,
+    at_step: Option<u64>,
+    /// A point region: centre and radius.
+    near: Option<(f64, f64, f64)>,
+}
+
+impl Default for Breakpoints {
+    fn default() -> Self {
+        Breakpoints {
+            rejected: true,
+            split: false,
+            split_segment: None,
+            deleted: false,
+            declined: false,
+            radius_below: None,
+            below_parent: false,
+            at_step: None,
+            near: None,
+        }
+    }
+}
+
+impl Breakpoints {
+    pub(super) fn list(&self) -> Vec<refinery_engine::debug::Breakpoint> {
+        use refinery_engine::debug::Breakpoint as B;
+        let mut v = Vec::new();
+        if self.rejected {
+            v.push(B::Rejected);
+        }
+        if self.split {
+            v.push(B::Split(self.split_segment));
+        }
+        if self.deleted {
+            v.push(B::Deleted);
+        }
+        if self.declined {
+            v.push(B::Declined);
+        }
+        if let Some(x) = self.radius_below {
+            v.push(B::RadiusBelow(x));
+        }
+        if self.below_parent {
+            v.push(B::RadiusBelowParent);
+        }
+        if let Some(n) = self.at_step {
+            v.push(B::AtStep(n));
+        }
+        if let Some((x, y, r)) = self.near {
+            v.push(B::Near { x, y, r });
+        }
+        v
+    }
+}
+
+/// The debugger's own state: its breakpoints.
+#[derive(Debug, Default)]
+pub(super) struct DebuggerPanel {
+    pub(super) breakpoints: Breakpoints,
+}
+
+impl DebuggerPanel {
+    /// The breakpoints, Run to breakpoint and Step over cascade (through the player), the
+    /// flow graph, the radius plot (click to go to a step) and what `inspected` is.
+    pub(super) fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        cx: &mut PanelCx,
+        inspected: Option<&Inspected>,
+    ) {
         egui::ScrollArea::vertical().show(ui, |ui| {
             ui.label(RichText::new("Breakpoints").strong());
             let b = &mut self.breakpoints;
             let r = ui.checkbox(&mut b.rejected, "circumcenter rejected");
-            let rc = r.rect;
-            self.widgets.insert(
-                "circumcenter rejected".into(),
-                [rc.min.x, rc.min.y, rc.width(), rc.height()],
-            );
+            put_rect(cx.widgets, "circumcenter rejected", &r);
             let b = &mut self.breakpoints;
             ui.horizontal(|ui| {
                 ui.checkbox(&mut b.split, "subsegment split");
@@ -58,8 +130,8 @@ impl RefineryApp {
                 }
                 b.near = on.then_some((x, y, r.abs()));
             });
-            if let Some(Inspected::Vertex(v)) = &self.inspected {
-                if let Some(p) = self
+            if let Some(Inspected::Vertex(v)) = inspected {
+                if let Some(p) = cx
                     .player
                     .timeline
                     .as_ref()
@@ -74,42 +146,40 @@ impl RefineryApp {
             }
             ui.horizontal(|ui| {
                 let r = ui.button("Run to breakpoint");
-                let rc = r.rect;
-                self.widgets
-                    .insert("Run to breakpoint".into(), [rc.min.x, rc.min.y, rc.width(), rc.height()]);
+                put_rect(cx.widgets, "Run to breakpoint", &r);
                 if r.clicked() {
                     let bps = self.breakpoints.list();
                     if bps.is_empty() {
-                        self.message = Some("Set a breakpoint first.".into());
+                        *cx.message = Some("Set a breakpoint first.".into());
                     } else {
-                        self.player.run_to_breakpoint(bps);
+                        cx.player.run_to_breakpoint(bps);
                     }
                 }
                 let over = ui
                     .button("Step over cascade")
                     .on_hover_text("Step until the subsegment splits that follow this event are done (Fig. A.2, lines 36–49)");
-                self.remember("Step over cascade", &over);
+                put_rect(cx.widgets, "Step over cascade", &over);
                 if over.clicked() {
-                    self.step_over_cascade();
+                    cx.player.step_over_cascade();
                 }
             });
             ui.separator();
             ui.label(RichText::new("Insertion-radius flow graph (Figs. 13, 17)").strong());
-            if let Ok(t) = &self.player.timeline {
+            let mut go = None;
+            if let Ok(t) = &cx.player.timeline {
                 let g = refinery_engine::debug::flow_graph(t.current());
                 flow_graph_ui(ui, &g, t.current());
                 ui.separator();
                 ui.label(RichText::new("Insertion radii over the steps (log scale)").strong());
-                if let Some(step) = radius_plot(ui, t.current()) {
-                    if let Ok(t) = &mut self.player.timeline {
-                        t.seek(step);
-                    }
-                }
+                go = radius_plot(ui, t.current());
+            }
+            if let Some(step) = go {
+                cx.player.seek(step);
             }
             ui.separator();
             ui.label(RichText::new("Inspect").strong());
             ui.label(RichText::new("Choose the Inspect tool and click a vertex or a triangle.").small());
-            if let (Some(ins), Ok(t)) = (&self.inspected, &self.player.timeline) {
+            if let (Some(ins), Ok(t)) = (inspected, &cx.player.timeline) {
                 let r = t.current();
                 match ins {
                     Inspected::Vertex(v) => {
@@ -149,7 +219,9 @@ impl RefineryApp {
             }
         });
     }
+}
 
+impl RefineryApp {
     /// What the Inspect tool shows, for the state export: a vertex with its ancestry (vertex
     /// ids, `"r3"` for a rejected circumcenter), or a triangle with why it is still bad.
     pub(super) fn inspection(&self) -> Option<serde_json::Value> {
@@ -182,12 +254,6 @@ impl RefineryApp {
                 serde_json::json!({ "triangle": tri, "why": why })
             }
         })
-    }
-
-    /// Steps until the cascade of subsegment splits (and deletions) that follows the current
-    /// event is over.
-    pub(super) fn step_over_cascade(&mut self) {
-        self.player.step_over_cascade();
     }
 }
 

@@ -1,47 +1,13 @@
-//! The window's arrangement by size (issue #13). A wide window keeps the desktop layout:
-//! tools and step controls on top, the parameters on the left, the side tabs on the right.
-//! Below [`COMPACT_BELOW_WIDTH`] CSS points (phones, tablets in portrait, narrow widgets) or
-//! [`COMPACT_BELOW_HEIGHT`] the canvas takes the main area, the toolbar is one row of icon
-//! buttons (an overflow menu ≡ holds the rest), the timeline moves to the status line, and the
-//! parameters and the side tabs slide in over the canvas as drawers. On touch screens every
-//! button is at least [`TOUCH_TARGET`] CSS points.
-
+//! The window's arrangement by size (issue #13; the sizes are in [`crate::screen`]). A wide
+//! window keeps the desktop layout: tools and step controls on top, the parameters on the
+//! left, the side tabs on the right. Below the compact width or height (phones, tablets in
+//! portrait, narrow widgets, a phone held sideways) the canvas takes the main area, the
+//! toolbar is one row of icon buttons (an overflow menu ≡ holds the rest), the timeline moves
+//! to the status line, and the parameters and the side tabs slide in over the canvas as
+//! drawers. On touch screens every button is at least [`TOUCH_TARGET`] CSS points.
 use super::*;
 
-/// Narrower than this (CSS points): the compact layout.
-pub const COMPACT_BELOW_WIDTH: f32 = 840.0;
-/// Lower than this (CSS points; a phone held sideways): the compact layout.
-pub const COMPACT_BELOW_HEIGHT: f32 = 500.0;
-/// The smallest button on a touch screen (CSS points).
-pub const TOUCH_TARGET: f32 = 40.0;
-
-/// How the window is arranged.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Layout {
-    #[default]
-    Wide,
-    Compact,
-}
-
-impl Layout {
-    /// The layout for a window (or widget) of `size` CSS points.
-    pub fn for_size(size: egui::Vec2) -> Layout {
-        if size.x < COMPACT_BELOW_WIDTH || size.y < COMPACT_BELOW_HEIGHT {
-            Layout::Compact
-        } else {
-            Layout::Wide
-        }
-    }
-}
-
-/// A panel shown over the canvas in the compact layout.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Drawer {
-    Params,
-    Side,
-}
+pub use crate::screen::{Drawer, Layout, TOUCH_TARGET};
 
 /// The tools' icons in the compact toolbar (glyphs of egui's default fonts, which carry
 /// no emoji font in this build).

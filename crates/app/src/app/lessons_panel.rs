@@ -1,34 +1,47 @@
 //! The Lessons tab: the paper's figures as guided step ranges.
 
 use super::*;
+use crate::player::Player;
 
-impl RefineryApp {
-    pub(super) fn lessons_panel(&mut self, ui: &mut egui::Ui) {
+/// The lessons' own state: the lesson open and its step range.
+#[derive(Debug, Default)]
+pub(super) struct LessonsPanel {
+    /// (lesson index, first step, last step).
+    pub(super) open: Option<(usize, u64, u64)>,
+}
+
+impl LessonsPanel {
+    /// The list; the open lesson's text and its Start / Next / End controls (through the
+    /// player). Returns the lesson to open when one is clicked.
+    pub(super) fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        player: &mut Player,
+        widgets: &mut Widgets,
+    ) -> Option<usize> {
+        let mut chosen = None;
         egui::ScrollArea::vertical().show(ui, |ui| {
             for (i, l) in crate::lessons::lessons().iter().enumerate() {
-                let open = self.lesson.is_some_and(|x| x.0 == i);
+                let open = self.open.is_some_and(|x| x.0 == i);
                 let r = ui.selectable_label(open, format!("{} ({})", l.name, l.section));
-                let rc = r.rect;
-                self.widgets.insert(
-                    format!("lesson: {}", l.name),
-                    [rc.min.x, rc.min.y, rc.width(), rc.height()],
-                );
+                put_rect(widgets, &format!("lesson: {}", l.name), &r);
                 if r.clicked() {
-                    self.open_lesson(i);
+                    chosen = Some(i);
                 }
                 if open {
                     ui.label(RichText::new(l.text).small());
-                    if let (Some((_, a, b)), Ok(t)) = (self.lesson, &mut self.player.timeline) {
-                        ui.label(format!("steps {a}–{b}; now at {}", t.position()));
+                    if let (Some((_, a, b)), Ok(t)) = (self.open, &player.timeline) {
+                        let pos = t.position();
+                        ui.label(format!("steps {a}–{b}; now at {pos}"));
                         ui.horizontal(|ui| {
                             if ui.button("Start").clicked() {
-                                t.seek(a);
+                                player.seek(a);
                             }
-                            if ui.button("Next").clicked() && t.position() < b {
-                                t.step();
+                            if ui.button("Next").clicked() && pos < b {
+                                player.step(1);
                             }
                             if ui.button("End of lesson").clicked() {
-                                t.seek(b);
+                                player.seek(b);
                             }
                         });
                     }
@@ -36,8 +49,11 @@ impl RefineryApp {
                 ui.separator();
             }
         });
+        chosen
     }
+}
 
+impl RefineryApp {
     /// Opens lesson `i`: its document, at its first step.
     pub fn open_lesson(&mut self, i: usize) {
         let ls = crate::lessons::lessons();
@@ -47,10 +63,8 @@ impl RefineryApp {
         };
         self.load(doc);
         self.example = Some(l.example.to_string());
-        if let Ok(t) = &mut self.player.timeline {
-            t.seek(a);
-        }
-        self.lesson = Some((i, a, b));
+        self.player.seek(a);
+        self.lessons.open = Some((i, a, b));
         self.side = SideTab::Lessons;
         self.message = Some(format!("Lesson: {} ({})", l.name, l.section));
     }

@@ -13,10 +13,18 @@ mod canvas_input;
 mod debugger_panel;
 mod layout;
 mod lessons_panel;
+mod log_panel;
 mod params_panel;
 mod playback;
 mod side_panel;
+mod stats_panel;
 mod toolbar;
+
+use debugger_panel::DebuggerPanel;
+use lessons_panel::LessonsPanel;
+use log_panel::LogPanel;
+use params_panel::ParamsPanel;
+use side_panel::SideTab;
 
 use crate::canvas::{
     colors, event_shapes, grid_shapes, grid_spacing, overlay_shapes, snap, Highlight, MeshCache,
@@ -27,6 +35,8 @@ use crate::doc::{self, History, Selection};
 use crate::embed::{EmbedConfig, Settings};
 use crate::export::{self, Command, Shared, StateSnapshot, ViewSnapshot};
 use crate::stats::{self, Stats};
+use canvas_input::Inspected;
+pub use canvas_input::Tool;
 use egui::{Color32, Key, Modifiers, Pos2, Rect, RichText, Sense, Stroke};
 pub use layout::{Drawer, Layout};
 use refinery_engine::lfs::LocalFeatureSize;
@@ -93,7 +103,18 @@ fn save_checked(storage: &mut dyn eframe::Storage, doc: &Document) -> Result<(),
 }
 
 /// Records the rectangle of the named control (for the state export).
-fn put_rect(widgets: &mut BTreeMap<String, [f32; 4]>, name: &str, r: &egui::Response) {
+/// The screen rectangles of named widgets (exported for tests that click by name).
+type Widgets = BTreeMap<String, [f32; 4]>;
+
+/// What a panel may use of the app besides its own state: the player (every step, seek and
+/// run goes through it), the named widgets' rectangles and the message line.
+struct PanelCx<'a> {
+    player: &'a mut crate::player::Player,
+    widgets: &'a mut Widgets,
+    message: &'a mut Option<String>,
+}
+
+fn put_rect(widgets: &mut Widgets, name: &str, r: &egui::Response) {
     let rc = r.rect;
     widgets.insert(
         name.to_string(),
@@ -101,135 +122,15 @@ fn put_rect(widgets: &mut BTreeMap<String, [f32; 4]>, name: &str, r: &egui::Resp
     );
 }
 
-/// The drawing tools.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-pub enum Tool {
-    Select,
-    Vertex,
-    Polyline,
-    Polygon,
-    Hole,
-    Inspect,
-}
-
-impl Tool {
-    pub const ALL: [(Tool, &'static str, &'static str); 6] = [
-        (
-            Tool::Select,
-            "Select",
-            "Select, move (drag) and delete vertices, segments, holes (1)",
-        ),
-        (Tool::Vertex, "Vertex", "Add vertices (2)"),
-        (
-            Tool::Polyline,
-            "Polyline",
-            "Click to add points; double-click or Enter to finish, Esc to cancel (3)",
-        ),
-        (
-            Tool::Polygon,
-            "Polygon",
-            "Click to add corners; double-click or Enter to close, Esc to cancel (4)",
-        ),
-        (
-            Tool::Hole,
-            "Hole",
-            "Place a hole marker: the region around it is not meshed (5)",
-        ),
-        (
-            Tool::Inspect,
-            "Inspect",
-            "Click a vertex for its ancestry (Fig. 11), a triangle for why it is still bad (6)",
-        ),
-    ];
-}
-
-/// Which side panel shows.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum SideTab {
-    Log,
-    Stats,
-    Debugger,
-    Lessons,
-    Legend,
-}
-
-/// What the Inspect tool points at.
-#[derive(Clone, Debug, PartialEq)]
-enum Inspected {
-    Vertex(u32),
-    Triangle([u32; 3]),
-}
-
-/// The debugger's breakpoints (checkboxes) and values.
-#[derive(Clone, Debug)]
-struct Breakpoints {
-    rejected: bool,
-    split: bool,
-    split_segment: Option<u32>,
-    deleted: bool,
-    declined: bool,
-    radius_below: Option<f64>,
-    below_parent: bool,
-    at_step: Option<u64>,
-    /// A point region: centre and radius.
-    near: Option<(f64, f64, f64)>,
-}
-
-impl Default for Breakpoints {
-    fn default() -> Self {
-        Breakpoints {
-            rejected: true,
-            split: false,
-            split_segment: None,
-            deleted: false,
-            declined: false,
-            radius_below: None,
-            below_parent: false,
-            at_step: None,
-            near: None,
-        }
-    }
-}
-
-impl Breakpoints {
-    fn list(&self) -> Vec<refinery_engine::debug::Breakpoint> {
-        use refinery_engine::debug::Breakpoint as B;
-        let mut v = Vec::new();
-        if self.rejected {
-            v.push(B::Rejected);
-        }
-        if self.split {
-            v.push(B::Split(self.split_segment));
-        }
-        if self.deleted {
-            v.push(B::Deleted);
-        }
-        if self.declined {
-            v.push(B::Declined);
-        }
-        if let Some(x) = self.radius_below {
-            v.push(B::RadiusBelow(x));
-        }
-        if self.below_parent {
-            v.push(B::RadiusBelowParent);
-        }
-        if let Some(n) = self.at_step {
-            v.push(B::AtStep(n));
-        }
-        if let Some((x, y, r)) = self.near {
-            v.push(B::Near { x, y, r });
-        }
-        v
-    }
-}
-
 /// The app.
 pub struct RefineryApp {
     /// egui's input time of the current frame (exported for tests).
     time: f64,
-    /// The step the log last scrolled to, and the rows (1-based, inclusive) it shows.
-    log_followed: Option<usize>,
-    log_rows: (usize, usize),
+    /// The panels, each with its own state.
+    log: LogPanel,
+    params_panel: ParamsPanel,
+    debugger: DebuggerPanel,
+    lessons: LessonsPanel,
     /// The timeline and the motion along it.
     player: crate::player::Player,
     /// What the input error (if any) names: drawn in red.
@@ -266,12 +167,10 @@ pub struct RefineryApp {
     message: Option<String>,
     /// The document changed and must be saved (before the next refinement run).
     dirty: bool,
-    widgets: BTreeMap<String, [f32; 4]>,
+    widgets: Widgets,
     highlight: Highlight,
     canvas_rect: Rect,
     pointer_world: Option<Point>,
-    /// The angle being typed in the number field.
-    angle_text: Option<String>,
     /// What this instance shares with its page (snapshot, commands, events).
     shared: Arc<Shared>,
     /// Embed / link settings: which panels, editable, persistence.
@@ -284,10 +183,7 @@ pub struct RefineryApp {
     share: Option<(String, String)>,
     /// Events already handed to subscribers (the timeline position).
     reported: u64,
-    breakpoints: Breakpoints,
     inspected: Option<Inspected>,
-    /// The lesson open, with its step range.
-    lesson: Option<(usize, u64, u64)>,
     /// The arrangement for the window's size, and the drawer open over the canvas.
     layout: Layout,
     drawer: Option<Drawer>,
@@ -386,8 +282,10 @@ impl RefineryApp {
     pub fn with_document(doc: Document) -> Self {
         let mut app = RefineryApp {
             time: 0.0,
-            log_followed: None,
-            log_rows: (0, 0),
+            log: LogPanel::default(),
+            params_panel: ParamsPanel::default(),
+            debugger: DebuggerPanel::default(),
+            lessons: LessonsPanel::default(),
             player: Default::default(),
             culprit: Default::default(),
             #[cfg(target_arch = "wasm32")]
@@ -418,16 +316,13 @@ impl RefineryApp {
             highlight: Highlight::default(),
             canvas_rect: Rect::NOTHING,
             pointer_world: None,
-            angle_text: None,
             shared: Arc::new(Shared::default()),
             settings: Settings::default(),
             example: None,
             base_url: String::new(),
             share: None,
             reported: 0,
-            breakpoints: Breakpoints::default(),
             inspected: None,
-            lesson: None,
             layout: Layout::Wide,
             drawer: None,
             touch: false,

@@ -4,15 +4,49 @@
 use super::*;
 
 impl RefineryApp {
+    /// The Parameters panel in a scroll area; a changed parameter set is applied as an edit
+    /// of the document (undoable; refinement restarts from the CDT and the view is kept).
     pub(super) fn parameters(&mut self, ui: &mut egui::Ui) {
-        egui::ScrollArea::vertical().show(ui, |ui| self.parameters_inner(ui));
-    }
-
-    pub(super) fn parameters_inner(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Parameters");
         let phi = self.phi();
-        let before = self.doc.params.clone();
-        let mut p = self.doc.params.clone();
+        let mut cx = PanelCx {
+            player: &mut self.player,
+            widgets: &mut self.widgets,
+            message: &mut self.message,
+        };
+        let (panel, params, look) = (
+            &mut self.params_panel,
+            &self.doc.params,
+            (&mut self.overlays, &mut self.shading),
+        );
+        let changed = egui::ScrollArea::vertical()
+            .show(ui, |ui| panel.ui(ui, &mut cx, params, phi, look))
+            .inner;
+        if let Some(p) = changed {
+            self.edit(|d| d.params = p);
+        }
+    }
+}
+
+/// The panel's own state: the angle being typed.
+#[derive(Debug, Default)]
+pub(super) struct ParamsPanel {
+    angle_text: Option<String>,
+}
+
+impl ParamsPanel {
+    /// The parameters `params` of the document (φ the engine measured, for Table 1's bounds)
+    /// and the view's shading and overlays; returns the new parameters when one changed.
+    pub(super) fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        cx: &mut PanelCx,
+        params: &refinery_engine::Params,
+        phi: Option<f64>,
+        (overlays, shading): (&mut Overlays, &mut Shading),
+    ) -> Option<refinery_engine::Params> {
+        ui.heading("Parameters");
+        let before = params.clone();
+        let mut p = params.clone();
         ui.horizontal(|ui| {
             ui.add(egui::Slider::new(&mut p.min_angle, 0.0..=45.0).text("min angle (°)"));
         });
@@ -29,7 +63,7 @@ impl RefineryApp {
             if r.lost_focus() || (r.changed() && ui.input(|i| i.key_pressed(Key::Enter))) {
                 match text.trim().trim_end_matches('°').parse::<f64>() {
                     Ok(v) if (0.0..=60.0).contains(&v) => p.min_angle = v,
-                    _ => self.message = Some(format!("'{text}' is not an angle between 0 and 60")),
+                    _ => *cx.message = Some(format!("'{text}' is not an angle between 0 and 60")),
                 }
                 self.angle_text = None;
             } else if !r.has_focus() && text.parse::<f64>().ok() != Some(p.min_angle) {
@@ -65,7 +99,7 @@ impl RefineryApp {
                     let r = ui
                         .button("Use the Terminator")
                         .on_hover_text("Turn on the Terminator (§6.3): it terminates on any input");
-                    self.remember("Use the Terminator", &r);
+                    put_rect(cx.widgets, "Use the Terminator", &r);
                     if r.clicked() {
                         p.terminator = Some(TerminatorOptions::default());
                     }
@@ -130,11 +164,11 @@ impl RefineryApp {
             let r = ui
                 .radio_value(&mut p.encroachment, e, name)
                 .on_hover_text(tip);
-            self.remember(name, &r);
+            put_rect(cx.widgets, name, &r);
             if r.changed() && e == Encroachment::Chew && p.terminator.is_some() {
                 // §6.4: the Chew–Terminator combination is unsatisfactory (Fig. 31).
                 p.terminator = None;
-                self.message = Some(
+                *cx.message = Some(
                     "The Terminator was turned off: it is not combined with Chew's rule (§6.4, \
                      Fig. 31)."
                         .into(),
@@ -157,7 +191,7 @@ impl RefineryApp {
                 "Not with Chew's rule: §6.4 shows the combination may not terminate or leaves \
                  arbitrarily skinny triangles (Fig. 31), and Table 1 gives it no bound",
             );
-        self.remember("the Terminator (§6.3)", &r);
+        put_rect(cx.widgets, "the Terminator (§6.3)", &r);
         if r.changed() {
             p.terminator = term.then(TerminatorOptions::default);
         }
@@ -232,28 +266,25 @@ impl RefineryApp {
         ] {
             ui.radio_value(&mut p.queue, q, name);
         }
-        if p != before {
-            // Changing a parameter restarts from the CDT and keeps the view.
-            self.edit(|d| d.params = p);
-        }
+
         ui.separator();
         ui.heading("View");
         ui.horizontal_wrapped(|ui| {
             ui.label("shading");
-            ui.radio_value(&mut self.shading, Shading::Plain, "plain");
-            ui.radio_value(&mut self.shading, Shading::Quality, "quality");
-            ui.radio_value(&mut self.shading, Shading::Lfs, "lfs");
-            ui.radio_value(&mut self.shading, Shading::Density, "size / lfs")
+            ui.radio_value(shading, Shading::Plain, "plain");
+            ui.radio_value(shading, Shading::Quality, "quality");
+            ui.radio_value(shading, Shading::Lfs, "lfs");
+            ui.radio_value(shading, Shading::Density, "size / lfs")
                 .on_hover_text(
                     "Density against the local feature size (§3.2, Theorem 8): dark where \
                      triangles are much smaller than the input's features need",
                 );
         });
-        ui.checkbox(&mut self.overlays.radii, "insertion radii");
-        ui.checkbox(&mut self.overlays.parents, "parent -> child (Fig. 11)");
-        ui.checkbox(&mut self.overlays.kinds, "vertex kinds");
-        ui.checkbox(&mut self.overlays.rejected, "all rejected circumcenters");
-        if let Ok(t) = &self.player.timeline {
+        ui.checkbox(&mut overlays.radii, "insertion radii");
+        ui.checkbox(&mut overlays.parents, "parent -> child (Fig. 11)");
+        ui.checkbox(&mut overlays.kinds, "vertex kinds");
+        ui.checkbox(&mut overlays.rejected, "all rejected circumcenters");
+        if let Ok(t) = &cx.player.timeline {
             let notes = t.current().notes();
             if !notes.is_empty() {
                 ui.separator();
@@ -266,5 +297,6 @@ impl RefineryApp {
                 }
             }
         }
+        (p != before).then_some(p)
     }
 }
