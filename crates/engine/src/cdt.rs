@@ -13,7 +13,8 @@ use crate::mesh::{next, prev, EdgeId, Mesh, TriId, VertexId, NONE};
 pub struct Scratch {
     tri_mark: Vec<u32>,
     epoch: u32,
-    vstart: Vec<u32>,
+    /// Per vertex: the new triangle whose edge leaves it (a cavity's fan), or `TriId::NONE`.
+    vstart: Vec<TriId>,
     stack: Vec<TriId>,
 }
 
@@ -71,7 +72,7 @@ impl Mesh {
     fn exit_edge(&self, t: TriId, from: Point, target: Point) -> Option<EdgeId> {
         let mut fallback = None;
         for k in 0..3 {
-            let e = 3 * t + k;
+            let e = t.edge(k);
             let a = self.pt(self.org(e));
             let b = self.pt(self.dest(e));
             if orient2d(a, b, target) < 0.0 {
@@ -93,11 +94,11 @@ impl Mesh {
             let Some(exit) = self.exit_edge(t, from, target) else {
                 return Walk::Found(t);
             };
-            let tw = self.twin[exit as usize];
-            if tw == NONE || self.is_subsegment(exit) {
+            let tw = self.twin[exit];
+            if tw == EdgeId::NONE || self.is_subsegment(exit) {
                 return Walk::Blocked(exit);
             }
-            t = tw / 3;
+            t = tw.tri();
         }
         Walk::Lost
     }
@@ -117,11 +118,11 @@ impl Mesh {
             let Some(exit) = self.exit_edge(t, from, target) else {
                 return Some(t);
             };
-            let tw = self.twin[exit as usize];
-            if tw == NONE {
+            let tw = self.twin[exit];
+            if tw == EdgeId::NONE {
                 return None;
             }
-            t = tw / 3;
+            t = tw.tri();
         }
         // Straight walks cannot cycle in exact arithmetic; fall back to a scan.
         self.triangles().find(|&t| {
@@ -148,11 +149,11 @@ impl Mesh {
         out.boundary.clear();
         out.split = split;
         let epoch = scratch.begin(self.num_slots());
-        let split_twin = split.map(|e| self.twin[e as usize]).unwrap_or(NONE);
+        let split_twin = split.map(|e| self.twin[e]).unwrap_or(EdgeId::NONE);
         scratch.stack.clear();
         for &s in seeds {
-            if scratch.tri_mark[s as usize] != epoch {
-                scratch.tri_mark[s as usize] = epoch;
+            if scratch.tri_mark[s] != epoch {
+                scratch.tri_mark[s] = epoch;
                 scratch.stack.push(s);
                 out.tris.push(s);
             }
@@ -161,17 +162,17 @@ impl Mesh {
         // neighbour is tested once: mark = epoch (in cavity), BAN (banned), else unknown.
         while let Some(t) = scratch.stack.pop() {
             for k in 0..3 {
-                let e = 3 * t + k;
+                let e = t.edge(k);
                 if Some(e) == split || e == split_twin {
                     continue;
                 }
-                let tw = self.twin[e as usize];
-                if tw == NONE || self.is_subsegment(e) {
+                let tw = self.twin[e];
+                if tw == EdgeId::NONE || self.is_subsegment(e) {
                     out.boundary.push(e);
                     continue;
                 }
-                let n = tw / 3;
-                if scratch.tri_mark[n as usize] == epoch {
+                let n = tw.tri();
+                if scratch.tri_mark[n] == epoch {
                     continue; // interior edge of the cavity
                 }
                 if banned.contains(&n) {
@@ -180,7 +181,7 @@ impl Mesh {
                 }
                 let [a, b, c] = self.tri_points(n);
                 if incircle(a, b, c, p) > 0.0 {
-                    scratch.tri_mark[n as usize] = epoch;
+                    scratch.tri_mark[n] = epoch;
                     scratch.stack.push(n);
                     out.tris.push(n);
                 } else {
@@ -191,8 +192,8 @@ impl Mesh {
         // Boundary edges were collected when their triangle was expanded; an edge whose
         // neighbour joined the cavity later is interior after all.
         out.boundary.retain(|&e| {
-            let tw = self.twin[e as usize];
-            tw == NONE || self.is_subsegment(e) || scratch.tri_mark[(tw / 3) as usize] != epoch
+            let tw = self.twin[e];
+            tw == EdgeId::NONE || self.is_subsegment(e) || scratch.tri_mark[tw.tri()] != epoch
         });
     }
 
@@ -212,18 +213,18 @@ impl Mesh {
             }
         }
         if scratch.vstart.len() < self.points.len() {
-            scratch.vstart.resize(self.points.len(), NONE);
+            scratch.vstart.resize(self.points.len(), TriId::NONE);
         }
         let mut bad = None;
         for &e in &cav.boundary {
-            let a = self.org(e) as usize;
-            if scratch.vstart[a] != NONE {
-                bad = Some(a as VertexId);
+            let a = self.org(e);
+            if scratch.vstart[a] != TriId::NONE {
+                bad = Some(a);
             }
-            scratch.vstart[a] = 0;
+            scratch.vstart[a] = TriId(0);
         }
         for &e in &cav.boundary {
-            scratch.vstart[self.org(e) as usize] = NONE;
+            scratch.vstart[self.org(e)] = TriId::NONE;
         }
         match bad {
             Some(v) => Err(CavityError::Pinched(v)),
@@ -248,7 +249,7 @@ impl Mesh {
             match self.check_cavity(scratch, out, p) {
                 Ok(()) => return Ok(!banned.is_empty()),
                 Err(CavityError::NotStarShaped(e)) => {
-                    let t = e / 3;
+                    let t = e.tri();
                     if seeds.contains(&t) || banned.len() > out.tris.len() + 8 {
                         return Err(CavityError::NotStarShaped(e));
                     }
@@ -271,8 +272,8 @@ impl Mesh {
     ) {
         new_tris.clear();
         let (split_ends, split_seg) = match cav.split {
-            Some(e) => ([self.org(e), self.dest(e)], self.seg[e as usize]),
-            None => ([NONE, NONE], NONE),
+            Some(e) => ([self.org(e), self.dest(e)], self.seg[e]),
+            None => ([VertexId::NONE, VertexId::NONE], NONE),
         };
         // Gather what the new triangles inherit before the cavity dies.
         let info: Vec<(VertexId, VertexId, EdgeId, u32, u32)> = cav
@@ -282,9 +283,9 @@ impl Mesh {
                 (
                     self.org(e),
                     self.dest(e),
-                    self.twin[e as usize],
-                    self.seg[e as usize],
-                    self.region[(e / 3) as usize],
+                    self.twin[e],
+                    self.seg[e],
+                    self.region[e.tri()],
                 )
             })
             .collect();
@@ -292,30 +293,30 @@ impl Mesh {
             self.kill_tri(t);
         }
         if scratch.vstart.len() < self.points.len() {
-            scratch.vstart.resize(self.points.len(), NONE);
+            scratch.vstart.resize(self.points.len(), TriId::NONE);
         }
         for &(a, b, tw, sg, reg) in &info {
             let t = self.alloc_tri([a, b, v], reg);
-            self.link(3 * t, tw);
-            self.seg[(3 * t) as usize] = sg;
-            scratch.vstart[a as usize] = t;
+            self.link(t.edge(0), tw);
+            self.seg[t.edge(0)] = sg;
+            scratch.vstart[a] = t;
             new_tris.push(t);
         }
         for &t in new_tris.iter() {
-            let [a, b, _] = self.tri[t as usize];
-            let partner = scratch.vstart[b as usize];
-            if partner != NONE {
-                self.link(3 * t + 1, 3 * partner + 2);
+            let [a, b, _] = self.tri[t];
+            let partner = scratch.vstart[b];
+            if partner != TriId::NONE {
+                self.link(t.edge(1), partner.edge(2));
             }
             if split_ends.contains(&b) {
-                self.seg[(3 * t + 1) as usize] = split_seg;
+                self.seg[t.edge(1)] = split_seg;
             }
             if split_ends.contains(&a) {
-                self.seg[(3 * t + 2) as usize] = split_seg;
+                self.seg[t.edge(2)] = split_seg;
             }
         }
         for &(a, ..) in &info {
-            scratch.vstart[a as usize] = NONE;
+            scratch.vstart[a] = TriId::NONE;
         }
         for &t in new_tris.iter() {
             self.touch_tri(t);
@@ -325,8 +326,8 @@ impl Mesh {
     /// Flips the edge `e` (which must not be a subsegment and must have a twin), replacing
     /// triangles `a b c` and `b a d` by `a d c` and `d b c`. Returns the two triangle ids.
     pub fn flip(&mut self, e: EdgeId) -> (TriId, TriId) {
-        let f = self.twin[e as usize];
-        let (t0, t1) = (e / 3, f / 3);
+        let f = self.twin[e];
+        let (t0, t1) = (e.tri(), f.tri());
         let a = self.org(e);
         let b = self.dest(e);
         let c = self.apex(e);
@@ -336,30 +337,30 @@ impl Mesh {
         let ca = prev(e);
         let ad = next(f);
         let db = prev(f);
-        let outer = |m: &Mesh, h: EdgeId| (m.twin[h as usize], m.seg[h as usize]);
+        let outer = |m: &Mesh, h: EdgeId| (m.twin[h], m.seg[h]);
         let (bc_t, bc_s) = outer(self, bc);
         let (ca_t, ca_s) = outer(self, ca);
         let (ad_t, ad_s) = outer(self, ad);
         let (db_t, db_s) = outer(self, db);
-        let r0 = self.region[t0 as usize];
+        let r0 = self.region[t0];
         // T0 = (a, d, c): a->d, d->c, c->a ; T1 = (d, b, c): d->b, b->c, c->d
-        self.tri[t0 as usize] = [a, d, c];
-        self.tri[t1 as usize] = [d, b, c];
-        self.region[t1 as usize] = r0;
-        let (e00, e01, e02) = (3 * t0, 3 * t0 + 1, 3 * t0 + 2);
-        let (e10, e11, e12) = (3 * t1, 3 * t1 + 1, 3 * t1 + 2);
+        self.tri[t0] = [a, d, c];
+        self.tri[t1] = [d, b, c];
+        self.region[t1] = r0;
+        let (e00, e01, e02) = (t0.edge(0), t0.edge(1), t0.edge(2));
+        let (e10, e11, e12) = (t1.edge(0), t1.edge(1), t1.edge(2));
         for (h, tw, sg) in [
             (e00, ad_t, ad_s),
             (e02, ca_t, ca_s),
             (e10, db_t, db_s),
             (e11, bc_t, bc_s),
         ] {
-            self.twin[h as usize] = NONE;
+            self.twin[h] = EdgeId::NONE;
             self.link(h, tw);
-            self.seg[h as usize] = sg;
+            self.seg[h] = sg;
         }
-        self.seg[e01 as usize] = NONE;
-        self.seg[e12 as usize] = NONE;
+        self.seg[e01] = NONE;
+        self.seg[e12] = NONE;
         self.link(e01, e12);
         self.touch_tri(t0);
         self.touch_tri(t1);
@@ -376,14 +377,14 @@ impl Mesh {
             if guard > limit {
                 break; // cannot happen in exact arithmetic: Lawson's algorithm terminates
             }
-            if !self.is_alive(e / 3) || self.is_subsegment(e) || self.twin[e as usize] == NONE {
+            if !self.is_alive(e.tri()) || self.is_subsegment(e) || self.twin[e] == EdgeId::NONE {
                 continue;
             }
             if self.is_locally_delaunay(e) {
                 continue;
             }
             // The quadrilateral must be strictly convex for the flip to be valid.
-            let f = self.twin[e as usize];
+            let f = self.twin[e];
             let (a, b, c, d) = (
                 self.pt(self.org(e)),
                 self.pt(self.dest(e)),
@@ -397,26 +398,26 @@ impl Mesh {
             changed.push(t0);
             changed.push(t1);
             // Outer edges of the two new triangles.
-            stack.push(3 * t0);
-            stack.push(3 * t0 + 2);
-            stack.push(3 * t1);
-            stack.push(3 * t1 + 1);
+            stack.push(t0.edge(0));
+            stack.push(t0.edge(2));
+            stack.push(t1.edge(0));
+            stack.push(t1.edge(1));
         }
     }
 
     /// The vertices around an interior vertex `v` in counterclockwise order, with the star's
     /// half-edges leaving `v`. `None` if `v`'s star is open (on the domain boundary).
     pub fn closed_star(&self, v: VertexId) -> Option<Vec<EdgeId>> {
-        let start = self.vert_edge[v as usize];
-        if start == NONE {
+        let start = self.vert_edge[v];
+        if start == EdgeId::NONE {
             return None;
         }
         let mut out = Vec::with_capacity(8);
         let mut e = start;
         loop {
             out.push(e);
-            let t = self.twin[prev(e) as usize];
-            if t == NONE {
+            let t = self.twin[prev(e)];
+            if t == EdgeId::NONE {
                 return None;
             }
             if t == start {
@@ -447,26 +448,26 @@ impl Mesh {
             Outer { twin: EdgeId, seg: u32 },
             Inner(EdgeId),
         }
-        let region = self.region[(star[0] / 3) as usize];
+        let region = self.region[star[0].tri()];
         let mut poly: Vec<VertexId> = Vec::with_capacity(star.len());
         let mut side: Vec<Side> = Vec::with_capacity(star.len());
         for &e in &star {
             let o = next(e); // dest -> apex: the polygon edge opposite v
             poly.push(self.org(o));
             side.push(Side::Outer {
-                twin: self.twin[o as usize],
-                seg: self.seg[o as usize],
+                twin: self.twin[o],
+                seg: self.seg[o],
             });
         }
         for &e in &star {
-            self.kill_tri(e / 3);
+            self.kill_tri(e.tri());
         }
-        self.vert_edge[v as usize] = NONE;
+        self.vert_edge[v] = EdgeId::NONE;
         let mut diagonals: Vec<EdgeId> = Vec::new();
         let attach = |m: &mut Mesh, h: EdgeId, s: Side| match s {
             Side::Outer { twin, seg } => {
                 m.link(h, twin);
-                m.seg[h as usize] = seg;
+                m.seg[h] = seg;
             }
             Side::Inner(g) => {
                 m.link(h, g);
@@ -502,20 +503,20 @@ impl Mesh {
             };
             let (ia, ib, ic) = ((i + n - 1) % n, i, (i + 1) % n);
             let t = self.alloc_tri([poly[ia], poly[ib], poly[ic]], region);
-            attach(self, 3 * t, side[ia]);
-            attach(self, 3 * t + 1, side[ib]);
-            diagonals.push(3 * t + 2);
+            attach(self, t.edge(0), side[ia]);
+            attach(self, t.edge(1), side[ib]);
+            diagonals.push(t.edge(2));
             changed.push(t);
             // The polygon loses vertex ib; edge ia -> ic is the new diagonal c -> a reversed.
-            side[ia] = Side::Inner(3 * t + 2);
+            side[ia] = Side::Inner(t.edge(2));
             poly.remove(ib);
             side.remove(ib);
         }
         if poly.len() == 3 {
             let t = self.alloc_tri([poly[0], poly[1], poly[2]], region);
-            attach(self, 3 * t, side[0]);
-            attach(self, 3 * t + 1, side[1]);
-            attach(self, 3 * t + 2, side[2]);
+            attach(self, t.edge(0), side[0]);
+            attach(self, t.edge(1), side[1]);
+            attach(self, t.edge(2), side[2]);
             changed.push(t);
         }
         for &t in changed.iter() {

@@ -8,7 +8,7 @@
 //! both directions from the subsegment, summing the triangles' angles at the apex: a walk
 //! never crosses the boundary of the domain, so an angle through the exterior is never seen.
 
-use crate::mesh::{next, prev, EdgeId, Mesh, VertexId, NONE};
+use crate::mesh::{next, prev, EdgeId, Mesh, VertexId};
 
 /// Two subsegments separated by at most this angle (degrees) belong to one cluster. A tiny
 /// tolerance keeps exactly-60° configurations (an equilateral fan) inside.
@@ -48,9 +48,9 @@ fn corner_angle(m: &Mesh, e: EdgeId) -> f64 {
 pub fn cluster_at(m: &Mesh, apex: VertexId, other: VertexId) -> Option<Cluster> {
     let e = m.find_undirected(apex, other)?;
     let (out_e, in_e) = if m.org(e) == apex {
-        (Some(e), opt(m.twin[e as usize]))
+        (Some(e), opt(m.twin[e]))
     } else {
-        (opt(m.twin[e as usize]), Some(e))
+        (opt(m.twin[e]), Some(e))
     };
     let len = |w: VertexId| m.pt(apex).dist(m.pt(w));
     let mut ccw: Vec<(VertexId, f64)> = Vec::new(); // (member, gap before it)
@@ -82,8 +82,8 @@ pub fn cluster_at(m: &Mesh, apex: VertexId, other: VertexId) -> Option<Cluster> 
                 ccw.push((w, sweep));
                 sweep = 0.0;
             }
-            let tw = m.twin[p as usize];
-            if tw == NONE {
+            let tw = m.twin[p];
+            if tw == EdgeId::NONE {
                 break;
             }
             h = tw;
@@ -106,8 +106,8 @@ pub fn cluster_at(m: &Mesh, apex: VertexId, other: VertexId) -> Option<Cluster> 
                 cw.push((w, sweep));
                 sweep = 0.0;
             }
-            let tw = m.twin[o as usize];
-            if tw == NONE {
+            let tw = m.twin[o];
+            if tw == EdgeId::NONE {
                 break;
             }
             g = tw;
@@ -140,7 +140,7 @@ pub fn smallest_domain_angle(m: &Mesh) -> f64 {
     let mut best = 180.0f64;
     for t in m.triangles() {
         for k in 0..3 {
-            let h = 3 * t + k;
+            let h = t.edge(k);
             if !m.is_subsegment(h) {
                 continue;
             }
@@ -157,8 +157,8 @@ pub fn smallest_domain_angle(m: &Mesh) -> f64 {
                     best = best.min(sweep);
                     break;
                 }
-                let tw = m.twin[p as usize];
-                if tw == NONE {
+                let tw = m.twin[p];
+                if tw == EdgeId::NONE {
                     break;
                 }
                 c = tw;
@@ -169,7 +169,7 @@ pub fn smallest_domain_angle(m: &Mesh) -> f64 {
 }
 
 fn opt(e: EdgeId) -> Option<EdgeId> {
-    (e != NONE).then_some(e)
+    (e != EdgeId::NONE).then_some(e)
 }
 
 /// Is `len` a power of two to within a relative `tol` (Line 27: "within some tolerance")?

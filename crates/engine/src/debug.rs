@@ -66,7 +66,7 @@ impl Breakpoint {
                     || cavity
                         .iter()
                         .flatten()
-                        .any(|&v| r.mesh().points.get(v as usize).is_some_and(|&p| inside(p)))
+                        .any(|&v| r.mesh().points.get(v.index()).is_some_and(|&p| inside(p)))
             }
         }
     }
@@ -83,8 +83,8 @@ pub fn inserted_radius(ev: &Event) -> Option<(VertexId, f64)> {
 
 /// The insertion radius of `v`'s parent (a mesh vertex or a rejected circumcenter).
 pub fn parent_radius(r: &Refiner, v: VertexId) -> Option<f64> {
-    match r.vertex_infos().get(v as usize)?.parent? {
-        Parent::Vertex(p) => r.vertex_infos().get(p as usize).map(|i| i.radius),
+    match r.vertex_infos().get(v.index())?.parent? {
+        Parent::Vertex(p) => r.vertex_infos().get(p.index()).map(|i| i.radius),
         Parent::Rejected(q) => r.rejected().get(q as usize).map(|x| x.radius),
     }
 }
@@ -93,7 +93,7 @@ pub fn parent_radius(r: &Refiner, v: VertexId) -> Option<f64> {
 /// waiting), as in the flow graphs of §3.3.
 pub fn parent_kind(r: &Refiner, p: Parent) -> Option<VertexKind> {
     match p {
-        Parent::Vertex(v) => r.vertex_infos().get(v as usize).map(|i| i.kind),
+        Parent::Vertex(v) => r.vertex_infos().get(v.index()).map(|i| i.kind),
         Parent::Rejected(_) => Some(VertexKind::Free),
     }
 }
@@ -150,7 +150,8 @@ pub fn flow_graph(r: &Refiner) -> FlowGraph {
     let mut ratios: [[Vec<f64>; 3]; 3] = Default::default();
     for (v, info) in r.vertex_infos().iter().enumerate() {
         let Some(p) = info.parent else { continue };
-        let (Some(pk), Some(rp)) = (parent_kind(r, p), parent_radius(r, v as VertexId)) else {
+        let (Some(pk), Some(rp)) = (parent_kind(r, p), parent_radius(r, VertexId::from_index(v)))
+        else {
             continue;
         };
         if rp > 0.0 && rp.is_finite() && info.radius.is_finite() {
@@ -190,7 +191,7 @@ pub fn flow_graph(r: &Refiner) -> FlowGraph {
 /// circumcenters appear as `Parent::Rejected`.
 pub fn ancestry(r: &Refiner, v: VertexId) -> Vec<Parent> {
     let mut out = Vec::new();
-    let mut cur = r.vertex_infos().get(v as usize).and_then(|i| i.parent);
+    let mut cur = r.vertex_infos().get(v.index()).and_then(|i| i.parent);
     let limit = r.vertex_infos().len() + r.rejected().len() + 1;
     while let Some(p) = cur {
         if out.len() > limit {
@@ -198,7 +199,7 @@ pub fn ancestry(r: &Refiner, v: VertexId) -> Vec<Parent> {
         }
         out.push(p);
         cur = match p {
-            Parent::Vertex(q) => r.vertex_infos().get(q as usize).and_then(|i| i.parent),
+            Parent::Vertex(q) => r.vertex_infos().get(q.index()).and_then(|i| i.parent),
             Parent::Rejected(q) => r.rejected().get(q as usize).and_then(|x| x.parent),
         };
     }

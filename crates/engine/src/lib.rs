@@ -38,6 +38,7 @@ pub mod timeline;
 pub mod trace;
 
 pub use geometry::{Encroachment, Point};
+pub use mesh::{EdgeId, TriId, VertexId};
 pub use pslg::{InputError, InputNote, Pslg, Region};
 pub use queue::QueueOrder;
 pub use refine::{

@@ -78,7 +78,12 @@ pub fn build_lopped(pslg: &Pslg, opts: &BuildOptions) -> Result<Lopped, InputErr
     im.input_map = orig
         .input_map
         .iter()
-        .map(|&v| im.input_map.get(v as usize).copied().unwrap_or(NONE))
+        .map(|&v| {
+            im.input_map
+                .get(v.index())
+                .copied()
+                .unwrap_or(VertexId::NONE)
+        })
         .collect();
     for sg in im.segments.iter_mut() {
         sg.input = plan
@@ -91,7 +96,7 @@ pub fn build_lopped(pslg: &Pslg, opts: &BuildOptions) -> Result<Lopped, InputErr
         .corners
         .iter()
         .map(|c| {
-            let xm = |v: usize| xmap.get(v).copied().unwrap_or(NONE);
+            let xm = |v: usize| xmap.get(v).copied().unwrap_or(VertexId::NONE);
             LopCorner {
                 apex: xm(c.apex),
                 chords: c
@@ -123,9 +128,9 @@ pub fn fill_corner(mesh: &mut Mesh, segments: &mut Vec<Segment>, c: &LopCorner) 
     let mut border: Vec<EdgeId> = Vec::new();
     for t in mesh.triangles() {
         for k in 0..3 {
-            let h = 3 * t + k;
-            if mesh.twin[h as usize] == NONE && mesh.is_subsegment(h) {
-                let sg = &segments[mesh.seg[h as usize] as usize];
+            let h = t.edge(k);
+            if mesh.twin[h] == EdgeId::NONE && mesh.is_subsegment(h) {
+                let sg = &segments[mesh.seg[h] as usize];
                 if c.chords.contains(&sorted([sg.a, sg.b])) {
                     border.push(h);
                 }
@@ -136,12 +141,12 @@ pub fn fill_corner(mesh: &mut Mesh, segments: &mut Vec<Segment>, c: &LopCorner) 
     let mut fan: Vec<TriId> = Vec::new();
     for &h in &border {
         let (u, w) = (mesh.org(h), mesh.dest(h));
-        let region = mesh.region[(h / 3) as usize];
+        let region = mesh.region[h.tri()];
         let t = mesh.alloc_tri([w, u, a], region);
-        mesh.link(3 * t, h);
-        mesh.seg[(3 * t) as usize] = mesh.seg[h as usize];
-        spokes.push((u, a, 3 * t + 1));
-        spokes.push((a, w, 3 * t + 2));
+        mesh.link(t.edge(0), h);
+        mesh.seg[t.edge(0)] = mesh.seg[h];
+        spokes.push((u, a, t.edge(1)));
+        spokes.push((a, w, t.edge(2)));
         mesh.touch_tri(t);
         fan.push(t);
     }
@@ -166,22 +171,22 @@ pub fn fill_corner(mesh: &mut Mesh, segments: &mut Vec<Segment>, c: &LopCorner) 
         };
         let id = segments.len() as u32;
         segments.push(Segment { a, b: p, input });
-        mesh.seg[e as usize] = id;
-        let tw = mesh.twin[e as usize];
-        if tw != NONE {
-            mesh.seg[tw as usize] = id;
+        mesh.seg[e] = id;
+        let tw = mesh.twin[e];
+        if tw != EdgeId::NONE {
+            mesh.seg[tw] = id;
         }
     }
     // Several fans at the apex: its star cannot be walked from one half-edge (see
     // `Mesh::pinched`). A single fan has at most two spokes on the boundary.
     let open = spokes
         .iter()
-        .filter(|&&(_, _, e)| mesh.twin[e as usize] == NONE)
+        .filter(|&&(_, _, e)| mesh.twin[e] == EdgeId::NONE)
         .count();
     if open > 2 {
-        mesh.pinched[a as usize] = true;
+        mesh.pinched[a] = true;
     }
-    let mut stack: Vec<EdgeId> = fan.iter().flat_map(|&t| [3 * t + 1, 3 * t + 2]).collect();
+    let mut stack: Vec<EdgeId> = fan.iter().flat_map(|&t| [t.edge(1), t.edge(2)]).collect();
     let mut changed = Vec::new();
     mesh.legalize(&mut stack, &mut changed);
     for &t in changed.iter().chain(fan.iter()) {
@@ -225,7 +230,7 @@ pub fn plan(im: &InitialMesh, input: &Pslg) -> LopPlan {
         segments: im
             .segments
             .iter()
-            .map(|s| [s.a as usize, s.b as usize])
+            .map(|s| [s.a.index(), s.b.index()])
             .collect(),
         ..Pslg::default()
     };
@@ -234,8 +239,8 @@ pub fn plan(im: &InitialMesh, input: &Pslg) -> LopPlan {
     let mut at: Vec<Vec<(f64, usize)>> = vec![Vec::new(); n0];
     for (i, s) in im.segments.iter().enumerate() {
         let (a, b) = (m.pt(s.a), m.pt(s.b));
-        at[s.a as usize].push(((b.y - a.y).atan2(b.x - a.x), i));
-        at[s.b as usize].push(((a.y - b.y).atan2(a.x - b.x), i));
+        at[s.a].push(((b.y - a.y).atan2(b.x - a.x), i));
+        at[s.b].push(((a.y - b.y).atan2(a.x - b.x), i));
     }
     let mut vertices = m.points.clone();
     let mut corners = Vec::new();
@@ -243,11 +248,11 @@ pub fn plan(im: &InitialMesh, input: &Pslg) -> LopPlan {
     // (apex, segment) -> the X' vertex where the segment meets the apex's circle.
     let mut cut: Vec<(usize, usize, usize)> = Vec::new();
     for (a, segs) in at.iter_mut().enumerate() {
-        if segs.len() < 2 || m.vert_edge[a] == NONE {
+        if segs.len() < 2 || m.vert_edge[a] == EdgeId::NONE {
             continue;
         }
         segs.sort_by(|x, y| x.0.total_cmp(&y.0));
-        let pa = m.pt(a as VertexId);
+        let pa = m.pt(VertexId::from_index(a));
         let k = segs.len();
         // Sectors: from segs[j] counterclockwise to segs[j+1].
         let sectors: Vec<(f64, f64, bool)> = (0..k)
@@ -258,7 +263,11 @@ pub fn plan(im: &InitialMesh, input: &Pslg) -> LopPlan {
                     t1 += std::f64::consts::TAU;
                 }
                 let mid = 0.5 * (t0 + t1);
-                (t0, t1 - t0, interior_direction(im, a as VertexId, mid))
+                (
+                    t0,
+                    t1 - t0,
+                    interior_direction(im, VertexId::from_index(a), mid),
+                )
             })
             .collect();
         let small = sectors
@@ -326,7 +335,7 @@ pub fn plan(im: &InitialMesh, input: &Pslg) -> LopPlan {
     let mut segments = Vec::new();
     let mut segment_input = Vec::new();
     for (i, s) in im.segments.iter().enumerate() {
-        segments.push([cut_of(s.a as usize, i), cut_of(s.b as usize, i)]);
+        segments.push([cut_of(s.a.index(), i), cut_of(s.b.index(), i)]);
         segment_input.push(s.input);
     }
     for c in &corners {
@@ -356,7 +365,7 @@ fn interior_direction(im: &InitialMesh, a: VertexId, t: f64) -> bool {
     let cross = |u: Point, v: Point| u.x * v.y - u.y * v.x;
     let pa = m.pt(a);
     let mut inside = false;
-    let mut check = |h: u32| {
+    let mut check = |h: EdgeId| {
         let u = m.pt(m.dest(h)).sub(pa);
         let v = m.pt(m.org(prev(h))).sub(pa);
         if cross(u, d) > 0.0 && cross(d, v) > 0.0 {
@@ -365,10 +374,10 @@ fn interior_direction(im: &InitialMesh, a: VertexId, t: f64) -> bool {
         }
         true
     };
-    if m.pinched.get(a as usize).copied().unwrap_or(false) {
+    if m.pinched.get(a.index()).copied().unwrap_or(false) {
         for t in m.triangles() {
             for k in 0..3 {
-                if m.org(3 * t + k) == a && !check(3 * t + k) {
+                if m.org(t.edge(k)) == a && !check(t.edge(k)) {
                     return true;
                 }
             }

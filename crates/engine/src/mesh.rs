@@ -1,22 +1,134 @@
 //! The engine's own triangle mesh: compact, index-based, cheap to clone.
 //!
-//! Half-edge `e` belongs to triangle `e / 3`; its origin is `tri[e / 3][e % 3]` and its
-//! destination the next vertex of that triangle (counterclockwise). `twin[e]` is the opposite
-//! half-edge in the neighbouring triangle, or [`NONE`] on the boundary of the domain. `seg[e]`
-//! is the segment a subsegment belongs to, or [`NONE`] for an ordinary edge; both halves of a
-//! subsegment carry it. Dead triangles (`tri[t][0] == NONE`) sit on a free list and are reused.
+//! Three typed ids ([`VertexId`], [`TriId`], [`EdgeId`]: `u32` newtypes, so a vertex is never
+//! passed where a half-edge is meant) index the arrays. Half-edge `e` belongs to triangle
+//! `e.tri()`; its origin is corner `e.corner()` of that triangle and its destination the next
+//! corner (counterclockwise). `twin[e]` is the opposite half-edge in the neighbouring
+//! triangle, or `EdgeId::NONE` on the boundary of the domain. `seg[e]` is the segment a
+//! subsegment belongs to, or [`NONE`] for an ordinary edge; both halves of a subsegment carry
+//! it. Dead triangles (first corner `VertexId::NONE`) sit on a free list and are reused.
+//!
+//! The fields are the engine's own (`pub(crate)`); the rest of the code uses the queries
+//! (`triangles`, `half_edges`, `edges`, `subsegments`, `live_vertices`, `find_triangle`,
+//! `locate_point`, ...).
 //!
 //! In the vocabulary of Triangle: `org(e)`, `dest(e)`, `apex(e)`, `sym(e) = twin[e]`,
 //! `lnext(e) = next(e)`, `lprev(e) = prev(e)`.
 
 use crate::geometry::{incircle, orient2d, signed_area, Point};
 
-/// The "no such element" index.
+/// The "no such element" index of a segment number (`seg`); the ids have their own `NONE`.
 pub const NONE: u32 = u32::MAX;
 
-pub type VertexId = u32;
-pub type TriId = u32;
-pub type EdgeId = u32;
+macro_rules! id_type {
+    ($(#[$doc:meta])* $name:ident) => {
+        $(#[$doc])*
+        #[derive(
+            Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default, serde::Serialize,
+            serde::Deserialize,
+        )]
+        #[serde(transparent)]
+        #[repr(transparent)]
+        pub struct $name(pub u32);
+
+        impl $name {
+            /// No such element (a boundary's missing twin, a deleted vertex's half-edge).
+            pub const NONE: $name = $name(u32::MAX);
+            /// The id as an index into per-element arrays.
+            #[inline]
+            pub const fn index(self) -> usize {
+                self.0 as usize
+            }
+            /// The id of index `i`.
+            #[inline]
+            pub const fn from_index(i: usize) -> Self {
+                $name(i as u32)
+            }
+            #[inline]
+            pub const fn is_none(self) -> bool {
+                self.0 == u32::MAX
+            }
+        }
+
+        impl From<$name> for u32 {
+            #[inline]
+            fn from(i: $name) -> u32 {
+                i.0
+            }
+        }
+
+        impl std::fmt::Debug for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                std::fmt::Debug::fmt(&self.0, f)
+            }
+        }
+        impl std::fmt::Display for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                std::fmt::Display::fmt(&self.0, f)
+            }
+        }
+        impl<T> std::ops::Index<$name> for [T] {
+            type Output = T;
+            #[inline]
+            fn index(&self, i: $name) -> &T {
+                &self[i.0 as usize]
+            }
+        }
+        impl<T> std::ops::IndexMut<$name> for [T] {
+            #[inline]
+            fn index_mut(&mut self, i: $name) -> &mut T {
+                &mut self[i.0 as usize]
+            }
+        }
+        impl<T> std::ops::Index<$name> for Vec<T> {
+            type Output = T;
+            #[inline]
+            fn index(&self, i: $name) -> &T {
+                &self[i.0 as usize]
+            }
+        }
+        impl<T> std::ops::IndexMut<$name> for Vec<T> {
+            #[inline]
+            fn index_mut(&mut self, i: $name) -> &mut T {
+                &mut self[i.0 as usize]
+            }
+        }
+    };
+}
+
+id_type!(
+    /// A vertex: an index into the mesh's points (ids are never reused).
+    VertexId
+);
+id_type!(
+    /// A triangle slot (dead slots are reused).
+    TriId
+);
+id_type!(
+    /// A half-edge: `3t + k` runs from corner `k` of triangle `t` to corner `k + 1`.
+    EdgeId
+);
+
+impl TriId {
+    /// Half-edge `k` (0, 1, 2) of this triangle: from corner `k` to corner `k + 1`.
+    #[inline]
+    pub const fn edge(self, k: u32) -> EdgeId {
+        EdgeId(3 * self.0 + k)
+    }
+}
+
+impl EdgeId {
+    /// The triangle this half-edge belongs to.
+    #[inline]
+    pub const fn tri(self) -> TriId {
+        TriId(self.0 / 3)
+    }
+    /// Its place in its triangle (0, 1, 2): the corner it leaves.
+    #[inline]
+    pub const fn corner(self) -> usize {
+        (self.0 % 3) as usize
+    }
+}
 
 /// The ends of an undirected edge in a fixed order (smaller id first): a key for sets of
 /// edges.
@@ -28,20 +140,20 @@ pub fn sorted_pair(e: [VertexId; 2]) -> (VertexId, VertexId) {
 /// The next half-edge counterclockwise in the same triangle.
 #[inline]
 pub fn next(e: EdgeId) -> EdgeId {
-    if e % 3 == 2 {
-        e - 2
+    if e.0 % 3 == 2 {
+        EdgeId(e.0 - 2)
     } else {
-        e + 1
+        EdgeId(e.0 + 1)
     }
 }
 
 /// The previous half-edge (the next one clockwise) in the same triangle.
 #[inline]
 pub fn prev(e: EdgeId) -> EdgeId {
-    if e.is_multiple_of(3) {
-        e + 2
+    if e.0.is_multiple_of(3) {
+        EdgeId(e.0 + 2)
     } else {
-        e - 1
+        EdgeId(e.0 - 1)
     }
 }
 
@@ -67,27 +179,27 @@ pub struct Mesh {
 impl Mesh {
     #[inline]
     pub fn org(&self, e: EdgeId) -> VertexId {
-        self.tri[(e / 3) as usize][(e % 3) as usize]
+        self.tri[e.tri()][e.corner()]
     }
     #[inline]
     pub fn dest(&self, e: EdgeId) -> VertexId {
-        self.tri[(e / 3) as usize][((e % 3 + 1) % 3) as usize]
+        self.tri[e.tri()][(e.corner() + 1) % 3]
     }
     #[inline]
     pub fn apex(&self, e: EdgeId) -> VertexId {
-        self.tri[(e / 3) as usize][((e % 3 + 2) % 3) as usize]
+        self.tri[e.tri()][(e.corner() + 2) % 3]
     }
     #[inline]
     pub fn pt(&self, v: VertexId) -> Point {
-        self.points[v as usize]
+        self.points[v]
     }
     #[inline]
     pub fn is_alive(&self, t: TriId) -> bool {
-        (t as usize) < self.tri.len() && self.tri[t as usize][0] != NONE
+        t.index() < self.tri.len() && self.tri[t][0] != VertexId::NONE
     }
     #[inline]
     pub fn is_subsegment(&self, e: EdgeId) -> bool {
-        self.seg[e as usize] != NONE
+        self.seg[e] != NONE
     }
     /// Number of live triangles.
     pub fn num_triangles(&self) -> usize {
@@ -100,15 +212,15 @@ impl Mesh {
     /// The corner points of triangle `t`.
     #[inline]
     pub fn tri_points(&self, t: TriId) -> [Point; 3] {
-        let [a, b, c] = self.tri[t as usize];
+        let [a, b, c] = self.tri[t];
         [self.pt(a), self.pt(b), self.pt(c)]
     }
 
     pub fn add_vertex(&mut self, p: Point) -> VertexId {
         self.points.push(p);
-        self.vert_edge.push(NONE);
+        self.vert_edge.push(EdgeId::NONE);
         self.pinched.push(false);
-        (self.points.len() - 1) as VertexId
+        VertexId::from_index(self.points.len() - 1)
     }
 
     /// Allocates a triangle (reusing a dead slot if any). Its twins and segment flags start
@@ -116,59 +228,58 @@ impl Mesh {
     pub fn alloc_tri(&mut self, v: [VertexId; 3], region: u32) -> TriId {
         self.live += 1;
         if let Some(t) = self.free.pop() {
-            let i = t as usize;
+            let i = t.index();
             self.tri[i] = v;
             self.region[i] = region;
             for k in 0..3 {
-                self.twin[3 * i + k] = NONE;
+                self.twin[3 * i + k] = EdgeId::NONE;
                 self.seg[3 * i + k] = NONE;
             }
             t
         } else {
             self.tri.push(v);
             self.region.push(region);
-            self.twin.extend_from_slice(&[NONE; 3]);
+            self.twin.extend_from_slice(&[EdgeId::NONE; 3]);
             self.seg.extend_from_slice(&[NONE; 3]);
-            (self.tri.len() - 1) as TriId
+            TriId::from_index(self.tri.len() - 1)
         }
     }
 
     /// Kills triangle `t`. Neighbours' twin pointers into it are left for the caller to fix.
     pub fn kill_tri(&mut self, t: TriId) {
-        let i = t as usize;
-        debug_assert!(self.tri[i][0] != NONE);
-        self.tri[i] = [NONE; 3];
+        let i = t.index();
+        debug_assert!(self.tri[i][0] != VertexId::NONE);
+        self.tri[i] = [VertexId::NONE; 3];
         self.live -= 1;
         self.free.push(t);
     }
 
     #[inline]
     pub fn link(&mut self, a: EdgeId, b: EdgeId) {
-        self.twin[a as usize] = b;
-        if b != NONE {
-            self.twin[b as usize] = a;
+        self.twin[a] = b;
+        if b != EdgeId::NONE {
+            self.twin[b] = a;
         }
     }
 
     /// Makes `vert_edge` point at a live half-edge for each corner of `t`.
     pub fn touch_tri(&mut self, t: TriId) {
         for k in 0..3 {
-            let v = self.tri[t as usize][k];
-            self.vert_edge[v as usize] = 3 * t + k as u32;
+            let v = self.tri[t][k];
+            self.vert_edge[v] = t.edge(k as u32);
         }
     }
 
     /// Rebuilds `vert_edge` and `pinched` from scratch.
     pub fn rebuild_vert_edges(&mut self) {
-        self.vert_edge.iter_mut().for_each(|e| *e = NONE);
+        self.vert_edge.iter_mut().for_each(|e| *e = EdgeId::NONE);
         let mut boundary_out = vec![0u8; self.points.len()];
-        for t in 0..self.tri.len() as u32 {
+        for t in self.slots() {
             if self.is_alive(t) {
                 self.touch_tri(t);
-                for k in 0..3 {
-                    let e = 3 * t + k;
-                    if self.twin[e as usize] == NONE {
-                        let o = self.org(e) as usize;
+                for e in Self::half_edges(t) {
+                    if self.twin[e] == EdgeId::NONE {
+                        let o = self.org(e);
                         boundary_out[o] = boundary_out[o].saturating_add(1);
                     }
                 }
@@ -183,18 +294,14 @@ impl Mesh {
     /// counterclockwise from `vert_edge[v]`, then clockwise if the star is open (at the
     /// domain boundary). Stops early when `f` returns `false`.
     pub fn for_each_out_edge(&self, v: VertexId, mut f: impl FnMut(EdgeId) -> bool) {
-        let start = self.vert_edge[v as usize];
-        if start == NONE {
+        let start = self.vert_edge[v];
+        if start == EdgeId::NONE {
             return;
         }
-        if self.pinched[v as usize] {
+        if self.pinched[v] {
             // Several fans: scan (pinched vertices are rare input vertices).
-            for t in 0..self.tri.len() as u32 {
-                if !self.is_alive(t) {
-                    continue;
-                }
-                for k in 0..3 {
-                    let e = 3 * t + k;
+            for t in self.triangles() {
+                for e in Self::half_edges(t) {
                     if self.org(e) == v && !f(e) {
                         return;
                     }
@@ -208,8 +315,8 @@ impl Mesh {
             if !f(e) {
                 return;
             }
-            let t = self.twin[prev(e) as usize];
-            if t == NONE {
+            let t = self.twin[prev(e)];
+            if t == EdgeId::NONE {
                 break;
             }
             if t == start {
@@ -220,8 +327,8 @@ impl Mesh {
         // Open star: go clockwise from the start: next(twin(e)).
         let mut e = start;
         loop {
-            let t = self.twin[e as usize];
-            if t == NONE {
+            let t = self.twin[e];
+            if t == EdgeId::NONE {
                 return;
             }
             e = next(t);
@@ -233,7 +340,7 @@ impl Mesh {
 
     /// A half-edge of the undirected edge `{a, b}` (either direction), if the mesh has it.
     pub fn find_undirected(&self, a: VertexId, b: VertexId) -> Option<EdgeId> {
-        if self.pinched[a as usize] && !self.pinched[b as usize] {
+        if self.pinched[a] && !self.pinched[b] {
             // A pinched star is scanned; the other end's star is walked.
             return self.find_undirected(b, a);
         }
@@ -261,59 +368,66 @@ impl Mesh {
     }
     /// Is vertex `v` in the mesh (not deleted, merged, or outside the domain)?
     pub fn is_live_vertex(&self, v: VertexId) -> bool {
-        self.vert_edge.get(v as usize).is_some_and(|&e| e != NONE)
+        self.vert_edge
+            .get(v.index())
+            .is_some_and(|&e| e != EdgeId::NONE)
     }
     /// The vertices in the mesh, in id order.
     pub fn live_vertices(&self) -> impl Iterator<Item = VertexId> + '_ {
-        (0..self.points.len() as u32).filter(move |&v| self.vert_edge[v as usize] != NONE)
+        (0..self.points.len())
+            .map(VertexId::from_index)
+            .filter(move |&v| self.vert_edge[v] != EdgeId::NONE)
     }
     /// Number of vertices in the mesh.
     pub fn num_live_vertices(&self) -> usize {
-        self.vert_edge.iter().filter(|&&e| e != NONE).count()
+        self.vert_edge
+            .iter()
+            .filter(|&&e| e != EdgeId::NONE)
+            .count()
     }
     /// The point of vertex `v`, if there is such a vertex id.
     pub fn point(&self, v: VertexId) -> Option<Point> {
-        self.points.get(v as usize).copied()
+        self.points.get(v.index()).copied()
     }
     /// The vertices of live triangle `t`, counterclockwise.
     #[inline]
     pub fn triangle(&self, t: TriId) -> [VertexId; 3] {
-        self.tri[t as usize]
+        self.tri[t]
     }
     /// The three half-edges of triangle `t` (half-edge `3t + k` runs from corner `k` to
     /// corner `k + 1`).
     #[inline]
     pub fn half_edges(t: TriId) -> [EdgeId; 3] {
-        [3 * t, 3 * t + 1, 3 * t + 2]
+        [t.edge(0), t.edge(1), t.edge(2)]
     }
     /// The triangle of half-edge `e`.
     #[inline]
     pub fn tri_of(e: EdgeId) -> TriId {
-        e / 3
+        e.tri()
     }
     /// The opposite half-edge, or `None` on the boundary of the domain.
     #[inline]
     pub fn twin(&self, e: EdgeId) -> Option<EdgeId> {
-        let t = self.twin[e as usize];
-        (t != NONE).then_some(t)
+        let t = self.twin[e];
+        (t != EdgeId::NONE).then_some(t)
     }
     /// The segment a subsegment belongs to, or `None` for an ordinary edge.
     #[inline]
     pub fn segment_of(&self, e: EdgeId) -> Option<u32> {
-        let s = self.seg[e as usize];
+        let s = self.seg[e];
         (s != NONE).then_some(s)
     }
     /// The region index of triangle `t` (0 without regions).
     #[inline]
     pub fn region_of(&self, t: TriId) -> u32 {
-        self.region[t as usize]
+        self.region[t]
     }
     /// Each undirected edge once (from its lower half-edge, or its only one on the boundary).
     pub fn edges(&self) -> impl Iterator<Item = EdgeId> + '_ {
         self.triangles().flat_map(move |t| {
             Self::half_edges(t).into_iter().filter(move |&e| {
-                let tw = self.twin[e as usize];
-                tw == NONE || e < tw
+                let tw = self.twin[e];
+                tw == EdgeId::NONE || e < tw
             })
         })
     }
@@ -330,8 +444,8 @@ impl Mesh {
         }
         let mut found = None;
         self.for_each_out_edge(v[0], |e| {
-            let t = e / 3;
-            let mut k = self.tri[t as usize];
+            let t = e.tri();
+            let mut k = self.tri[t];
             k.sort_unstable();
             if k == key {
                 found = Some(t);
@@ -355,9 +469,16 @@ impl Mesh {
         })
     }
 
+    /// Every triangle slot, live or dead.
+    pub(crate) fn slots(&self) -> impl Iterator<Item = TriId> + use<> {
+        (0..self.tri.len()).map(TriId::from_index)
+    }
+
     /// Iterates the ids of live triangles.
     pub fn triangles(&self) -> impl Iterator<Item = TriId> + '_ {
-        (0..self.tri.len() as u32).filter(move |&t| self.tri[t as usize][0] != NONE)
+        (0..self.tri.len())
+            .map(TriId::from_index)
+            .filter(move |&t| self.tri[t][0] != VertexId::NONE)
     }
 
     /// Sum of triangle areas.
@@ -372,8 +493,8 @@ impl Mesh {
 
     /// Is the edge `e` locally constrained Delaunay? Subsegments and boundary edges always are.
     pub fn is_locally_delaunay(&self, e: EdgeId) -> bool {
-        let t = self.twin[e as usize];
-        if t == NONE || self.is_subsegment(e) {
+        let t = self.twin[e];
+        if t == EdgeId::NONE || self.is_subsegment(e) {
             return true;
         }
         let (a, b, c) = (self.org(e), self.dest(e), self.apex(e));
@@ -387,15 +508,12 @@ impl Mesh {
     /// `vert_edge`, and — if `delaunay` — every non-subsegment edge locally Delaunay, which
     /// makes the whole mesh constrained Delaunay.
     pub fn check_topology(&self, delaunay: bool) -> Result<(), String> {
-        let nv = self.points.len() as u32;
+        let nv = VertexId::from_index(self.points.len());
         let mut live = 0;
-        let mut directed: Vec<(u32, u32)> = Vec::with_capacity(self.tri.len() * 3);
-        for t in 0..self.tri.len() as u32 {
-            if !self.is_alive(t) {
-                continue;
-            }
+        let mut directed: Vec<(VertexId, VertexId)> = Vec::with_capacity(self.tri.len() * 3);
+        for t in self.triangles() {
             live += 1;
-            let v = self.tri[t as usize];
+            let v = self.tri[t];
             if v.iter().any(|&x| x >= nv) {
                 return Err(format!("triangle {t} has an invalid vertex {v:?}"));
             }
@@ -409,11 +527,10 @@ impl Mesh {
                     v[0], v[1], v[2]
                 ));
             }
-            for k in 0..3 {
-                let e = 3 * t + k;
+            for e in Self::half_edges(t) {
                 directed.push((self.org(e), self.dest(e)));
-                let tw = self.twin[e as usize];
-                if tw == NONE {
+                let tw = self.twin[e];
+                if tw == EdgeId::NONE {
                     if !self.is_subsegment(e) {
                         return Err(format!(
                             "edge {}-{} of triangle {t} is on the boundary but is not a subsegment",
@@ -423,10 +540,10 @@ impl Mesh {
                     }
                     continue;
                 }
-                if !self.is_alive(tw / 3) {
+                if !self.is_alive(tw.tri()) {
                     return Err(format!("edge {e} of triangle {t} has a dead twin {tw}"));
                 }
-                if self.twin[tw as usize] != e {
+                if self.twin[tw] != e {
                     return Err(format!("twin of edge {e} does not point back"));
                 }
                 if self.org(tw) != self.dest(e) || self.dest(tw) != self.org(e) {
@@ -438,7 +555,7 @@ impl Mesh {
                         self.dest(tw)
                     ));
                 }
-                if self.seg[e as usize] != self.seg[tw as usize] {
+                if self.seg[e.index()] != self.seg[tw] {
                     return Err(format!(
                         "edge {}-{}: the two halves disagree on the subsegment flag",
                         self.org(e),
@@ -474,7 +591,9 @@ impl Mesh {
             }
         }
         for (v, &e) in self.vert_edge.iter().enumerate() {
-            if e != NONE && (!self.is_alive(e / 3) || self.org(e) != v as u32) {
+            if e != EdgeId::NONE
+                && (!self.is_alive(e.tri()) || self.org(e) != VertexId::from_index(v))
+            {
                 return Err(format!(
                     "vertex {v} points at a half-edge {e} it does not start"
                 ));
@@ -494,12 +613,12 @@ mod test {
         for p in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
             m.add_vertex(Point::new(p.0, p.1));
         }
-        let t0 = m.alloc_tri([0, 1, 2], 0);
-        let t1 = m.alloc_tri([0, 2, 3], 0);
+        let t0 = m.alloc_tri([VertexId(0), VertexId(1), VertexId(2)], 0);
+        let t1 = m.alloc_tri([VertexId(0), VertexId(2), VertexId(3)], 0);
         // edge 2->0 of t0 is 3*t0+2, edge 0->2 of t1 is 3*t1+0
-        m.link(3 * t0 + 2, 3 * t1);
-        for e in [3 * t0, 3 * t0 + 1, 3 * t1 + 1, 3 * t1 + 2] {
-            m.seg[e as usize] = 0;
+        m.link(t0.edge(2), t1.edge(0));
+        for e in [t0.edge(0), t0.edge(1), t1.edge(1), t1.edge(2)] {
+            m.seg[e] = 0;
         }
         m.rebuild_vert_edges();
         m
@@ -508,21 +627,21 @@ mod test {
     #[test]
     fn navigation() {
         let m = square();
-        assert_eq!(next(0), 1);
-        assert_eq!(next(2), 0);
-        assert_eq!(prev(0), 2);
-        assert_eq!(m.org(2), 2);
-        assert_eq!(m.dest(2), 0);
-        assert_eq!(m.apex(2), 1);
-        assert!(m.find_undirected(0, 2).is_some());
-        assert!(m.find_undirected(1, 3).is_none());
+        assert_eq!(next(EdgeId(0)), EdgeId(1));
+        assert_eq!(next(EdgeId(2)), EdgeId(0));
+        assert_eq!(prev(EdgeId(0)), EdgeId(2));
+        assert_eq!(m.org(EdgeId(2)), VertexId(2));
+        assert_eq!(m.dest(EdgeId(2)), VertexId(0));
+        assert_eq!(m.apex(EdgeId(2)), VertexId(1));
+        assert!(m.find_undirected(VertexId(0), VertexId(2)).is_some());
+        assert!(m.find_undirected(VertexId(1), VertexId(3)).is_none());
         let mut around0 = vec![];
-        m.for_each_out_edge(0, |e| {
+        m.for_each_out_edge(VertexId(0), |e| {
             around0.push(m.dest(e));
             true
         });
         around0.sort();
-        assert_eq!(around0, vec![1, 2]);
+        assert_eq!(around0, vec![VertexId(1), VertexId(2)]);
         assert_eq!(m.check_topology(true), Ok(()));
         assert!((m.area() - 1.0).abs() < 1e-15);
     }

@@ -215,8 +215,8 @@ mod test {
 
     fn bt(ratio: f64, id: u32) -> BadTri {
         BadTri {
-            tri: id,
-            v: [id, id + 1, id + 2],
+            tri: TriId(id),
+            v: [VertexId(id), VertexId(id + 1), VertexId(id + 2)],
             ratio,
             too_large_only: false,
             soft: false,
@@ -242,7 +242,7 @@ mod test {
             soft: false,
             ..bt(2.0, 6)
         });
-        let order: Vec<u32> = std::iter::from_fn(|| q.pop()).map(|b| b.tri).collect();
+        let order: Vec<u32> = std::iter::from_fn(|| q.pop()).map(|b| b.tri.0).collect();
         assert_eq!(order, vec![2, 5, 6, 1, 3, 4]);
     }
 
@@ -255,12 +255,12 @@ mod test {
             f.push(bt(*r, i as u32));
         }
         assert_eq!(
-            h.snapshot().iter().map(|b| b.tri).collect::<Vec<_>>(),
+            h.snapshot().iter().map(|b| b.tri.0).collect::<Vec<_>>(),
             vec![1, 3, 0, 2]
         );
-        let hp: Vec<u32> = std::iter::from_fn(|| h.pop()).map(|b| b.tri).collect();
+        let hp: Vec<u32> = std::iter::from_fn(|| h.pop()).map(|b| b.tri.0).collect();
         assert_eq!(hp, vec![1, 3, 0, 2]);
-        let fp: Vec<u32> = std::iter::from_fn(|| f.pop()).map(|b| b.tri).collect();
+        let fp: Vec<u32> = std::iter::from_fn(|| f.pop()).map(|b| b.tri.0).collect();
         assert_eq!(fp, vec![0, 1, 2, 3]);
     }
 

@@ -326,7 +326,7 @@ fn range_restricted_lengths_are_legal_theorem13() {
                 .fold(f64::INFINITY, f64::min);
             for t in m.triangles() {
                 for k in 0..3 {
-                    let e = 3 * t + k;
+                    let e = t.edge(k);
                     let (x, y) = (m.org(e), m.dest(e));
                     let len = m.pt(x).dist(m.pt(y));
                     assert!(

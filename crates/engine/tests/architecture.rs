@@ -16,8 +16,8 @@ fn root() -> PathBuf {
 }
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in fs::read_dir(dir).unwrap() {
-        let p = entry.unwrap().path();
+    for entry in fs::read_dir(dir).expect("source folder") {
+        let p = entry.expect("folder entry").path();
         if p.is_dir() {
             rust_files(&p, out);
         } else if p.extension().is_some_and(|e| e == "rs") {
@@ -29,12 +29,12 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
 /// The module path of a source file: `src/refine/assess.rs` -> `["refine", "assess"]`,
 /// `src/refine/mod.rs` -> `["refine"]`, `src/lib.rs` -> `[]`.
 fn module_of(src: &Path, file: &Path) -> Vec<String> {
-    let rel = file.strip_prefix(src).unwrap();
+    let rel = file.strip_prefix(src).expect("under src");
     let mut parts: Vec<String> = rel
         .components()
         .map(|c| c.as_os_str().to_string_lossy().into_owned())
         .collect();
-    let last = parts.pop().unwrap();
+    let last = parts.pop().expect("a file name");
     let stem = last.trim_end_matches(".rs");
     if !matches!(stem, "mod" | "lib" | "main") {
         parts.push(stem.to_string());
@@ -132,7 +132,7 @@ fn load(name: &'static str) -> Crate {
     let mut files = BTreeMap::new();
     let mut lines = Vec::new();
     for p in paths {
-        let text = fs::read_to_string(&p).unwrap();
+        let text = fs::read_to_string(&p).expect("source file");
         lines.push((p.clone(), text.lines().count()));
         files.insert(module_of(&src, &p), code_only(&text));
     }
@@ -207,7 +207,7 @@ fn find_cycle(edges: &BTreeSet<(Vec<String>, String, String)>) -> Option<String>
             for &m in g.get(n).map(|v| v.as_slice()).unwrap_or(&[]) {
                 match state.get(m).copied().unwrap_or(0) {
                     1 => {
-                        let i = stack.iter().position(|s| *s == m).unwrap();
+                        let i = stack.iter().position(|s| *s == m).expect("on the stack");
                         let mut c: Vec<String> = stack[i..].iter().map(|s| s.to_string()).collect();
                         c.push(m.clone());
                         return Some(c);
@@ -297,14 +297,14 @@ fn the_scan_finds_a_planted_cycle() {
 
 #[test]
 fn the_mesh_is_sealed() {
-    let mesh = fs::read_to_string(root().join("engine/src/mesh.rs")).unwrap();
+    let mesh = fs::read_to_string(root().join("engine/src/mesh.rs")).expect("mesh.rs");
     let body = mesh
         .split("pub struct Mesh {")
         .nth(1)
         .expect("struct Mesh")
         .split('}')
         .next()
-        .unwrap();
+        .expect("the struct body");
     let public: Vec<&str> = body
         .lines()
         .map(str::trim)

@@ -6,6 +6,7 @@
 //! geometry of the test's own (visibility by segment crossings, distances), and the
 //! debugger's flow graph must agree with the arrows and ratios those parents give.
 
+use refinery_engine::VertexId;
 mod common;
 
 use refinery_engine::debug::{flow_graph, kind_index};
@@ -23,7 +24,13 @@ fn crosses(p: Point, q: Point, a: Point, b: Point) -> bool {
     d1 * d2 < 0.0 && d3 * d4 < 0.0
 }
 
-fn expected_parent(r: &Refiner, ends: [u32; 2], at: Point, rid: u32, deleted: &[u32]) -> Parent {
+fn expected_parent(
+    r: &Refiner,
+    ends: [VertexId; 2],
+    at: Point,
+    rid: u32,
+    deleted: &[VertexId],
+) -> Parent {
     let m = r.mesh();
     let (x, y) = (m.pt(ends[0]), m.pt(ends[1]));
     let mid = Point::new((x.x + y.x) / 2.0, (x.y + y.y) / 2.0);
@@ -33,7 +40,7 @@ fn expected_parent(r: &Refiner, ends: [u32; 2], at: Point, rid: u32, deleted: &[
         .map(|e| (m.pt(m.org(e)), m.pt(m.dest(e))))
         .collect();
     let visible = |p: Point| !subsegs.iter().any(|&(a, b)| crosses(at, p, a, b));
-    let mut best: Option<(f64, u32)> = None;
+    let mut best: Option<(f64, VertexId)> = None;
     for v in m.live_vertices() {
         if ends.contains(&v) || r.vertex_info(v).kind == VertexKind::Free {
             continue;
@@ -57,7 +64,7 @@ fn expected_parent(r: &Refiner, ends: [u32; 2], at: Point, rid: u32, deleted: &[
         .map(|&u| orient(x, y, m.pt(u)))
         .find(|o| *o != 0.0)
         .unwrap_or(0.0);
-    let mut inside: Vec<u32> = tri
+    let mut inside: Vec<VertexId> = tri
         .iter()
         .copied()
         .chain(
@@ -70,8 +77,8 @@ fn expected_parent(r: &Refiner, ends: [u32; 2], at: Point, rid: u32, deleted: &[
         .collect();
     inside.sort_unstable();
     inside.dedup();
-    let end_dist = |u: u32| m.pt(u).dist(x).min(m.pt(u).dist(y));
-    let near: Option<u32> = inside
+    let end_dist = |u: VertexId| m.pt(u).dist(x).min(m.pt(u).dist(y));
+    let near: Option<VertexId> = inside
         .iter()
         .copied()
         .filter(|&u| end_dist(u) <= rv)
@@ -99,8 +106,8 @@ fn lemma5_parents_and_the_flow_graph() {
         };
         let mut r = Refiner::new(&p, params).expect("valid");
         // The free vertices deleted in front of each subsegment's split, from the trace.
-        let mut deleted_for: Vec<([u32; 2], u32)> = Vec::new();
-        let key = |e: [u32; 2]| [e[0].min(e[1]), e[0].max(e[1])];
+        let mut deleted_for: Vec<([VertexId; 2], VertexId)> = Vec::new();
+        let key = |e: [VertexId; 2]| [e[0].min(e[1]), e[0].max(e[1])];
         loop {
             let before = r.clone();
             match r.step() {
@@ -116,7 +123,7 @@ fn lemma5_parents_and_the_flow_graph() {
                     ..
                 } => {
                     let k = key(subsegment.ends);
-                    let deleted: Vec<u32> = deleted_for
+                    let deleted: Vec<VertexId> = deleted_for
                         .iter()
                         .filter(|(e, _)| *e == k)
                         .map(|&(_, w)| w)

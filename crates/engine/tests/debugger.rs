@@ -2,6 +2,7 @@
 //! step, the flow graph counts what the trace shows, ancestry ends at an input vertex, and
 //! every triangle left below the bound gets a reason.
 
+use refinery_engine::VertexId;
 mod common;
 use refinery_engine::debug::{ancestry, flow_graph, kind_index, why_bad, Breakpoint, WhyBad};
 use refinery_engine::trace::{Parent, SplitReason};
@@ -70,7 +71,7 @@ fn breakpoints_land_on_the_first_matching_step() {
                 // Vertex ids are never reused: the final mesh knows every vertex's point.
                 let m = full.current().mesh();
                 let c = refinery_engine::Point::new(x, y);
-                let near = |v: &u32| m.pt(*v).dist(c) <= r;
+                let near = |v: &VertexId| m.pt(*v).dist(c) <= r;
                 events.iter().position(|e| match e {
                     Event::SplitSubsegment { at, cavity, .. }
                     | Event::InsertCircumcenter { at, cavity, .. } => {
@@ -86,7 +87,7 @@ fn breakpoints_land_on_the_first_matching_step() {
                 // From the events and the final refiner's records (ids are never reused):
                 // the first inserted vertex whose insertion radius is below its parent's.
                 let fin = full.current();
-                let parent_r = |v: u32| match fin.vertex_info(v).parent {
+                let parent_r = |v: u32| match fin.vertex_info(VertexId(v)).parent {
                     Some(Parent::Vertex(q)) => Some(fin.vertex_info(q).radius),
                     Some(Parent::Rejected(q)) => fin.rejected().get(q as usize).map(|x| x.radius),
                     None => None,
@@ -94,7 +95,7 @@ fn breakpoints_land_on_the_first_matching_step() {
                 events.iter().position(|e| match e {
                     Event::SplitSubsegment { vertex, radius, .. }
                     | Event::InsertCircumcenter { vertex, radius, .. } => {
-                        parent_r(*vertex).is_some_and(|rp| *radius < rp)
+                        parent_r(vertex.0).is_some_and(|rp| *radius < rp)
                     }
                     _ => false,
                 })
@@ -152,8 +153,8 @@ fn ancestry_ends_at_an_input_vertex_and_why_bad_has_a_reason() {
     t.run();
     let r = t.current();
     for v in 0..r.vertex_infos().len() as u32 {
-        let chain = ancestry(r, v);
-        if r.vertex_info(v).kind == VertexKind::Input {
+        let chain = ancestry(r, VertexId(v));
+        if r.vertex_info(VertexId(v)).kind == VertexKind::Input {
             assert!(chain.is_empty());
             continue;
         }

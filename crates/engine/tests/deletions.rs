@@ -6,11 +6,12 @@
 //! of the subsegment, while it is a free vertex inside the diametral circle. Checked on the
 //! mesh just before each `DeleteVertex`, with geometry computed here.
 
+use refinery_engine::VertexId;
 use refinery_engine::{Encroachment, Event, Params, Pslg, QueueOrder, Refiner, VertexKind};
 
 /// Runs the refinement; for each deletion calls `check` with the refiner just before it, the
 /// deleted vertex (checked to have been free then) and the subsegment about to be split.
-fn run_checking(params: Params, mut check: impl FnMut(&Refiner, u32, [u32; 2])) -> usize {
+fn run_checking(params: Params, mut check: impl FnMut(&Refiner, VertexId, [VertexId; 2])) -> usize {
     let mut r = Refiner::new(&Pslg::square_with_hole(), params).expect("valid input");
     let mut deletions = 0;
     loop {
@@ -34,7 +35,7 @@ fn run_checking(params: Params, mut check: impl FnMut(&Refiner, u32, [u32; 2])) 
     }
 }
 
-fn in_circle(m: &refinery_engine::mesh::Mesh, ends: [u32; 2], w: u32) -> bool {
+fn in_circle(m: &refinery_engine::mesh::Mesh, ends: [VertexId; 2], w: VertexId) -> bool {
     let (a, b, p) = (m.pt(ends[0]), m.pt(ends[1]), m.pt(w));
     (a.x - p.x) * (b.x - p.x) + (a.y - p.y) * (b.y - p.y) < 0.0
 }

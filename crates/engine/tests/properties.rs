@@ -4,6 +4,7 @@
 //! subsegment is encroached so the mesh is Delaunay (§3.1), the insertion radii obey
 //! Lemma 3's first case, and the mesh equals spade's CDT of the same vertices and subsegments.
 
+use refinery_engine::VertexId;
 mod common;
 use common::*;
 use refinery_engine::geometry::{incircle, orient2d};
@@ -35,10 +36,10 @@ fn assert_fully_delaunay(r: &Refiner) {
 /// Our triangles are spade's CDT of our vertices and subsegments, up to cocircular ties.
 fn assert_matches_spade(r: &Refiner) {
     let m = r.mesh();
-    let alive: Vec<u32> = m.live_vertices().collect();
+    let alive: Vec<VertexId> = m.live_vertices().collect();
     let mut index = vec![usize::MAX; m.num_vertices()];
     for (i, &v) in alive.iter().enumerate() {
-        index[v as usize] = i;
+        index[v] = i;
     }
     let verts: Vec<Point2<f64>> = alive
         .iter()
@@ -46,7 +47,7 @@ fn assert_matches_spade(r: &Refiner) {
         .collect();
     let mut cons = Vec::new();
     for e in m.subsegments() {
-        cons.push([index[m.org(e) as usize], index[m.dest(e) as usize]]);
+        cons.push([index[m.org(e)], index[m.dest(e)]]);
     }
     let cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::bulk_load_cdt(verts, cons)
         .expect("spade accepts the mesh's vertices");
@@ -83,7 +84,7 @@ fn assert_matches_spade(r: &Refiner) {
     let mut ours: Vec<[usize; 3]> = m
         .triangles()
         .map(|t| {
-            let mut v = m.triangle(t).map(|x| index[x as usize]);
+            let mut v = m.triangle(t).map(|x| index[x]);
             v.sort_unstable();
             v
         })
@@ -92,7 +93,7 @@ fn assert_matches_spade(r: &Refiner) {
     assert_eq!(ours.len(), theirs.len(), "triangle counts: ours, spade's");
     let mut mismatches = 0;
     for t in m.triangles() {
-        let mut v = m.triangle(t).map(|x| index[x as usize]);
+        let mut v = m.triangle(t).map(|x| index[x]);
         v.sort_unstable();
         if theirs.binary_search(&v).is_err() {
             // Allowed only where the triangulation is not unique: a cocircular neighbour.

@@ -47,7 +47,7 @@ fn encroaches_cluster(r: &Refiner, rule: Encroachment, p: refinery_engine::Point
     let m = r.mesh();
     for t in m.triangles() {
         for k in 0..3 {
-            let e = 3 * t + k;
+            let e = t.edge(k);
             if !m.is_subsegment(e) {
                 continue;
             }
@@ -187,7 +187,7 @@ fn declined_splits_are_reported_and_not_retried() {
         "the 1° angle makes the Terminator decline"
     );
     // A triangle whose splits were declined is never taken again (Appendix A).
-    let mut sorted: Vec<[u32; 3]> = declines.clone();
+    let mut sorted = declines.clone();
     sorted.sort_unstable();
     sorted.dedup();
     assert_eq!(
@@ -212,7 +212,7 @@ fn lens_deletions_happen_only_before_a_split() {
             ..Params::default()
         };
         let mut r = Refiner::new(&pslg, params).expect("valid");
-        let mut pending: Option<[u32; 2]> = None;
+        let mut pending: Option<[refinery_engine::mesh::VertexId; 2]> = None;
         let (mut deletions, mut declines) = (0, 0);
         loop {
             let ev = r.step();

@@ -52,8 +52,8 @@ impl Tool {
 /// What the Inspect tool points at.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) enum Inspected {
-    Vertex(u32),
-    Triangle([u32; 3]),
+    Vertex(VertexId),
+    Triangle([VertexId; 3]),
 }
 
 impl RefineryApp {

@@ -183,7 +183,7 @@ impl DebuggerPanel {
                 let r = t.current();
                 match ins {
                     Inspected::Vertex(v) => {
-                        let Some(info) = r.vertex_infos().get(*v as usize) else {
+                        let Some(info) = r.vertex_infos().get((*v).index()) else {
                             ui.label(format!("Vertex {v} is not there at this step."));
                             return;
                         };
@@ -242,7 +242,7 @@ impl RefineryApp {
                     .collect();
                 serde_json::json!({
                     "vertex": v,
-                    "kind": r.vertex_infos().get(*v as usize).map(|i| format!("{:?}", i.kind)),
+                    "kind": r.vertex_infos().get((*v).index()).map(|i| format!("{:?}", i.kind)),
                     "ancestry": chain,
                 })
             }

@@ -42,7 +42,7 @@ pub use layout::{Drawer, Layout};
 use refinery_engine::lfs::LocalFeatureSize;
 use refinery_engine::{
     Encroachment, InteriorBound, Point, Pslg, QueueOrder, RadiusRule, Refiner, TerminatorOptions,
-    Timeline,
+    Timeline, VertexId,
 };
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -531,7 +531,7 @@ impl RefineryApp {
         self.advance(ui);
         // An inspected vertex inserted after the step shown is not there: forget it.
         if let (Some(Inspected::Vertex(v)), Ok(t)) = (&self.inspected, &self.player.timeline) {
-            if *v as usize >= t.current().mesh().num_vertices() {
+            if (*v).index() >= t.current().mesh().num_vertices() {
                 self.inspected = None;
             }
         }

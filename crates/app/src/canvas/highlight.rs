@@ -9,15 +9,15 @@ use super::*;
 pub struct Highlight {
     pub kind: Option<String>,
     /// The bad triangle drawn.
-    pub triangle: Option<[u32; 3]>,
+    pub triangle: Option<[VertexId; 3]>,
     /// The candidate point (circumcenter or off-center) drawn.
     pub candidate: Option<[f64; 2]>,
     /// A rejected vertex drawn as an open circle.
     pub rejected: Option<[f64; 2]>,
     /// Subsegments drawn as encroached, with their circle or lens.
-    pub encroached: Vec<[u32; 2]>,
+    pub encroached: Vec<[VertexId; 2]>,
     /// Subsegments whose split was declined.
-    pub declined: Vec<[u32; 2]>,
+    pub declined: Vec<[VertexId; 2]>,
     pub new_vertex: Option<[f64; 2]>,
     pub deleted: Option<[f64; 2]>,
     /// Triangles of the insertion cavity drawn.
@@ -85,13 +85,13 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> (Vec<Sh
     };
     let m = r.mesh();
     let s = |p: Point| view.to_screen(rect, p);
-    let vpos = |v: u32| m.point(v);
+    let vpos = |v: VertexId| m.point(v);
     let mut out = Vec::new();
     let circle_of = |a: Point, b: Point, c: Point| -> Option<(Point, f64)> {
         let cc = refinery_engine::geometry::circumcenter(a, b, c)?;
         Some((cc, cc.dist(a)))
     };
-    let tri_shape = |t: &[u32; 3], color: Color32| -> Option<Shape> {
+    let tri_shape = |t: &[VertexId; 3], color: Color32| -> Option<Shape> {
         let p: Vec<Pos2> = t.iter().map(|&v| vpos(v).map(s)).collect::<Option<_>>()?;
         Some(Shape::convex_polygon(
             p,
@@ -100,7 +100,7 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> (Vec<Sh
         ))
     };
     // The bad triangle's circumcircle.
-    let circumcircle = |t: &[u32; 3]| -> Option<Shape> {
+    let circumcircle = |t: &[VertexId; 3]| -> Option<Shape> {
         let (a, b, c) = (vpos(t[0])?, vpos(t[1])?, vpos(t[2])?);
         let (cc, rad) = circle_of(a, b, c)?;
         Some(Shape::circle_stroke(
@@ -109,28 +109,29 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> (Vec<Sh
             Stroke::new(1.0, colors::BAD.to_opaque()),
         ))
     };
-    let seg_shape = |ends: &[u32; 2], color: Color32| -> Option<Shape> {
+    let seg_shape = |ends: &[VertexId; 2], color: Color32| -> Option<Shape> {
         Some(Shape::line_segment(
             [s(vpos(ends[0])?), s(vpos(ends[1])?)],
             Stroke::new(3.5, color),
         ))
     };
-    let region = |out: &mut Vec<Shape>, hl: &mut Highlight, ends: &[u32; 2], color: Color32| {
-        if let (Some(a), Some(b)) = (vpos(ends[0]), vpos(ends[1])) {
-            if let Some(apex) = lens {
-                let pts: Vec<Pos2> = lens_outline(a, b, apex, 16).into_iter().map(s).collect();
-                out.push(Shape::closed_line(pts, Stroke::new(1.0, color)));
-                hl.region = Some("lens".into());
-            } else {
-                out.push(Shape::circle_stroke(
-                    s(a.midpoint(b)),
-                    (a.dist(b) / 2.0 * view.scale) as f32,
-                    Stroke::new(1.0, color),
-                ));
-                hl.region = Some("circle".into());
+    let region =
+        |out: &mut Vec<Shape>, hl: &mut Highlight, ends: &[VertexId; 2], color: Color32| {
+            if let (Some(a), Some(b)) = (vpos(ends[0]), vpos(ends[1])) {
+                if let Some(apex) = lens {
+                    let pts: Vec<Pos2> = lens_outline(a, b, apex, 16).into_iter().map(s).collect();
+                    out.push(Shape::closed_line(pts, Stroke::new(1.0, color)));
+                    hl.region = Some("lens".into());
+                } else {
+                    out.push(Shape::circle_stroke(
+                        s(a.midpoint(b)),
+                        (a.dist(b) / 2.0 * view.scale) as f32,
+                        Stroke::new(1.0, color),
+                    ));
+                    hl.region = Some("circle".into());
+                }
             }
-        }
-    };
+        };
     match ev {
         Event::InsertCircumcenter {
             tri: t, at, cavity, ..

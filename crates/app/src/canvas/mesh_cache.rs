@@ -116,22 +116,23 @@ fn build_mesh(
 ) -> EMesh {
     let m = r.mesh();
     let mut out = EMesh::default();
-    let screen: Vec<Pos2> = (0..m.num_vertices() as u32)
+    let screen: Vec<Pos2> = (0..m.num_vertices())
+        .map(VertexId::from_index)
         .map(|v| view.to_screen(rect, m.pt(v)))
         .collect();
     let vis = rect.expand(2.0);
     let bound = r.params().min_angle;
-    let lfs_at = |t: u32| {
+    let lfs_at = |t: TriId| {
         let [a, b, c] = m.tri_points(t);
         let g = Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
         lfs.map_or(f64::INFINITY, |l| l.at(g))
     };
-    let size_over_lfs = |t: u32| {
+    let size_over_lfs = |t: TriId| {
         let [a, b, c] = m.tri_points(t);
         let area = refinery_engine::geometry::signed_area(a, b, c).abs();
         area.sqrt() / lfs_at(t)
     };
-    let value = |t: u32| match shading {
+    let value = |t: TriId| match shading {
         Shading::Density => size_over_lfs(t),
         _ => lfs_at(t),
     };
@@ -147,11 +148,11 @@ fn build_mesh(
     };
     // Triangles in view and their mean size on screen: edges of sub-pixel triangles are
     // not drawn (they would only darken the fill and cost two thirds of the vertices).
-    let mut visible: Vec<u32> = Vec::with_capacity(m.num_triangles());
+    let mut visible: Vec<TriId> = Vec::with_capacity(m.num_triangles());
     let mut area_px = 0.0f32;
     for t in m.triangles() {
         let [a, b, c] = m.triangle(t);
-        let p = [screen[a as usize], screen[b as usize], screen[c as usize]];
+        let p = [screen[a], screen[b], screen[c]];
         if Rect::from_points(&p).intersects(vis) {
             visible.push(t);
             area_px +=
@@ -176,7 +177,7 @@ fn build_mesh(
     out.indices.reserve(visible.len() * 3);
     for &t in &visible {
         let [a, b, c] = m.triangle(t);
-        let p = [screen[a as usize], screen[b as usize], screen[c as usize]];
+        let p = [screen[a], screen[b], screen[c]];
         let color = match shading {
             Shading::Plain => dense_fill,
             Shading::Quality => {
@@ -197,7 +198,7 @@ fn build_mesh(
             if m.twin(e).is_some_and(|tw| tw < e) {
                 continue; // draw each edge once
             }
-            let (a, b) = (screen[m.org(e) as usize], screen[m.dest(e) as usize]);
+            let (a, b) = (screen[m.org(e)], screen[m.dest(e)]);
             if !Rect::from_two_pos(a, b).intersects(vis) {
                 continue;
             }

@@ -20,7 +20,7 @@ use refinery_engine::geometry::{min_angle_deg, Encroachment};
 use refinery_engine::lfs::LocalFeatureSize;
 use refinery_engine::mesh::Mesh;
 use refinery_engine::trace::{Event, Parent};
-use refinery_engine::{Point, Refiner, VertexKind};
+use refinery_engine::{Point, Refiner, TriId, VertexId, VertexKind};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -131,7 +131,7 @@ pub fn overlay_shapes(r: &Refiner, o: &Overlays, rect: Rect, view: &View) -> Vec
     let s = |p: Point| view.to_screen(rect, p);
     let vis = rect.expand(4.0);
     let mut out = Vec::new();
-    let live: Vec<u32> = m
+    let live: Vec<VertexId> = m
         .live_vertices()
         .filter(|&v| vis.contains(s(m.pt(v))))
         .collect();
@@ -240,7 +240,7 @@ pub fn snap(p: Point, g: f64) -> Point {
 
 /// The ancestry of vertex `v` (Fig. 11): a ring around it and an arrow from each ancestor to
 /// its child, back to an input vertex.
-pub fn ancestry_shapes(r: &Refiner, v: u32, rect: Rect, view: &View) -> Vec<Shape> {
+pub fn ancestry_shapes(r: &Refiner, v: VertexId, rect: Rect, view: &View) -> Vec<Shape> {
     let stroke = Stroke::new(2.0, colors::PARENT);
     let mut out = Vec::new();
     let mut at = r.mesh().point(v);

@@ -16,16 +16,16 @@ pub(super) fn copy_mesh(
     // Mesh numbering: our vertices first (in input order), then those spade made at
     // crossings, in spade's order.
     let mut mesh = Mesh::default();
-    let mut to_mesh = vec![NONE; cdt.num_vertices()];
+    let mut to_mesh = vec![VertexId::NONE; cdt.num_vertices()];
     for (i, h) in handle.iter().enumerate() {
-        to_mesh[h.index()] = i as u32;
+        to_mesh[h.index()] = VertexId::from_index(i);
     }
     for p in points {
         mesh.add_vertex(*p);
     }
     for v in cdt.vertices() {
         let i = v.fix().index();
-        if to_mesh[i] == NONE {
+        if to_mesh[i] == VertexId::NONE {
             let p = v.position();
             to_mesh[i] = mesh.add_vertex(Point::new(p.x, p.y));
         }
@@ -57,7 +57,7 @@ pub(super) fn copy_mesh(
         }
         let t = mesh.alloc_tri(v, 0);
         for k in 0..3 {
-            let e = 3 * t + k;
+            let e = t.edge(k);
             let (a, b) = (mesh.org(e), mesh.dest(e));
             directed.push((key(a.min(b), a.max(b)), e));
         }
@@ -69,8 +69,8 @@ pub(super) fn copy_mesh(
     while i + 1 < directed.len() {
         if directed[i].0 == directed[i + 1].0 {
             let (e, f) = (directed[i].1, directed[i + 1].1);
-            mesh.twin[e as usize] = f;
-            mesh.twin[f as usize] = e;
+            mesh.twin[e] = f;
+            mesh.twin[f] = e;
             i += 2;
         } else {
             i += 1;
@@ -100,10 +100,9 @@ pub(super) fn mark_segments(
 ) -> Vec<Segment> {
     let mut seg_keys = constraint_keys;
     if opts.convex_hull || opts.keep_exterior {
-        for t in 0..mesh.num_slots() as u32 {
-            for k in 0..3 {
-                let e = 3 * t + k;
-                if mesh.twin[e as usize] == NONE {
+        for t in mesh.slots() {
+            for e in Mesh::half_edges(t) {
+                if mesh.twin[e] == EdgeId::NONE {
                     let (a, b) = (mesh.org(e), mesh.dest(e));
                     seg_keys.push(key(a.min(b), a.max(b)));
                 }
@@ -115,17 +114,16 @@ pub(super) fn mark_segments(
     let mut segments: Vec<Segment> = seg_keys
         .iter()
         .map(|&k| Segment {
-            a: (k >> 32) as u32,
-            b: k as u32,
+            a: VertexId((k >> 32) as u32),
+            b: VertexId(k as u32),
             input: NONE,
         })
         .collect();
-    for t in 0..mesh.num_slots() as u32 {
-        for k in 0..3 {
-            let e = 3 * t + k;
+    for t in mesh.slots() {
+        for e in Mesh::half_edges(t) {
             let (a, b) = (mesh.org(e), mesh.dest(e));
             if let Ok(i) = seg_keys.binary_search(&key(a.min(b), a.max(b))) {
-                mesh.seg[e as usize] = i as u32;
+                mesh.seg[e] = i as u32;
             }
         }
     }
@@ -146,23 +144,22 @@ pub(super) fn carve_domain(
     let mut dead = vec![false; slots];
     let mut stack: Vec<TriId> = Vec::new();
     if !(opts.convex_hull || opts.keep_exterior) {
-        for t in 0..slots as u32 {
-            for k in 0..3 {
-                let e = 3 * t + k;
-                if mesh.twin[e as usize] == NONE && !mesh.is_subsegment(e) && !dead[t as usize] {
-                    dead[t as usize] = true;
+        for t in mesh.slots() {
+            for e in Mesh::half_edges(t) {
+                if mesh.twin[e] == EdgeId::NONE && !mesh.is_subsegment(e) && !dead[t] {
+                    dead[t] = true;
                     stack.push(t);
                 }
             }
         }
     }
-    let mut hint: TriId = 0;
+    let mut hint = TriId(0);
     for (index, h) in pslg.holes.iter().enumerate() {
         match mesh.locate(hint, *h) {
             Some(t) => {
                 hint = t;
-                if !dead[t as usize] {
-                    dead[t as usize] = true;
+                if !dead[t] {
+                    dead[t] = true;
                     stack.push(t);
                 }
             }
@@ -171,11 +168,11 @@ pub(super) fn carve_domain(
     }
     while let Some(t) = stack.pop() {
         for k in 0..3 {
-            let e = 3 * t + k;
-            let tw = mesh.twin[e as usize];
-            if tw != NONE && !mesh.is_subsegment(e) && !dead[(tw / 3) as usize] {
-                dead[(tw / 3) as usize] = true;
-                stack.push(tw / 3);
+            let e = t.edge(k);
+            let tw = mesh.twin[e];
+            if tw != EdgeId::NONE && !mesh.is_subsegment(e) && !dead[tw.tri()] {
+                dead[tw.tri()] = true;
+                stack.push(tw.tri());
             }
         }
     }
@@ -185,33 +182,32 @@ pub(super) fn carve_domain(
             notes.push(InputNote::RegionOutsideDomain { index });
             continue;
         };
-        if dead[t0 as usize] {
+        if dead[t0] {
             notes.push(InputNote::RegionOutsideDomain { index });
             continue;
         }
         let id = index as u32 + 1;
         let mut seen = vec![false; slots];
-        seen[t0 as usize] = true;
+        seen[t0] = true;
         stack.push(t0);
         while let Some(t) = stack.pop() {
-            mesh.region[t as usize] = id;
+            mesh.region[t] = id;
             for k in 0..3 {
-                let e = 3 * t + k;
-                let tw = mesh.twin[e as usize];
-                if tw != NONE && !mesh.is_subsegment(e) && !seen[(tw / 3) as usize] {
-                    seen[(tw / 3) as usize] = true;
-                    stack.push(tw / 3);
+                let e = t.edge(k);
+                let tw = mesh.twin[e];
+                if tw != EdgeId::NONE && !mesh.is_subsegment(e) && !seen[tw.tri()] {
+                    seen[tw.tri()] = true;
+                    stack.push(tw.tri());
                 }
             }
         }
     }
-    for t in 0..slots as u32 {
-        if dead[t as usize] {
-            for k in 0..3 {
-                let e = 3 * t + k;
-                let tw = mesh.twin[e as usize];
-                if tw != NONE {
-                    mesh.twin[tw as usize] = NONE;
+    for t in mesh.slots() {
+        if dead[t] {
+            for e in Mesh::half_edges(t) {
+                let tw = mesh.twin[e];
+                if tw != EdgeId::NONE {
+                    mesh.twin[tw] = EdgeId::NONE;
                 }
             }
             mesh.kill_tri(t);
@@ -239,8 +235,8 @@ fn trace_input_segments(
     // CSR adjacency over segments.
     let mut deg = vec![0u32; nv + 1];
     for s in segments.iter() {
-        deg[s.a as usize + 1] += 1;
-        deg[s.b as usize + 1] += 1;
+        deg[s.a.index() + 1] += 1;
+        deg[s.b.index() + 1] += 1;
     }
     for i in 0..nv {
         deg[i + 1] += deg[i];
@@ -248,34 +244,34 @@ fn trace_input_segments(
     let mut fill = deg.clone();
     let mut adj = vec![0u32; deg[nv] as usize];
     for (i, s) in segments.iter().enumerate() {
-        adj[fill[s.a as usize] as usize] = i as u32;
-        fill[s.a as usize] += 1;
-        adj[fill[s.b as usize] as usize] = i as u32;
-        fill[s.b as usize] += 1;
+        adj[fill[s.a] as usize] = i as u32;
+        fill[s.a] += 1;
+        adj[fill[s.b] as usize] = i as u32;
+        fill[s.b] += 1;
     }
     // For crossing vertices: which input segments pass through them.
     let mut through: Vec<(u32, u32)> = Vec::new(); // (vertex, input segment)
     for (k, &[a, b]) in segs.iter().enumerate() {
         let input = seg_src[k] as u32;
         let (a, b) = (a as u32, b as u32);
-        let pb = mesh.pt(b);
+        let pb = mesh.pt(VertexId(b));
         let mut u = a;
         let mut steps = 0;
         while u != b && steps <= nv {
             steps += 1;
-            let pu = mesh.pt(u);
+            let pu = mesh.pt(VertexId(u));
             let dir = pb.sub(pu);
             let dl = dir.norm2().sqrt();
             let mut best: Option<(f64, u32, u32)> = None;
             for &si in &adj[deg[u as usize] as usize..deg[u as usize + 1] as usize] {
                 let s = segments[si as usize];
-                let w = if s.a == u { s.b } else { s.a };
+                let w = if s.a == VertexId(u) { s.b } else { s.a };
                 let pw = mesh.pt(w);
                 let d = pw.sub(pu);
                 let cos = d.dot(dir) / (d.norm2().sqrt() * dl);
                 if pw.dist2(pb) < pu.dist2(pb) && cos > 1.0 - 1e-9 && best.is_none_or(|b| cos > b.0)
                 {
-                    best = Some((cos, w, si));
+                    best = Some((cos, w.0, si));
                 }
             }
             let Some((_, w, si)) = best else { break };
@@ -320,7 +316,7 @@ fn trace_input_segments(
                     notes.push(InputNote::SegmentsCross {
                         a: through[x].1 as usize,
                         b: through[y].1 as usize,
-                        at: mesh.pt(v),
+                        at: mesh.pt(VertexId(v)),
                     });
                 }
             }

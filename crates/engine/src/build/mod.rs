@@ -61,8 +61,8 @@ pub struct InitialMesh {
     pub input_radius: Vec<f64>,
 }
 
-fn key(a: u32, b: u32) -> u64 {
-    ((a as u64) << 32) | b as u64
+fn key(a: impl Into<u32>, b: impl Into<u32>) -> u64 {
+    ((a.into() as u64) << 32) | b.into() as u64
 }
 
 /// Does a build with these notes need [`repair_crossings`]? Crossings are split at computed
@@ -84,7 +84,7 @@ pub fn needs_repair(notes: &[InputNote]) -> bool {
 pub fn repair_crossings(m: &mut Mesh) {
     let mut stack: Vec<EdgeId> = m
         .triangles()
-        .flat_map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
+        .flat_map(|t| [t.edge(0), t.edge(1), t.edge(2)])
         .collect();
     let mut changed = Vec::new();
     m.legalize(&mut stack, &mut changed);
@@ -184,12 +184,12 @@ fn merge_duplicates(pslg: &Pslg, notes: &mut Vec<InputNote>) -> Result<Merged, I
         }
         survivor[i] = i;
     }
-    let mut input_map = vec![0 as VertexId; n_in];
+    let mut input_map = vec![VertexId(0); n_in];
     let mut vertex_input: Vec<u32> = Vec::new();
     let mut points: Vec<Point> = Vec::new();
     for i in 0..n_in {
         if survivor[i] == i {
-            input_map[i] = points.len() as VertexId;
+            input_map[i] = VertexId::from_index(points.len());
             vertex_input.push(i as u32);
             points.push(pslg.vertices[i]);
         }
@@ -250,7 +250,7 @@ fn clean_segments(
         }
         for (i, s) in pslg.segments.iter().enumerate() {
             if keep[i] {
-                segs.push([input_map[s[0]] as usize, input_map[s[1]] as usize]);
+                segs.push([(input_map[s[0]]).index(), (input_map[s[1]]).index()]);
                 seg_src.push(i);
             }
         }

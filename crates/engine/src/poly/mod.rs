@@ -4,7 +4,7 @@
 //! does no I/O). Errors name the line (1-based) and what was expected there.
 
 use crate::geometry::Point;
-use crate::mesh::{Mesh, NONE};
+use crate::mesh::{EdgeId, Mesh, VertexId, NONE};
 use crate::pslg::{Pslg, Region};
 use crate::refine::{Refiner, VertexKind};
 use std::fmt::Write as _;

@@ -121,21 +121,21 @@ pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh 
     let mut on_seg = vec![0i32; n];
     for t in m.triangles() {
         for k in 0..3 {
-            let e = 3 * t + k;
-            let s = m.seg[e as usize];
+            let e = t.edge(k);
+            let s = m.seg[e];
             if s != NONE {
                 let mk = seg_marker(s);
                 for v in [m.org(e), m.dest(e)] {
-                    if on_seg[v as usize] == 0 {
-                        on_seg[v as usize] = mk;
+                    if on_seg[v] == 0 {
+                        on_seg[v] = mk;
                     }
                 }
             }
         }
     }
     for v in 0..n {
-        let info = r.vertex_info(v as u32);
-        let alive = m.vert_edge[v] != NONE;
+        let info = r.vertex_info(VertexId(v as u32));
+        let alive = m.vert_edge[v] != EdgeId::NONE;
         let keep = match info.kind {
             VertexKind::Input => true,
             _ => alive && info.deleted.is_none(),
@@ -145,7 +145,7 @@ pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh 
         }
         map[v] = points.len();
         points.push(m.points[v]);
-        let inp = r.vertex_input(v as u32);
+        let inp = r.vertex_input(VertexId(v as u32));
         let mk = if inp != NONE {
             let given = input.vertex_markers.get(inp as usize).copied().unwrap_or(0);
             if given != 0 {
@@ -163,7 +163,7 @@ pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh 
     let tri_index: Vec<u32> = if parts.neighbors {
         let mut ix = vec![NONE; m.num_slots()];
         for (i, t) in m.triangles().enumerate() {
-            ix[t as usize] = i as u32;
+            ix[t] = i as u32;
         }
         ix
     } else {
@@ -179,18 +179,18 @@ pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh 
     for t in m.triangles() {
         let mut nb = [None; 3];
         for k in 0..3u32 {
-            let e = 3 * t + k;
-            let tw = m.twin[e as usize];
+            let e = t.edge(k);
+            let tw = m.twin[e];
             if parts.neighbors {
                 // Edge k runs from corner k to corner k+1: it is opposite corner k+2.
-                nb[((k + 2) % 3) as usize] = (tw != NONE).then(|| tri_index[(tw / 3) as usize]);
+                nb[((k + 2) % 3) as usize] = (tw != EdgeId::NONE).then(|| tri_index[tw.tri()]);
             }
-            if tw == NONE || e < tw {
-                let s = m.seg[e as usize];
+            if tw == EdgeId::NONE || e < tw {
+                let s = m.seg[e];
                 if s == NONE && !parts.edges {
                     continue;
                 }
-                let ends = [map[m.org(e) as usize], map[m.dest(e) as usize]];
+                let ends = [map[m.org(e)], map[m.dest(e)]];
                 let marker = if s != NONE { seg_marker(s) } else { 0 };
                 if parts.edges {
                     edges.push((ends.map(|x| x as u32), marker));
@@ -205,9 +205,9 @@ pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh 
         }
     }
     for t in m.triangles() {
-        let [a, b, c] = m.tri[t as usize];
-        triangles.push([map[a as usize], map[b as usize], map[c as usize]]);
-        let reg = m.region[t as usize];
+        let [a, b, c] = m.tri[t];
+        triangles.push([map[a], map[b], map[c]]);
+        let reg = m.region[t];
         attributes.push(if reg == 0 {
             0.0
         } else {

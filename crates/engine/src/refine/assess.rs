@@ -38,7 +38,7 @@ impl Refiner {
         if skinny || large || soft {
             Some(BadTri {
                 tri: t,
-                v: self.mesh.tri[t as usize],
+                v: self.mesh.tri[t],
                 ratio,
                 too_large_only: !skinny && !soft,
                 soft,
@@ -55,7 +55,7 @@ impl Refiner {
         let m = &self.mesh;
         let pts = m.tri_points(t);
         (0..3u32).any(|k| {
-            let (e_out, e_in) = (3 * t + k, 3 * t + (k + 2) % 3);
+            let (e_out, e_in) = (t.edge(k), t.edge((k + 2) % 3));
             if !(m.is_subsegment(e_out) && m.is_subsegment(e_in)) {
                 return false;
             }
@@ -67,9 +67,9 @@ impl Refiner {
 
     /// Does triangle `t` have a vertex in the interior of a segment (§7.2)?
     pub(super) fn touches_segment_interior(&self, t: TriId) -> bool {
-        self.mesh.tri[t as usize]
+        self.mesh.tri[t]
             .iter()
-            .any(|&v| self.info[v as usize].kind == VertexKind::Segment)
+            .any(|&v| self.info[v].kind == VertexKind::Segment)
     }
 
     /// The circumradius over the opposite edge, largest over the corners that are not input
@@ -81,7 +81,7 @@ impl Refiner {
         let r = s.ratio * s.shortest;
         let mut worst: f64 = 0.0;
         for k in 0..3u32 {
-            let (e_out, e_in) = (3 * t + k, 3 * t + (k + 2) % 3);
+            let (e_out, e_in) = (t.edge(k), t.edge((k + 2) % 3));
             if m.is_subsegment(e_out) && m.is_subsegment(e_in) {
                 continue;
             }
@@ -104,7 +104,7 @@ impl Refiner {
     /// The area bound of triangle `t`: the global one and its region's, the smaller.
     pub(super) fn area_limit(&self, t: TriId) -> Option<f64> {
         let mut limit = self.params.max_area;
-        let reg = self.mesh.region[t as usize];
+        let reg = self.mesh.region[t];
         if reg != 0 {
             if let Some(Some(r)) = self.region_area.get(reg as usize - 1) {
                 limit = Some(limit.map_or(*r, |g| g.min(*r)));
@@ -120,9 +120,9 @@ impl Refiner {
     /// only start a cascade toward the apex. Such a skinny triangle is not split.
     fn on_one_shell(&self, t: TriId, s: &crate::geometry::TriShape) -> bool {
         let k = s.shortest_edge;
-        let v = self.mesh.tri[t as usize];
+        let v = self.mesh.tri[t];
         let (p, q) = (v[k], v[(k + 1) % 3]);
-        let (ip, iq) = (&self.info[p as usize], &self.info[q as usize]);
+        let (ip, iq) = (&self.info[p], &self.info[q]);
         if ip.kind != VertexKind::Segment || iq.kind != VertexKind::Segment || ip.seg == iq.seg {
             return false;
         }

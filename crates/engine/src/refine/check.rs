@@ -23,9 +23,9 @@ impl Refiner {
         let mut seg_len = 0.0;
         for t in self.mesh.triangles() {
             for k in 0..3 {
-                let e = 3 * t + k;
-                let tw = self.mesh.twin[e as usize];
-                if self.mesh.is_subsegment(e) && (tw == NONE || e < tw) {
+                let e = t.edge(k);
+                let tw = self.mesh.twin[e];
+                if self.mesh.is_subsegment(e) && (tw == EdgeId::NONE || e < tw) {
                     seg_len += self
                         .mesh
                         .pt(self.mesh.org(e))
@@ -40,7 +40,7 @@ impl Refiner {
             ));
         }
         for (v, &e) in self.mesh.vert_edge.iter().enumerate() {
-            if e != NONE && self.info[v].deleted.is_some() {
+            if e != EdgeId::NONE && self.info[v].deleted.is_some() {
                 return Err(format!("vertex {v} was deleted but is still in the mesh"));
             }
         }
@@ -53,18 +53,18 @@ impl Refiner {
         let mut count = vec![0usize; self.segments.len()];
         for t in self.mesh.triangles() {
             for k in 0..3 {
-                let e = 3 * t + k;
-                let s = self.mesh.seg[e as usize];
+                let e = t.edge(k);
+                let s = self.mesh.seg[e];
                 if s != NONE {
-                    let tw = self.mesh.twin[e as usize];
-                    if tw == NONE || e < tw {
+                    let tw = self.mesh.twin[e];
+                    if tw == EdgeId::NONE || e < tw {
                         count[s as usize] += 1;
                     }
                 }
             }
         }
         for (i, s) in self.segments.iter().enumerate() {
-            if self.mesh.vert_edge[s.a as usize] == NONE {
+            if self.mesh.vert_edge[s.a] == EdgeId::NONE {
                 if count[i] == 0 {
                     continue; // a segment outside the domain (in a hole)
                 }
@@ -83,8 +83,8 @@ impl Refiner {
                         (e, self.mesh.dest(e)),
                         (crate::mesh::prev(e), self.mesh.org(crate::mesh::prev(e))),
                     ] {
-                        if self.mesh.seg[h as usize] == i as u32 && w != prev {
-                            nextv = w;
+                        if self.mesh.seg[h] == i as u32 && w != VertexId(prev) {
+                            nextv = w.0;
                             return false;
                         }
                     }
@@ -106,8 +106,8 @@ impl Refiner {
                         s.a, s.b
                     ));
                 }
-                prev = u;
-                u = nextv;
+                prev = u.0;
+                u = VertexId(nextv);
             }
             if n != count[i] {
                 return Err(format!(

@@ -17,8 +17,8 @@ impl Refiner {
         let (px, py) = (self.mesh.pt(x), self.mesh.pt(y));
         let m = px.midpoint(py);
         let mut best: Option<(f64, VertexId)> = None;
-        for h in [e, self.mesh.twin[e as usize]] {
-            if h == NONE {
+        for h in [e, self.mesh.twin[e]] {
+            if h == EdgeId::NONE {
                 continue;
             }
             let w = self.mesh.apex(h);
@@ -38,12 +38,12 @@ impl Refiner {
         let mut out = Vec::new();
         for t in self.mesh.triangles() {
             for k in 0..3 {
-                let e = 3 * t + k;
+                let e = t.edge(k);
                 if !self.mesh.is_subsegment(e) {
                     continue;
                 }
-                let tw = self.mesh.twin[e as usize];
-                if (tw == NONE || e < tw) && self.encroacher(e).is_some() {
+                let tw = self.mesh.twin[e];
+                if (tw == EdgeId::NONE || e < tw) && self.encroacher(e).is_some() {
                     out.push(self.subseg_ref(e));
                 }
             }
@@ -53,7 +53,7 @@ impl Refiner {
 
     pub(super) fn subseg_ref(&self, e: EdgeId) -> SubsegRef {
         SubsegRef {
-            seg: self.mesh.seg[e as usize],
+            seg: self.mesh.seg[e],
             ends: [self.mesh.org(e), self.mesh.dest(e)],
         }
     }
@@ -116,17 +116,15 @@ impl Refiner {
             self.mesh.pt(self.mesh.dest(e)),
         );
         let mut out = Vec::new();
-        for h in [e, self.mesh.twin[e as usize]] {
-            if h == NONE
+        for h in [e, self.mesh.twin[e]] {
+            if h == EdgeId::NONE
                 || self.mesh.is_subsegment(crate::mesh::next(h))
                 || self.mesh.is_subsegment(crate::mesh::prev(h))
             {
                 continue;
             }
             let w = self.mesh.apex(h);
-            if self.info[w as usize].kind == VertexKind::Free
-                && in_diametral_circle(x, y, self.mesh.pt(w))
-            {
+            if self.info[w].kind == VertexKind::Free && in_diametral_circle(x, y, self.mesh.pt(w)) {
                 out.push(w);
             }
         }
@@ -150,18 +148,18 @@ impl Refiner {
         let r2 = x.dist2(y) / 4.0;
         let mut seen: Vec<TriId> = Vec::new();
         let mut stack: Vec<TriId> = Vec::new();
-        for h in [e, self.mesh.twin[e as usize]] {
-            if h != NONE {
-                stack.push(h / 3);
-                seen.push(h / 3);
+        for h in [e, self.mesh.twin[e]] {
+            if h != EdgeId::NONE {
+                stack.push(h.tri());
+                seen.push(h.tri());
             }
         }
         let mut found: Vec<VertexId> = Vec::new();
         while let Some(t) = stack.pop() {
             for k in 0..3 {
-                let h = 3 * t + k;
+                let h = t.edge(k);
                 let w = self.mesh.org(h);
-                if keep(self.info[w as usize].kind)
+                if keep(self.info[w].kind)
                     && w != self.mesh.org(e)
                     && w != self.mesh.dest(e)
                     && in_diametral_circle(x, y, self.mesh.pt(w))
@@ -169,8 +167,8 @@ impl Refiner {
                 {
                     found.push(w);
                 }
-                let tw = self.mesh.twin[h as usize];
-                if tw == NONE || self.mesh.is_subsegment(h) || seen.contains(&(tw / 3)) {
+                let tw = self.mesh.twin[h];
+                if tw == EdgeId::NONE || self.mesh.is_subsegment(h) || seen.contains(&(tw.tri())) {
                     continue;
                 }
                 // Cross only edges that reach into the disk.
@@ -179,20 +177,20 @@ impl Refiner {
                     self.mesh.pt(self.mesh.dest(h)),
                 );
                 if crate::geometry::segment_distance2(a, b, m) < r2 {
-                    seen.push(tw / 3);
-                    stack.push(tw / 3);
+                    seen.push(tw.tri());
+                    stack.push(tw.tri());
                 }
             }
         }
         found.sort_unstable();
-        let tw = self.mesh.twin[e as usize];
+        let tw = self.mesh.twin[e];
         found.retain(|&w| {
             let pw = self.mesh.pt(w);
             // Start on w's side of the subsegment.
             let start = if orient2d(x, y, pw) > 0.0 {
-                e / 3
-            } else if tw != NONE {
-                tw / 3
+                e.tri()
+            } else if tw != EdgeId::NONE {
+                tw.tri()
             } else {
                 return false;
             };

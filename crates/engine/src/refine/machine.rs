@@ -83,7 +83,7 @@ impl Refiner {
         let mut seg_count = vec![0u8; mesh.points.len()];
         for sg in &segments {
             for v in [sg.a, sg.b] {
-                seg_count[v as usize] = seg_count[v as usize].saturating_add(1);
+                seg_count[v] = seg_count[v].saturating_add(1);
             }
         }
         let apex = seg_count.iter().map(|&c| c >= 2).collect();
@@ -135,20 +135,10 @@ impl Refiner {
             lens_cos2,
         };
         // Lines 3–5: test each subsegment of the initial triangulation for encroachment.
-        for t in 0..r.mesh.num_slots() as u32 {
-            if !r.mesh.is_alive(t) {
-                continue;
-            }
-            for k in 0..3 {
-                let e = 3 * t + k;
-                if r.mesh.is_subsegment(e) {
-                    let tw = r.mesh.twin[e as usize];
-                    // Test each undirected subsegment once (from its lower half-edge).
-                    if tw == NONE || e < tw {
-                        r.check_subsegment(e);
-                    }
-                }
-            }
+        // Each undirected subsegment once (from its lower half-edge), in slot order.
+        let subsegments: Vec<EdgeId> = r.mesh.subsegments().collect();
+        for e in subsegments {
+            r.check_subsegment(e);
         }
         Ok(r)
     }
@@ -165,7 +155,7 @@ impl Refiner {
         let tris = std::mem::take(&mut self.new_tris);
         for &t in &tris {
             // The edge opposite v: new triangles are (a, b, v), so it is edge 0.
-            let e = 3 * t;
+            let e = t.edge(0);
             debug_assert_eq!(self.mesh.apex(e), v);
             let pv = self.mesh.pt(v);
             if self.mesh.is_subsegment(e)
@@ -224,7 +214,7 @@ impl Refiner {
         let mut stack: Vec<EdgeId> = self
             .new_tris
             .iter()
-            .flat_map(|&t| [3 * t, 3 * t + 1, 3 * t + 2])
+            .flat_map(|&t| [t.edge(0), t.edge(1), t.edge(2)])
             .collect();
         let mut changed = Vec::new();
         self.mesh.legalize(&mut stack, &mut changed);
@@ -242,8 +232,8 @@ impl Refiner {
         if self
             .mesh
             .vert_edge
-            .get(a as usize)
-            .is_none_or(|&e| e == NONE)
+            .get(a.index())
+            .is_none_or(|&e| e == EdgeId::NONE)
         {
             return None;
         }
@@ -253,11 +243,7 @@ impl Refiner {
     }
 
     pub(super) fn record_cavity(&self) -> Vec<[VertexId; 3]> {
-        self.cavity
-            .tris
-            .iter()
-            .map(|&t| self.mesh.tri[t as usize])
-            .collect()
+        self.cavity.tris.iter().map(|&t| self.mesh.tri[t]).collect()
     }
 
     pub(super) fn budget_left(&self) -> bool {

@@ -185,7 +185,7 @@ impl Refiner {
     }
 
     pub fn vertex_info(&self, v: VertexId) -> &VertexInfo {
-        &self.info[v as usize]
+        &self.info[v]
     }
 
     pub fn vertex_infos(&self) -> &[VertexInfo] {
@@ -203,7 +203,7 @@ impl Refiner {
     /// For each mesh vertex, the input vertex it came from (`NONE` for Steiner vertices and
     /// vertices made at crossings).
     pub fn vertex_input(&self, v: VertexId) -> u32 {
-        self.vertex_input.get(v as usize).copied().unwrap_or(NONE)
+        self.vertex_input.get(v.index()).copied().unwrap_or(NONE)
     }
 
     /// For each input vertex, the mesh vertex it became.
@@ -252,6 +252,6 @@ impl Refiner {
     }
 
     pub(super) fn is_current(&self, b: &BadTri) -> bool {
-        self.mesh.is_alive(b.tri) && self.mesh.tri[b.tri as usize] == b.v
+        self.mesh.is_alive(b.tri) && self.mesh.tri[b.tri] == b.v
     }
 }

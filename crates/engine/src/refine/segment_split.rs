@@ -26,7 +26,7 @@ impl Refiner {
                 let mut changed = std::mem::take(&mut self.new_tris);
                 if self.mesh.delete_vertex(w, &mut changed) {
                     self.deleted += 1;
-                    self.info[w as usize].deleted = Some(self.steps + 1);
+                    self.info[w].deleted = Some(self.steps + 1);
                     if self.params.encroachment == Encroachment::Chew {
                         self.deleted_for.push((sorted(sub.ends), w));
                     }
@@ -36,7 +36,7 @@ impl Refiner {
                             self.enqueue_if_bad(t);
                         }
                         for k in 0..3 {
-                            let h = 3 * t + k;
+                            let h = t.edge(k);
                             let ends = [self.mesh.org(h), self.mesh.dest(h)];
                             if self.mesh.is_subsegment(h) && sorted(ends) != sorted(sub.ends) {
                                 self.check_subsegment(h);
@@ -56,11 +56,11 @@ impl Refiner {
         if !self.budget_left() {
             return Some(self.finish(Stop::SteinerBudget));
         }
-        let tw = self.mesh.twin[e as usize];
-        let seeds: Vec<TriId> = if tw == NONE {
-            vec![e / 3]
+        let tw = self.mesh.twin[e];
+        let seeds: Vec<TriId> = if tw == EdgeId::NONE {
+            vec![e.tri()]
         } else {
-            vec![e / 3, tw / 3]
+            vec![e.tri(), tw.tri()]
         };
         let mut cav = std::mem::take(&mut self.cavity);
         let ok = self
@@ -100,7 +100,7 @@ impl Refiner {
         // convex quadrilateral, so a flip restores it). Always re-legalize after a split: it
         // costs a few exact incircle tests (found by the robustness tests).
         self.commit_vertex(v, VertexKind::Segment, Some(parent), radius, true);
-        self.info[v as usize].seg = sub.seg;
+        self.info[v].seg = sub.seg;
         // Lines 46–49: the two halves may be encroached by their other apices.
         for end in sub.ends {
             if let Some(h) = self.mesh.find_undirected(end, v) {

@@ -20,7 +20,7 @@ impl Refiner {
         let m = x.midpoint(y);
         let other = |v: VertexId| if v == s.ends[0] { s.ends[1] } else { s.ends[0] };
         let is_apex = |v: VertexId| {
-            self.apex.get(v as usize).copied().unwrap_or(false)
+            self.apex.get(v.index()).copied().unwrap_or(false)
                 && (!self.params.range_restricted
                     || crate::cluster::cluster_at(&self.mesh, v, other(v))
                         .is_some_and(|c| c.is_cluster()))

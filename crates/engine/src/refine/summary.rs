@@ -42,7 +42,12 @@ impl Refiner {
         } else {
             0.0
         };
-        let vertices = self.mesh.vert_edge.iter().filter(|&&e| e != NONE).count();
+        let vertices = self
+            .mesh
+            .vert_edge
+            .iter()
+            .filter(|&&e| e != EdgeId::NONE)
+            .count();
         Summary {
             complete: matches!(stop, Stop::Converged) && bad == 0,
             stop,

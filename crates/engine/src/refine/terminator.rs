@@ -81,7 +81,7 @@ impl Refiner {
                 None => return false,
                 Some(Parent::Rejected(r)) => self.rejected.get(r as usize).and_then(|x| x.parent),
                 Some(Parent::Vertex(v)) => {
-                    let i = &self.info[v as usize];
+                    let i = &self.info[v];
                     if i.kind == VertexKind::Segment && i.seg == seg {
                         return true;
                     }

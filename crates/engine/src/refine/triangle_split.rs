@@ -120,7 +120,7 @@ impl Refiner {
         // Line 19: d for SPLITPERMITTED.
         let d = match self.params.terminator.map(|o| o.radius) {
             Some(RadiusRule::ShortestEdge) => shape.shortest,
-            _ => self.info[g as usize].radius,
+            _ => self.info[g].radius,
         };
         let mut subs: Vec<SubsegRef> = Vec::new();
         let mut declined: Vec<DeclinedSplit> = Vec::new();
