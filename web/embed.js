@@ -15,7 +15,7 @@
   const MAX_ATTR = 4096;             // any other attribute
   const OPTIONS = ["poly", "src", "example", "lesson", "angle", "area", "encroachment", "terminator",
     "shells", "queue", "interior", "range-restricted", "offcenter", "corner-lop", "budget",
-    "step", "autoplay", "speed", "mode", "panels", "editable", "height"];
+    "step", "autoplay", "speed", "mode", "exercise", "questions", "panels", "editable", "height"];
 
   let modulePromise = null;
   let wasm = null; // the module's exports (its memory)
@@ -154,6 +154,12 @@
       play: (on = true) => handle.command(JSON.stringify({ play: !!on })),
       setPslg: (polyText) => handle.command(JSON.stringify({ poly: String(polyText) })),
       setParams: (o) => handle.command(JSON.stringify({ options: o })),
+      /** Exercise mode: answers the question waiting with `{x, y}`, `{segment: [a, b]}`
+       *  (vertex ids), `"accept"` or `"reject"`; the result is in `state().exercise.last`. */
+      answer: (value) => handle.command(JSON.stringify({ answer: value })),
+      /** A self-contained animated SVG of steps `fromStep`..`toStep` (no script; one group
+       *  `data-step` per frame, drawing only what changed). */
+      animationSvg: (fromStep, toStep) => handle.animation_svg(Number(fromStep), Number(toStep)),
       /** Calls `fn({step, kind, text, event})` for every step; returns an unsubscribe. */
       on: (fn) => {
         listeners.add(fn);

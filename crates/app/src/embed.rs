@@ -45,8 +45,14 @@ pub struct EmbedConfig {
     pub autoplay: Option<String>,
     /// Steps per second when playing.
     pub speed: Option<String>,
-    /// `full` (the whole app) or `lesson` (canvas and step controls).
+    /// `full` (the whole app), `lesson` (canvas and step controls) or `exercise` (a lesson
+    /// that asks the student to predict the next event; see [`crate::exercise`]).
     pub mode: Option<String>,
+    /// Exercise mode: the kinds of question, comma-separated (`next-point`, `encroached`,
+    /// `accept-or-reject`), or `all` (the default).
+    pub exercise: Option<String>,
+    /// Exercise mode: at most this many questions.
+    pub questions: Option<String>,
     /// Panels shown besides the canvas, comma-separated: `params`, `log`, `stats`, `tools`.
     pub panels: Option<String>,
     pub editable: Option<String>,
@@ -72,6 +78,8 @@ pub struct Settings {
     pub show_tools: bool,
     pub editable: bool,
     pub persist: bool,
+    /// Exercise mode: the kinds of question and their cap.
+    pub exercise: Option<(Vec<crate::exercise::Kind>, Option<u32>)>,
 }
 
 impl Default for Settings {
@@ -88,6 +96,7 @@ impl Default for Settings {
             show_tools: true,
             editable: true,
             persist: true,
+            exercise: None,
         }
     }
 }
@@ -230,7 +239,34 @@ impl EmbedConfig {
                 s.show_side = false;
                 s.show_tools = false;
             }
-            Some(x) => return Err(format!("mode=\"{x}\": full or lesson")),
+            Some("exercise") => {
+                s.lesson = true;
+                s.show_params = false;
+                s.show_side = false;
+                s.show_tools = false;
+                // The kinds asked for, else the lesson's own, else all.
+                let lesson_kinds = self
+                    .lesson
+                    .as_deref()
+                    .and_then(crate::lessons::find)
+                    .map(|l| l.exercise.to_vec());
+                let kinds = match (&self.exercise, lesson_kinds) {
+                    (Some(e), _) => crate::exercise::Kind::parse_list(e)?,
+                    (None, Some(k)) if !k.is_empty() => k,
+                    (None, _) => crate::exercise::Kind::ALL.to_vec(),
+                };
+                let max = match &self.questions {
+                    Some(q) => Some(number("questions", q, 1.0, 10_000.0)? as u32),
+                    None => None,
+                };
+                s.exercise = Some((kinds, max));
+                // An exercise plays to its first question (autoplay="false" waits for Play).
+                s.autoplay = flag("autoplay", &self.autoplay, true)?;
+            }
+            Some(x) => return Err(format!("mode=\"{x}\": full, lesson or exercise")),
+        }
+        if s.exercise.is_none() && (self.exercise.is_some() || self.questions.is_some()) {
+            return Err("exercise, questions: only with mode=\"exercise\"".into());
         }
         if let Some(p) = &self.panels {
             let (mut params_on, mut side, mut tools) = (false, false, false);

@@ -86,6 +86,8 @@ pub struct StateSnapshot {
     pub save_error: Option<String>,
     /// What the Inspect tool shows: `{vertex, kind, ancestry}` or `{triangle, why}`.
     pub inspected: Option<serde_json::Value>,
+    /// Exercise mode: `{kind, awaiting, asked, correct, max, prompt, step, last}`.
+    pub exercise: Option<crate::exercise::ExerciseSnapshot>,
 }
 
 #[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
@@ -169,4 +171,6 @@ pub enum Command {
     Run,
     Reset,
     Play(bool),
+    /// An exercise's answer (`{x, y}`, `{segment: [a, b]}`, `"accept"`, `"reject"`).
+    Answer(serde_json::Value),
 }

@@ -29,6 +29,14 @@ mod imp {
         fn download_png(name: &str, svg: &str) -> Result<(), JsValue>;
         #[wasm_bindgen(catch, js_namespace = window, js_name = refineryOpenFile)]
         fn open_file() -> Result<(), JsValue>;
+        #[wasm_bindgen(catch, js_namespace = window, js_name = refineryRecord)]
+        fn record_js(on: bool) -> Result<String, JsValue>;
+    }
+
+    /// Starts or stops recording the canvas as WebM (the page's MediaRecorder); returns
+    /// `"started"`, `"stopped"` (downloaded) or why it cannot.
+    pub fn record(on: bool) -> String {
+        record_js(on).unwrap_or_else(|_| "this page cannot record the canvas".into())
     }
 
     pub fn save(name: &str, data: &str, mime: &str) -> String {
@@ -73,9 +81,13 @@ mod imp {
     }
 
     pub fn open_dialog() {}
+
+    pub fn record(_on: bool) -> String {
+        "recording the canvas needs the browser (MediaRecorder)".into()
+    }
 }
 
-pub use imp::{open_dialog, save, save_png};
+pub use imp::{open_dialog, record, save, save_png};
 
 /// Reads a file dropped on the app: natively now (returns its text), in the browser in the
 /// background (it arrives through [`take_import`]; returns `None`).

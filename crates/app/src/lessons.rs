@@ -18,6 +18,8 @@ pub enum At {
     End,
 }
 
+use crate::exercise::Kind;
+
 pub struct Lesson {
     pub name: &'static str,
     pub section: &'static str,
@@ -26,6 +28,9 @@ pub struct Lesson {
     pub params: fn(Params) -> Params,
     pub start: At,
     pub end: At,
+    /// The kinds of question of the lesson's exercise variant (`data-mode="exercise"`):
+    /// what the lesson is about.
+    pub exercise: &'static [crate::exercise::Kind],
 }
 
 fn same(p: Params) -> Params {
@@ -43,6 +48,7 @@ pub fn lessons() -> Vec<Lesson> {
             params: same,
             start: At::Step(0),
             end: At::End,
+            exercise: &[Kind::NextPoint, Kind::AcceptOrReject],
         },
         Lesson {
             name: "A rejected circumcenter",
@@ -54,6 +60,7 @@ pub fn lessons() -> Vec<Lesson> {
             params: same,
             start: At::Before("reject"),
             end: At::After(3),
+            exercise: &[Kind::AcceptOrReject],
         },
         Lesson {
             name: "Chew's deletion",
@@ -68,6 +75,7 @@ pub fn lessons() -> Vec<Lesson> {
             },
             start: At::Before("delete"),
             end: At::After(4),
+            exercise: &[Kind::Encroached],
         },
         Lesson {
             name: "Mutual encroachment and concentric shells",
@@ -79,6 +87,7 @@ pub fn lessons() -> Vec<Lesson> {
             params: same,
             start: At::Step(0),
             end: At::End,
+            exercise: &[Kind::NextPoint],
         },
         Lesson {
             name: "A subsegment cluster split as a unit",
@@ -89,6 +98,7 @@ pub fn lessons() -> Vec<Lesson> {
             params: same,
             start: At::Before("split"),
             end: At::After(12),
+            exercise: &[Kind::Encroached],
         },
         Lesson {
             name: "The Terminator declines a split",
@@ -100,6 +110,7 @@ pub fn lessons() -> Vec<Lesson> {
             params: same,
             start: At::Before("decline"),
             end: At::After(1),
+            exercise: &[Kind::AcceptOrReject],
         },
         Lesson {
             name: "Circles against lenses",
@@ -111,6 +122,7 @@ pub fn lessons() -> Vec<Lesson> {
             params: same,
             start: At::Step(0),
             end: At::End,
+            exercise: &[Kind::AcceptOrReject, Kind::Encroached],
         },
         Lesson {
             name: "Exterior triangles removed first",
@@ -121,6 +133,7 @@ pub fn lessons() -> Vec<Lesson> {
             params: same,
             start: At::Step(0),
             end: At::End,
+            exercise: &[Kind::NextPoint],
         },
         Lesson {
             name: "A quality-ordered queue at 33°",
@@ -136,6 +149,7 @@ pub fn lessons() -> Vec<Lesson> {
             },
             start: At::Step(0),
             end: At::End,
+            exercise: &[Kind::NextPoint],
         },
     ]
 }

@@ -4,12 +4,14 @@
 //! Architecture invariant: the app never decides where a vertex goes. It asks the engine's
 //! [`refinery_engine::Timeline`] to step and draws what the engine reports.
 
+pub mod animation;
 pub mod app;
 pub mod canvas;
 pub mod colors;
 pub mod derived;
 pub mod doc;
 pub mod embed;
+pub mod exercise;
 pub mod export;
 pub mod files;
 pub mod gallery;

@@ -3,8 +3,12 @@
 //! to a breakpoint, step over a cascade, cancel); the long runs advance in time slices, one
 //! per frame, so the UI stays responsive and Cancel works.
 
+use crate::exercise::{Answer, Exercise, Outcome};
 use refinery_engine::debug::Breakpoint;
 use refinery_engine::{Event, Timeline};
+
+/// After an answer, a widget that was playing shows the event this long before it goes on.
+pub const HOLD_AFTER_ANSWER: f64 = 2.5;
 
 /// Most steps one command may ask for.
 pub const MAX_STEPS: u64 = 10_000_000;
@@ -34,6 +38,35 @@ pub struct Player {
     /// Steps per second while playing.
     pub speed: f64,
     play_acc: f64,
+    /// In exercise mode: the questions. Every step forward asks it first (see [`may_step`]).
+    pub exercise: Option<Exercise>,
+    /// Playing was stopped by a question: go on after the answer.
+    resume: bool,
+    /// Seconds left of the pause after an answer.
+    hold: f64,
+}
+
+/// May the timeline take its next step? In exercise mode the exercise looks at the event the
+/// step will report (known from an earlier pass, or computed on a copy of the refiner) and
+/// stops before it when it asks a question about it.
+fn may_step(exercise: &mut Option<Exercise>, t: &Timeline) -> bool {
+    let Some(x) = exercise else {
+        return true;
+    };
+    if x.awaiting.is_some() {
+        return false;
+    }
+    let r = t.current();
+    if x.finished() || r.is_done() {
+        return true;
+    }
+    let pos = t.position();
+    let next = match t.events().get(pos as usize) {
+        Some(e) => e.clone(),
+        None => r.clone().step(),
+    };
+    let prev = pos.checked_sub(1).and_then(|i| t.events().get(i as usize));
+    x.gate(r, prev, &next, pos + 1)
 }
 
 impl Default for Player {
@@ -43,6 +76,9 @@ impl Default for Player {
             motion: Motion::Still,
             speed: 20.0,
             play_acc: 0.0,
+            exercise: None,
+            resume: false,
+            hold: 0.0,
         }
     }
 }
@@ -52,6 +88,50 @@ impl Player {
     pub fn load(&mut self, timeline: Result<Timeline, String>) {
         self.timeline = timeline;
         self.motion = Motion::Still;
+        // A new refinement: its steps are new questions.
+        if let Some(x) = &mut self.exercise {
+            *x = Exercise::new(x.kinds.clone(), x.max);
+        }
+    }
+
+    /// A question waiting leaves when the timeline moves back or jumps (it is asked again
+    /// when the student comes forward to it); the score stays.
+    fn drop_question(&mut self) {
+        if let Some(x) = &mut self.exercise {
+            x.awaiting = None;
+        }
+        self.resume = false;
+    }
+
+    /// Answers the question waiting: judged, counted, and its event shown; a widget that was
+    /// playing goes on after [`HOLD_AFTER_ANSWER`].
+    pub fn answer(&mut self, a: &Answer) -> Result<Outcome, String> {
+        let Ok(t) = &mut self.timeline else {
+            return Err("no refinement to answer about".into());
+        };
+        let x = self
+            .exercise
+            .as_mut()
+            .ok_or("this widget asks no questions (data-mode=\"exercise\")")?;
+        let step = x
+            .awaiting
+            .as_ref()
+            .map(|q| q.step)
+            .ok_or("no question is waiting")?;
+        let next = match t.events().get(step as usize - 1) {
+            Some(e) => e.clone(),
+            None => t.current().clone().step(),
+        };
+        let out = x.answer(a, &next.describe())?;
+        if t.position() + 1 == step {
+            t.step();
+        }
+        if std::mem::take(&mut self.resume) {
+            self.motion = Motion::Playing;
+            self.hold = HOLD_AFTER_ANSWER;
+            self.play_acc = 0.0;
+        }
+        Ok(out)
     }
 
     pub fn motion(&self) -> &Motion {
@@ -72,6 +152,9 @@ impl Player {
     pub fn step(&mut self, n: u64) {
         if let Ok(t) = &mut self.timeline {
             for _ in 0..n.min(MAX_STEPS) {
+                if !may_step(&mut self.exercise, t) {
+                    break;
+                }
                 if let Event::Finished(_) = t.step() {
                     break;
                 }
@@ -80,6 +163,10 @@ impl Player {
     }
     /// `n` steps back.
     pub fn back(&mut self, n: u64) {
+        if n == 0 {
+            return;
+        }
+        self.drop_question();
         if let Ok(t) = &mut self.timeline {
             let p = t.position().saturating_sub(n);
             t.seek(p);
@@ -87,6 +174,9 @@ impl Player {
     }
     /// To step `n` (at most [`MAX_STEPS`]).
     pub fn seek(&mut self, n: u64) {
+        if self.timeline.as_ref().is_ok_and(|t| t.position() != n) {
+            self.drop_question();
+        }
         if let Ok(t) = &mut self.timeline {
             t.seek(n.min(MAX_STEPS));
         }
@@ -131,10 +221,19 @@ impl Player {
         match &self.motion {
             Motion::Still => {}
             Motion::Playing => {
+                if self.hold > 0.0 {
+                    self.hold -= dt;
+                    return None;
+                }
                 self.play_acc += dt.min(0.1) * self.speed;
                 let n = self.play_acc.floor() as u64;
                 self.play_acc -= n as f64;
                 for _ in 0..n {
+                    if !may_step(&mut self.exercise, t) {
+                        self.motion = Motion::Still;
+                        self.resume = true;
+                        break;
+                    }
                     if let Event::Finished(_) = t.step() {
                         self.motion = Motion::Still;
                         break;
@@ -152,6 +251,10 @@ impl Player {
                 while !stop && (first || start.elapsed().as_secs_f64() < budget) {
                     first = false;
                     for _ in 0..64 {
+                        if !may_step(&mut self.exercise, t) {
+                            stop = true;
+                            break;
+                        }
                         let ev = t.step();
                         if let Motion::ToBreakpoint(bps) = &self.motion {
                             let r = t.current();

@@ -74,6 +74,9 @@ impl WebHandle {
                 return Err(JsValue::from_str("poly: too large"));
             }
             Command::SetPoly(p.to_string())
+        } else if let Some(a) = v.get("answer") {
+            crate::exercise::Answer::from_json(a).map_err(|e| JsValue::from_str(&e))?;
+            Command::Answer(a.clone())
         } else if let Some(o) = v.get("options") {
             Command::SetOptions(o.to_string())
         } else {
@@ -147,6 +150,27 @@ impl WebHandle {
     #[wasm_bindgen]
     pub fn import(&self, name: String, text: String) {
         crate::files::set_import(&self.shared, name, text);
+    }
+
+    /// Steps `from..=to` of the refinement shown as a self-contained animated SVG (see
+    /// [`crate::animation`]).
+    #[wasm_bindgen]
+    pub fn animation_svg(&self, from: f64, to: f64) -> Result<String, JsValue> {
+        let bad = |x: f64| !(x.is_finite() && x >= 0.0 && x.fract() == 0.0);
+        if bad(from) || bad(to) {
+            return Err(JsValue::from_str(
+                "animationSvg(fromStep, toStep): whole step numbers from 0",
+            ));
+        }
+        let app = self
+            .runner
+            .app_mut::<RefineryApp>()
+            .ok_or_else(|| JsValue::from_str("the widget is not running"))?;
+        let t = app
+            .timeline()
+            .ok_or_else(|| JsValue::from_str("no refinement: the input has an error"))?;
+        crate::animation::animation_svg(t, from as u64, to as u64)
+            .map_err(|e| JsValue::from_str(&e))
     }
 
     /// Makes the app panic on its next frame (for testing the panic display).

@@ -173,6 +173,24 @@ impl Timeline {
         }
     }
 
+    /// The refiner at step `n` (clamped to the end), replayed from the nearest checkpoint on
+    /// a copy: the timeline itself does not move.
+    pub fn refiner_at(&self, n: u64) -> Refiner {
+        let mut r = if self.current.steps() <= n {
+            self.current.clone()
+        } else {
+            let k = self
+                .checkpoints
+                .partition_point(|r| r.steps() <= n)
+                .saturating_sub(1);
+            self.checkpoints[k].clone()
+        };
+        while r.steps() < n && !r.is_done() {
+            r.step();
+        }
+        r
+    }
+
     /// One step back.
     pub fn back(&mut self) {
         let p = self.position();

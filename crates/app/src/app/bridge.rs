@@ -26,6 +26,7 @@ impl RefineryApp {
                         Ok((c, mut s)) => {
                             // Options from the API change parameters and the PSLG only.
                             s.lesson = self.settings.lesson;
+                            s.exercise = self.settings.exercise.clone();
                             s.show_params = self.settings.show_params;
                             s.show_side = self.settings.show_side;
                             s.show_tools = self.settings.show_tools;
@@ -37,6 +38,7 @@ impl RefineryApp {
                         Err(e) => self.message = Some(e),
                     }
                 }
+                Command::Answer(v) => self.answer_json(&v),
                 Command::Step(n) => self.player.step(n),
                 Command::Back(n) => self.player.back(n),
                 Command::Seek(n) => self.player.seek(n),
@@ -136,6 +138,7 @@ impl RefineryApp {
             engaged: self.engaged(),
             selection: self.selection,
             inspected: self.inspection(),
+            exercise: self.player.exercise.as_ref().map(|x| x.snapshot()),
             save_error: self.save_error.clone(),
             ..Default::default()
         };

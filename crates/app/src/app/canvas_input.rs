@@ -117,7 +117,15 @@ impl RefineryApp {
             }
         };
         self.pointer_world = resp.hover_pos().map(|p| to_world(self, p));
-        if !space && self.settings.editable && multi.is_none() {
+        if multi.is_none()
+            && resp.clicked_by(egui::PointerButton::Primary)
+            && self.exercise_wants_click()
+        {
+            // Exercise mode: a click answers the question waiting (a point, a subsegment).
+            if let Some(pos) = resp.interact_pointer_pos() {
+                self.exercise_click(self.view.to_world(rect, pos), 12.0 * px);
+            }
+        } else if !space && self.settings.editable && multi.is_none() {
             // A finger held still sends no events: keep drawing frames, so that the long
             // press is noticed when it is one (egui decides by its clock).
             if resp.is_pointer_button_down_on() && ui.input(|i| i.any_touches()) {
@@ -178,6 +186,14 @@ impl RefineryApp {
                     let (shapes, hl) = event_shapes(r, ev, rect, &self.view);
                     painter.extend(shapes);
                     highlight = hl;
+                }
+                if let Some(q) = self
+                    .player
+                    .exercise
+                    .as_ref()
+                    .and_then(|x| x.awaiting.as_ref())
+                {
+                    painter.extend(exercise_panel::question_shapes(r, q, rect, &self.view));
                 }
             }
             Err(e) => {

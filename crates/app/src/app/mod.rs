@@ -11,6 +11,7 @@
 mod bridge;
 mod canvas_input;
 mod debugger_panel;
+mod exercise_panel;
 mod layout;
 mod lessons_panel;
 mod log_panel;
@@ -194,6 +195,8 @@ pub struct RefineryApp {
     last_slice: f64,
     /// Why the last save failed (shown until a save succeeds).
     save_error: Option<String>,
+    /// The canvas is being recorded as WebM (File > Record WebM).
+    recording: bool,
     /// The vertex count last exported (kept while a run to the end is in progress).
     running_vertices: usize,
     /// The sentence last put in the `aria-live` region, and that region (web).
@@ -252,6 +255,12 @@ impl RefineryApp {
 
     /// Applies validated options: document, panels, first step, autoplay.
     pub fn apply_settings(&mut self, s: Settings, config: Option<&EmbedConfig>) {
+        if s.exercise != self.settings.exercise {
+            self.player.exercise = s
+                .exercise
+                .as_ref()
+                .map(|(kinds, max)| crate::exercise::Exercise::new(kinds.clone(), *max));
+        }
         let mut doc = self.doc.clone();
         if let Some(p) = s.pslg.clone() {
             doc.pslg = p;
@@ -329,6 +338,7 @@ impl RefineryApp {
             touch_styled: false,
             last_slice: 0.0,
             save_error: None,
+            recording: false,
             running_vertices: 0,
             announced: String::new(),
             #[cfg(target_arch = "wasm32")]
@@ -544,6 +554,9 @@ impl RefineryApp {
                 self.controls(ui)
             }
         });
+        if self.player.exercise.is_some() {
+            egui::Panel::top("exercise").show(ui, |ui| self.exercise_bar(ui));
+        }
         egui::Panel::bottom("status").show(ui, |ui| {
             if compact {
                 self.timeline_row(ui);

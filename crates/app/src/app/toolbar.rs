@@ -111,6 +111,34 @@ impl RefineryApp {
                 self.message = Some(crate::files::save("mesh.svg", &svg, "image/svg+xml"));
                 ui.close();
             }
+            let anim = ui.button("Export animation (SVG)").on_hover_text(
+                "The steps up to this one (at most the last 500) as an animated SVG for slides",
+            );
+            put_rect(&mut self.widgets, "Export animation (SVG)", &anim);
+            if anim.clicked() {
+                let to = t.position();
+                let from = to.saturating_sub(500);
+                self.message = Some(match crate::animation::animation_svg(t, from, to) {
+                    Ok(svg) => crate::files::save("refinement.svg", &svg, "image/svg+xml"),
+                    Err(e) => e,
+                });
+                ui.close();
+            }
+            let label = if self.recording {
+                "Stop recording (WebM)"
+            } else {
+                "Record WebM"
+            };
+            let rec = ui.button(label).on_hover_text(
+                "Record the canvas as a WebM video while you step or play; stop to download it",
+            );
+            put_rect(&mut self.widgets, "Record WebM", &rec);
+            if rec.clicked() {
+                let r = crate::files::record(!self.recording);
+                self.recording = r == "started";
+                self.message = Some(format!("Recording: {r}."));
+                ui.close();
+            }
             let png = ui.button("Export mesh as PNG");
             put_rect(&mut self.widgets, "Export mesh as PNG", &png);
             if png.clicked() {
@@ -273,7 +301,8 @@ impl RefineryApp {
 
     /// The step counter and the timeline slider (seek anywhere).
     pub(super) fn timeline_row(&mut self, ui: &mut egui::Ui) {
-        if let Ok(t) = &mut self.player.timeline {
+        let mut go = None;
+        if let Ok(t) = &self.player.timeline {
             ui.horizontal(|ui| {
                 let known = t.known_steps().max(t.position());
                 let mut pos = t.position();
@@ -297,9 +326,12 @@ impl RefineryApp {
                     [rc.min.x, rc.min.y, rc.width(), rc.height()],
                 );
                 if r.changed() {
-                    t.seek(pos);
+                    go = Some(pos);
                 }
             });
+        }
+        if let Some(pos) = go {
+            self.player.seek(pos);
         }
     }
 }
