@@ -100,6 +100,8 @@ impl FuzzParams {
             corner_lop: self.flags & 32 != 0,
             offcenter: self.flags & 64 != 0,
             mpw: self.flags & 128 != 0,
+            // The queue byte's high bit (the queue uses its low two bits).
+            local_shells: self.queue & 128 != 0,
         }
     }
 }

@@ -35,8 +35,9 @@ each is an error.
 
 Algorithm. By default the engine's best: the Terminator (section 6.3) with lenses tied to
 the angle bound (a vertex encroaches when it sees a subsegment at 180-2*angle degrees or more,
-as Triangle does; the diametral lens of section 6.4 at 30), off-centers and Triangle's
-shortest-edge-first queue. The switches below change that; --ruppert starts from plain
+as Triangle does; the diametral lens of section 6.4 at 30), off-centers, Triangle's
+shortest-edge-first queue and Triangle's rule for where shells apply (at an apex of 60
+degrees or more only while one triangle spans the angle). The switches below change that; --ruppert starts from plain
 Ruppert instead (diametral circles, circumcenters, Appendix A's 64 queues).
   --ruppert    plain Ruppert's algorithm (section 3) as the starting point
   --circles    diametral circles
@@ -63,6 +64,9 @@ Ruppert instead (diametral circles, circumcenters, Appendix A's 64 queues).
                nearer to the shortest edge
   --mpw        Miller, Pav and Walkington's rule as Triangle applies it: a skinny triangle
                whose shortest edge has both ends on one shell around an apex is not split
+  --paper-shells
+               concentric shells at every apex, as section 6.2 states (the default uses
+               them at a wide apex only while one triangle spans its angle, as Triangle does)
   --queue=Q    order of bad triangles: shortest (Triangle's), buckets (Appendix A), heap,
                fifo
   --trace=FILE write every refinement event to FILE as JSON lines
@@ -90,6 +94,7 @@ struct Options {
     corner_lop: bool,
     offcenter: bool,
     mpw: bool,
+    paper_shells: bool,
     /// Start from plain Ruppert (circles, circumcenters, Appendix A's queue) instead of the
     /// engine's best.
     ruppert: bool,
@@ -142,6 +147,7 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                 None if long == "bound-lens" => o.bound_lens = true,
                 None if long == "ruppert" => o.ruppert = true,
                 None if long == "mpw" => o.mpw = true,
+                None if long == "paper-shells" => o.paper_shells = true,
                 None if long == "shells" => o.shells = true,
                 None if long == "chew" => o.chew = true,
                 None if long == "terminator" => o.terminator = Some(Default::default()),
@@ -234,7 +240,9 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
 /// The engine's best, the default of `-q` (chosen by `bench/mesher.py` against Triangle on
 /// inputs nobody tuned for): the Terminator (§6.3) with lenses tied to the angle bound (the
 /// diametral lens of §6.4 at 30°, as Triangle 1.6 tests encroachment), Üngör's off-centers
-/// and Triangle's shortest-edge-first queue. (Miller, Pav and Walkington's rule, `--mpw`,
+/// Triangle's shortest-edge-first queue and Triangle's rule for where shells apply
+/// ([`Params::local_shells`]: 0.976/0.981/0.995/0.975 of Triangle's triangles at 20/25/30/33°
+/// against 1.014/1.017/1.037/1.027 with §6.2's shells at every apex). (Miller, Pav and Walkington's rule, `--mpw`,
 /// makes meshes about 1% smaller but leaves more triangles below the bound than Triangle on
 /// some inputs, so it is not on by default.)
 fn best() -> Params {
@@ -243,6 +251,7 @@ fn best() -> Params {
         terminator: Some(Default::default()),
         offcenter: true,
         queue: QueueOrder::Shortest,
+        local_shells: true,
         ..Params::default()
     }
 }
@@ -281,6 +290,9 @@ fn params_of(o: &Options, no_segments: bool) -> Params {
     p.corner_lop |= o.corner_lop;
     p.offcenter |= o.offcenter;
     p.mpw |= o.mpw;
+    if o.paper_shells {
+        p.local_shells = false;
+    }
     if let Some(q) = o.queue {
         p.queue = q;
     }

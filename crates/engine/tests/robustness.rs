@@ -161,6 +161,7 @@ pub fn random_params(rng: &mut Rng, budget: usize) -> Params {
         corner_lop: rng.below(5) == 0,
         offcenter: rng.below(3) == 0,
         mpw: false,
+        local_shells: rng.below(2) == 0,
     }
 }
 

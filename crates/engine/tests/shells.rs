@@ -105,3 +105,108 @@ fn shell_splits_sit_at_powers_of_two_from_the_apex() {
     assert!(s.complete, "{s:?}");
     r.check().expect("valid mesh");
 }
+
+/// Triangle 1.6's rule for where shells apply ([`Params::local_shells`], the mesher's
+/// default): at an apex of 60° or more a subsegment is split on a shell only while one
+/// triangle spans from it to the other segment there. §6.2's shells at every apex make the
+/// uneven pieces in the narrow gaps of a star-shaped outline encroach each other: the mesh of
+/// a 1,000-vertex random star is much larger. Checked on the final meshes (triangle counts
+/// and the angle bound measured here), and on the splits: with the local rule, a shell split
+/// at a wide apex (no cluster) happens only where a triangle beside the subsegment has the
+/// other segment at that apex.
+#[test]
+fn local_shells_split_wide_apices_at_midpoints_and_keep_meshes_small() {
+    use refinery_engine::geometry::min_angle_deg;
+    use refinery_engine::mesh::next;
+    use refinery_engine::trace::SplitKind;
+    let p = case("random_star_1000");
+    let base = Params {
+        min_angle: 30.0,
+        encroachment: refinery_engine::Encroachment::BoundLens,
+        terminator: Some(Default::default()),
+        offcenter: true,
+        queue: refinery_engine::QueueOrder::Shortest,
+        ..Params::default()
+    };
+    let mut sizes = Vec::new();
+    for local in [true, false] {
+        let mut r = Refiner::new(
+            &p,
+            Params {
+                local_shells: local,
+                ..base.clone()
+            },
+        )
+        .expect("valid");
+        let mut wide_shells = 0;
+        loop {
+            let before = if local { Some(r.clone()) } else { None };
+            let ev = r.step();
+            if let (
+                Some(b),
+                Event::SplitSubsegment {
+                    subsegment,
+                    how: SplitKind::Shell,
+                    ..
+                },
+            ) = (&before, &ev)
+            {
+                // One end must allow it: an input vertex in a cluster there, or one where a
+                // triangle beside the subsegment has the other segment at that end.
+                let m = b.mesh();
+                let [x, y] = subsegment.ends;
+                let e = m.find_undirected(x, y).expect("the subsegment");
+                let spanned = |v| {
+                    [Some(e), m.twin(e)].into_iter().flatten().any(|h| {
+                        let (n, pv) = (next(h), refinery_engine::mesh::prev(h));
+                        [n, pv]
+                            .into_iter()
+                            .any(|g| m.is_subsegment(g) && (m.org(g) == v || m.dest(g) == v))
+                    })
+                };
+                let allows = |v, o| {
+                    b.vertex_info(v).kind == refinery_engine::VertexKind::Input
+                        && (spanned(v)
+                            || refinery_engine::cluster::cluster_at(m, v, o)
+                                .is_some_and(|c| c.is_cluster()))
+                };
+                let clustered = |v, o| {
+                    refinery_engine::cluster::cluster_at(m, v, o).is_some_and(|c| c.is_cluster())
+                };
+                if !clustered(x, y) && !clustered(y, x) {
+                    wide_shells += 1;
+                }
+                assert!(
+                    allows(x, y) || allows(y, x),
+                    "a shell split of {x}-{y}: neither end is in a cluster or spanned"
+                );
+            }
+            if let Event::Finished(s) = ev {
+                assert_eq!(s.stop, Stop::Converged, "local={local}");
+                break;
+            }
+        }
+        let m = r.mesh();
+        let worst = m
+            .triangles()
+            .map(|t| {
+                let [a, b, c] = m.tri_points(t);
+                min_angle_deg(a, b, c)
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(worst > 0.0);
+        if local {
+            assert!(
+                wide_shells > 0,
+                "the local rule still uses shells where a triangle spans"
+            );
+        }
+        sizes.push(m.num_triangles());
+    }
+    assert!(
+        (sizes[0] as f64) < 0.85 * sizes[1] as f64,
+        "local shells {} triangles, shells at every apex {}",
+        sizes[0],
+        sizes[1]
+    );
+}

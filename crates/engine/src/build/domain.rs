@@ -69,6 +69,18 @@ pub(super) fn copy_mesh(
     while i + 1 < directed.len() {
         if directed[i].0 == directed[i + 1].0 {
             let (e, f) = (directed[i].1, directed[i + 1].1);
+            // Two triangles on the same side of an edge, or three at one edge: spade's
+            // triangulation overlaps itself (seen with many segments crossing at nearly one
+            // point, coordinates near 1e9). An error naming the place, not an invalid mesh.
+            let third = directed.get(i + 2).is_some_and(|d| d.0 == directed[i].0);
+            if mesh.org(e) == mesh.org(f) || third {
+                let (a, b) = (mesh.pt(mesh.org(e)), mesh.pt(mesh.dest(e)));
+                return Err(InputError::Triangulation(format!(
+                    "the triangulation overlaps itself at the edge ({}, {})–({}, {}): segments \
+                     cross at nearly one point there; move them apart",
+                    a.x, a.y, b.x, b.y
+                )));
+            }
             mesh.twin[e] = f;
             mesh.twin[f] = e;
             i += 2;

@@ -50,6 +50,13 @@ pub struct Params {
     /// shortest edge joins two segments meeting at a vertex, both ends at the same distance
     /// from it (one concentric shell), is not split. Beyond the paper.
     pub mpw: bool,
+    /// Triangle 1.6's rule for where shells apply: at an apex outside any subsegment cluster
+    /// (its angle is 60° or more), a subsegment is split on a shell only while one triangle
+    /// spans from it to the other segment at that apex (`splitencsegs`' "acute" test);
+    /// elsewhere at its midpoint. Apices in a cluster keep §6.2's shells, which the
+    /// Terminator needs. Off: shells at every apex, as §6.2 states. Beyond the paper; the
+    /// mesher's default (`bench/mesher.py`: about 3% fewer triangles).
+    pub local_shells: bool,
 }
 
 /// The Terminator's options (§6.3): which of SPLITPERMITTED's conditions may permit a split,
@@ -186,6 +193,7 @@ impl Default for Params {
             corner_lop: false,
             offcenter: false,
             mpw: false,
+            local_shells: false,
         }
     }
 }
@@ -211,6 +219,7 @@ pub const PARAM_NAMES: &[&str] = &[
     "offcenter",
     "corner-lop",
     "mpw",
+    "local-shells",
     "queue",
     "interior",
     "budget",
@@ -416,6 +425,7 @@ impl Params {
             "offcenter" => self.offcenter = flag("offcenter", v)?,
             "corner-lop" => self.corner_lop = flag("corner-lop", v)?,
             "mpw" => self.mpw = flag("mpw", v)?,
+            "local-shells" => self.local_shells = flag("local-shells", v)?,
             "queue" => self.queue = v.parse()?,
             "interior" => self.interior = choose("interior", v, INTERIORS)?,
             "budget" => {
@@ -455,6 +465,7 @@ impl Params {
             ("offcenter", self.offcenter),
             ("corner-lop", self.corner_lop),
             ("mpw", self.mpw),
+            ("local-shells", self.local_shells),
         ] {
             if on {
                 o.push((k, "true".into()));

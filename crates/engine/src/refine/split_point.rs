@@ -12,6 +12,8 @@ impl Refiner {
     ///   shells are used, as §6.2 allows either);
     ///   — with range-restricted splitting too, only at an apex where the subsegment is in a
     ///   cluster (§6.3): elsewhere §7.3's rules apply (§7.3);
+    ///   — with [`Params::local_shells`] (Triangle 1.6), at an apex outside a cluster only
+    ///   while one triangle spans from the subsegment to the other segment there;
     /// - else with range-restricted splitting (§7.3), a subsegment of illegal length is split
     ///   so that both pieces are legal;
     /// - else at its midpoint.
@@ -28,7 +30,16 @@ impl Refiner {
         // A deterministic choice of the "first" end, independent of the edge's direction.
         let lo_first = s.ends[0] < s.ends[1];
         if self.params.uses_shells() {
-            let (ax, ay) = (is_apex(s.ends[0]), is_apex(s.ends[1]));
+            let (mut ax, mut ay) = (is_apex(s.ends[0]), is_apex(s.ends[1]));
+            if self.params.local_shells {
+                let (lx, ly) = self.spanned_ends(s);
+                let in_cluster = |v: VertexId| {
+                    crate::cluster::cluster_at(&self.mesh, v, other(v))
+                        .is_some_and(|c| c.is_cluster())
+                };
+                ax = ax && (lx || in_cluster(s.ends[0]));
+                ay = ay && (ly || in_cluster(s.ends[1]));
+            }
             let from_x = match (ax, ay) {
                 (true, false) => Some(true),
                 (false, true) => Some(false),
@@ -67,6 +78,35 @@ impl Refiner {
             }
         }
         (m, SplitKind::Midpoint)
+    }
+
+    /// Triangle 1.6's "acute" test (`splitencsegs`): for each end of subsegment `s`, does a
+    /// triangle beside `s` have another subsegment at that end (one triangle spans the angle
+    /// between the two segments there)?
+    fn spanned_ends(&self, s: &SubsegRef) -> (bool, bool) {
+        let (mut at0, mut at1) = (false, false);
+        let Some(e) = self.mesh.find_undirected(s.ends[0], s.ends[1]) else {
+            return (false, false);
+        };
+        for h in [e, self.mesh.twin[e]] {
+            if h == EdgeId::NONE {
+                continue;
+            }
+            // In h's triangle, prev(h) meets h at its origin, next(h) at its destination.
+            for (edge, end) in [
+                (crate::mesh::prev(h), self.mesh.org(h)),
+                (crate::mesh::next(h), self.mesh.dest(h)),
+            ] {
+                if self.mesh.is_subsegment(edge) {
+                    if end == s.ends[0] {
+                        at0 = true;
+                    } else if end == s.ends[1] {
+                        at1 = true;
+                    }
+                }
+            }
+        }
+        (at0, at1)
     }
 
     /// The point inserted to split a bad triangle: its circumcenter, or with
