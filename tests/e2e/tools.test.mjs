@@ -1,5 +1,5 @@
 // What a user touches in the app (#17): the exports of the File menu (.poly, .node/.ele, SVG,
-// PNG) checked on the downloaded files against the state export, a .node import, the notice
+// PNG, the animation, a WebM recording) checked on the downloaded files against the state export, a .node import, the notice
 // for an invalid link, the Select, Polyline, Hole and Inspect tools, and Step over cascade.
 // Waits on conditions of the state export only.
 import { test } from "node:test";
@@ -72,6 +72,33 @@ test("the File menu's exports hold the mesh and the drawing shown", async () => 
   const png = (await fromFileMenu(page, "Export mesh as PNG"))["mesh.png"];
   assert.deepEqual([...png.subarray(0, 8)], [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]);
   assert.ok(png.length > 1000, `a PNG of ${png.length} bytes`);
+  await context.close();
+});
+
+test("the File menu exports an animation and records the canvas as WebM", async () => {
+  const { context, page } = await fresh();
+  for (let k = 1; k <= 4; k++) {
+    await clickWidget(page, "Step");
+    await waitState(page, (t) => t.step === k, `step ${k}`);
+  }
+  const svg = (await fromFileMenu(page, "Export animation (SVG)"))["refinement.svg"].toString();
+  const steps = [...svg.matchAll(/<g data-step="(\d+)">/g)].map((m) => Number(m[1]));
+  assert.deepEqual(steps, [0, 1, 2, 3, 4], "one frame per step up to the current one");
+  assert.ok(!/<script/.test(svg));
+
+  // Record: start, step while recording, stop (the video is downloaded).
+  await clickWidget(page, "File");
+  const r = await settled(page, (t) => t.widgets["Record WebM"], (t) => t.widgets["Record WebM"],
+    "the Record entry");
+  const [x, y, w, h] = r.widgets["Record WebM"];
+  await page.mouse.click(x + w / 2, y + h / 2);
+  const started = await waitState(page, (t) => /^Recording: /.test(t.message || ""), "recording");
+  assert.equal(started.message, "Recording: started.", "Chromium has MediaRecorder");
+  await clickWidget(page, "Step");
+  await waitState(page, (t) => t.step === 5, "a step while recording");
+  const video = (await fromFileMenu(page, "Record WebM"))["refinement.webm"];
+  assert.ok(video.length > 100, `${video.length} bytes`);
+  assert.deepEqual([...video.subarray(0, 4)], [0x1a, 0x45, 0xdf, 0xa3], "a WebM (EBML) file");
   await context.close();
 });
 

@@ -127,7 +127,7 @@ pub fn kind_index(k: VertexKind) -> usize {
 
 /// The paper's worst-case multiplier for an arrow (Figs. 13, 17): any → free ×B (Lemma 3);
 /// free → segment ×1/√2 (circles, Lemma 3; ×√3/2 with lenses, §6.4; ×cos θ for Chew,
-/// Lemma 5); segment → segment ×1/(2 cos α) for α ≥ 45° or ×sin α for α ≤ 45° (Lemma 3, α
+/// Lemma 5, and for the bound lens with θ capped at 45°); segment → segment ×1/(2 cos α) for α ≥ 45° or ×sin α for α ≤ 45° (Lemma 3, α
 /// the angle between the segments); input → segment: r ≥ lfs (Lemma 3's first case).
 pub fn paper_multiplier(parent: usize, child: usize, r: &Refiner) -> Option<String> {
     use crate::geometry::Encroachment;
@@ -136,7 +136,12 @@ pub fn paper_multiplier(parent: usize, child: usize, r: &Refiner) -> Option<Stri
         (2, 1) => Some(match r.params().encroachment {
             Encroachment::DiametralCircle => "×1/√2".to_string(),
             Encroachment::DiametralLens => "×√3/2".to_string(),
-            Encroachment::BoundLens => "×cos θ".to_string(),
+            // The lens of 180° − 2θ': a midpoint's radius is at least cos θ' of its free
+            // parent's (θ' = θ up to 45°, where the lens is the diametral circle: ×1/√2).
+            Encroachment::BoundLens => {
+                let t = crate::geometry::lens_theta(r.params().min_angle);
+                format!("×cos θ = {:.3}", t.to_radians().cos())
+            }
             Encroachment::Chew => "×cos θ".to_string(),
         }),
         (1, 1) => Some("×1/(2 cos α) (α ≥ 45°), ×sin α (α ≤ 45°)".to_string()),
@@ -207,3 +212,35 @@ pub fn ancestry(r: &Refiner, v: VertexId) -> Vec<Parent> {
 }
 
 pub use crate::diagnose::{why_bad, WhyBad};
+
+#[cfg(test)]
+mod multiplier_test {
+    use super::*;
+    use crate::geometry::Encroachment;
+    use crate::{Params, Refiner};
+
+    #[test]
+    fn the_bound_lens_multiplier_is_cos_of_the_capped_angle() {
+        let p = crate::pslg::Pslg::unit_square();
+        for (theta, want) in [
+            (30.0, "×cos θ = 0.866"),
+            (40.0, "×cos θ = 0.766"),
+            (50.0, "×cos θ = 0.707"),
+        ] {
+            let r = Refiner::new(
+                &p,
+                Params {
+                    min_angle: theta,
+                    encroachment: Encroachment::BoundLens,
+                    ..Params::default()
+                },
+            )
+            .expect("valid");
+            assert_eq!(
+                paper_multiplier(2, 1, &r).as_deref(),
+                Some(want),
+                "θ = {theta}"
+            );
+        }
+    }
+}
