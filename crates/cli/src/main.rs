@@ -30,7 +30,11 @@ const USAGE: &str =
   -C           check the final mesh (conformity, orientation, constrained Delaunay, area)
   -V           verbose: statistics
   -Q           quiet
-Triangle's -r -o -Y -D -j -v -i -F -l -s -u -X -O -L -I -g -B -E -N -T are not implemented:
+  -D           conforming Delaunay: every triangle Delaunay, not only constrained Delaunay
+               (diametral circles and concentric shells, no Terminator: no subsegment is left
+               encroached)
+  -j           jettison input vertices that are not in the mesh from the output .node
+Triangle's -r -o -Y -v -i -F -l -s -u -X -O -L -I -g -B -E -N -T are not implemented:
 each is an error.
 
 Algorithm. By default the engine's best: the Terminator (section 6.3) with lenses tied to
@@ -95,6 +99,8 @@ struct Options {
     offcenter: bool,
     mpw: bool,
     paper_shells: bool,
+    conforming: bool,
+    jettison: bool,
     /// Start from plain Ruppert (circles, circumcenters, Appendix A's queue) instead of the
     /// engine's best.
     ruppert: bool,
@@ -205,12 +211,14 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                     'C' => o.check = true,
                     'V' => o.verbose = true,
                     'Q' => o.quiet = true,
-                    // Switches of Triangle's we accept and that change nothing here.
+                    // Optional output parts.
                     'e' => o.edges = true,
                     'n' => o.neighbors = true,
                     'P' => o.no_poly = true,
-                    'r' | 'o' | 'Y' | 'D' | 'j' | 'v' | 'i' | 'F' | 'l' | 's' | 'u' | 'X' | 'O'
-                    | 'L' | 'I' | 'g' | 'B' | 'E' | 'N' | 'T' => {
+                    'D' => o.conforming = true,
+                    'j' => o.jettison = true,
+                    'r' | 'o' | 'Y' | 'v' | 'i' | 'F' | 'l' | 's' | 'u' | 'X' | 'O' | 'L' | 'I'
+                    | 'g' | 'B' | 'E' | 'N' | 'T' => {
                         return Err(format!(
                             "Triangle's switch -{c} is not implemented by refinery (see --help)"
                         ))
@@ -232,6 +240,13 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
     {
         return Err(
             "--circles, --lens, --bound-lens and --chew are encroachment rules: choose one".into(),
+        );
+    }
+    if o.conforming && (o.lens || o.chew || o.bound_lens || o.terminator.is_some()) {
+        return Err(
+            "-D (conforming Delaunay) uses diametral circles and no Terminator: drop \
+                    --lens, --bound-lens, --chew and --terminator"
+                .into(),
         );
     }
     Ok(o)
@@ -292,6 +307,14 @@ fn params_of(o: &Options, no_segments: bool) -> Params {
     p.mpw |= o.mpw;
     if o.paper_shells {
         p.local_shells = false;
+    }
+    if o.conforming {
+        // -D: a conforming Delaunay triangulation. Every subsegment's diametral circle ends
+        // empty (Ruppert's rule, §3.1), so the CDT is Delaunay; the Terminator's declines
+        // would leave some encroached, shells end the cascades at small angles (§6.2).
+        p.encroachment = Encroachment::DiametralCircle;
+        p.terminator = None;
+        p.shells = true;
     }
     if let Some(q) = o.queue {
         p.queue = q;
@@ -402,6 +425,7 @@ fn run(o: &Options) -> Result<(), String> {
         OutputParts {
             edges: o.edges,
             neighbors: o.neighbors,
+            jettison: o.jettison,
         },
     );
     let base = if o.zero { 0 } else { parsed.base };

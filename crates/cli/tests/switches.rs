@@ -315,3 +315,123 @@ fn errors_exit_non_zero_and_say_what_is_wrong() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Edges whose two triangles are not Delaunay: the vertex across the edge strictly inside the
+/// circumcircle (relative tolerance on the incircle determinant), counted by this test from
+/// the written files alone.
+fn non_delaunay_edges(m: &Mesh) -> usize {
+    let mut across: BTreeMap<(usize, usize), Vec<usize>> = BTreeMap::new();
+    for t in &m.triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            across
+                .entry((a.min(b), a.max(b)))
+                .or_default()
+                .push(t[(k + 2) % 3]);
+        }
+    }
+    let mut bad = 0;
+    for (&(a, b), opp) in &across {
+        if let [c, d] = opp[..] {
+            let p = |v: usize| m.points[&v];
+            let (pa, pb, pc, pd) = (p(a), p(b), p(c), p(d));
+            // Orient a, b, c counterclockwise, then test d against their circle.
+            let orient = (pb.0 - pa.0) * (pc.1 - pa.1) - (pb.1 - pa.1) * (pc.0 - pa.0);
+            let (pa, pb) = if orient > 0.0 { (pa, pb) } else { (pb, pa) };
+            let row = |q: (f64, f64)| {
+                let (x, y) = (q.0 - pd.0, q.1 - pd.1);
+                (x, y, x * x + y * y)
+            };
+            let (r1, r2, r3) = (row(pa), row(pb), row(pc));
+            let det = r1.0 * (r2.1 * r3.2 - r2.2 * r3.1) - r1.1 * (r2.0 * r3.2 - r2.2 * r3.0)
+                + r1.2 * (r2.0 * r3.1 - r2.1 * r3.0);
+            let scale = [r1, r2, r3].iter().map(|r| r.2).fold(0.0, f64::max).powi(2);
+            if det > 1e-9 * scale {
+                bad += 1;
+            }
+        }
+    }
+    bad
+}
+
+#[test]
+fn d_makes_every_triangle_delaunay() {
+    let dir = tmpdir("conforming");
+    let cases = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/cases");
+    // A long segment inside a rectangle with a vertex just above and one just below its
+    // middle: its CDT is not Delaunay (each triangle's circle holds the other vertex).
+    std::fs::write(
+        dir.join("slit.poly"),
+        "8 2 0 0\n1 0 0\n2 4 0\n3 4 1\n4 0 1\n5 0.5 0.5\n6 3.5 0.5\n7 2 0.56\n8 2 0.44\n\
+         5 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n5 5 6\n0\n",
+    )
+    .expect("write");
+    let mut default_bad = 0;
+    for name in [
+        "slit",
+        "nonconvex_U_narrow_slot",
+        "comb_segments_10_gap1e-2",
+        "wedge_10",
+    ] {
+        if name != "slit" {
+            std::fs::copy(
+                cases.join(format!("{name}.poly")),
+                dir.join(format!("{name}.poly")),
+            )
+            .expect("copy");
+        }
+        let stem = dir.join(format!("{name}.1"));
+        // The constrained Delaunay triangulation alone (no -D).
+        ok(&refinery(&["-pQ", &format!("{name}.poly")], &dir));
+        default_bad += non_delaunay_edges(&read_mesh(&stem));
+        for sw in ["-pq25DQ", "-pDQ"] {
+            ok(&refinery(&[sw, &format!("{name}.poly")], &dir));
+            let m = read_mesh(&stem);
+            assert!(m.triangles.iter().all(|t| area(&m, t) > 0.0));
+            assert_eq!(
+                non_delaunay_edges(&m),
+                0,
+                "{name} {sw}: an edge is not Delaunay"
+            );
+        }
+    }
+    // The check is not vacuous: the constrained Delaunay triangulations have such edges.
+    assert!(default_bad > 0, "the CDTs are all Delaunay too");
+    let out = refinery(&["-pqD", "--lens", "wedge_10.poly"], &dir);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("conforming Delaunay"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn j_leaves_out_the_input_vertices_not_in_the_mesh() {
+    let dir = tmpdir("jettison");
+    // A square with a square hole, and vertex 9 alone inside the hole.
+    std::fs::write(
+        dir.join("h.poly"),
+        "9 2 0 0\n1 0 0\n2 4 0\n3 4 4\n4 0 4\n5 1 1\n6 3 1\n7 3 3\n8 1 3\n9 2 2\n\
+         8 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n5 5 6\n6 6 7\n7 7 8\n8 8 5\n1\n1 1.5 2.5\n",
+    )
+    .expect("write");
+    ok(&refinery(&["-pQ", "h.poly"], &dir));
+    let kept = read_mesh(&dir.join("h.1"));
+    assert!(
+        kept.points.values().any(|&p| p == (2.0, 2.0)),
+        "without -j every input vertex is written, as Triangle does"
+    );
+    ok(&refinery(&["-pjQ", "h.poly"], &dir));
+    let m = read_mesh(&dir.join("h.1"));
+    assert!(
+        !m.points.values().any(|&p| p == (2.0, 2.0)),
+        "-j leaves out the vertex in the hole"
+    );
+    assert_eq!(m.points.len(), kept.points.len() - 1);
+    let used: BTreeSet<usize> = m.triangles.iter().flatten().copied().collect();
+    assert_eq!(
+        used.len(),
+        m.points.len(),
+        "every vertex written is in a triangle"
+    );
+    assert!((total_area(&m) - 12.0).abs() < 1e-12);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -83,17 +83,22 @@ pub struct OutputMesh {
 pub struct OutputParts {
     pub edges: bool,
     pub neighbors: bool,
+    /// Triangle's `-j`: leave out the input vertices that are not in the mesh (inside
+    /// holes, outside the domain, merged duplicates).
+    pub jettison: bool,
 }
 
 impl OutputParts {
     pub const ALL: OutputParts = OutputParts {
         edges: true,
         neighbors: true,
+        jettison: false,
     };
 }
 
-/// Collects the output mesh: every input vertex (as Triangle keeps them) and every live
-/// Steiner vertex, renumbered densely; triangles counterclockwise.
+/// Collects the output mesh: every input vertex (as Triangle keeps them; with
+/// [`OutputParts::jettison`] only those in the mesh) and every live Steiner vertex,
+/// renumbered densely; triangles counterclockwise.
 pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh {
     let m: &Mesh = r.mesh();
     let n = m.points.len();
@@ -137,7 +142,7 @@ pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh 
         let info = r.vertex_info(VertexId(v as u32));
         let alive = m.vert_edge[v] != EdgeId::NONE;
         let keep = match info.kind {
-            VertexKind::Input => true,
+            VertexKind::Input => alive || !parts.jettison,
             _ => alive && info.deleted.is_none(),
         };
         if !keep {
