@@ -7,8 +7,8 @@
 //! iteration number is honoured as Triangle does: `box.1.poly` gives `box.2.*`.
 
 use refinery_engine::poly::{
-    output_mesh, parse_node, parse_poly, write_edge, write_ele, write_neigh, write_node,
-    write_output_poly, write_svg, OutputMesh, OutputParts, PolyFile,
+    add_midside_nodes, output_mesh, parse_node, parse_poly, write_edge, write_ele, write_neigh,
+    write_node, write_output_poly, write_svg, OutputMesh, OutputParts, PolyFile,
 };
 use refinery_engine::{Encroachment, Params, QueueOrder, Refiner};
 use std::path::{Path, PathBuf};
@@ -34,7 +34,9 @@ const USAGE: &str =
                (diametral circles and concentric shells, no Terminator: no subsegment is left
                encroached)
   -j           jettison input vertices that are not in the mesh from the output .node
-Triangle's -r -o -Y -v -i -F -l -s -u -X -O -L -I -g -B -E -N -T are not implemented:
+  -o2          second-order triangles: a node at the midpoint of every edge (appended to the
+               .node); the .ele lists six nodes, the last three opposite the corners
+Triangle's -r -o (but -o2) -Y -v -i -F -l -s -u -X -O -L -I -g -B -E -N -T are not implemented:
 each is an error.
 
 Algorithm. By default the engine's best: the Terminator (section 6.3) with lenses tied to
@@ -101,6 +103,7 @@ struct Options {
     paper_shells: bool,
     conforming: bool,
     jettison: bool,
+    second_order: bool,
     /// Start from plain Ruppert (circles, circumcenters, Appendix A's queue) instead of the
     /// engine's best.
     ruppert: bool,
@@ -217,6 +220,10 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                     'P' => o.no_poly = true,
                     'D' => o.conforming = true,
                     'j' => o.jettison = true,
+                    'o' if rest.starts_with('2') => {
+                        rest = &rest[1..];
+                        o.second_order = true;
+                    }
                     'r' | 'o' | 'Y' | 'v' | 'i' | 'F' | 'l' | 's' | 'u' | 'X' | 'O' | 'L' | 'I'
                     | 'g' | 'B' | 'E' | 'N' | 'T' => {
                         return Err(format!(
@@ -419,7 +426,7 @@ fn run(o: &Options) -> Result<(), String> {
         r.check()
             .map_err(|e| format!("{name}: the mesh failed its check: {e}"))?;
     }
-    let out = output_mesh(
+    let mut out = output_mesh(
         &r,
         &pslg,
         OutputParts {
@@ -428,6 +435,9 @@ fn run(o: &Options) -> Result<(), String> {
             jettison: o.jettison,
         },
     );
+    if o.second_order {
+        add_midside_nodes(&mut out);
+    }
     let base = if o.zero { 0 } else { parsed.base };
     let stem = output_stem(&path);
     let mut written: Vec<String> = Vec::new();

@@ -435,3 +435,66 @@ fn j_leaves_out_the_input_vertices_not_in_the_mesh() {
     assert!((total_area(&m) - 12.0).abs() < 1e-12);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn o2_writes_six_node_triangles_with_midside_nodes_at_edge_midpoints() {
+    let dir = tmpdir("second-order");
+    std::fs::write(
+        dir.join("sq.poly"),
+        "4 2 0 1\n1 0 0 1\n2 2 0 1\n3 2 1 1\n4 0 1 1\n4 1\n1 1 2 5\n2 2 3 5\n3 3 4 5\n4 4 1 5\n0\n",
+    )
+    .expect("write");
+    ok(&refinery(&["-pq30Q", "sq.poly"], &dir));
+    let linear = read_mesh(&dir.join("sq.1"));
+    ok(&refinery(&["-pq30o2Q", "sq.poly"], &dir));
+    let node = rows(&dir.join("sq.1.node"));
+    let ele = rows(&dir.join("sq.1.ele"));
+    let nv = node[0][0] as usize;
+    let (nt, per) = (ele[0][0] as usize, ele[0][1] as usize);
+    assert_eq!(per, 6, "six nodes per triangle");
+    assert_eq!(nt, linear.triangles.len(), "the same triangles");
+    let pts: BTreeMap<usize, (f64, f64, f64)> = node[1..=nv]
+        .iter()
+        .map(|r| (r[0] as usize, (r[1], r[2], r[3])))
+        .collect();
+    let mut midside = BTreeSet::new();
+    for r in &ele[1..=nt] {
+        let n: Vec<usize> = r[1..7].iter().map(|&x| x as usize).collect();
+        for k in 0..3 {
+            // Node 4 + k lies at the midpoint of the edge opposite corner k.
+            let (a, b) = (pts[&n[(k + 1) % 3]], pts[&n[(k + 2) % 3]]);
+            let m = pts[&n[3 + k]];
+            assert!(
+                (m.0 - (a.0 + b.0) / 2.0).abs() < 1e-12 && (m.1 - (a.1 + b.1) / 2.0).abs() < 1e-12,
+                "triangle {}: node {} is not the midpoint opposite corner {k}",
+                r[0],
+                n[3 + k]
+            );
+            midside.insert(n[3 + k]);
+        }
+    }
+    // One node per edge, shared by the triangles on both sides: E = V + T - 1 on a disk.
+    let v = linear.points.len();
+    assert_eq!(midside.len(), v + nt - 1);
+    assert_eq!(
+        nv,
+        v + midside.len(),
+        "the midside nodes are appended to the vertices"
+    );
+    // Those on the boundary carry the segment's marker, the others 0.
+    let on_boundary = |p: (f64, f64, f64)| {
+        p.0.abs() < 1e-12
+            || (p.0 - 2.0).abs() < 1e-12
+            || p.1.abs() < 1e-12
+            || (p.1 - 1.0).abs() < 1e-12
+    };
+    for &i in &midside {
+        let p = pts[&i];
+        assert_eq!(
+            p.2,
+            if on_boundary(p) { 5.0 } else { 0.0 },
+            "marker of node {i}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -76,6 +76,40 @@ pub struct OutputMesh {
     pub edges: Vec<([u32; 2], i32)>,
     /// The subsegments (edges on segments), with their markers.
     pub subsegments: Vec<([usize; 2], i32)>,
+    /// Triangle's `-o2`: for each triangle, its three midside nodes (vertices appended to
+    /// `points`), opposite its first, second and third corner. Empty unless
+    /// [`add_midside_nodes`] was called.
+    pub midside: Vec<[usize; 3]>,
+}
+
+/// Triangle's `-o2` (second-order triangles): a node at the midpoint of every edge, appended
+/// to the vertices (marked with the subsegment's marker on a segment, 0 elsewhere, as
+/// Triangle does), and for each triangle the nodes opposite its corners in order — the
+/// `.ele` then lists six nodes per triangle.
+pub fn add_midside_nodes(m: &mut OutputMesh) {
+    let on_segment: std::collections::BTreeMap<[usize; 2], i32> = m
+        .subsegments
+        .iter()
+        .map(|&([a, b], mk)| ([a.min(b), a.max(b)], mk))
+        .collect();
+    let mut node: std::collections::BTreeMap<[usize; 2], usize> = Default::default();
+    let mut midside = Vec::with_capacity(m.triangles.len());
+    for t in &m.triangles {
+        let mut six = [0; 3];
+        for (k, slot) in six.iter_mut().enumerate() {
+            // The edge opposite corner k.
+            let (a, b) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+            let key = [a.min(b), a.max(b)];
+            *slot = *node.entry(key).or_insert_with(|| {
+                let p = m.points[a].midpoint(m.points[b]);
+                m.points.push(p);
+                m.markers.push(on_segment.get(&key).copied().unwrap_or(0));
+                m.points.len() - 1
+            });
+        }
+        midside.push(six);
+    }
+    m.midside = midside;
 }
 
 /// Which optional parts of the output to collect (they cost memory on large meshes).
@@ -230,6 +264,7 @@ pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh 
         neighbors,
         edges,
         subsegments,
+        midside: Vec::new(),
     }
 }
 
@@ -260,14 +295,33 @@ pub fn write_node(m: &OutputMesh, base: usize) -> String {
 /// Writes a `.ele` file (with the regional attribute if `with_attributes`).
 pub fn write_ele(m: &OutputMesh, base: usize, with_attributes: bool) -> String {
     let mut s = String::with_capacity(m.triangles.len() * 32);
+    let six = !m.midside.is_empty();
     let _ = writeln!(
         s,
-        "{} 3 {}",
+        "{} {} {}",
         m.triangles.len(),
+        if six { 6 } else { 3 },
         usize::from(with_attributes)
     );
     for (i, t) in m.triangles.iter().enumerate() {
-        if with_attributes {
+        if six {
+            let n = m.midside[i];
+            let _ = write!(
+                s,
+                "{} {} {} {} {} {} {}",
+                i + base,
+                t[0] + base,
+                t[1] + base,
+                t[2] + base,
+                n[0] + base,
+                n[1] + base,
+                n[2] + base
+            );
+            if with_attributes {
+                let _ = write!(s, " {}", fmt_f(m.attributes[i]));
+            }
+            s.push('\n');
+        } else if with_attributes {
             let _ = writeln!(
                 s,
                 "{} {} {} {} {}",
