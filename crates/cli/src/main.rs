@@ -8,7 +8,7 @@
 
 use refinery_engine::poly::{
     add_midside_nodes, output_mesh, parse_node, parse_poly, write_edge, write_ele, write_neigh,
-    write_node, write_output_poly, write_svg, OutputMesh, OutputParts, PolyFile,
+    write_node, write_output_poly, write_svg, write_voronoi, OutputMesh, OutputParts, PolyFile,
 };
 use refinery_engine::{Encroachment, Params, QueueOrder, Refiner};
 use std::path::{Path, PathBuf};
@@ -36,15 +36,17 @@ const USAGE: &str =
   -j           jettison input vertices that are not in the mesh from the output .node
   -o2          second-order triangles: a node at the midpoint of every edge (appended to the
                .node); the .ele lists six nodes, the last three opposite the corners
-Triangle's -r -o (but -o2) -Y -v -i -F -l -s -u -X -O -L -I -g -B -E -N -T are not implemented:
+  -v           also write the Voronoi diagram dual to the mesh (.v.node, .v.edge)
+Triangle's -r -o (but -o2) -Y -i -F -l -s -u -X -O -L -I -g -B -E -N -T are not implemented:
 each is an error.
 
 Algorithm. By default the engine's best: the Terminator (section 6.3) with lenses tied to
 the angle bound (a vertex encroaches when it sees a subsegment at 180-2*angle degrees or more,
 as Triangle does; the diametral lens of section 6.4 at 30), off-centers, Triangle's
 shortest-edge-first queue and Triangle's rule for where shells apply (at an apex of 60
-degrees or more only while one triangle spans the angle). The switches below change that; --ruppert starts from plain
-Ruppert instead (diametral circles, circumcenters, Appendix A's 64 queues).
+degrees or more only while one triangle spans the angle). The switches below change that;
+--ruppert starts from plain Ruppert instead (diametral circles, circumcenters, Appendix A's
+64 queues).
   --ruppert    plain Ruppert's algorithm (section 3) as the starting point
   --circles    diametral circles
   --lens       diametral lenses (section 6.4)
@@ -104,6 +106,7 @@ struct Options {
     conforming: bool,
     jettison: bool,
     second_order: bool,
+    voronoi: bool,
     /// Start from plain Ruppert (circles, circumcenters, Appendix A's queue) instead of the
     /// engine's best.
     ruppert: bool,
@@ -224,8 +227,9 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                         rest = &rest[1..];
                         o.second_order = true;
                     }
-                    'r' | 'o' | 'Y' | 'v' | 'i' | 'F' | 'l' | 's' | 'u' | 'X' | 'O' | 'L' | 'I'
-                    | 'g' | 'B' | 'E' | 'N' | 'T' => {
+                    'v' => o.voronoi = true,
+                    'r' | 'o' | 'Y' | 'i' | 'F' | 'l' | 's' | 'u' | 'X' | 'O' | 'L' | 'I' | 'g'
+                    | 'B' | 'E' | 'N' | 'T' => {
                         return Err(format!(
                             "Triangle's switch -{c} is not implemented by refinery (see --help)"
                         ))
@@ -457,6 +461,11 @@ fn run(o: &Options) -> Result<(), String> {
     }
     if o.neighbors {
         write("neigh", write_neigh(&out, base))?;
+    }
+    if o.voronoi {
+        let (vnode, vedge) = write_voronoi(&out, base);
+        write("v.node", vnode)?;
+        write("v.edge", vedge)?;
     }
     if let Some(svg) = &o.svg {
         match svg {

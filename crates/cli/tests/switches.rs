@@ -498,3 +498,76 @@ fn o2_writes_six_node_triangles_with_midside_nodes_at_edge_midpoints() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn v_writes_the_voronoi_diagram_dual_to_the_mesh() {
+    let dir = tmpdir("voronoi");
+    std::fs::write(
+        dir.join("sq.poly"),
+        "4 2 0 0\n1 0 0\n2 2 0\n3 2 1\n4 0 1\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n",
+    )
+    .expect("write");
+    ok(&refinery(&["-pq25vQ", "sq.poly"], &dir));
+    let m = read_mesh(&dir.join("sq.1"));
+    let vnode = rows(&dir.join("sq.1.v.node"));
+    let vedge = rows(&dir.join("sq.1.v.edge"));
+    let nt = m.triangles.len();
+    assert_eq!(vnode[0][0] as usize, nt, "a Voronoi vertex per triangle");
+    let p = |v: usize| m.points[&v];
+    // Each Voronoi vertex is its triangle's circumcenter (equidistant from its corners).
+    let cc: Vec<(f64, f64)> = vnode[1..=nt].iter().map(|r| (r[1], r[2])).collect();
+    for (i, t) in m.triangles.iter().enumerate() {
+        let d: Vec<f64> = t
+            .iter()
+            .map(|&v| ((p(v).0 - cc[i].0).powi(2) + (p(v).1 - cc[i].1).powi(2)).sqrt())
+            .collect();
+        assert!(
+            (d[0] - d[1]).abs() < 1e-9 && (d[1] - d[2]).abs() < 1e-9,
+            "triangle {i}: {d:?}"
+        );
+    }
+    // One Voronoi edge per mesh edge: between the two triangles sharing it, or a ray outward.
+    let mut sides: BTreeMap<(usize, usize), Vec<usize>> = BTreeMap::new();
+    for (i, t) in m.triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            sides.entry((a.min(b), a.max(b))).or_default().push(i);
+        }
+    }
+    let ne = vedge[0][0] as usize;
+    assert_eq!(ne, sides.len());
+    let first = m.first;
+    let (mut finite, mut rays) = (BTreeSet::new(), 0);
+    for r in &vedge[1..=ne] {
+        let a = r[1] as usize - first;
+        if r[2] < 0.0 {
+            // A ray from triangle a's circumcenter, pointing away from the triangle.
+            rays += 1;
+            let t = m.triangles[a];
+            let g = centroid(&m, &t);
+            let (dx, dy) = (r[3], r[4]);
+            // It crosses one of the triangle's boundary edges, perpendicularly.
+            let hit = (0..3).any(|k| {
+                let (u, w) = (p(t[k]), p(t[(k + 1) % 3]));
+                let mid = ((u.0 + w.0) / 2.0, (u.1 + w.1) / 2.0);
+                let perpendicular = (dx * (w.0 - u.0) + dy * (w.1 - u.1)).abs() < 1e-9;
+                let outward = dx * (mid.0 - g.0) + dy * (mid.1 - g.1) > 0.0;
+                sides[&(t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]))].len() == 1
+                    && perpendicular
+                    && outward
+            });
+            assert!(hit, "ray {}", r[0]);
+        } else {
+            let b = r[2] as usize - first;
+            finite.insert((a.min(b), a.max(b)));
+        }
+    }
+    let want: BTreeSet<(usize, usize)> = sides
+        .values()
+        .filter(|s| s.len() == 2)
+        .map(|s| (s[0].min(s[1]), s[0].max(s[1])))
+        .collect();
+    assert_eq!(finite, want, "the finite edges join neighbouring triangles");
+    assert_eq!(rays, sides.values().filter(|s| s.len() == 1).count());
+    let _ = std::fs::remove_dir_all(&dir);
+}
