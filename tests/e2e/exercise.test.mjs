@@ -6,7 +6,8 @@
 // the mesh changed. Every wait is on the widgets' state export.
 import { test, before } from "node:test";
 import assert from "node:assert/strict";
-import { useBrowser, widgetState, waitWidget, artifact } from "./harness.mjs";
+import fs from "node:fs";
+import { useBrowser, waitWidget, artifact } from "./harness.mjs";
 
 const env = useBrowser();
 let page;
@@ -45,10 +46,15 @@ test("accept-or-reject: stops before the rejection; reject is right, accept is n
     assert.equal(s.exercise.step, s.step + 1, `${id}: stopped before the event asked about`);
     assert.notEqual(s.last_event_kind, "reject", `${id}: the rejection is not shown yet`);
     assert.deepEqual([s.exercise.asked, s.exercise.correct], [0, 0]);
-    // Stepping does not pass a question waiting.
-    await page.evaluate((id) => document.getElementById(id).refinery.step(3), id);
-    // The command is taken on the widget's next frame.
-    const held = await waitWidget(page, id, (t) => t.frames > s.frames, "a frame");
+    // Stepping does not pass a question waiting (the frame count read as the command is
+    // sent: the command is taken on the widget's next frame).
+    const sent = await page.evaluate((id) => {
+      const w = document.getElementById(id).refinery;
+      const f = w.state().frames;
+      w.step(3);
+      return f;
+    }, id);
+    const held = await waitWidget(page, id, (t) => t.frames > sent, "a frame after the command");
     assert.equal(held.step, s.step, `${id}: held at the question`);
     await answer(id, value);
     const a = await waitWidget(page, id, (t) => t.exercise.asked === 1, "the answer judged");
@@ -90,12 +96,15 @@ test("next-point: the engine's point is right, far away is not; the score surviv
 });
 
 test("a click on the canvas answers where the point is", async () => {
-  await mount("click", { example: "narrow-slot", mode: "exercise", exercise: "next-point", height: 400 });
+  const opts = { example: "narrow-slot", mode: "exercise", exercise: "next-point", height: 400 };
+  // Where the engine will put it: the point an identical widget shows after an answer.
+  await mount("click-ref", opts);
+  await awaiting("click-ref", "the reference's question");
+  await answer("click-ref", { x: 1e6, y: 1e6 });
+  const ref = await waitWidget(page, "click-ref", (t) => t.exercise.asked === 1, "revealed");
+  await mount("click", opts);
   await page.evaluate(() => document.getElementById("click").scrollIntoView());
   const s = await awaiting("click", "a question");
-  // Where the engine will put it: the point an identical widget showed after its answer
-  // (points-a, above).
-  const ref = await widgetState(page, "points-a");
   assert.equal(s.exercise.step, ref.exercise.last.step);
   const d = ref.last_event_data;
   const at = d.InsertCircumcenter?.at ?? d.SplitSubsegment?.at;
@@ -126,22 +135,33 @@ test("animationSvg(0, 20): a group per step, self-contained, and it plays", asyn
   }, svg);
   assert.equal(info.error, null);
   assert.equal(info.root, "svg");
-  assert.ok(info.steps.length >= 20, `${info.steps.length} frames`);
-  assert.deepEqual(info.steps.slice(0, 21), Array.from({ length: 21 }, (_, k) => k));
+  assert.deepEqual(info.steps, Array.from({ length: 21 }, (_, k) => k), "a frame per step 0..20");
   // Played in Chromium: two moments of the animation differ (frames of 0.5 s).
   const p2 = await env.browser.newPage({ viewport: { width: 820, height: 820 } });
   await p2.setContent(`<html><body style="margin:0">${svg}</body></html>`);
+  // Two animation frames after setting the time, the page has drawn it. On a busy machine
+  // Chromium may refuse a capture before its compositor has a frame ("Unable to capture
+  // screenshot"): then wait for two more frames and try again.
+  const frames = () => p2.evaluate(() => new Promise((r) =>
+    requestAnimationFrame(() => requestAnimationFrame(r))));
   const shot = async (t) => {
     await p2.evaluate((t) => {
       const s = document.querySelector("svg");
       s.pauseAnimations();
       s.setCurrentTime(t);
     }, t);
-    return p2.screenshot();
+    for (let k = 0; ; k++) {
+      await frames();
+      try {
+        return await p2.screenshot();
+      } catch (e) {
+        if (k >= 20 || !/Unable to capture screenshot/.test(String(e))) throw e;
+      }
+    }
   };
   const early = await shot(0.1);
   const late = await shot(9.9);
-  await p2.screenshot({ path: artifact("animation-late.png") });
+  fs.writeFileSync(artifact("animation-late.png"), late);
   assert.notDeepEqual(early, late, "the mesh changed between 0.1 s and 9.9 s");
   await p2.close();
 });

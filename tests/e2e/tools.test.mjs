@@ -99,6 +99,8 @@ test("the File menu exports an animation and records the canvas as WebM", async 
   const video = (await fromFileMenu(page, "Record WebM"))["refinement.webm"];
   assert.ok(video.length > 100, `${video.length} bytes`);
   assert.deepEqual([...video.subarray(0, 4)], [0x1a, 0x45, 0xdf, 0xa3], "a WebM (EBML) file");
+  // With frames in it: a Cluster element (ID 1F 43 B6 75) holds the recorded blocks.
+  assert.ok(video.includes(Buffer.from([0x1f, 0x43, 0xb6, 0x75])), "the video has a cluster of frames");
   await context.close();
 });
 

@@ -373,7 +373,7 @@ mod test {
     #[test]
     fn one_group_per_step_and_only_the_changes() {
         let mut t = timeline();
-        t.seek(5); // the animation does not depend on where the timeline is
+        t.seek(5); // the animation does not depend on where the timeline is (checked below)
         let svg = animation_svg(&t, 0, 20).expect("animation");
         let frames = svg.matches("<g data-step=").count();
         assert_eq!(frames, 21, "steps 0..=20");
@@ -381,6 +381,42 @@ mod test {
             assert!(svg.contains(&format!("<g data-step=\"{k}\">")), "frame {k}");
         }
         assert_eq!(t.position(), 5, "the timeline did not move");
+        t.seek(0);
+        assert_eq!(
+            animation_svg(&t, 0, 20).expect("animation"),
+            svg,
+            "the same wherever the timeline is"
+        );
+        // Every element of frame k appears at k/22 of the loop (21 frames and a hold) and,
+        // if it is removed later, disappears after that.
+        let total = 22.0;
+        let mut sections = svg.split("<g data-step=\"").skip(1);
+        for k in 0..=20 {
+            let sec = sections.next().expect("a frame");
+            let sec = sec.split("<g data-step=").next().unwrap_or(sec);
+            for kt in sec.split("keyTimes=\"").skip(1) {
+                let times: Vec<f64> = kt
+                    .split('"')
+                    .next()
+                    .unwrap_or("")
+                    .split(';')
+                    .map(|x| x.parse().expect("a time"))
+                    .collect();
+                if k == 0 {
+                    // Present from the start: only a removal.
+                    assert_eq!(times.len(), 2, "frame 0: {times:?}");
+                    assert!(times[1] > 0.0);
+                } else {
+                    assert!(
+                        (times[1] - k as f64 / total).abs() < 1e-4,
+                        "frame {k}: {times:?}"
+                    );
+                    if let Some(&died) = times.get(2) {
+                        assert!(died > times[1], "frame {k}: {times:?}");
+                    }
+                }
+            }
+        }
         // Each triangle is drawn once however many frames it lives: no more polygons than
         // the triangles of step 0 plus those the 20 steps created.
         let r0 = t.refiner_at(0);

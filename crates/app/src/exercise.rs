@@ -203,6 +203,31 @@ impl Exercise {
         self.max.is_some_and(|m| self.asked >= m)
     }
 
+    /// Was the event of `step` asked about already?
+    pub fn asked_about(&self, step: u64) -> bool {
+        self.asked_steps.contains(&step)
+    }
+
+    /// Could one of the chosen kinds ask about `event` (by its kind alone)?
+    pub fn may_ask(&self, event: &Event) -> bool {
+        self.kinds.iter().any(|k| match k {
+            Kind::NextPoint => matches!(
+                event,
+                Event::InsertCircumcenter { .. } | Event::SplitSubsegment { .. }
+            ),
+            Kind::Encroached => matches!(
+                event,
+                Event::SplitSubsegment { .. } | Event::DeleteVertex { .. }
+            ),
+            Kind::AcceptOrReject => matches!(
+                event,
+                Event::InsertCircumcenter { .. }
+                    | Event::RejectCircumcenter { .. }
+                    | Event::DeclineSplit { .. }
+            ),
+        })
+    }
+
     /// May the player take step `step` now? If the event of that step calls for a question,
     /// the question is set and the answer is false.
     ///

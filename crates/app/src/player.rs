@@ -38,7 +38,7 @@ pub struct Player {
     /// Steps per second while playing.
     pub speed: f64,
     play_acc: f64,
-    /// In exercise mode: the questions. Every step forward asks it first (see [`may_step`]).
+    /// In exercise mode: the questions. Every step forward asks it first (see [`step_gated`]).
     pub exercise: Option<Exercise>,
     /// Playing was stopped by a question: go on after the answer.
     resume: bool,
@@ -46,27 +46,39 @@ pub struct Player {
     hold: f64,
 }
 
-/// May the timeline take its next step? In exercise mode the exercise looks at the event the
-/// step will report (known from an earlier pass, or computed on a copy of the refiner) and
-/// stops before it when it asks a question about it.
-fn may_step(exercise: &mut Option<Exercise>, t: &Timeline) -> bool {
+/// One step forward through the exercise's gate: the step's event, or `None` when a question
+/// stops the timeline before it (or one is waiting). Without an exercise, `t.step()`.
+///
+/// The event of the step is known from an earlier pass, or found by taking the step; only
+/// when a question is asked about it does the timeline go back one step (a replay from the
+/// nearest checkpoint), so an exercise costs nothing on the steps it asks nothing about.
+fn step_gated(exercise: &mut Option<Exercise>, t: &mut Timeline) -> Option<Event> {
     let Some(x) = exercise else {
-        return true;
+        return Some(t.step());
     };
     if x.awaiting.is_some() {
-        return false;
-    }
-    let r = t.current();
-    if x.finished() || r.is_done() {
-        return true;
+        return None;
     }
     let pos = t.position();
-    let next = match t.events().get(pos as usize) {
-        Some(e) => e.clone(),
-        None => r.clone().step(),
+    if x.finished() || t.current().is_done() || x.asked_about(pos + 1) {
+        return Some(t.step());
+    }
+    let (next, taken) = match t.events().get(pos as usize) {
+        Some(e) => (e.clone(), false),
+        None => (t.step(), true),
     };
+    if !x.may_ask(&next) {
+        return Some(if taken { next } else { t.step() });
+    }
+    if taken {
+        t.back();
+    }
     let prev = pos.checked_sub(1).and_then(|i| t.events().get(i as usize));
-    x.gate(r, prev, &next, pos + 1)
+    if x.gate(t.current(), prev, &next, pos + 1) {
+        Some(t.step())
+    } else {
+        None
+    }
 }
 
 impl Default for Player {
@@ -152,11 +164,9 @@ impl Player {
     pub fn step(&mut self, n: u64) {
         if let Ok(t) = &mut self.timeline {
             for _ in 0..n.min(MAX_STEPS) {
-                if !may_step(&mut self.exercise, t) {
-                    break;
-                }
-                if let Event::Finished(_) = t.step() {
-                    break;
+                match step_gated(&mut self.exercise, t) {
+                    None | Some(Event::Finished(_)) => break,
+                    Some(_) => {}
                 }
             }
         }
@@ -172,8 +182,15 @@ impl Player {
             t.seek(p);
         }
     }
-    /// To step `n` (at most [`MAX_STEPS`]).
+    /// To step `n` (at most [`MAX_STEPS`]). In exercise mode a jump forward stops at the
+    /// first question on the way, as stepping does.
     pub fn seek(&mut self, n: u64) {
+        let pos = self.timeline.as_ref().map_or(0, |t| t.position());
+        if self.exercise.is_some() && n > pos {
+            self.drop_question();
+            self.step(n.min(MAX_STEPS).saturating_sub(pos));
+            return;
+        }
         if self.timeline.as_ref().is_ok_and(|t| t.position() != n) {
             self.drop_question();
         }
@@ -229,14 +246,17 @@ impl Player {
                 let n = self.play_acc.floor() as u64;
                 self.play_acc -= n as f64;
                 for _ in 0..n {
-                    if !may_step(&mut self.exercise, t) {
-                        self.motion = Motion::Still;
-                        self.resume = true;
-                        break;
-                    }
-                    if let Event::Finished(_) = t.step() {
-                        self.motion = Motion::Still;
-                        break;
+                    match step_gated(&mut self.exercise, t) {
+                        None => {
+                            self.motion = Motion::Still;
+                            self.resume = true;
+                            break;
+                        }
+                        Some(Event::Finished(_)) => {
+                            self.motion = Motion::Still;
+                            break;
+                        }
+                        Some(_) => {}
                     }
                 }
             }
@@ -251,11 +271,10 @@ impl Player {
                 while !stop && (first || start.elapsed().as_secs_f64() < budget) {
                     first = false;
                     for _ in 0..64 {
-                        if !may_step(&mut self.exercise, t) {
+                        let Some(ev) = step_gated(&mut self.exercise, t) else {
                             stop = true;
                             break;
-                        }
-                        let ev = t.step();
+                        };
                         if let Motion::ToBreakpoint(bps) = &self.motion {
                             let r = t.current();
                             if bps.iter().any(|b| b.hit(r, r.steps(), &ev)) {

@@ -47,25 +47,37 @@ fn position(p: &Player) -> u64 {
 #[test]
 fn accept_or_reject_stops_before_the_rejection() {
     let events = reference();
-    let i = first(&events, |e| {
-        matches!(
-            e,
-            Event::InsertCircumcenter { .. } | Event::RejectCircumcenter { .. }
-        )
-    });
-    let rejected = matches!(events[i], Event::RejectCircumcenter { .. });
-    for (answer, right) in [(Answer::Reject, rejected), (Answer::Accept, !rejected)] {
+    // The first rejected circumcenter (the questions before it are about insertions).
+    let i = first(&events, |e| matches!(e, Event::RejectCircumcenter { .. }));
+    let before = events[..i]
+        .iter()
+        .filter(|e| matches!(e, Event::InsertCircumcenter { .. }))
+        .count() as u32;
+    for (answer, right) in [(Answer::Reject, true), (Answer::Accept, false)] {
         let mut p = player(vec![Kind::AcceptOrReject]);
         p.play(true);
-        for _ in 0..10_000 {
-            p.advance(0.1, 1.0);
-            if awaiting(&p).is_some() {
-                break;
+        let q = loop {
+            for _ in 0..10_000 {
+                p.advance(0.1, 1.0);
+                if awaiting(&p).is_some() {
+                    break;
+                }
             }
-        }
-        let q = awaiting(&p).expect("a question");
-        assert_eq!(q.step, i as u64 + 1);
-        assert_eq!(position(&p), i as u64, "stopped before the event");
+            let q = awaiting(&p).expect("a question");
+            if q.step == i as u64 + 1 {
+                break q;
+            }
+            // An insertion before it: answered rightly, and on.
+            assert!(matches!(
+                events[q.step as usize - 1],
+                Event::InsertCircumcenter { .. }
+            ));
+            let o = p.answer(&Answer::Accept).expect("judged");
+            assert!(o.correct, "{}", o.feedback);
+            p.play(true);
+        };
+        assert_eq!(q.kind, Kind::AcceptOrReject);
+        assert_eq!(position(&p), i as u64, "stopped before the rejection");
         // Nothing moves forward while the question waits.
         p.step(5);
         p.advance(1.0, 1.0);
@@ -74,13 +86,16 @@ fn accept_or_reject_stops_before_the_rejection() {
         assert_eq!(o.correct, right, "{answer:?}: {}", o.feedback);
         assert_eq!(position(&p), i as u64 + 1, "the event is shown");
         let x = p.exercise.as_ref().expect("exercise");
-        assert_eq!((x.asked, x.correct), (1, u32::from(right)));
+        assert_eq!(
+            (x.asked, x.correct),
+            (before + 1, before + u32::from(right))
+        );
         assert!(p.answer(&Answer::Accept).is_err(), "nothing to answer now");
     }
 }
 
 #[test]
-fn a_point_at_the_engines_point_is_right_and_far_away_is_not() {
+fn a_point_within_the_tolerance_is_right_and_beyond_it_is_not() {
     let events = reference();
     let i = first(&events, |e| {
         matches!(
@@ -88,21 +103,61 @@ fn a_point_at_the_engines_point_is_right_and_far_away_is_not() {
             Event::InsertCircumcenter { .. } | Event::SplitSubsegment { .. }
         )
     });
-    let at = match &events[i] {
-        Event::InsertCircumcenter { at, .. } | Event::SplitSubsegment { at, .. } => *at,
+    let (at, local) = match &events[i] {
+        Event::InsertCircumcenter { at, tri, .. } => {
+            // The tolerance is relative to the bad triangle's shortest edge, computed here.
+            let m = reference_refiner_at(i as u64);
+            let p = tri.map(|v| m.mesh().pt(v));
+            let shortest = p[0].dist(p[1]).min(p[1].dist(p[2])).min(p[2].dist(p[0]));
+            (*at, refinery_app::exercise::POINT_TOLERANCE * shortest)
+        }
+        Event::SplitSubsegment { at, subsegment, .. } => {
+            let m = reference_refiner_at(i as u64);
+            let [a, b] = subsegment.ends.map(|v| m.mesh().pt(v));
+            (
+                *at,
+                refinery_app::exercise::POINT_TOLERANCE / 2.0 * a.dist(b),
+            )
+        }
         _ => unreachable!(),
     };
-    for (p_ans, right) in [(at, true), (Point::new(at.x + 0.3, at.y - 0.3), false)] {
+    for (k, right) in [
+        (0.0, true),
+        (0.5, true),
+        (0.95, true),
+        (1.5, false),
+        (20.0, false),
+    ] {
         let mut p = player(vec![Kind::NextPoint]);
         p.step(1_000);
         let q = awaiting(&p).expect("a question");
         assert_eq!(q.step, i as u64 + 1);
-        assert!(q.tolerance().expect("a point question") < 0.3);
+        let tol = q.tolerance().expect("a point question");
+        assert!(
+            (tol - local).abs() <= 1e-12 * local,
+            "tolerance {tol}, computed {local}"
+        );
         // A wrong form is an error and counts nothing.
         assert!(p.answer(&Answer::Accept).is_err());
-        let o = p.answer(&Answer::Point(p_ans)).expect("judged");
-        assert_eq!(o.correct, right, "{}", o.feedback);
+        let o = p
+            .answer(&Answer::Point(Point::new(at.x + k * tol, at.y)))
+            .expect("judged");
+        assert_eq!(o.correct, right, "{k} x tolerance: {}", o.feedback);
     }
+}
+
+/// The refiner of the reference run (no questions) before step `n + 1`.
+fn reference_refiner_at(n: u64) -> refinery_engine::Refiner {
+    let doc = refinery_app::doc::Document::default();
+    let params = Params {
+        max_area: Some(0.002),
+        ..doc.params.clone()
+    };
+    let mut r = refinery_engine::Refiner::new(&doc.pslg, params).expect("valid");
+    for _ in 0..n {
+        r.step();
+    }
+    r
 }
 
 #[test]
@@ -178,4 +233,41 @@ fn answers_and_kinds_parse() {
     );
     let e = Kind::parse_list("guess").expect_err("unknown");
     assert!(e.contains("accept-or-reject"), "{e}");
+}
+
+#[test]
+fn a_jump_forward_stops_at_the_first_question_and_a_cap_ends_the_questions() {
+    let events = reference();
+    let i = first(&events, |e| matches!(e, Event::RejectCircumcenter { .. }));
+    let mut p = player(vec![Kind::AcceptOrReject]);
+    // The timeline slider or the JS API's seek: it stops where stepping would.
+    p.seek(events.len() as u64);
+    let q = awaiting(&p).expect("a question on the way");
+    assert_eq!(position(&p) + 1, q.step);
+    assert!(q.step <= i as u64 + 1);
+    // With at most two questions, a run to the end asks two and then runs through.
+    let mut p = player(vec![Kind::AcceptOrReject]);
+    p.exercise = Some(Exercise::new(vec![Kind::AcceptOrReject], Some(2)));
+    for _ in 0..3 {
+        p.run_to_end();
+        while p.is_running() {
+            p.advance(0.0, 1.0);
+        }
+        if awaiting(&p).is_some() {
+            p.answer(&Answer::Accept).expect("judged");
+        }
+    }
+    let x = p.exercise.as_ref().expect("exercise");
+    assert_eq!(x.asked, 2);
+    assert!(x.finished());
+    let t = p.timeline.as_ref().expect("valid");
+    assert!(
+        t.current().is_done(),
+        "the run went on to the end after the cap"
+    );
+    assert_eq!(
+        t.events().len(),
+        events.len(),
+        "the same refinement as without questions"
+    );
 }

@@ -354,6 +354,27 @@ fn non_delaunay_edges(m: &Mesh) -> usize {
     bad
 }
 
+/// Triangles whose circumcircle holds a vertex of the mesh strictly inside (any vertex, seen
+/// or not: the Delaunay property of the whole vertex set), counted by brute force.
+fn non_delaunay_triangles(m: &Mesh) -> usize {
+    let pts: Vec<(f64, f64)> = m.points.values().copied().collect();
+    m.triangles
+        .iter()
+        .filter(|t| {
+            let [a, b, c] = t.map(|v| m.points[&v]);
+            let d = 2.0 * (a.0 * (b.1 - c.1) + b.0 * (c.1 - a.1) + c.0 * (a.1 - b.1));
+            let sq = |p: (f64, f64)| p.0 * p.0 + p.1 * p.1;
+            let ux = (sq(a) * (b.1 - c.1) + sq(b) * (c.1 - a.1) + sq(c) * (a.1 - b.1)) / d;
+            let uy = (sq(a) * (c.0 - b.0) + sq(b) * (a.0 - c.0) + sq(c) * (b.0 - a.0)) / d;
+            let r2 = (a.0 - ux).powi(2) + (a.1 - uy).powi(2);
+            pts.iter().any(|p| {
+                let d2 = (p.0 - ux).powi(2) + (p.1 - uy).powi(2);
+                d2 < r2 * (1.0 - 1e-9)
+            })
+        })
+        .count()
+}
+
 #[test]
 fn d_makes_every_triangle_delaunay() {
     let dir = tmpdir("conforming");
@@ -383,7 +404,8 @@ fn d_makes_every_triangle_delaunay() {
         let stem = dir.join(format!("{name}.1"));
         // The constrained Delaunay triangulation alone (no -D).
         ok(&refinery(&["-pQ", &format!("{name}.poly")], &dir));
-        default_bad += non_delaunay_edges(&read_mesh(&stem));
+        let cdt = read_mesh(&stem);
+        default_bad += non_delaunay_edges(&cdt) + non_delaunay_triangles(&cdt);
         for sw in ["-pq25DQ", "-pDQ"] {
             ok(&refinery(&[sw, &format!("{name}.poly")], &dir));
             let m = read_mesh(&stem);
@@ -392,6 +414,11 @@ fn d_makes_every_triangle_delaunay() {
                 non_delaunay_edges(&m),
                 0,
                 "{name} {sw}: an edge is not Delaunay"
+            );
+            assert_eq!(
+                non_delaunay_triangles(&m),
+                0,
+                "{name} {sw}: a triangle's circumcircle holds a vertex"
             );
         }
     }
@@ -406,11 +433,12 @@ fn d_makes_every_triangle_delaunay() {
 #[test]
 fn j_leaves_out_the_input_vertices_not_in_the_mesh() {
     let dir = tmpdir("jettison");
-    // A square with a square hole, and vertex 9 alone inside the hole.
+    // A square with a square hole, and vertex 1 alone inside the hole (so that the others
+    // are renumbered when it is left out).
     std::fs::write(
         dir.join("h.poly"),
-        "9 2 0 0\n1 0 0\n2 4 0\n3 4 4\n4 0 4\n5 1 1\n6 3 1\n7 3 3\n8 1 3\n9 2 2\n\
-         8 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n5 5 6\n6 6 7\n7 7 8\n8 8 5\n1\n1 1.5 2.5\n",
+        "9 2 0 0\n1 2 2\n2 0 0\n3 4 0\n4 4 4\n5 0 4\n6 1 1\n7 3 1\n8 3 3\n9 1 3\n\
+         8 0\n1 2 3\n2 3 4\n3 4 5\n4 5 2\n5 6 7\n6 7 8\n7 8 9\n8 9 6\n1\n1 1.5 2.5\n",
     )
     .expect("write");
     ok(&refinery(&["-pQ", "h.poly"], &dir));
@@ -419,8 +447,23 @@ fn j_leaves_out_the_input_vertices_not_in_the_mesh() {
         kept.points.values().any(|&p| p == (2.0, 2.0)),
         "without -j every input vertex is written, as Triangle does"
     );
-    ok(&refinery(&["-pjQ", "h.poly"], &dir));
+    ok(&refinery(&["-pjeQ", "h.poly"], &dir));
     let m = read_mesh(&dir.join("h.1"));
+    let numbers: BTreeSet<usize> = m.points.keys().copied().collect();
+    assert_eq!(
+        numbers,
+        (1..=m.points.len()).collect::<BTreeSet<_>>(),
+        "numbered densely from 1"
+    );
+    let edges = rows(&dir.join("h.1.edge"));
+    let ne = edges[0][0] as usize;
+    for r in &edges[1..=ne] {
+        assert!(
+            numbers.contains(&(r[1] as usize)) && numbers.contains(&(r[2] as usize)),
+            "edge {} names a vertex not in the .node",
+            r[0]
+        );
+    }
     assert!(
         !m.points.values().any(|&p| p == (2.0, 2.0)),
         "-j leaves out the vertex in the hole"
@@ -538,6 +581,7 @@ fn v_writes_the_voronoi_diagram_dual_to_the_mesh() {
     assert_eq!(ne, sides.len());
     let first = m.first;
     let (mut finite, mut rays) = (BTreeSet::new(), 0);
+    let mut ray_edges: BTreeSet<(usize, usize)> = BTreeSet::new();
     for r in &vedge[1..=ne] {
         let a = r[1] as usize - first;
         if r[2] < 0.0 {
@@ -546,17 +590,18 @@ fn v_writes_the_voronoi_diagram_dual_to_the_mesh() {
             let t = m.triangles[a];
             let g = centroid(&m, &t);
             let (dx, dy) = (r[3], r[4]);
-            // It crosses one of the triangle's boundary edges, perpendicularly.
-            let hit = (0..3).any(|k| {
+            // It leaves through one of the triangle's boundary edges, perpendicularly, and
+            // each boundary edge has its own ray.
+            let hit = (0..3).find(|&k| {
                 let (u, w) = (p(t[k]), p(t[(k + 1) % 3]));
+                let key = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
                 let mid = ((u.0 + w.0) / 2.0, (u.1 + w.1) / 2.0);
                 let perpendicular = (dx * (w.0 - u.0) + dy * (w.1 - u.1)).abs() < 1e-9;
                 let outward = dx * (mid.0 - g.0) + dy * (mid.1 - g.1) > 0.0;
-                sides[&(t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]))].len() == 1
-                    && perpendicular
-                    && outward
+                sides[&key].len() == 1 && perpendicular && outward && !ray_edges.contains(&key)
             });
-            assert!(hit, "ray {}", r[0]);
+            let k = hit.unwrap_or_else(|| panic!("ray {}", r[0]));
+            ray_edges.insert((t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3])));
         } else {
             let b = r[2] as usize - first;
             finite.insert((a.min(b), a.max(b)));

@@ -322,6 +322,9 @@ fn the_mesh_is_sealed() {
                 ".seg[",
                 "mesh::NONE",
                 "u32::MAX",
+                "VertexId::NONE",
+                "EdgeId::NONE",
+                "TriId::NONE",
             ] {
                 assert!(!code.contains(raw), "{name}::{} uses {raw}", m.join("::"));
             }

@@ -110,13 +110,12 @@ fn shell_splits_sit_at_powers_of_two_from_the_apex() {
 /// default): at an apex of 60° or more a subsegment is split on a shell only while one
 /// triangle spans from it to the other segment there. §6.2's shells at every apex make the
 /// uneven pieces in the narrow gaps of a star-shaped outline encroach each other: the mesh of
-/// a 1,000-vertex random star is much larger. Checked on the final meshes (triangle counts
-/// and the angle bound measured here), and on the splits: with the local rule, a shell split
+/// a 1,000-vertex random star is much larger. Checked on the final meshes (triangle counts,
+/// and no more triangles below the bound, angles measured here), and on the splits: with the local rule, a shell split
 /// at a wide apex (no cluster) happens only where a triangle beside the subsegment has the
 /// other segment at that apex.
 #[test]
 fn local_shells_split_wide_apices_at_midpoints_and_keep_meshes_small() {
-    use refinery_engine::geometry::min_angle_deg;
     use refinery_engine::mesh::next;
     use refinery_engine::trace::SplitKind;
     let p = case("random_star_1000");
@@ -128,7 +127,7 @@ fn local_shells_split_wide_apices_at_midpoints_and_keep_meshes_small() {
         queue: refinery_engine::QueueOrder::Shortest,
         ..Params::default()
     };
-    let mut sizes = Vec::new();
+    let (mut sizes, mut belows) = (Vec::new(), Vec::new());
     for local in [true, false] {
         let mut r = Refiner::new(
             &p,
@@ -186,23 +185,42 @@ fn local_shells_split_wide_apices_at_midpoints_and_keep_meshes_small() {
                 break;
             }
         }
+        // Triangles below the bound, their angles computed here from the coordinates.
         let m = r.mesh();
-        let worst = m
+        let angle =
+            |p: refinery_engine::Point, q: refinery_engine::Point, o: refinery_engine::Point| {
+                let (u, v) = (p.sub(o), q.sub(o));
+                (u.dot(v) / (u.norm2() * v.norm2()).sqrt())
+                    .clamp(-1.0, 1.0)
+                    .acos()
+                    .to_degrees()
+            };
+        let below = m
             .triangles()
-            .map(|t| {
+            .filter(|&t| {
                 let [a, b, c] = m.tri_points(t);
-                min_angle_deg(a, b, c)
+                angle(b, c, a).min(angle(c, a, b)).min(angle(a, b, c)) < 30.0 - 1e-9
             })
-            .fold(f64::INFINITY, f64::min);
-        assert!(worst > 0.0);
+            .count();
         if local {
             assert!(
                 wide_shells > 0,
                 "the local rule still uses shells where a triangle spans"
             );
         }
+        eprintln!(
+            "local={local}: {} triangles, {below} below 30°",
+            m.num_triangles()
+        );
         sizes.push(m.num_triangles());
+        belows.push(below);
     }
+    assert!(
+        belows[0] <= belows[1],
+        "local shells leave {} triangles below the bound, shells at every apex {}",
+        belows[0],
+        belows[1]
+    );
     assert!(
         (sizes[0] as f64) < 0.85 * sizes[1] as f64,
         "local shells {} triangles, shells at every apex {}",

@@ -273,7 +273,11 @@ impl RefineryApp {
         }
         self.example = config.and_then(|c| c.example.clone());
         if s.step > 0 {
+            // The first step the options name (a lesson's start) is where the exercise
+            // begins: no questions on the way there.
+            let exercise = self.player.exercise.take();
             self.player.seek(s.step);
+            self.player.exercise = exercise;
         }
         self.player.play(s.autoplay);
         self.player.speed = s.speed;
