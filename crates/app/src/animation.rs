@@ -83,6 +83,37 @@ fn element(out: &mut String, open: &str, life: Life, frames: usize, dur: f64) {
     }
 }
 
+/// Updates the lifetimes of one kind of element (triangles or subsegments, by their sorted
+/// ends) with those present at `frame`: the ones gone die there, the new ones are born.
+fn track<K: Ord + Copy, const N: usize>(
+    now: BTreeMap<K, [VertexId; N]>,
+    frame: usize,
+    list: &mut Vec<(K, [Pos2; N], Life)>,
+    alive: &mut BTreeMap<K, usize>,
+    at: impl Fn(VertexId) -> Pos2,
+) {
+    alive.retain(|k, i| {
+        let keep = now.contains_key(k);
+        if !keep {
+            list[*i].2.died = Some(frame);
+        }
+        keep
+    });
+    for (k, v) in now {
+        alive.entry(k).or_insert_with(|| {
+            list.push((
+                k,
+                v.map(&at),
+                Life {
+                    born: frame,
+                    died: None,
+                },
+            ));
+            list.len() - 1
+        });
+    }
+}
+
 /// egui shapes (in the SVG's pixel coordinates) as SVG elements.
 fn shapes_svg(out: &mut String, shapes: &[Shape]) {
     for s in shapes {
@@ -219,46 +250,9 @@ pub fn animation_svg(t: &Timeline, from: u64, to: u64) -> Result<String, String>
                 ([a.min(b), a.max(b)], [a, b])
             })
             .collect();
-        alive_t.retain(|k, i| {
-            let keep = now_t.contains_key(k);
-            if !keep {
-                tris[*i].2.died = Some(frame);
-            }
-            keep
-        });
-        for (k, v) in &now_t {
-            if !alive_t.contains_key(k) {
-                alive_t.insert(*k, tris.len());
-                tris.push((
-                    *k,
-                    v.map(|x| px(x, r)),
-                    Life {
-                        born: frame,
-                        died: None,
-                    },
-                ));
-            }
-        }
-        alive_s.retain(|k, i| {
-            let keep = now_s.contains_key(k);
-            if !keep {
-                segs[*i].2.died = Some(frame);
-            }
-            keep
-        });
-        for (k, v) in &now_s {
-            if !alive_s.contains_key(k) {
-                alive_s.insert(*k, segs.len());
-                segs.push((
-                    *k,
-                    v.map(|x| px(x, r)),
-                    Life {
-                        born: frame,
-                        died: None,
-                    },
-                ));
-            }
-        }
+        let at = |v: VertexId| px(v, r);
+        track(now_t, frame, tris, alive_t, at);
+        track(now_s, frame, segs, alive_s, at);
     };
     collect(&r, 0, &mut tris, &mut segs, &mut alive_t, &mut alive_s);
     while r.steps() < to && !r.is_done() {

@@ -357,22 +357,15 @@ impl Exercise {
                     Expected::Segments(right),
                 ))
             }
-            (Kind::AcceptOrReject, Event::InsertCircumcenter { tri, at, .. }) => Some(q(
-                "Will this triangle's new vertex be inserted, or rejected because it encroaches \
-                 upon a subsegment?"
-                    .into(),
-                Some(*tri),
-                Some(*at),
-                Expected::Inserted(true),
-            )),
-            (Kind::AcceptOrReject, Event::RejectCircumcenter { tri, at, .. })
+            (Kind::AcceptOrReject, Event::InsertCircumcenter { tri, at, .. })
+            | (Kind::AcceptOrReject, Event::RejectCircumcenter { tri, at, .. })
             | (Kind::AcceptOrReject, Event::DeclineSplit { tri, at, .. }) => Some(q(
                 "Will this triangle's new vertex be inserted, or rejected because it encroaches \
                  upon a subsegment?"
                     .into(),
                 Some(*tri),
                 Some(*at),
-                Expected::Inserted(false),
+                Expected::Inserted(matches!(next, Event::InsertCircumcenter { .. })),
             )),
             _ => None,
         }

@@ -171,6 +171,7 @@ pub enum Command {
     Run,
     Reset,
     Play(bool),
-    /// An exercise's answer (`{x, y}`, `{segment: [a, b]}`, `"accept"`, `"reject"`).
-    Answer(serde_json::Value),
+    /// An exercise's answer (parsed from `{x, y}`, `{segment: [a, b]}`, `"accept"`,
+    /// `"reject"`).
+    Answer(crate::exercise::Answer),
 }

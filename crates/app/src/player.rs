@@ -130,11 +130,13 @@ impl Player {
             .as_ref()
             .map(|q| q.step)
             .ok_or("no question is waiting")?;
-        let next = match t.events().get(step as usize - 1) {
-            Some(e) => e.clone(),
-            None => t.current().clone().step(),
-        };
-        let out = x.answer(a, &next.describe())?;
+        // The gate took the step to see its event before asking: it is known.
+        let why = t
+            .events()
+            .get(step as usize - 1)
+            .map(|e| e.describe())
+            .ok_or("the event asked about is not known")?;
+        let out = x.answer(a, &why)?;
         if t.position() + 1 == step {
             t.step();
         }

@@ -75,8 +75,9 @@ impl WebHandle {
             }
             Command::SetPoly(p.to_string())
         } else if let Some(a) = v.get("answer") {
-            crate::exercise::Answer::from_json(a).map_err(|e| JsValue::from_str(&e))?;
-            Command::Answer(a.clone())
+            Command::Answer(
+                crate::exercise::Answer::from_json(a).map_err(|e| JsValue::from_str(&e))?,
+            )
         } else if let Some(o) = v.get("options") {
             Command::SetOptions(o.to_string())
         } else {

@@ -38,7 +38,7 @@ impl RefineryApp {
                         Err(e) => self.message = Some(e),
                     }
                 }
-                Command::Answer(v) => self.answer_json(&v),
+                Command::Answer(a) => self.answer(a),
                 Command::Step(n) => self.player.step(n),
                 Command::Back(n) => self.player.back(n),
                 Command::Seek(n) => self.player.seek(n),

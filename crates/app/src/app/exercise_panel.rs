@@ -10,14 +10,6 @@ use crate::exercise::{Answer, Kind, Question};
 const HINT: Color32 = Color32::from_rgb(0, 140, 160);
 
 impl RefineryApp {
-    /// An answer from the JS API (`widget.answer(value)`).
-    pub(super) fn answer_json(&mut self, v: &serde_json::Value) {
-        match Answer::from_json(v) {
-            Ok(a) => self.answer(a),
-            Err(e) => self.message = Some(e),
-        }
-    }
-
     /// Answers the question waiting: judged, counted, and the event shown.
     pub fn answer(&mut self, a: Answer) {
         match self.player.answer(&a) {

@@ -21,11 +21,12 @@ impl Refiner {
         let (x, y) = (self.mesh.pt(s.ends[0]), self.mesh.pt(s.ends[1]));
         let m = x.midpoint(y);
         let other = |v: VertexId| if v == s.ends[0] { s.ends[1] } else { s.ends[0] };
+        let in_cluster = |v: VertexId| {
+            crate::cluster::cluster_at(&self.mesh, v, other(v)).is_some_and(|c| c.is_cluster())
+        };
         let is_apex = |v: VertexId| {
             self.apex.get(v.index()).copied().unwrap_or(false)
-                && (!self.params.range_restricted
-                    || crate::cluster::cluster_at(&self.mesh, v, other(v))
-                        .is_some_and(|c| c.is_cluster()))
+                && (!self.params.range_restricted || in_cluster(v))
         };
         // A deterministic choice of the "first" end, independent of the edge's direction.
         let lo_first = s.ends[0] < s.ends[1];
@@ -33,10 +34,6 @@ impl Refiner {
             let (mut ax, mut ay) = (is_apex(s.ends[0]), is_apex(s.ends[1]));
             if self.params.local_shells {
                 let (lx, ly) = self.spanned_ends(s);
-                let in_cluster = |v: VertexId| {
-                    crate::cluster::cluster_at(&self.mesh, v, other(v))
-                        .is_some_and(|c| c.is_cluster())
-                };
                 ax = ax && (lx || in_cluster(s.ends[0]));
                 ay = ay && (ly || in_cluster(s.ends[1]));
             }
