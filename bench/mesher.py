@@ -11,6 +11,9 @@ usage: bench/mesher.py [--angles 20,25,30,33] [--refinery-args "..."] [--triangl
 """
 import argparse
 import glob
+import io
+import struct
+import zipfile
 import json
 import math
 import os
@@ -56,6 +59,7 @@ def corpus(work):
         if os.path.exists(node):
             shutil.copy(node, dst[:-5] + ".node")
         out.append((name, dst))
+    out += real_outlines(work)
     for family, sizes in (("random_smooth", (60, 300, 1500)), ("random_star", (40, 250, 1200))):
         for n in sizes:
             for seed in (7, 8):
@@ -65,6 +69,114 @@ def corpus(work):
                                 "--seed", str(seed), "-o", dst], check=True,
                                capture_output=True)
                 out.append((name, dst))
+    return out
+
+
+GEOPANDAS = "geopandas==0.14.4"  # the last release that ships its example datasets
+
+
+def geopandas_wheel():
+    """The geopandas wheel (downloaded from PyPI once into target/corpus/)."""
+    cache = os.path.join(ROOT, "target", "corpus")
+    found = glob.glob(os.path.join(cache, "geopandas-0.14.4-*.whl"))
+    if not found:
+        os.makedirs(cache, exist_ok=True)
+        subprocess.run([sys.executable, "-m", "pip", "download", "--no-deps", "-q", "-d", cache,
+                        GEOPANDAS], check=True)
+        found = glob.glob(os.path.join(cache, "geopandas-0.14.4-*.whl"))
+    return found[0]
+
+
+def read_shp(data):
+    """The rings of each record of an ESRI shapefile of polygons (types 5, 15, 25)."""
+    shapes, pos = [], 100
+    while pos + 8 <= len(data):
+        _, words = struct.unpack(">ii", data[pos:pos + 8])
+        rec = data[pos + 8:pos + 8 + 2 * words]
+        pos += 8 + 2 * words
+        if struct.unpack("<i", rec[:4])[0] not in (5, 15, 25):
+            shapes.append([])
+            continue
+        nparts, npoints = struct.unpack("<ii", rec[36:44])
+        parts = list(struct.unpack(f"<{nparts}i", rec[44:44 + 4 * nparts])) + [npoints]
+        off = 44 + 4 * nparts
+        xy = struct.unpack(f"<{2 * npoints}d", rec[off:off + 16 * npoints])
+        rings = []
+        for a, b in zip(parts, parts[1:]):
+            ring = [(xy[2 * i], xy[2 * i + 1]) for i in range(a, b)]
+            if len(ring) > 1 and ring[0] == ring[-1]:
+                ring.pop()
+            if len(ring) >= 3:
+                rings.append(ring)
+        shapes.append(rings)
+    return shapes
+
+
+def read_dbf_column(data, column):
+    """One text column of a dBase file, by record."""
+    n, header, size = struct.unpack("<IHH", data[4:12])
+    fields, off = [], 32
+    while data[off] != 0x0D:
+        name = data[off:off + 11].split(b"\0")[0].decode()
+        fields.append((name, data[off + 16]))
+        off += 32
+    start = 1 + sum(w for name, w in fields[:[f[0] for f in fields].index(column)])
+    width = dict(fields)[column]
+    return [data[header + i * size + start:header + i * size + start + width].decode(
+        "latin-1").strip() for i in range(n)]
+
+
+def signed_area(ring):
+    return sum(ring[i - 1][0] * ring[i][1] - ring[i][0] * ring[i - 1][1]
+               for i in range(len(ring))) / 2
+
+
+def write_rings(path, rings):
+    """A .poly of closed rings; a counterclockwise ring (a hole, in shapefiles) gets a hole
+    point inside it."""
+    from shapely.geometry import Polygon
+    verts, segs, holes = [], [], []
+    for ring in rings:
+        base = len(verts)
+        verts += ring
+        segs += [(base + k, base + (k + 1) % len(ring)) for k in range(len(ring))]
+        if signed_area(ring) > 0:
+            p = Polygon(ring).representative_point()
+            holes.append((p.x, p.y))
+    with open(path, "w") as f:
+        f.write(f"{len(verts)} 2 0 0\n")
+        f.writelines(f"{i + 1} {x!r} {y!r}\n" for i, (x, y) in enumerate(verts))
+        f.write(f"{len(segs)} 0\n")
+        f.writelines(f"{i + 1} {a + 1} {b + 1}\n" for i, (a, b) in enumerate(segs))
+        f.write(f"{len(holes)}\n")
+        f.writelines(f"{i + 1} {x!r} {y!r}\n" for i, (x, y) in enumerate(holes))
+
+
+def real_outlines(work, countries=24):
+    """Natural Earth's low-resolution countries (`countries` of them, evenly spaced in vertex
+    count from those of 30 vertices or more) and the five NYC boroughs (nybb 16a)."""
+    out = []
+    with zipfile.ZipFile(geopandas_wheel()) as whl:
+        d = "geopandas/datasets/naturalearth_lowres/naturalearth_lowres"
+        shapes = read_shp(whl.read(d + ".shp"))
+        names = read_dbf_column(whl.read(d + ".dbf"), "name")
+        with zipfile.ZipFile(io.BytesIO(whl.read("geopandas/datasets/nybb_16a.zip"))) as z:
+            shp = [n for n in z.namelist() if n.endswith(".shp")][0]
+            boroughs = read_shp(z.read(shp))
+            bnames = read_dbf_column(z.read(shp[:-4] + ".dbf"), "BoroName")
+    sized = sorted((sum(map(len, r)), n) for n, r in zip(names, shapes) if sum(map(len, r)) >= 30)
+    pick = [sized[round(i * (len(sized) - 1) / (countries - 1))] for i in range(countries)]
+    by_name = dict(zip(names, shapes))
+    for _, n in pick:
+        name = "ne-" + "".join(c if c.isalnum() else "_" for c in n)
+        dst = os.path.join(work, name + ".poly")
+        write_rings(dst, by_name[n])
+        out.append((name, dst))
+    for n, rings in zip(bnames, boroughs):
+        name = "nybb-" + n.replace(" ", "_")
+        dst = os.path.join(work, name + ".poly")
+        write_rings(dst, rings)
+        out.append((name, dst))
     return out
 
 

@@ -7,15 +7,16 @@
 //! iteration number is honoured as Triangle does: `box.1.poly` gives `box.2.*`.
 
 use refinery_engine::poly::{
-    add_midside_nodes, output_mesh, parse_node, parse_poly, write_edge, write_ele, write_neigh,
-    write_node, write_output_poly, write_svg, write_voronoi, OutputMesh, OutputParts, PolyFile,
+    add_midside_nodes, output_mesh, parse_area, parse_ele, parse_node, parse_poly, write_edge,
+    write_ele, write_neigh, write_node, write_output_poly, write_svg, write_voronoi, OutputMesh,
+    OutputParts, PolyFile,
 };
-use refinery_engine::{Encroachment, Params, QueueOrder, Refiner};
+use refinery_engine::{Encroachment, Params, PriorMesh, QueueOrder, Refiner};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 const USAGE: &str =
-    "usage: refinery -[pq[angle]a[area]cQCVzS[n]eAnP] [algorithm switches] FILE[.poly|.node]
+    "usage: refinery -[pq[angle]a[area]crYQCVzS[n]eAnPDjo2v] [algorithm switches] FILE[.poly|.node]
 
   -p           read a PSLG (.poly): segments, holes, regions
   -q[angle]    quality mesh with no angle below [angle] degrees (default 20)
@@ -37,7 +38,12 @@ const USAGE: &str =
   -o2          second-order triangles: a node at the midpoint of every edge (appended to the
                .node); the .ele lists six nodes, the last three opposite the corners
   -v           also write the Voronoi diagram dual to the mesh (.v.node, .v.edge)
-Triangle's -r -o (but -o2) -Y -i -F -l -s -u -X -O -L -I -g -B -E -N -T are not implemented:
+  -r           refine a previous mesh: read FILE.node and FILE.ele (with -p also FILE.poly;
+               with -a alone also FILE.area, a maximum area per triangle), write FILE+1 (box.1
+               gives box.2.*); the triangles are the domain, their boundary edges segments
+  -Y           no Steiner vertices on the boundary (subsegments with the domain on one side);
+               -YY none on any segment. Triangles whose split would need one stay as they are
+Triangle's -o (but -o2) -i -F -l -s -u -X -O -L -I -g -B -E -N -T are not implemented:
 each is an error.
 
 Algorithm. By default the engine's best: the Terminator (section 6.3) with lenses tied to
@@ -107,6 +113,12 @@ struct Options {
     jettison: bool,
     second_order: bool,
     voronoi: bool,
+    /// `-r`: refine a previous mesh (`.node` + `.ele`, with `-p` its `.poly`).
+    refine: bool,
+    /// `-a` without a number: regional bounds, and with `-r` the `.area` file.
+    area_var: bool,
+    /// How many `-Y`: 1 no Steiner vertex on the boundary, 2 none on any segment.
+    no_bisect: u8,
     /// Start from plain Ruppert (circles, circumcenters, Appendix A's queue) instead of the
     /// engine's best.
     ruppert: bool,
@@ -204,7 +216,12 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                     'a' => {
                         let (n, used) = take_number(rest);
                         rest = &rest[used..];
-                        o.area = Some(n);
+                        if n.is_some() {
+                            o.area = Some(n);
+                        } else {
+                            o.area_var = true;
+                            o.area = Some(o.area.flatten());
+                        }
                     }
                     'S' => {
                         let (n, used) = take_number(rest);
@@ -228,8 +245,10 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                         o.second_order = true;
                     }
                     'v' => o.voronoi = true,
-                    'r' | 'o' | 'Y' | 'i' | 'F' | 'l' | 's' | 'u' | 'X' | 'O' | 'L' | 'I' | 'g'
-                    | 'B' | 'E' | 'N' | 'T' => {
+                    'r' => o.refine = true,
+                    'Y' => o.no_bisect = (o.no_bisect + 1).min(2),
+                    'o' | 'i' | 'F' | 'l' | 's' | 'u' | 'X' | 'O' | 'L' | 'I' | 'g' | 'B' | 'E'
+                    | 'N' | 'T' => {
                         return Err(format!(
                             "Triangle's switch -{c} is not implemented by refinery (see --help)"
                         ))
@@ -251,6 +270,18 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
     {
         return Err(
             "--circles, --lens, --bound-lens and --chew are encroachment rules: choose one".into(),
+        );
+    }
+    if o.conforming && o.no_bisect > 0 {
+        return Err(
+            "-D (conforming Delaunay) may need vertices on segments: it cannot be combined \
+                    with -Y"
+                .into(),
+        );
+    }
+    if o.refine && o.convex_hull {
+        return Err(
+            "-r refines the mesh's own triangles: -c (the convex hull) does not apply".into(),
         );
     }
     if o.conforming && (o.lens || o.chew || o.bound_lens || o.terminator.is_some()) {
@@ -330,6 +361,11 @@ fn params_of(o: &Options, no_segments: bool) -> Params {
     if let Some(q) = o.queue {
         p.queue = q;
     }
+    p.no_steiner = match o.no_bisect {
+        0 => refinery_engine::SteinerBan::Off,
+        1 => refinery_engine::SteinerBan::Boundary,
+        _ => refinery_engine::SteinerBan::Segments,
+    };
     p
 }
 
@@ -353,7 +389,10 @@ fn run(o: &Options) -> Result<(), String> {
     let file = o.file.as_ref().ok_or("no input file")?;
     let mut path = PathBuf::from(file);
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    if ext != "poly" && ext != "node" {
+    if o.refine && (ext == "ele" || ext == "area") {
+        // `-r box.1.ele` names the mesh as well as `-r box.1`.
+        path = path.with_extension(if o.poly { "poly" } else { "node" });
+    } else if ext != "poly" && ext != "node" {
         path = PathBuf::from(format!("{file}.{}", if o.poly { "poly" } else { "node" }));
     }
     let is_poly = path.extension().and_then(|e| e.to_str()) == Some("poly");
@@ -378,28 +417,68 @@ fn run(o: &Options) -> Result<(), String> {
         pslg.holes.clear();
         pslg.regions.clear();
     }
-    let params = params_of(o, pslg.segments.is_empty());
+    let params = params_of(o, pslg.segments.is_empty() && !o.refine);
     if o.area.is_none() {
         for r in &mut pslg.regions {
             r.max_area = None; // regional area bounds apply only with -a (Triangle)
         }
     }
+    // -r: the previous mesh's triangles (FILE.ele) and, with -a alone, its area bounds
+    // (FILE.area), numbered as its .node.
+    let prior = if o.refine {
+        let stem = path.with_extension("");
+        let ele_path = PathBuf::from(format!("{}.ele", stem.display()));
+        let ele_name = ele_path.display().to_string();
+        let ele = parse_ele(&read(&ele_path)?, parsed.base, pslg.vertices.len())
+            .map_err(|e| format!("{ele_name}: {e}"))?;
+        if ele.n_attributes > 1 {
+            return Err(format!(
+                "{ele_name}: {} attributes per triangle; refinery carries one",
+                ele.n_attributes
+            ));
+        }
+        let max_area = if o.area_var {
+            let area_path = PathBuf::from(format!("{}.area", stem.display()));
+            let area_name = area_path.display().to_string();
+            parse_area(&read(&area_path)?, parsed.base, ele.triangles.len())
+                .map_err(|e| format!("{area_name}: {e}"))?
+        } else {
+            Vec::new()
+        };
+        let lines = ele.lines.clone();
+        let prior = PriorMesh {
+            pslg: pslg.clone(),
+            triangles: ele.triangles.clone(),
+            max_area,
+        };
+        Some((prior, ele, ele_name, lines))
+    } else {
+        None
+    };
     let t_read = t_start.elapsed();
-    let mut r = Refiner::new(&pslg, params).map_err(|e| {
-        // Name the line of the culprit where the error names a vertex or a segment.
+    let built = match &prior {
+        None => Refiner::new(&pslg, params),
+        Some((prior, ..)) => Refiner::from_prior(prior, params),
+    };
+    let mut r = built.map_err(|e| {
+        // Name the line of the culprit where the error names a vertex, a segment or (with
+        // -r) a triangle of the .ele.
+        use refinery_engine::InputError as E;
         let msg = e.to_string();
-        let line = match &e {
-            refinery_engine::InputError::NonFiniteVertex { index, .. } => {
-                parsed.vertex_lines.get(*index).copied()
-            }
-            refinery_engine::InputError::SegmentVertexOutOfRange { index, .. } => {
-                parsed.segment_lines.get(*index).copied()
-            }
-            _ => None,
+        let (file, line) = match &e {
+            E::NonFiniteVertex { index, .. } => (&name, parsed.vertex_lines.get(*index)),
+            E::SegmentVertexOutOfRange { index, .. } => (&name, parsed.segment_lines.get(*index)),
+            E::TriangleVertexOutOfRange { index: t, .. }
+            | E::DegenerateTriangle { index: t, .. }
+            | E::NonManifoldEdge { triangle: t, .. } => match &prior {
+                Some((_, _, ele_name, lines)) => (ele_name, lines.get(*t)),
+                None => (&name, None),
+            },
+            _ => (&name, None),
         };
         match line {
-            Some(l) => format!("{name}: line {l}: {msg}"),
-            None => format!("{name}: {msg}"),
+            Some(l) => format!("{file}: line {l}: {msg}"),
+            None => format!("{file}: {msg}"),
         }
     })?;
     if !o.quiet {
@@ -439,6 +518,21 @@ fn run(o: &Options) -> Result<(), String> {
             jettison: o.jettison,
         },
     );
+    // -r: each new triangle carries the attribute of the old triangle that holds its
+    // centroid (Triangle carries the .ele's attributes through refinement).
+    let mut with_attributes = o.attributes;
+    if let Some((prior, ele, ..)) = &prior {
+        if ele.n_attributes == 1 {
+            let field = prior.field();
+            for (t, a) in out.triangles.iter().zip(out.attributes.iter_mut()) {
+                let [p, q, w] = t.map(|v| out.points[v]);
+                let c =
+                    refinery_engine::Point::new((p.x + q.x + w.x) / 3.0, (p.y + q.y + w.y) / 3.0);
+                *a = field.triangle_at(c).map_or(0.0, |i| ele.attributes[i]);
+            }
+            with_attributes = true;
+        }
+    }
     if o.second_order {
         add_midside_nodes(&mut out);
     }
@@ -452,7 +546,7 @@ fn run(o: &Options) -> Result<(), String> {
         Ok(())
     };
     write("node", write_node(&out, base))?;
-    write("ele", write_ele(&out, base, o.attributes))?;
+    write("ele", write_ele(&out, base, with_attributes))?;
     if o.poly && is_poly && !o.no_poly {
         write("poly", write_output_poly(&out, &pslg, base))?;
     }

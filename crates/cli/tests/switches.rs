@@ -3,101 +3,10 @@
 //! `-A` with several regions, the content of `.neigh` and the markers of `.edge`, and the
 //! error exits (no such file, two files, conflicting switches).
 
+mod common;
+use common::*;
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("refinery-sw-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("temp dir");
-    d
-}
-
-fn refinery(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_refinery"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("runs")
-}
-
-fn ok(out: &Output) {
-    assert!(
-        out.status.success(),
-        "exit {:?}: {}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
-/// The data lines of a Triangle file (comments and blank lines dropped), as numbers.
-fn rows(path: &Path) -> Vec<Vec<f64>> {
-    std::fs::read_to_string(path)
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-        .lines()
-        .map(|l| l.split('#').next().unwrap_or(""))
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| {
-            l.split_whitespace()
-                .map(|t| t.parse::<f64>().expect("a number"))
-                .collect()
-        })
-        .collect()
-}
-
-/// A mesh read back: vertices by their number, triangles (numbers) with their attributes.
-struct Mesh {
-    first: usize,
-    points: BTreeMap<usize, (f64, f64)>,
-    triangles: Vec<[usize; 3]>,
-    attributes: Vec<Vec<f64>>,
-}
-
-/// `stem` plus `.ext` (a stem such as `box.1` has a dot of its own).
-fn with(stem: &Path, ext: &str) -> PathBuf {
-    PathBuf::from(format!("{}.{ext}", stem.display()))
-}
-
-fn read_mesh(stem: &Path) -> Mesh {
-    let node = rows(&with(stem, "node"));
-    let n = node[0][0] as usize;
-    let points: BTreeMap<usize, (f64, f64)> = node[1..=n]
-        .iter()
-        .map(|r| (r[0] as usize, (r[1], r[2])))
-        .collect();
-    let first = node[1][0] as usize;
-    let ele = rows(&with(stem, "ele"));
-    let (nt, na) = (ele[0][0] as usize, ele[0][2] as usize);
-    let triangles = ele[1..=nt]
-        .iter()
-        .map(|r| [r[1] as usize, r[2] as usize, r[3] as usize])
-        .collect();
-    let attributes = ele[1..=nt].iter().map(|r| r[4..4 + na].to_vec()).collect();
-    Mesh {
-        first,
-        points,
-        triangles,
-        attributes,
-    }
-}
-
-fn area(m: &Mesh, t: &[usize; 3]) -> f64 {
-    let (a, b, c) = (m.points[&t[0]], m.points[&t[1]], m.points[&t[2]]);
-    ((b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)) / 2.0
-}
-
-fn centroid(m: &Mesh, t: &[usize; 3]) -> (f64, f64) {
-    let p: Vec<(f64, f64)> = t.iter().map(|v| m.points[v]).collect();
-    (
-        (p[0].0 + p[1].0 + p[2].0) / 3.0,
-        (p[0].1 + p[1].1 + p[2].1) / 3.0,
-    )
-}
-
-fn total_area(m: &Mesh) -> f64 {
-    m.triangles.iter().map(|t| area(m, t)).sum()
-}
+use std::path::Path;
 
 #[test]
 fn a_node_file_is_triangulated_as_points_and_z_numbers_the_output_from_zero() {

@@ -42,7 +42,8 @@ pub use mesh::{EdgeId, TriId, VertexId};
 pub use pslg::{InputError, InputNote, Pslg, Region};
 pub use queue::QueueOrder;
 pub use refine::{
-    InteriorBound, Params, RadiusRule, Refiner, TerminatorOptions, VertexInfo, VertexKind,
+    AreaField, InteriorBound, Params, PriorMesh, RadiusRule, Refiner, SteinerBan,
+    TerminatorOptions, VertexInfo, VertexKind,
 };
 pub use timeline::Timeline;
 pub use trace::{Event, Stop, Summary};

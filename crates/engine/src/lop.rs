@@ -48,6 +48,7 @@ pub fn build_lopped(pslg: &Pslg, opts: &BuildOptions) -> Result<Lopped, InputErr
     let xopts = BuildOptions {
         convex_hull: false,
         keep_exterior: opts.keep_exterior,
+        outside: Vec::new(),
     };
     let built_x = build(&plan.pslg, &xopts);
     let lopped: f64 = plan.corners.iter().map(|c| c.area).sum();

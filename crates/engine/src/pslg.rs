@@ -175,6 +175,33 @@ pub enum InputError {
          gives it no bound; use the Terminator with lenses or circles"
     )]
     ChewWithTerminator,
+    #[error(
+        "no-steiner={ban} (Triangle's -Y) cannot be combined with corner-lopping: the shields \
+         of §6.1 put vertices on the segments"
+    )]
+    NoSteinerWithCornerLop { ban: String },
+    #[error(
+        "refining a previous mesh takes the domain from its triangles: {option} does not apply"
+    )]
+    PriorMeshOption { option: String },
+    #[error("triangle {index} refers to vertex {vertex}, but there are only {count} vertices")]
+    TriangleVertexOutOfRange {
+        index: usize,
+        vertex: usize,
+        count: usize,
+    },
+    #[error("triangle {index} (vertices {corners:?}) has no area")]
+    DegenerateTriangle { index: usize, corners: [usize; 3] },
+    #[error(
+        "the edge between vertices {a} and {b} has triangle {triangle} as a third triangle or \
+         a second one on the same side: the triangles do not form a mesh"
+    )]
+    NonManifoldEdge { a: usize, b: usize, triangle: usize },
+    #[error(
+        "the triangles' areas add up to {triangles:e} but they cover {union:e}: they overlap or \
+         leave hanging vertices, and do not form a conforming mesh"
+    )]
+    NotATiling { triangles: f64, union: f64 },
     #[error("the constrained Delaunay triangulation could not be built: {0}")]
     Triangulation(String),
 }
@@ -199,6 +226,8 @@ impl InputError {
             InputError::NonFiniteRegion { index } | InputError::BadRegionArea { index, .. } => {
                 c.regions.push(index)
             }
+            InputError::DegenerateTriangle { corners, .. } => c.vertices.extend(corners),
+            InputError::NonManifoldEdge { a, b, .. } => c.vertices.extend([a, b]),
             _ => {}
         }
         c

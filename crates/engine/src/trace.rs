@@ -59,6 +59,9 @@ pub enum DeclineWhy {
     /// §7.2's second strategy: the new vertex's insertion radius `radius` (from its split
     /// point to the nearer end) would be below the triangle's shortest edge `shortest`.
     InteriorRadius { radius: f64, shortest: f64 },
+    /// The subsegment may carry no new vertex ([`crate::Params::no_steiner`], Triangle's
+    /// `-Y`/`-YY`): on the boundary (`boundary`) or on a segment (`segments`).
+    NoSteiner { ban: crate::SteinerBan },
 }
 
 /// A subsegment a rejected circumcenter encroaches upon, left unsplit.
@@ -403,6 +406,14 @@ fn describe_decline(d: &DeclinedSplit) -> String {
             "Subsegment {} not split: the new vertex's insertion radius {radius:.4} would be \
              below the triangle's shortest edge {shortest:.4} (§7.2).",
             seg_name(&d.subsegment)
+        ),
+        DeclineWhy::NoSteiner { ban } => format!(
+            "Subsegment {} not split: no Steiner vertex may go on {} (no-steiner={ban}).",
+            seg_name(&d.subsegment),
+            match ban {
+                crate::SteinerBan::Boundary => "the boundary",
+                _ => "a segment",
+            }
         ),
     }
 }

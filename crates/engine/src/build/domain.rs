@@ -150,11 +150,30 @@ pub(super) fn carve_domain(
     mesh: &mut Mesh,
     pslg: &Pslg,
     opts: &BuildOptions,
+    input_map: &[VertexId],
     notes: &mut Vec<InputNote>,
 ) -> Result<(), InputError> {
     let slots = mesh.num_slots();
     let mut dead = vec![false; slots];
     let mut stack: Vec<TriId> = Vec::new();
+    if !opts.outside.is_empty() {
+        // The triangle to the right of each directed edge a→b holds the half-edge b→a.
+        let mut by_ends = std::collections::HashMap::new();
+        for t in mesh.slots() {
+            for e in Mesh::half_edges(t) {
+                by_ends.insert((mesh.org(e), mesh.dest(e)), e);
+            }
+        }
+        for &[a, b] in &opts.outside {
+            let (a, b) = (input_map[a], input_map[b]);
+            if let Some(&e) = by_ends.get(&(b, a)) {
+                if !dead[e.tri()] {
+                    dead[e.tri()] = true;
+                    stack.push(e.tri());
+                }
+            }
+        }
+    }
     if !(opts.convex_hull || opts.keep_exterior) {
         for t in mesh.slots() {
             for e in Mesh::half_edges(t) {

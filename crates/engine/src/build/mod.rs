@@ -40,6 +40,11 @@ pub struct BuildOptions {
     /// Keep triangles outside the segments (no exterior removal; the hull becomes segments).
     /// Useful to show Fig. A.3 and Fig. 34: exterior features refine the mesh.
     pub keep_exterior: bool,
+    /// Directed input-vertex pairs `(a, b)`, each an edge of the PSLG's segments, whose right
+    /// side is outside the domain: the triangle there is carved away with everything it
+    /// reaches without crossing a segment. Used to refine a previous mesh (`-r`), whose
+    /// domain is the union of its triangles rather than what hole points describe.
+    pub outside: Vec<[usize; 2]>,
 }
 
 /// The initial CDT restricted to the domain.
@@ -125,7 +130,7 @@ fn build_raw(pslg: &Pslg, opts: &BuildOptions) -> Result<InitialMesh, InputError
         &vertex_input,
         &mut notes,
     );
-    carve_domain(&mut mesh, pslg, opts, &mut notes)?;
+    carve_domain(&mut mesh, pslg, opts, &input_map, &mut notes)?;
     let domain_area = mesh
         .triangles()
         .map(|t| {

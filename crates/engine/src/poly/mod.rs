@@ -9,7 +9,9 @@ use crate::pslg::{Pslg, Region};
 use crate::refine::{Refiner, VertexKind};
 use std::fmt::Write as _;
 
+mod prior;
 mod write;
+pub use prior::*;
 pub use write::*;
 
 /// A syntax or consistency error in a Triangle file.

@@ -101,13 +101,21 @@ impl Refiner {
         self.area_limit(t).is_some_and(|m| area > m)
     }
 
-    /// The area bound of triangle `t`: the global one and its region's, the smaller.
+    /// The area bound of triangle `t`: the smallest of the global one, its region's and,
+    /// when refining a previous mesh, that of the old triangle holding its centroid.
     pub(super) fn area_limit(&self, t: TriId) -> Option<f64> {
         let mut limit = self.params.max_area;
+        let mut tighten = |r: f64| limit = Some(limit.map_or(r, |g: f64| g.min(r)));
         let reg = self.mesh.region[t];
         if reg != 0 {
             if let Some(Some(r)) = self.region_area.get(reg as usize - 1) {
-                limit = Some(limit.map_or(*r, |g| g.min(*r)));
+                tighten(*r);
+            }
+        }
+        if let Some(f) = &self.area_field {
+            let [a, b, c] = self.mesh.tri_points(t);
+            if let Some(r) = f.at(Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0)) {
+                tighten(r);
             }
         }
         limit

@@ -74,9 +74,20 @@ impl Refiner {
         x.dist(y) / 2.0 >= self.floor && m != x && m != y
     }
 
+    /// May no vertex go on the subsegment of half-edge `e` ([`Params::no_steiner`], Triangle's
+    /// `-Y`: the boundary, subsegments with a triangle on one side only; `-YY`: any)?
+    pub(super) fn is_banned(&self, e: EdgeId) -> bool {
+        match self.params.no_steiner {
+            SteinerBan::Off => false,
+            SteinerBan::Boundary => self.mesh.is_subsegment(e) && self.mesh.twin[e] == EdgeId::NONE,
+            SteinerBan::Segments => self.mesh.is_subsegment(e),
+        }
+    }
+
     /// Queues the subsegment `e` if a vertex beside it encroaches upon it (Lines 4, 46–48, 52).
+    /// A subsegment that may carry no vertex ([`Refiner::is_banned`]) is never queued.
     pub(super) fn check_subsegment(&mut self, e: EdgeId) -> bool {
-        if self.is_declined(e) {
+        if self.is_declined(e) || self.is_banned(e) {
             return false;
         }
         if let Some(w) = self.encroacher(e) {

@@ -10,6 +10,7 @@ impl Refiner {
         let opts = BuildOptions {
             convex_hull: params.convex_hull,
             keep_exterior: params.keep_exterior,
+            outside: Vec::new(),
         };
         params.validate()?;
         // Corner-lopping (§6.1) refines a modified PSLG X' and fills the corners at the end.
@@ -35,7 +36,7 @@ impl Refiner {
 
     /// The refiner of an initial mesh (Lines 1–2 done, a valid CDT): queues the encroached
     /// subsegments.
-    fn from_initial(
+    pub(super) fn from_initial(
         built: InitialMesh,
         lops: VecDeque<LopCorner>,
         lopped_pending: f64,
@@ -133,6 +134,7 @@ impl Refiner {
             input_angle,
             deleted_for: Vec::new(),
             lens_cos2,
+            area_field: None,
         };
         // Lines 3–5: test each subsegment of the initial triangulation for encroachment.
         // Each undirected subsegment once (from its lower half-edge), in slot order.
@@ -160,6 +162,7 @@ impl Refiner {
             let pv = self.mesh.pt(v);
             if self.mesh.is_subsegment(e)
                 && !self.is_declined(e)
+                && !self.is_banned(e)
                 && self.encroaches(
                     self.mesh.pt(self.mesh.org(e)),
                     self.mesh.pt(self.mesh.dest(e)),

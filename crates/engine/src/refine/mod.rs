@@ -28,13 +28,15 @@ mod check;
 mod encroach;
 mod machine;
 pub mod params;
+mod prior;
 mod segment_split;
 mod split_point;
 mod summary;
 mod terminator;
 mod triangle_split;
 
-pub use params::{InteriorBound, Params, RadiusRule, TerminatorOptions};
+pub use params::{InteriorBound, Params, RadiusRule, SteinerBan, TerminatorOptions};
+pub use prior::{AreaField, PriorMesh};
 
 use crate::build::{build, BuildOptions, InitialMesh, Segment};
 use crate::cdt::{Cavity, Scratch, Walk};
@@ -164,6 +166,8 @@ pub struct Refiner {
     /// φ, the smallest input angle measured through the domain (Table 1), of the input as
     /// given (before any lopping).
     input_angle: f64,
+    /// Area bounds by location, when refining a previous mesh with an `.area` file.
+    area_field: Option<std::sync::Arc<AreaField>>,
 }
 
 impl Refiner {

@@ -57,6 +57,45 @@ pub struct Params {
     /// Terminator needs. Off: shells at every apex, as §6.2 states. Beyond the paper; the
     /// mesher's default (`bench/mesher.py`: about 3% fewer triangles).
     pub local_shells: bool,
+    /// Where no Steiner vertex may go (Triangle's `-Y` and `-YY`): nowhere banned, not on the
+    /// boundary (subsegments with the domain on one side only), or not on any segment. A
+    /// subsegment that may not be split is never queued; a circumcenter that encroaches upon
+    /// it is rejected and the split declined ([`DeclineWhy::NoSteiner`]), so the triangle
+    /// stays as it is: the angle bound is then not guaranteed (Triangle's behaviour).
+    /// Beyond the paper.
+    pub no_steiner: SteinerBan,
+}
+
+/// Segments on which refinement may not put vertices ([`Params::no_steiner`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum SteinerBan {
+    /// Subsegments are split as the algorithm says.
+    #[default]
+    Off,
+    /// No vertex on the boundary: subsegments with triangles on one side only (`-Y`).
+    Boundary,
+    /// No vertex on any segment (`-YY`).
+    Segments,
+}
+
+const BANS: &[(&str, SteinerBan)] = &[
+    ("off", SteinerBan::Off),
+    ("boundary", SteinerBan::Boundary),
+    ("segments", SteinerBan::Segments),
+];
+
+impl std::str::FromStr for SteinerBan {
+    type Err = String;
+    /// `off`, `boundary` or `segments`.
+    fn from_str(s: &str) -> Result<Self, String> {
+        choose("no-steiner", s, BANS)
+    }
+}
+
+impl std::fmt::Display for SteinerBan {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(BANS.iter().find(|b| b.1 == *self).map_or("off", |b| b.0))
+    }
 }
 
 /// The Terminator's options (§6.3): which of SPLITPERMITTED's conditions may permit a split,
@@ -194,6 +233,7 @@ impl Default for Params {
             offcenter: false,
             mpw: false,
             local_shells: false,
+            no_steiner: SteinerBan::Off,
         }
     }
 }
@@ -220,6 +260,7 @@ pub const PARAM_NAMES: &[&str] = &[
     "corner-lop",
     "mpw",
     "local-shells",
+    "no-steiner",
     "queue",
     "interior",
     "budget",
@@ -387,6 +428,11 @@ impl Params {
         if self.encroachment == Encroachment::Chew && self.terminator.is_some() {
             return Err(InputError::ChewWithTerminator);
         }
+        if self.corner_lop && self.no_steiner != SteinerBan::Off {
+            return Err(InputError::NoSteinerWithCornerLop {
+                ban: self.no_steiner.to_string(),
+            });
+        }
         if !(0.0..=60.0).contains(&self.min_angle) {
             return Err(InputError::BadMinAngle {
                 angle: self.min_angle,
@@ -426,6 +472,7 @@ impl Params {
             "corner-lop" => self.corner_lop = flag("corner-lop", v)?,
             "mpw" => self.mpw = flag("mpw", v)?,
             "local-shells" => self.local_shells = flag("local-shells", v)?,
+            "no-steiner" => self.no_steiner = v.parse()?,
             "queue" => self.queue = v.parse()?,
             "interior" => self.interior = choose("interior", v, INTERIORS)?,
             "budget" => {
@@ -470,6 +517,9 @@ impl Params {
             if on {
                 o.push((k, "true".into()));
             }
+        }
+        if self.no_steiner != d.no_steiner {
+            o.push(("no-steiner", self.no_steiner.to_string()));
         }
         if self.queue != d.queue {
             o.push(("queue", self.queue.to_string()));

@@ -131,6 +131,16 @@ impl Refiner {
                 continue;
             }
             subs.push(s);
+            if self.is_banned(e) {
+                // Triangle's -Y/-YY: the circumcenter is rejected, the subsegment stays whole.
+                declined.push(DeclinedSplit {
+                    subsegment: s,
+                    why: DeclineWhy::NoSteiner {
+                        ban: self.params.no_steiner,
+                    },
+                });
+                continue;
+            }
             if !self.splittable(&s) {
                 continue; // declined for precision: do not put t back for it
             }
