@@ -7,7 +7,8 @@ both tools is validated by ../shared/tools/check_mesh.py with --min-angle and --
 that fails validation fails the run. Prints, per input and angle, the triangle counts and the
 triangles below the bound of both, and the geometric means of the size ratio.
 
-usage: bench/mesher.py [--angles 20,25,30,33] [--refinery-args "..."] [--triangle PATH]
+usage: bench/mesher.py [--angles 20,25,30,33] [--refinery-args "..."] [--both LETTERS]
+                       [--only NAME] [--triangle PATH]
 """
 import argparse
 import glob
@@ -180,6 +181,9 @@ def real_outlines(work, countries=24):
     return out
 
 
+BOTH = ""  # Triangle switches given to both tools (--both), e.g. "Y" or "YY"
+
+
 def run_tool(cmd, poly, angle, extra, timeout=600):
     d = tempfile.mkdtemp(prefix="mesher-")
     src = os.path.join(d, "in.poly")
@@ -187,7 +191,7 @@ def run_tool(cmd, poly, angle, extra, timeout=600):
     node = poly[:-5] + ".node"
     if os.path.exists(node):
         shutil.copy(node, os.path.join(d, "in.node"))
-    args = [cmd, f"-pq{angle}Q"] + extra + [src]
+    args = [cmd, f"-pq{angle}{BOTH}Q"] + extra + [src]
     try:
         r = subprocess.run(args, capture_output=True, text=True, timeout=timeout)
     except subprocess.TimeoutExpired:
@@ -214,14 +218,17 @@ def main():
     ap.add_argument("--refinery-args", default="", help="extra switches for refinery")
     ap.add_argument("--triangle", default=None)
     ap.add_argument("--only", default=None, help="substring of the inputs to run")
+    ap.add_argument("--both", default="", help="Triangle switch letters for both tools (e.g. Y)")
     args = ap.parse_args()
+    global BOTH
+    BOTH = args.both
     tri = triangle_binary(args.triangle)
     ref = refinery_binary()
     angles = [float(a) for a in args.angles.split(",")]
     extra = args.refinery_args.split()
     work = tempfile.mkdtemp(prefix="mesher-corpus-")
     inputs = [c for c in corpus(work) if not args.only or args.only in c[0]]
-    print(f"# refinery {' '.join(['-pq<angle>'] + extra)} vs triangle -pq<angle>; "
+    print(f"# refinery {' '.join([f'-pq<angle>{BOTH}'] + extra)} vs triangle -pq<angle>{BOTH}; "
           f"{len(inputs)} inputs; meshes validated by check_mesh.py")
     print(f"{'input':28} {'angle':>5} {'refinery':>9} {'triangle':>9} {'ratio':>6} "
           f"{'below(r)':>8} {'below(t)':>8}")

@@ -14,7 +14,8 @@
   const MAX_POLY = 1 << 20;          // bytes of .poly text
   const MAX_ATTR = 4096;             // any other attribute
   const OPTIONS = ["poly", "src", "example", "lesson", "angle", "area", "encroachment", "terminator",
-    "shells", "queue", "interior", "range-restricted", "offcenter", "corner-lop", "budget",
+    "shells", "queue", "interior", "range-restricted", "offcenter", "corner-lop", "mpw",
+    "local-shells", "no-steiner", "convex-hull", "budget",
     "step", "autoplay", "speed", "mode", "exercise", "questions", "panels", "editable", "height"];
 
   let modulePromise = null;

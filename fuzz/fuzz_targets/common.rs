@@ -2,7 +2,8 @@
 //! Shared input shapes of the fuzz targets.
 use arbitrary::Arbitrary;
 use refinery_engine::{
-    Encroachment, InteriorBound, Params, Point, Pslg, QueueOrder, RadiusRule, TerminatorOptions,
+    Encroachment, InteriorBound, Params, Point, Pslg, QueueOrder, RadiusRule, SteinerBan,
+    TerminatorOptions,
 };
 
 #[derive(Arbitrary, Debug)]
@@ -102,6 +103,13 @@ impl FuzzParams {
             mpw: self.flags & 128 != 0,
             // The queue byte's high bit (the queue uses its low two bits).
             local_shells: self.queue & 128 != 0,
+            // Bits 5 and 6 of the queue byte: -Y / -YY (never with corner-lopping).
+            no_steiner: match (self.queue >> 5) & 3 {
+                _ if self.flags & 32 != 0 => SteinerBan::Off,
+                1 => SteinerBan::Boundary,
+                2 => SteinerBan::Segments,
+                _ => SteinerBan::Off,
+            },
         }
     }
 }

@@ -39,6 +39,11 @@ pub struct EmbedConfig {
     pub range_restricted: Option<String>,
     pub offcenter: Option<String>,
     pub corner_lop: Option<String>,
+    pub mpw: Option<String>,
+    pub local_shells: Option<String>,
+    /// `off`, `boundary` or `segments` (Triangle's `-Y`, `-YY`).
+    pub no_steiner: Option<String>,
+    pub convex_hull: Option<String>,
     pub budget: Option<String>,
     /// The first step shown.
     pub step: Option<String>,
@@ -211,6 +216,10 @@ impl EmbedConfig {
             ("range-restricted", &self.range_restricted),
             ("offcenter", &self.offcenter),
             ("corner-lop", &self.corner_lop),
+            ("mpw", &self.mpw),
+            ("local-shells", &self.local_shells),
+            ("no-steiner", &self.no_steiner),
+            ("convex-hull", &self.convex_hull),
             ("queue", &self.queue),
             ("interior", &self.interior),
             ("budget", &self.budget),
@@ -454,6 +463,29 @@ mod test {
             q.set(k, &v).expect("pairs parse");
         }
         assert_eq!(q, p);
+    }
+
+    #[test]
+    fn every_parameter_is_an_embed_option() {
+        // Each name of the one vocabulary is an attribute too (the link of Share uses them).
+        let mut p = Params::default();
+        p.set("mpw", "true").expect("mpw");
+        p.set("local-shells", "true").expect("local-shells");
+        p.set("no-steiner", "segments").expect("no-steiner");
+        p.set("convex-hull", "true").expect("convex-hull");
+        let mut map = serde_json::Map::new();
+        for (k, v) in p.pairs() {
+            map.insert(k.into(), v.into());
+        }
+        let c = EmbedConfig::from_json(&serde_json::Value::Object(map).to_string())
+            .expect("every pair is an option");
+        let s = c.settings(&Params::default()).expect("valid");
+        assert!(s.params.mpw && s.params.local_shells && s.params.convex_hull);
+        assert_eq!(s.params.no_steiner, refinery_engine::SteinerBan::Segments);
+        let e = EmbedConfig::from_json(r#"{"no-steiner": "everywhere"}"#)
+            .and_then(|c| c.settings(&Params::default()))
+            .expect_err("bad value");
+        assert!(e.contains("no-steiner") && e.contains("boundary"), "{e}");
     }
 
     #[test]

@@ -545,8 +545,14 @@ fn run(o: &Options) -> Result<(), String> {
         written.push(path.display().to_string());
         Ok(())
     };
-    write("node", write_node(&out, base))?;
-    write("ele", write_ele(&out, base, with_attributes))?;
+    // The two large files are formatted at once, one per core.
+    let (node_text, ele_text) = std::thread::scope(|sc| {
+        let node = sc.spawn(|| write_node(&out, base));
+        let ele = write_ele(&out, base, with_attributes);
+        (node.join().expect("formatting the .node"), ele)
+    });
+    write("node", node_text)?;
+    write("ele", ele_text)?;
     if o.poly && is_poly && !o.no_poly {
         write("poly", write_output_poly(&out, &pslg, base))?;
     }

@@ -455,7 +455,7 @@ fn switches_not_implemented_are_errors_that_name_them() {
     let dir = tmpdir("switches");
     let p = dir.join("sq.poly");
     std::fs::copy(shared().join("cases/square.poly"), &p).expect("copy");
-    for sw in ["-pqY", "-pqr", "-pqo", "-pqi"] {
+    for sw in ["-pqF", "-pql", "-pqo", "-pqi"] {
         let out = Command::new(env!("CARGO_BIN_EXE_refinery"))
             .arg(sw)
             .arg(&p)

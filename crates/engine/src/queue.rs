@@ -94,7 +94,20 @@ fn shortest_key(len: f64) -> i64 {
     if len.is_nan() || len <= 0.0 || !len.is_finite() {
         return i64::MIN;
     }
-    (4.0 * len.log2()).floor() as i64
+    if !len.is_normal() {
+        return (4.0 * len.log2()).floor() as i64;
+    }
+    // ⌊4 log2 len⌋ from the bits: 4·exponent plus the quarter-octave of the mantissa
+    // (m in [1, 2) against 2^(1/4), 2^(1/2), 2^(3/4)), without a call to log2.
+    let bits = len.to_bits();
+    let e = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let m = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
+    const Q: [f64; 3] = [
+        1.189_207_115_002_721, // 2^(1/4)
+        std::f64::consts::SQRT_2,
+        1.681_792_830_507_429, // 2^(3/4)
+    ];
+    4 * e + Q.iter().filter(|&&q| m >= q).count() as i64
 }
 
 #[derive(Clone, Debug)]
@@ -212,6 +225,30 @@ impl TriQueue {
 #[cfg(test)]
 mod test {
     use super::*;
+
+    #[test]
+    fn shortest_key_is_four_log2() {
+        let mut x = 1e-300_f64;
+        while x < 1e300 {
+            for f in [1.0, 1.1, 1.2, 1.3, 1.5, 1.7, 1.9] {
+                let len = x * f;
+                let exact = 4.0 * len.log2();
+                let got = shortest_key(len);
+                // ⌊4 log2 len⌋, up to rounding right at a quarter-octave boundary.
+                assert!(
+                    got == exact.floor() as i64 || (exact - exact.round()).abs() < 1e-9,
+                    "{len}: {got} vs {exact}"
+                );
+            }
+            x *= 3.7;
+        }
+        assert_eq!(shortest_key(1.0), 0);
+        assert_eq!(shortest_key(2.0), 4);
+        assert_eq!(shortest_key(0.5), -4);
+        assert_eq!(shortest_key(1.5), 2);
+        assert_eq!(shortest_key(1.18), 0);
+        assert_eq!(shortest_key(1.19), 1);
+    }
 
     fn bt(ratio: f64, id: u32) -> BadTri {
         BadTri {

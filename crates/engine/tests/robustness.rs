@@ -8,8 +8,8 @@ mod common;
 use common::Rng;
 use refinery_engine::poly::{parse_node, parse_poly};
 use refinery_engine::{
-    Encroachment, InteriorBound, Params, Point, Pslg, QueueOrder, RadiusRule, Refiner, Stop,
-    TerminatorOptions, Timeline,
+    Encroachment, InteriorBound, Params, Point, Pslg, QueueOrder, RadiusRule, Refiner, SteinerBan,
+    Stop, TerminatorOptions, Timeline,
 };
 
 /// Refines `p` with `params` under a small budget; the result must be an error with a
@@ -138,6 +138,14 @@ pub fn random_params(rng: &mut Rng, budget: usize) -> Params {
     } else {
         None
     };
+    let corner_lop = rng.below(5) == 0;
+    // -Y and -YY (never with corner-lopping, which puts vertices on segments).
+    let no_steiner = match rng.below(6) {
+        _ if corner_lop => SteinerBan::Off,
+        0 => SteinerBan::Boundary,
+        1 => SteinerBan::Segments,
+        _ => SteinerBan::Off,
+    };
     Params {
         min_angle: rng.range(0.0, 40.0),
         max_area: if rng.below(3) == 0 {
@@ -158,10 +166,11 @@ pub fn random_params(rng: &mut Rng, budget: usize) -> Params {
             Some(InteriorBound::SegmentFree),
             Some(InteriorBound::RadiusGuarded),
         ][rng.below(3)],
-        corner_lop: rng.below(5) == 0,
+        corner_lop,
         offcenter: rng.below(3) == 0,
         mpw: false,
         local_shells: rng.below(2) == 0,
+        no_steiner,
     }
 }
 

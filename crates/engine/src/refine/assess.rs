@@ -76,6 +76,12 @@ impl Refiner {
     /// angles (not between two subsegments): `R/|opp| > B` iff that corner's angle is below θ.
     pub fn non_input_ratio(&self, t: TriId, s: &crate::geometry::TriShape) -> f64 {
         let m = &self.mesh;
+        // Most triangles have no corner between two subsegments: their ratio is the shape's.
+        let input_corner =
+            (0..3u32).any(|k| m.is_subsegment(t.edge(k)) && m.is_subsegment(t.edge((k + 2) % 3)));
+        if !input_corner {
+            return s.ratio;
+        }
         let [a, b, c] = m.tri_points(t);
         let l = crate::geometry::edge_lengths2(a, b, c);
         let r = s.ratio * s.shortest;
