@@ -2,8 +2,9 @@
 // (`scripts/build-web.sh` first): `node bench/app.mjs [AREA...]`. For each job (the square
 // with a hole, 30 degrees, the area bound given; by default ~1.8e5 and ~1e6 triangles, a Steiner budget of 2e6 for both) it prints
 // the engine alone (`Refinery.refine`, best of 3), a widget's Run to end on the same job (the
-// full app, its log and statistics, best of 3) and their ratio; then, on the largest job, one
-// step back and the wasm memory the widget holds. Last, the course page's first widget:
+// full app, its log and statistics, best of 3) and their ratio; then, on each job, one
+// step back, the wasm memory the widget holds, and the CPU time per frame while panning it
+// (eframe's measure; the GPU path draws from 1e5 triangles). Last, the course page's first widget:
 // navigation to interactive. Prints one table; the README's figures come from it.
 import { startServer, launch } from "../tests/e2e/harness.mjs";
 
@@ -29,6 +30,8 @@ const POLY = `8 2 0 0
 1 0.5 0.5
 `;
 const areas = process.argv.slice(2).map(Number);
+// GPU=off (or on) in the environment mounts the widgets with that gpu option (default auto).
+const GPU = process.env.GPU || "auto";
 const jobs = areas.length ? areas : [8e-6, 1.4e-6];
 const server = await startServer();
 const browser = await launch();
@@ -52,14 +55,14 @@ try {
       triangles = r.triangles;
     }
     const app = [];
-    let widgetTriangles = 0, back = null, memory = null;
+    let widgetTriangles = 0, back = null, memory = null, draw = null, pan = null;
     for (let k = 0; k < 3; k++) {
-      const r = await page.evaluate(async ([poly, area, last]) => {
+      const r = await page.evaluate(async ([poly, area, last, gpu]) => {
         const el = document.getElementById("w");
         el.innerHTML = "";
         delete el.refinery;
         const w = await window.Refinery.mount(el, { poly, angle: 30, area: String(area), budget: 2000000,
-          height: 700 });
+          height: 700, gpu });
         await new Promise((res) => {
           const f = () => (w.state().frames > 2 ? res() : setTimeout(f, 20));
           f();
@@ -82,18 +85,44 @@ try {
           });
           out.back = performance.now() - b0;
           out.memory = window.Refinery.memoryBytes();
+          out.draw = w.state().draw;
+          return out; // kept mounted: the pan below runs on it
         }
         w.destroy();
         return out;
-      }, [POLY, area, k === 2]);
+      }, [POLY, area, k === 2, GPU]);
       app.push(r.ms);
       widgetTriangles = r.triangles;
-      if (r.back !== null) { back = r.back; memory = r.memory; }
+      if (r.back !== null) {
+        back = r.back; memory = r.memory; draw = r.draw;
+        // Pan the final mesh with the mouse (right button) for 30 frames and read each
+        // frame's CPU time (eframe's measure, exported as frame_cpu_ms).
+        const box = await (await page.$("#w canvas")).boundingBox();
+        const st = await page.evaluate(() => document.getElementById("w").refinery.state());
+        const [cx, cy, cw, ch] = st.canvas;
+        const x = box.x + cx + cw / 2, y = box.y + cy + ch / 2;
+        await page.mouse.click(x, y);
+        await page.mouse.move(x, y);
+        await page.mouse.down({ button: "right" });
+        const times = [];
+        for (let i = 1; i <= 30; i++) {
+          const f0 = await page.evaluate(() => document.getElementById("w").refinery.state().frames);
+          await page.mouse.move(x + 4 * i, y + 2 * i);
+          await page.waitForFunction((f0) => document.getElementById("w").refinery.state().frames > f0 + 1,
+            f0, { polling: "raf" });
+          const t = await page.evaluate(() => document.getElementById("w").refinery.state().frame_cpu_ms);
+          if (t !== null) times.push(t);
+        }
+        await page.mouse.up({ button: "right" });
+        times.sort((a, b) => a - b);
+        pan = times.length ? times[Math.floor(times.length / 2)] : null;
+        await page.evaluate(() => document.getElementById("w").refinery.destroy());
+      }
     }
     if (widgetTriangles !== triangles) {
       throw new Error(`the widget's mesh has ${widgetTriangles} triangles, the engine's ${triangles}`);
     }
-    rows.push({ area, triangles, engine: Math.min(...engine), app: Math.min(...app), back, memory });
+    rows.push({ area, triangles, engine: Math.min(...engine), app: Math.min(...app), back, memory, draw, pan });
   }
   // The course page: navigation to the first widget drawn and answering.
   const p2 = await browser.newPage({ viewport: { width: 1000, height: 900 } });
@@ -104,9 +133,9 @@ try {
     return el && el.refinery && el.refinery.state().frames > 0;
   }, null, { timeout: 60000, polling: 10 });
   const interactive = Date.now() - t0;
-  console.log("job (square with a hole, q30)   triangles  engine ms  app ms  app/engine  back ms  wasm MB");
+  console.log("job (square with a hole, q30)   triangles  engine ms  app ms  app/engine  back ms  wasm MB  pan: frame CPU ms (median of 30), drawn by");
   for (const r of rows) {
-    console.log(`area ${String(r.area).padEnd(24)} ${String(r.triangles).padStart(9)}  ${r.engine.toFixed(0).padStart(9)}  ${r.app.toFixed(0).padStart(6)}  ${(r.app / r.engine).toFixed(2).padStart(10)}  ${r.back === null ? "" : r.back.toFixed(0).padStart(7)}  ${r.memory === null ? "" : (r.memory / 2 ** 20).toFixed(0).padStart(7)}`);
+    console.log(`area ${String(r.area).padEnd(24)} ${String(r.triangles).padStart(9)}  ${r.engine.toFixed(0).padStart(9)}  ${r.app.toFixed(0).padStart(6)}  ${(r.app / r.engine).toFixed(2).padStart(10)}  ${r.back === null ? "" : r.back.toFixed(0).padStart(7)}  ${r.memory === null ? "" : (r.memory / 2 ** 20).toFixed(0).padStart(7)}  ${r.pan === null ? "" : r.pan.toFixed(2).padStart(8) + "  " + r.draw}`);
   }
   console.log(`course page: first widget interactive ${interactive} ms after navigation`);
 } finally {

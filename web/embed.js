@@ -16,7 +16,8 @@
   const OPTIONS = ["poly", "src", "example", "lesson", "angle", "area", "encroachment", "terminator",
     "shells", "queue", "interior", "range-restricted", "offcenter", "corner-lop", "mpw",
     "local-shells", "no-steiner", "convex-hull", "budget",
-    "step", "autoplay", "speed", "mode", "exercise", "questions", "panels", "editable", "height"];
+    "step", "autoplay", "speed", "mode", "exercise", "questions", "panels", "editable", "height",
+    "gpu"];
 
   let modulePromise = null;
   let wasm = null; // the module's exports (its memory)

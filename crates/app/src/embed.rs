@@ -65,6 +65,8 @@ pub struct EmbedConfig {
     pub persist: Option<String>,
     /// Height in CSS pixels (the loader applies it).
     pub height: Option<String>,
+    /// Draw the mesh on the GPU: `auto` (from 100,000 triangles), `on`, `off`.
+    pub gpu: Option<String>,
 }
 
 /// What the app does with validated options.
@@ -85,6 +87,8 @@ pub struct Settings {
     pub persist: bool,
     /// Exercise mode: the kinds of question and their cap.
     pub exercise: Option<(Vec<crate::exercise::Kind>, Option<u32>)>,
+    /// Where the mesh is drawn (see [`crate::canvas::GpuMode`]).
+    pub gpu: crate::canvas::GpuMode,
 }
 
 impl Default for Settings {
@@ -102,6 +106,7 @@ impl Default for Settings {
             editable: true,
             persist: true,
             exercise: None,
+            gpu: crate::canvas::GpuMode::Auto,
         }
     }
 }
@@ -237,6 +242,9 @@ impl EmbedConfig {
             s.step = number("step", st, 0.0, MAX_STEP as f64)? as u64;
         }
         s.autoplay = flag("autoplay", &self.autoplay, false)?;
+        if let Some(g) = &self.gpu {
+            s.gpu = g.parse()?;
+        }
         if let Some(sp) = &self.speed {
             s.speed = number("speed", sp, 0.1, 10_000.0)?;
         }
@@ -473,6 +481,7 @@ mod test {
         p.set("local-shells", "true").expect("local-shells");
         p.set("no-steiner", "segments").expect("no-steiner");
         p.set("convex-hull", "true").expect("convex-hull");
+        p.set("budget", "100000").expect("a widget's budget");
         let mut map = serde_json::Map::new();
         for (k, v) in p.pairs() {
             map.insert(k.into(), v.into());

@@ -14,6 +14,13 @@ use std::sync::{Mutex, OnceLock};
 #[derive(Clone, Debug, Default, Serialize, PartialEq)]
 pub struct StateSnapshot {
     pub started: bool,
+    /// Where the canvas drew the mesh in the last frame: `gpu` (vertex buffers and a paint
+    /// callback) or `mesh` (one cached epaint mesh).
+    pub draw: String,
+    /// CPU time of the previous frame in milliseconds (eframe's measure), if known.
+    pub frame_cpu_ms: Option<f64>,
+    /// Why the GPU path could not be used (a shader error), if it failed.
+    pub gpu_error: Option<String>,
     pub panicked: bool,
     /// Vertices in the mesh shown.
     pub vertices: usize,

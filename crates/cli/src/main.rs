@@ -49,8 +49,9 @@ each is an error.
 Algorithm. By default the engine's best: the Terminator (section 6.3) with lenses tied to
 the angle bound (a vertex encroaches when it sees a subsegment at 180-2*angle degrees or more,
 as Triangle does; the diametral lens of section 6.4 at 30), off-centers, Triangle's
-shortest-edge-first queue and Triangle's rule for where shells apply (at an apex of 60
-degrees or more only while one triangle spans the angle). The switches below change that;
+shortest-edge-first queue, Triangle's rule for where shells apply (at an apex of 60
+degrees or more only while one triangle spans the angle) and Miller, Pav and Walkington's
+rule as Triangle applies it. The switches below change that;
 --ruppert starts from plain Ruppert instead (diametral circles, circumcenters, Appendix A's
 64 queues).
   --ruppert    plain Ruppert's algorithm (section 3) as the starting point
@@ -78,6 +79,7 @@ degrees or more only while one triangle spans the angle). The switches below cha
                nearer to the shortest edge
   --mpw        Miller, Pav and Walkington's rule as Triangle applies it: a skinny triangle
                whose shortest edge has both ends on one shell around an apex is not split
+               (the default; --no-mpw splits it)
   --paper-shells
                concentric shells at every apex, as section 6.2 states (the default uses
                them at a wide apex only while one triangle spans its angle, as Triangle does)
@@ -108,6 +110,7 @@ struct Options {
     corner_lop: bool,
     offcenter: bool,
     mpw: bool,
+    no_mpw: bool,
     paper_shells: bool,
     conforming: bool,
     jettison: bool,
@@ -171,6 +174,7 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                 None if long == "bound-lens" => o.bound_lens = true,
                 None if long == "ruppert" => o.ruppert = true,
                 None if long == "mpw" => o.mpw = true,
+                None if long == "no-mpw" => o.no_mpw = true,
                 None if long == "paper-shells" => o.paper_shells = true,
                 None if long == "shells" => o.shells = true,
                 None if long == "chew" => o.chew = true,
@@ -296,12 +300,13 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
 
 /// The engine's best, the default of `-q` (chosen by `bench/mesher.py` against Triangle on
 /// inputs nobody tuned for): the Terminator (§6.3) with lenses tied to the angle bound (the
-/// diametral lens of §6.4 at 30°, as Triangle 1.6 tests encroachment), Üngör's off-centers
-/// Triangle's shortest-edge-first queue and Triangle's rule for where shells apply
-/// ([`Params::local_shells`]: 0.976/0.981/0.995/0.975 of Triangle's triangles at 20/25/30/33°
-/// against 1.014/1.017/1.037/1.027 with §6.2's shells at every apex). (Miller, Pav and Walkington's rule, `--mpw`,
-/// makes meshes about 1% smaller but leaves more triangles below the bound than Triangle on
-/// some inputs, so it is not on by default.)
+/// diametral lens of §6.4 at 30°, as Triangle 1.6 tests encroachment), Üngör's off-centers,
+/// Triangle's shortest-edge-first queue, Triangle's rule for where shells apply
+/// ([`Params::local_shells`]) and Miller, Pav and Walkington's rule as Triangle applies it
+/// ([`Params::mpw`]). On 48 inputs (Triangle's examples, 29 real outlines, generated ones),
+/// 2026-12-16: 0.985/0.986/0.999/0.988 of Triangle's triangles at 20/25/30/33° and no run
+/// with more triangles below the bound than Triangle's; without MPW's rule
+/// 0.989/0.990/1.002/0.992.
 fn best() -> Params {
     Params {
         encroachment: Encroachment::BoundLens,
@@ -309,6 +314,7 @@ fn best() -> Params {
         offcenter: true,
         queue: QueueOrder::Shortest,
         local_shells: true,
+        mpw: true,
         ..Params::default()
     }
 }
@@ -347,6 +353,9 @@ fn params_of(o: &Options, no_segments: bool) -> Params {
     p.corner_lop |= o.corner_lop;
     p.offcenter |= o.offcenter;
     p.mpw |= o.mpw;
+    if o.no_mpw {
+        p.mpw = false;
+    }
     if o.paper_shells {
         p.local_shells = false;
     }

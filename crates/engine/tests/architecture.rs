@@ -252,6 +252,33 @@ fn no_source_file_over_700_lines() {
     assert!(long.is_empty(), "files over 700 lines: {long:?}");
 }
 
+/// The files of a crate's `src` that use `unsafe` in code (comments and strings aside).
+fn files_with_unsafe(name: &str) -> Vec<String> {
+    let src = root().join(name).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let mut out = Vec::new();
+    for f in files {
+        let code = code_only(&fs::read_to_string(&f).expect("source"));
+        let words = code.split(|c: char| !(c.is_alphanumeric() || c == '_'));
+        if words.into_iter().any(|w| w == "unsafe") {
+            let rel = f.strip_prefix(&src).expect("under src");
+            out.push(rel.to_string_lossy().replace('\\', "/"));
+        }
+    }
+    out
+}
+
+#[test]
+fn unsafe_code_only_in_the_gl_paint_callback() {
+    // The workspace denies unsafe code; glow's GL calls are unsafe, so the app's GPU path
+    // allows it in its one file. Nothing else may (the engine forbids it outright).
+    for name in ["engine", "cli", "spade-bench"] {
+        assert_eq!(files_with_unsafe(name), Vec::<String>::new(), "{name}");
+    }
+    assert_eq!(files_with_unsafe("app"), vec!["canvas/gpu.rs".to_string()]);
+}
+
 #[test]
 fn no_import_cycle_between_modules() {
     for name in ["engine", "app", "cli"] {

@@ -32,6 +32,10 @@ impl RefineryApp {
                             s.show_tools = self.settings.show_tools;
                             s.editable = self.settings.editable;
                             s.persist = self.settings.persist;
+                            // ...and where the mesh is drawn, when they name it.
+                            if c.gpu.is_none() {
+                                s.gpu = self.settings.gpu;
+                            }
                             self.history.record(self.doc.clone());
                             self.apply_settings(s, Some(&c));
                         }
@@ -103,6 +107,9 @@ impl RefineryApp {
         };
         let mut s = StateSnapshot {
             started: true,
+            draw: self.draw_path.into(),
+            frame_cpu_ms: self.frame_cpu_ms,
+            gpu_error: self.gpu.failed(),
             panicked: false,
             view: ViewSnapshot {
                 center_x: self.view.center[0],

@@ -161,15 +161,38 @@ impl RefineryApp {
                 let r = t.current();
                 // While running to the end, the drawing follows at a low rate.
                 let max_age = self.player.is_running().then_some(RUN_REDRAW_SECS);
-                painter.add(self.cache.shape(
-                    r,
-                    rect,
-                    &self.view,
-                    self.version,
-                    shading,
-                    lfs.as_ref(),
-                    max_age,
-                ));
+                // Large meshes on the GPU (buffers uploaded once per change), the rest as one
+                // cached epaint mesh.
+                use crate::canvas::GpuMode;
+                let gpu = self.has_gl
+                    && self.gpu.failed().is_none()
+                    && match self.settings.gpu {
+                        GpuMode::On => true,
+                        GpuMode::Off => false,
+                        GpuMode::Auto => r.mesh().num_triangles() >= crate::canvas::GPU_TRIANGLES,
+                    };
+                self.draw_path = if gpu { "gpu" } else { "mesh" };
+                painter.add(if gpu {
+                    self.gpu.shape(
+                        r,
+                        rect,
+                        &self.view,
+                        self.version,
+                        shading,
+                        lfs.as_ref(),
+                        max_age,
+                    )
+                } else {
+                    self.cache.shape(
+                        r,
+                        rect,
+                        &self.view,
+                        self.version,
+                        shading,
+                        lfs.as_ref(),
+                        max_age,
+                    )
+                });
                 painter.extend(overlay_shapes(r, &self.overlays, rect, &self.view));
                 // Where the engine split crossing segments: a visible note on the drawing.
                 for n in r.notes() {

@@ -148,6 +148,14 @@ pub struct RefineryApp {
     fit_rect: Option<Rect>,
     view_moved: bool,
     cache: MeshCache,
+    /// The mesh in GPU buffers, for large meshes ([`crate::canvas::GpuMesh`]).
+    gpu: crate::canvas::GpuMesh,
+    /// eframe draws with glow (a paint callback can run).
+    has_gl: bool,
+    /// Where the mesh was drawn in the last frame: `gpu` or `mesh` (exported).
+    draw_path: &'static str,
+    /// CPU time of the previous frame (eframe's measure: update, tessellation, painting).
+    frame_cpu_ms: Option<f64>,
     version: u64,
     frames: u64,
     panic_requested: bool,
@@ -237,6 +245,7 @@ impl RefineryApp {
         };
         let mut app = Self::with_document(saved.unwrap_or_default());
         app.shared = shared;
+        app.has_gl = cc.gl.is_some();
         match settings {
             Ok(s) if config.is_none() => {
                 app.settings = s; // the full app: the saved document as it is
@@ -310,6 +319,10 @@ impl RefineryApp {
             fit_rect: None,
             view_moved: false,
             cache: MeshCache::default(),
+            gpu: Default::default(),
+            has_gl: false,
+            draw_path: "mesh",
+            frame_cpu_ms: None,
             version: 0,
             frames: 0,
             panic_requested: false,
@@ -612,6 +625,7 @@ impl RefineryApp {
 
 impl eframe::App for RefineryApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.frame_cpu_ms = frame.info().cpu_usage.map(|s| s as f64 * 1e3);
         #[cfg(target_arch = "wasm32")]
         {
             self.base_url = frame.info().web_info.location.url.clone();

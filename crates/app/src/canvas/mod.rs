@@ -5,12 +5,15 @@
 //! only when the mesh or the view changes: egui re-tessellates every *shape* every frame, so a
 //! shape per triangle or per edge does not scale (see DESIGN-NOTES).
 
-//! Parts: [`mesh_cache`] (the cached tessellation of the mesh), [`highlight`] (the current
+//! Parts: [`mesh_cache`] (the cached tessellation of the mesh), [`gpu`] (the mesh in vertex
+//! buffers, drawn by a paint callback, for large meshes), [`highlight`] (the current
 //! event's shapes and what they show); here the view, the overlays, the grid and the ancestry.
 
+mod gpu;
 mod highlight;
 mod mesh_cache;
 
+pub use gpu::{GpuMesh, GpuMode, GPU_TRIANGLES};
 pub use highlight::{event_shapes, lens_outline, Highlight};
 pub use mesh_cache::MeshCache;
 

@@ -1,0 +1,171 @@
+// The mesh on the GPU (#18): a widget that draws its mesh with gpu="on" (vertex buffers and
+// an egui_glow paint callback, the path large meshes take) shows the same picture as an
+// identical widget with gpu="off" (the cached epaint mesh): the share of the canvas the mesh
+// covers agrees cell by cell on a 6 x 4 grid, and so does its mean colour; after a pan of
+// the view both still agree (the view is the callback's uniform, not rebuilt buffers). With
+// the default (auto) a small mesh stays on the CPU path. Meshes are small (SwiftShader), and
+// every wait is on the widgets' state export.
+import { test, before } from "node:test";
+import assert from "node:assert/strict";
+import { useBrowser, waitWidget, artifact } from "./harness.mjs";
+
+const POLY = `8 2 0 0
+1 0 0
+2 1 0
+3 1 1
+4 0 1
+5 0.35 0.35
+6 0.65 0.35
+7 0.65 0.65
+8 0.35 0.65
+8 0
+1 1 2
+2 2 3
+3 3 4
+4 4 1
+5 5 6
+6 6 7
+7 7 8
+8 8 5
+1
+1 0.5 0.5
+`;
+const BACKGROUND = [250, 250, 252];
+
+const env = useBrowser();
+let page;
+before(async () => {
+  await env.ready;
+  page = await env.browser.newPage({ viewport: { width: 900, height: 900 }, deviceScaleFactor: 1 });
+  await page.goto(`${env.server.url}/web/course.html`);
+  await page.evaluate(() => window.Refinery.ready);
+});
+
+async function mount(id, gpu) {
+  await page.evaluate(async ([id, poly, gpu]) => {
+    const el = document.createElement("div");
+    el.id = id;
+    el.style.width = "600px";
+    document.body.prepend(el);
+    const opts = { poly, angle: 30, area: "0.001", mode: "lesson", height: 320 };
+    if (gpu) opts.gpu = gpu;
+    const w = await window.Refinery.mount(el, opts);
+    w.play(false);
+    w.run();
+    window.scrollTo(0, 0);
+  }, [id, POLY, gpu]);
+  return waitWidget(page, id, (s) => s.done && s.triangles > 1000, `${id} refined`);
+}
+
+/** Waits until the widget has painted two more frames (a repaint request changes nothing). */
+async function painted(id) {
+  const f = (await waitWidget(page, id, () => true, id)).frames;
+  await page.evaluate((id) => document.getElementById(id).refinery.setParams({}), id);
+  return waitWidget(page, id, (s) => s.frames >= f + 2, `${id} painted`);
+}
+
+/** Coverage (share of pixels that are not the background) and mean colour of the mesh in
+ *  each cell of a 6 x 4 grid over the widget's canvas area. */
+async function cells(id, s, shot) {
+  const el = await page.$(`#${id} canvas`);
+  const png = await el.screenshot({ path: artifact(shot) });
+  return page.evaluate(async ([b64, rect, bg]) => {
+    const img = new Image();
+    img.src = "data:image/png;base64," + b64;
+    await img.decode();
+    const c = document.createElement("canvas");
+    c.width = img.width;
+    c.height = img.height;
+    const g = c.getContext("2d");
+    g.drawImage(img, 0, 0);
+    const [x0, y0, w, h] = rect.map(Math.round);
+    const d = g.getImageData(x0, y0, w, h).data;
+    const out = [];
+    for (let cy = 0; cy < 4; cy++) for (let cx = 0; cx < 6; cx++) {
+      let n = 0, covered = 0;
+      const sum = [0, 0, 0];
+      for (let y = Math.floor(cy * h / 4) + 2; y < Math.floor((cy + 1) * h / 4) - 2; y += 2) {
+        for (let x = Math.floor(cx * w / 6) + 2; x < Math.floor((cx + 1) * w / 6) - 2; x += 2) {
+          const i = 4 * (y * w + x);
+          n++;
+          const p = [d[i], d[i + 1], d[i + 2]];
+          if (Math.hypot(p[0] - bg[0], p[1] - bg[1], p[2] - bg[2]) > 6) {
+            covered++;
+            for (let k = 0; k < 3; k++) sum[k] += p[k];
+          }
+        }
+      }
+      out.push({ coverage: covered / n, mean: covered ? sum.map((v) => v / covered) : null });
+    }
+    return out;
+  }, [png.toString("base64"), s.canvas, BACKGROUND]);
+}
+
+function assertSame(a, b, what) {
+  let meshCells = 0;
+  for (let k = 0; k < a.length; k++) {
+    assert.ok(Math.abs(a[k].coverage - b[k].coverage) < 0.06,
+      `${what}: cell ${k} covered ${a[k].coverage.toFixed(3)} on the GPU, ${b[k].coverage.toFixed(3)} on the CPU`);
+    if (a[k].coverage > 0.5 && b[k].coverage > 0.5) {
+      meshCells++;
+      const dist = Math.hypot(...a[k].mean.map((v, i) => v - b[k].mean[i]));
+      assert.ok(dist < 30, `${what}: cell ${k} mean colour ${a[k].mean.map(Math.round)} vs ${b[k].mean.map(Math.round)}`);
+    }
+  }
+  // Not vacuous: the mesh fills part of the canvas and leaves part (beside the square) empty.
+  assert.ok(meshCells >= 6, `${what}: only ${meshCells} cells show the mesh`);
+  assert.ok(a.some((c) => c.coverage < 0.05), `${what}: no empty cell`);
+}
+
+test("the GPU path draws what the CPU path draws, before and after a pan", async () => {
+  const on = await mount("gpu-on", "on");
+  const off = await mount("gpu-off", "off");
+  assert.equal(on.triangles, off.triangles, "the same mesh");
+  assert.equal(on.gpu_error, null);
+  assert.equal(on.draw, "gpu", "gpu=on draws on the GPU");
+  assert.equal(off.draw, "mesh");
+  const sOn = await painted("gpu-on");
+  const sOff = await painted("gpu-off");
+  assert.deepEqual([sOn.view, sOn.canvas.slice(2)], [sOff.view, sOff.canvas.slice(2)], "same view");
+  assertSame(await cells("gpu-on", sOn, "gpu-on.png"), await cells("gpu-off", sOff, "gpu-off.png"),
+    "fitted");
+  // Pan both views by the same drag: the GPU path only changes its uniforms.
+  for (const id of ["gpu-on", "gpu-off"]) {
+    const s = await waitWidget(page, id, () => true, id);
+    const box = await (await page.$(`#${id} canvas`)).boundingBox();
+    const [cx, cy, cw, ch] = s.canvas;
+    const x = box.x + cx + cw / 2, y = box.y + cy + ch / 2;
+    await page.mouse.click(x, y); // engages the widget (until then the page keeps gestures)
+    await page.mouse.move(x, y);
+    await page.mouse.down({ button: "right" });
+    await page.mouse.move(x + 90, y + 40, { steps: 4 });
+    await page.mouse.up({ button: "right" });
+    await waitWidget(page, id, (t) => t.view.center_x !== s.view.center_x, `${id} panned`);
+  }
+  // The pointer off both canvases (a hovered canvas shows the coordinates under it).
+  await page.mouse.move(890, 890);
+  const pOn = await painted("gpu-on");
+  const pOff = await painted("gpu-off");
+  assert.deepEqual(pOn.view, pOff.view, "the same pan");
+  assert.equal(pOn.gpu_error, null);
+  assert.equal(pOn.draw, "gpu", "still on the GPU after the pan");
+  assertSame(await cells("gpu-on", pOn, "gpu-on-panned.png"),
+    await cells("gpu-off", pOff, "gpu-off-panned.png"), "panned");
+});
+
+test("by default a small mesh is drawn on the CPU; a bad gpu option is an error", async () => {
+  const s = await mount("gpu-auto", undefined);
+  assert.ok(s.triangles < 100000);
+  assert.equal(s.draw, "mesh");
+  const err = await page.evaluate(async (poly) => {
+    const el = document.createElement("div");
+    document.body.appendChild(el);
+    try {
+      await window.Refinery.mount(el, { poly, gpu: "sometimes" });
+      return el.textContent;
+    } catch (e) {
+      return String(e);
+    }
+  }, POLY);
+  assert.match(err, /gpu="sometimes"/);
+});
