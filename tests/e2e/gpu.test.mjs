@@ -101,6 +101,16 @@ async function cells(id, s, shot) {
   }, [png.toString("base64"), s.canvas, BACKGROUND]);
 }
 
+/** The two widgets show the same view: canvas size, scale and centre (to a billionth of
+ *  a pixel: the same drag can round differently in the last bit). */
+function sameView(a, b, what) {
+  assert.deepEqual(a.canvas.slice(2), b.canvas.slice(2), `${what}: canvas size`);
+  assert.equal(a.view.scale, b.view.scale, `${what}: scale`);
+  for (const k of ["center_x", "center_y"]) {
+    assert.ok(Math.abs(a.view[k] - b.view[k]) * a.view.scale < 1e-9, `${what}: ${k}`);
+  }
+}
+
 function assertSame(a, b, what) {
   let meshCells = 0;
   for (let k = 0; k < a.length; k++) {
@@ -126,7 +136,7 @@ test("the GPU path draws what the CPU path draws, before and after a pan", async
   assert.equal(off.draw, "mesh");
   const sOn = await painted("gpu-on");
   const sOff = await painted("gpu-off");
-  assert.deepEqual([sOn.view, sOn.canvas.slice(2)], [sOff.view, sOff.canvas.slice(2)], "same view");
+  sameView(sOn, sOff, "same view");
   assertSame(await cells("gpu-on", sOn, "gpu-on.png"), await cells("gpu-off", sOff, "gpu-off.png"),
     "fitted");
   // Pan both views by the same drag: the GPU path only changes its uniforms.
@@ -146,7 +156,7 @@ test("the GPU path draws what the CPU path draws, before and after a pan", async
   await page.mouse.move(890, 890);
   const pOn = await painted("gpu-on");
   const pOff = await painted("gpu-off");
-  assert.deepEqual(pOn.view, pOff.view, "the same pan");
+  sameView(pOn, pOff, "the same pan");
   assert.equal(pOn.gpu_error, null);
   assert.equal(pOn.draw, "gpu", "still on the GPU after the pan");
   assertSame(await cells("gpu-on", pOn, "gpu-on-panned.png"),

@@ -17,6 +17,8 @@ const L_POLY: &str = "12 2 0 0\n\
     1\n1 0.45 0.45\n";
 
 type P = (f64, f64);
+/// A segment by its end points.
+type Seg = (P, P);
 
 fn l_points() -> Vec<P> {
     vec![
@@ -36,7 +38,7 @@ fn l_points() -> Vec<P> {
 }
 
 /// The L's segments as point pairs: (boundary, interior).
-fn l_segments() -> (Vec<(P, P)>, Vec<(P, P)>) {
+fn l_segments() -> (Vec<Seg>, Vec<Seg>) {
     let p = l_points();
     let ring = |a: usize, n: usize| (0..n).map(move |k| (a + k, a + (k + 1) % n));
     let boundary = ring(0, 6)
@@ -47,7 +49,7 @@ fn l_segments() -> (Vec<(P, P)>, Vec<(P, P)>) {
 }
 
 /// Is `q` on the segment `a b` (within a relative 1e-9), strictly between its ends?
-fn on_segment(q: P, (a, b): (P, P)) -> bool {
+fn on_segment(q: P, (a, b): Seg) -> bool {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let len2 = dx * dx + dy * dy;
     let cross = (q.0 - a.0) * dy - (q.1 - a.1) * dx;
@@ -225,7 +227,11 @@ fn r_carries_the_ele_attributes_and_names_bad_files() {
     );
     // A triangle repeated: the edge has two triangles on one side.
     let mut lines: Vec<String> = ele.lines().map(String::from).collect();
-    let n: usize = lines[0].split_whitespace().next().unwrap().parse().unwrap();
+    let n: usize = lines[0]
+        .split_whitespace()
+        .next()
+        .and_then(|t| t.parse().ok())
+        .expect("the .ele header");
     let dup: Vec<String> = lines[1].split_whitespace().map(String::from).collect();
     let extra = format!("{} {}", n + 1, dup[1..].join(" "));
     lines[0] = lines[0].replacen(&n.to_string(), &(n + 1).to_string(), 1);
@@ -303,6 +309,6 @@ fn the_y_switch_is_the_no_steiner_parameter_everywhere() {
     p.set("no-steiner", "boundary").expect("boundary");
     assert_eq!(p.no_steiner, refinery_engine::SteinerBan::Boundary);
     assert!(p.pairs().contains(&("no-steiner", "boundary".to_string())));
-    let err = p.set("no-steiner", "everywhere").unwrap_err();
+    let err = p.set("no-steiner", "everywhere").expect_err("not a value");
     assert!(err.contains("off, boundary, segments"), "{err}");
 }

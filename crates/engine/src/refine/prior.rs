@@ -217,7 +217,7 @@ impl Refiner {
                 });
             }
             let a = signed_area(pts[t[0]], pts[t[1]], pts[t[2]]);
-            if !(a.abs() > 0.0) {
+            if a == 0.0 || a.is_nan() {
                 return Err(InputError::DegenerateTriangle { index, corners: *t });
             }
             area_sum += a.abs();
