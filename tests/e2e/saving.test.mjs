@@ -68,14 +68,84 @@ test("a drawing of 1e5 vertices is saved and is there after a reload", async () 
   await page.evaluate((t) => window.refinery.importText("big.poly", t), poly);
   let s = await waitState(page, (t) => t.input_vertices === n && t.triangles > 0, "the import",
     180000);
+  // Saved where it fits: in localStorage itself, or (above 3.5 million characters) in
+  // IndexedDB with localStorage naming it once the write is confirmed.
+  await page.waitForFunction(() => (localStorage.getItem("refinery.document.v2") || "").length > 0,
+    null, { timeout: 120000 });
+  s = await waitState(page, (t) => t.frames > s.frames, "a frame after the save");
   assert.equal(s.save_error, null, "saved");
-  const stored = await page.evaluate(() => (localStorage.getItem("refinery.document.v2") || "").length);
-  assert.ok(stored > 0 && stored < 5e6, `${stored} characters stored`);
   const first = s.drawing.vertices[12345];
   await page.reload();
   s = await waitState(page, (t) => t.started && t.input_vertices === n, "the drawing after the reload",
     180000);
   assert.equal(s.input_segments, n);
   assert.deepEqual(s.drawing.vertices[12345], first);
+  await context.close();
+});
+
+/** A wavy closed outline of n vertices, coordinates in the hundreds (a user's dropped file). */
+function wavy(n) {
+  const lines = [`${n} 2 0 0`];
+  for (let i = 0; i < n; i++) {
+    const t = (2 * Math.PI * i) / n;
+    const r = 300 + 20 * Math.sin(7 * t) + 5 * Math.cos(31 * t);
+    lines.push(`${i + 1} ${(r * Math.cos(t)).toFixed(6)} ${(r * Math.sin(t)).toFixed(6)}`);
+  }
+  lines.push(`${n} 0`);
+  for (let i = 0; i < n; i++) lines.push(`${i + 1} ${i + 1} ${((i + 1) % n) + 1}`);
+  lines.push("0");
+  return lines.join("\n") + "\n";
+}
+
+const LOCAL_KEY = "refinery.document.v2";
+
+test("a drawing too large for localStorage (2e5 vertices) is kept in IndexedDB across a reload", async () => {
+  const n = 200000;
+  const context = await env.browser.newContext({ viewport: { width: 1440, height: 900 } });
+  const page = await context.newPage();
+  await page.goto(`${env.server.url}/index.html`);
+  await waitState(page, (t) => t.started && t.frames >= 2, "the app");
+  await page.evaluate((t) => window.refinery.importText("huge.poly", t), wavy(n));
+  let s = await waitState(page, (t) => t.input_vertices === n && t.triangles > 0, "the import",
+    240000);
+  // The write is confirmed when localStorage names the database copy.
+  await page.waitForFunction((k) => (localStorage.getItem(k) || "").startsWith("indexeddb:"),
+    LOCAL_KEY, { timeout: 120000 });
+  s = await waitState(page, (t) => t.frames > s.frames, "a frame after the write");
+  assert.equal(s.save_error, null, "saved");
+  const first = s.drawing.vertices[123456];
+  await page.reload();
+  s = await waitState(page, (t) => t.started && t.input_vertices === n,
+    "the drawing back from IndexedDB after the reload", 240000);
+  assert.equal(s.input_segments, n);
+  assert.deepEqual(s.drawing.vertices[123456], first);
+  await context.close();
+});
+
+test("a refused database write is shown, and the last saved drawing survives", async () => {
+  const context = await env.browser.newContext({ viewport: { width: 1440, height: 900 } });
+  const page = await context.newPage();
+  await page.goto(`${env.server.url}/index.html`);
+  await waitState(page, (t) => t.started && t.frames >= 2, "the app");
+  await page.evaluate((t) => window.refinery.importText("triangle.poly", t), TRIANGLE);
+  let s = await waitState(page, (t) => t.input_vertices === 3, "the triangle");
+  const saved = s.drawing;
+  // The database refuses, as a full one does.
+  await page.evaluate(() => {
+    window.refineryStore.put = () =>
+      Promise.reject(new DOMException("The quota has been exceeded.", "QuotaExceededError"));
+  });
+  const n = 200000;
+  await page.evaluate((t) => window.refinery.importText("huge.poly", t), wavy(n));
+  s = await waitState(page, (t) => t.input_vertices === n && t.save_error, "the refused save",
+    240000);
+  assert.match(s.save_error, /could not be stored in the browser's database/);
+  assert.match(s.save_error, /quota has been exceeded/);
+  assert.match(s.save_error, /200000 vertices/);
+  assert.equal(await page.evaluate((k) => localStorage.getItem(k).startsWith("indexeddb:"), LOCAL_KEY),
+    false, "localStorage still holds the triangle");
+  await page.reload();
+  s = await waitState(page, (t) => t.started && t.frames >= 2, "the app after the reload");
+  assert.deepEqual(s.drawing, saved, "the triangle, the last good save");
   await context.close();
 });

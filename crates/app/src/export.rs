@@ -144,6 +144,8 @@ pub struct Shared {
     /// Not engaged (set by the embed loader until the widget is tapped or clicked): the
     /// page keeps its scroll, swipe and pinch gestures over the widget.
     pub disengaged: std::sync::atomic::AtomicBool,
+    /// Results of IndexedDB writes and reads ([`crate::store`]), for the next frame.
+    pub store: Mutex<Vec<crate::store::StoreResult>>,
 }
 
 impl Shared {

@@ -19,6 +19,7 @@ pub mod lessons;
 pub mod player;
 pub mod screen;
 pub mod stats;
+pub mod store;
 
 #[cfg(target_arch = "wasm32")]
 mod a11y;

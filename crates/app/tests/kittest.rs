@@ -262,3 +262,47 @@ fn a_small_input_angle_offers_the_terminator_in_one_click() {
         "the offer is gone once the Terminator is on"
     );
 }
+
+#[test]
+fn the_parameters_panel_never_changes_a_value_it_was_given() {
+    // Values outside the sliders' ranges, as an embed, a link or an imported file gives them:
+    // an area bound of 2e-8 on the unit square, one of 500 on an input in hundreds (the old
+    // slider ended at 10), a budget of 5, an angle of 50° and a playing speed of 5000 steps/s.
+    // Until this test the panel clamped them silently and the refinement changed under the
+    // user (a 2e-8 bound became 1e-6).
+    // (1e-12 is below even the domain-relative range of the area slider.)
+    for (scale, area, budget, angle) in [
+        (1.0, 2e-8, 2_000_000, 30.0),
+        (300.0, 500.0, 5, 50.0),
+        (1.0, 1e-12, 100, 20.0),
+    ] {
+        let mut doc = Document::default();
+        for v in &mut doc.pslg.vertices {
+            v.x *= scale;
+            v.y *= scale;
+        }
+        for p in &mut doc.pslg.holes {
+            p.x *= scale;
+            p.y *= scale;
+        }
+        doc.params.max_area = Some(area);
+        doc.params.max_steiner = Some(budget);
+        doc.params.min_angle = angle;
+        let mut app = RefineryApp::with_document(doc.clone());
+        let fast = refinery_app::embed::EmbedConfig::from_json(r#"{"speed": "5000"}"#)
+            .and_then(|c| c.settings(&doc.params))
+            .expect("a speed option");
+        let mut settings = fast;
+        settings.params = doc.params.clone();
+        app.apply_settings(settings, None);
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(1400.0, 900.0))
+            .build_ui_state(|ui, app: &mut RefineryApp| app.ui_root(ui), app);
+        h.run();
+        h.run();
+        // The panel is there (its sliders were drawn), and nothing moved.
+        assert!(h.query_all_by_label("Steiner budget").count() > 0);
+        assert_eq!(h.state().doc.params, doc.params, "scale {scale}");
+        assert_eq!(h.state().playing_speed(), 5000.0);
+    }
+}

@@ -242,6 +242,7 @@ impl RefineryApp {
             }
             ui.add(
                 egui::Slider::new(&mut self.player.speed, 1.0..=2000.0)
+                    .clamping(egui::SliderClamping::Edits)
                     .logarithmic(true)
                     .text("steps/s"),
             );

@@ -78,11 +78,7 @@ impl eframe::Storage for Capture {
 /// keeps the previous value and only logs a warning, so the failure is found by comparing.
 /// On failure the last good drawing is still stored; the error says what to do.
 fn save_checked(storage: &mut dyn eframe::Storage, doc: &Document) -> Result<(), String> {
-    let mut c = Capture::default();
-    eframe::set_value(&mut c, STORED_KEY, &doc::Stored::pack(doc));
-    let Some(text) = c.0 else {
-        return Err("the drawing could not be encoded for saving".into());
-    };
+    let text = encode(doc).ok_or("the drawing could not be encoded for saving")?;
     let len = text.len();
     storage.set_string(STORED_KEY, text.clone());
     storage.flush();
@@ -101,6 +97,24 @@ fn save_checked(storage: &mut dyn eframe::Storage, doc: &Document) -> Result<(),
             len as f64 / 1e6
         ))
     }
+}
+
+/// The document in the form eframe stores it (packed, as RON text).
+fn encode(doc: &Document) -> Option<String> {
+    let mut c = Capture::default();
+    eframe::set_value(&mut c, STORED_KEY, &doc::Stored::pack(doc));
+    c.0
+}
+
+/// The document back from [`encode`]'s text.
+fn decode(text: String) -> Option<Document> {
+    let c = Capture(Some(text));
+    eframe::get_value::<doc::Stored>(&c, STORED_KEY).and_then(|st| st.unpack().ok())
+}
+
+/// Does a drawing of this encoded size go to IndexedDB rather than `localStorage`?
+fn too_large_for_local(len: usize) -> bool {
+    cfg!(target_arch = "wasm32") && len > crate::store::LOCAL_LIMIT
 }
 
 /// Records the rectangle of the named control (for the state export).
@@ -156,6 +170,11 @@ pub struct RefineryApp {
     draw_path: &'static str,
     /// CPU time of the previous frame (eframe's measure: update, tessellation, painting).
     frame_cpu_ms: Option<f64>,
+    /// The saved drawing is being read back from IndexedDB: nothing is saved meanwhile.
+    restoring: bool,
+    /// The number of the last save sent to IndexedDB and not confirmed yet, and its count.
+    pending_save: Option<u64>,
+    save_count: u64,
     version: u64,
     frames: u64,
     panic_requested: bool,
@@ -243,9 +262,19 @@ impl RefineryApp {
         } else {
             None
         };
+        // A drawing too large for localStorage is in IndexedDB; localStorage names it.
+        let in_database = persist
+            && cc.storage.is_some_and(|s| {
+                s.get_string(STORED_KEY)
+                    .is_some_and(|t| t.starts_with(crate::store::MARKER))
+            });
         let mut app = Self::with_document(saved.unwrap_or_default());
         app.shared = shared;
         app.has_gl = cc.gl.is_some();
+        if in_database {
+            app.restoring = true;
+            crate::store::get(app.shared.clone());
+        }
         match settings {
             Ok(s) if config.is_none() => {
                 app.settings = s; // the full app: the saved document as it is
@@ -323,6 +352,9 @@ impl RefineryApp {
             has_gl: false,
             draw_path: "mesh",
             frame_cpu_ms: None,
+            restoring: false,
+            pending_save: None,
+            save_count: 0,
             version: 0,
             frames: 0,
             panic_requested: false,
@@ -513,12 +545,75 @@ impl RefineryApp {
     /// Saves the document now if it changed (before the refinement that follows the edit
     /// runs), so a crash or a reload never loses the drawing.
     fn save_now(&mut self, frame: Option<&mut eframe::Frame>) {
+        let mut storage = frame.and_then(|f| f.storage_mut());
+        // What IndexedDB answered since the last frame.
+        for r in crate::store::take(&self.shared) {
+            use crate::store::StoreResult as R;
+            match r {
+                R::Saved { id, len } if self.pending_save == Some(id) => {
+                    // Only now does the marker replace the last good drawing.
+                    if let Some(s) = storage.as_deref_mut() {
+                        s.set_string(STORED_KEY, format!("{}{len}", crate::store::MARKER));
+                        s.remove_string(STORAGE_KEY);
+                        s.flush();
+                    }
+                    self.pending_save = None;
+                    self.save_error = None;
+                }
+                R::SaveFailed { id, error } if self.pending_save == Some(id) => {
+                    self.pending_save = None;
+                    self.save_error = Some(format!(
+                        "Not saved: the drawing ({} vertices) could not be stored in the \
+                         browser's database ({error}). The last drawing that was saved is kept \
+                         for the next visit; download this one as .poly to keep it.",
+                        self.doc.pslg.vertices.len()
+                    ));
+                }
+                R::Saved { .. } | R::SaveFailed { .. } => {} // superseded by a later save
+                R::Loaded(text) => {
+                    self.restoring = false;
+                    match text.and_then(decode) {
+                        Some(doc) => {
+                            self.doc = doc;
+                            self.fitted = false;
+                            self.rebuild();
+                        }
+                        None => {
+                            self.message = Some(
+                                "The saved drawing could not be read back from the browser's \
+                                 database."
+                                    .into(),
+                            )
+                        }
+                    }
+                }
+                R::LoadFailed(e) => {
+                    self.restoring = false;
+                    self.message = Some(format!(
+                        "The saved drawing could not be read back from the browser's database: \
+                         {e}"
+                    ));
+                }
+            }
+        }
+        if self.restoring {
+            return; // saved once the drawing is back (an edit meanwhile stays pending)
+        }
         if !self.dirty || !self.settings.persist {
             self.dirty = false;
             return;
         }
-        if let Some(storage) = frame.and_then(|f| f.storage_mut()) {
-            self.save_error = save_checked(storage, &self.doc).err();
+        let Some(storage) = storage else {
+            self.dirty = false;
+            return;
+        };
+        match encode(&self.doc) {
+            Some(text) if too_large_for_local(text.len()) => {
+                self.save_count += 1;
+                self.pending_save = Some(self.save_count);
+                crate::store::put(self.shared.clone(), self.save_count, text);
+            }
+            _ => self.save_error = save_checked(storage, &self.doc).err(),
         }
         self.dirty = false;
     }
@@ -617,6 +712,11 @@ impl RefineryApp {
         self.canvas_rect
     }
 
+    /// Steps per second while playing.
+    pub fn playing_speed(&self) -> f64 {
+        self.player.speed
+    }
+
     /// Is the document waiting to be saved? (For tests of persistence.)
     pub fn needs_save(&self) -> bool {
         self.dirty
@@ -635,7 +735,10 @@ impl eframe::App for RefineryApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        if self.settings.persist {
+        // A large drawing is saved to IndexedDB after each edit (`save_now`); here only what
+        // fits in local storage, and nothing while the saved drawing is read back.
+        let large = encode(&self.doc).is_some_and(|t| too_large_for_local(t.len()));
+        if self.settings.persist && !self.restoring && !large {
             self.save_error = save_checked(storage, &self.doc).err();
         }
     }

@@ -48,7 +48,13 @@ impl ParamsPanel {
         let before = params.clone();
         let mut p = params.clone();
         ui.horizontal(|ui| {
-            ui.add(egui::Slider::new(&mut p.min_angle, 0.0..=45.0).text("min angle (°)"));
+            // Sliders never change a value they were given (an embed's, a link's, a file's):
+            // `Edits` clamps only what the user enters.
+            ui.add(
+                egui::Slider::new(&mut p.min_angle, 0.0..=45.0)
+                    .clamping(egui::SliderClamping::Edits)
+                    .text("min angle (°)"),
+            );
         });
         ui.horizontal(|ui| {
             let label = ui.label("angle (°)");
@@ -128,9 +134,19 @@ impl ParamsPanel {
             p.max_area = if use_area { Some(0.01) } else { None };
         }
         if let Some(a) = &mut p.max_area {
+            // In the input's units: from a billionth of the domain's area to all of it.
+            let domain = cx
+                .player
+                .timeline
+                .as_ref()
+                .ok()
+                .map(|t| t.current().domain_area())
+                .filter(|d| d.is_finite() && *d > 0.0)
+                .unwrap_or(1.0);
             ui.add(
-                egui::Slider::new(a, 1e-6..=10.0)
+                egui::Slider::new(a, domain * 1e-9..=domain)
                     .logarithmic(true)
+                    .clamping(egui::SliderClamping::Edits)
                     .text("area"),
             );
         }
@@ -138,6 +154,7 @@ impl ParamsPanel {
         ui.add(
             egui::Slider::new(&mut budget, 10..=5_000_000)
                 .logarithmic(true)
+                .clamping(egui::SliderClamping::Edits)
                 .text("Steiner budget"),
         );
         p.max_steiner = Some(budget);

@@ -284,6 +284,7 @@ impl RefineryApp {
             }
             ui.add(
                 egui::Slider::new(&mut p.speed, 1.0..=2000.0)
+                    .clamping(egui::SliderClamping::Edits)
                     .logarithmic(true)
                     .text("steps/s"),
             );
