@@ -155,6 +155,22 @@ impl Shared {
         }
     }
 
+    /// Queues the result of an IndexedDB operation for the next frame.
+    pub fn store_done(&self, r: crate::store::StoreResult) {
+        if let Ok(mut g) = self.store.lock() {
+            g.push(r);
+        }
+        self.request_repaint();
+    }
+
+    /// The IndexedDB results that arrived since the last call.
+    pub fn take_store_results(&self) -> Vec<crate::store::StoreResult> {
+        self.store
+            .lock()
+            .map(|mut g| std::mem::take(&mut *g))
+            .unwrap_or_default()
+    }
+
     pub fn push(&self, c: Command) {
         if let Ok(mut g) = self.commands.lock() {
             g.push(c);

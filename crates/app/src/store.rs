@@ -3,11 +3,9 @@
 //! eframe persists through `localStorage`, whose quota (about 5 MB) a drawing of some 1.5e5
 //! vertices exceeds even packed (about 32 characters a vertex). Such a drawing is written to IndexedDB (through the page's
 //! `window.refineryStore`, see `index.html`) and `localStorage` then holds only a marker
-//! naming it. The write is asynchronous: its result comes back through [`Shared::store`] and
-//! the app reads it at its next frame. The marker replaces the previous drawing only after
+//! naming it. The write is asynchronous: its result goes to the `done` callback (the app
+//! queues it in its shared state and reads it at its next frame). The marker replaces the previous drawing only after
 //! IndexedDB has confirmed the write, so a failed save never erases the last good one.
-
-use crate::export::Shared;
 
 /// Above this many characters (the packed, encoded drawing) the drawing goes to IndexedDB.
 pub const LOCAL_LIMIT: usize = 3_500_000;
@@ -36,26 +34,9 @@ pub enum StoreResult {
     LoadFailed(String),
 }
 
-fn push(shared: &Shared, r: StoreResult) {
-    if let Ok(mut g) = shared.store.lock() {
-        g.push(r);
-    }
-    shared.request_repaint();
-}
-
-/// The results that arrived since the last call.
-pub fn take(shared: &Shared) -> Vec<StoreResult> {
-    shared
-        .store
-        .lock()
-        .map(|mut g| std::mem::take(&mut *g))
-        .unwrap_or_default()
-}
-
 #[cfg(target_arch = "wasm32")]
 mod web {
     use super::*;
-    use std::sync::Arc;
     use wasm_bindgen::prelude::*;
     use wasm_bindgen_futures::JsFuture;
 
@@ -77,74 +58,65 @@ mod web {
             .unwrap_or_else(|| format!("{e:?}"))
     }
 
-    pub fn put(shared: Arc<Shared>, id: u64, text: String) {
+    pub fn put(id: u64, text: String, done: impl FnOnce(StoreResult) + 'static) {
         let len = text.len();
         match store_put(KEY, &text) {
             Ok(p) => wasm_bindgen_futures::spawn_local(async move {
-                let r = match JsFuture::from(p).await {
+                done(match JsFuture::from(p).await {
                     Ok(_) => StoreResult::Saved { id, len },
                     Err(e) => StoreResult::SaveFailed {
                         id,
                         error: describe(e),
                     },
-                };
-                push(&shared, r);
+                });
             }),
-            Err(e) => push(
-                &shared,
-                StoreResult::SaveFailed {
-                    id,
-                    error: format!("the page offers no database ({})", describe(e)),
-                },
-            ),
+            Err(e) => done(StoreResult::SaveFailed {
+                id,
+                error: format!("the page offers no database ({})", describe(e)),
+            }),
         }
     }
 
-    pub fn get(shared: Arc<Shared>) {
+    pub fn get(done: impl FnOnce(StoreResult) + 'static) {
         match store_get(KEY) {
             Ok(p) => wasm_bindgen_futures::spawn_local(async move {
-                let r = match JsFuture::from(p).await {
+                done(match JsFuture::from(p).await {
                     Ok(v) if v.is_null() || v.is_undefined() => StoreResult::Loaded(None),
                     Ok(v) => match v.as_string() {
                         Some(s) => StoreResult::Loaded(Some(s)),
                         None => StoreResult::LoadFailed("the stored drawing is not text".into()),
                     },
                     Err(e) => StoreResult::LoadFailed(describe(e)),
-                };
-                push(&shared, r);
+                });
             }),
-            Err(e) => push(
-                &shared,
-                StoreResult::LoadFailed(format!("the page offers no database ({})", describe(e))),
-            ),
+            Err(e) => done(StoreResult::LoadFailed(format!(
+                "the page offers no database ({})",
+                describe(e)
+            ))),
         }
     }
 }
 
-/// Writes `text` (save number `id`) to IndexedDB; the result arrives later.
-pub fn put(shared: std::sync::Arc<Shared>, id: u64, text: String) {
+/// Writes `text` (save number `id`) to IndexedDB; `done` gets the result later.
+pub fn put(id: u64, text: String, done: impl FnOnce(StoreResult) + 'static) {
     #[cfg(target_arch = "wasm32")]
-    web::put(shared, id, text);
+    web::put(id, text, done);
     #[cfg(not(target_arch = "wasm32"))]
     {
         let _ = text;
-        push(
-            &shared,
-            StoreResult::SaveFailed {
-                id,
-                error: "no IndexedDB outside the browser".into(),
-            },
-        );
+        done(StoreResult::SaveFailed {
+            id,
+            error: "no IndexedDB outside the browser".into(),
+        });
     }
 }
 
-/// Reads the drawing back from IndexedDB; the result arrives later.
-pub fn get(shared: std::sync::Arc<Shared>) {
+/// Reads the drawing back from IndexedDB; `done` gets the result later.
+pub fn get(done: impl FnOnce(StoreResult) + 'static) {
     #[cfg(target_arch = "wasm32")]
-    web::get(shared);
+    web::get(done);
     #[cfg(not(target_arch = "wasm32"))]
-    push(
-        &shared,
-        StoreResult::LoadFailed("no IndexedDB outside the browser".into()),
-    );
+    done(StoreResult::LoadFailed(
+        "no IndexedDB outside the browser".into(),
+    ));
 }
