@@ -50,17 +50,7 @@ test("a refused save is shown with a download, and the last saved drawing surviv
 
 test("a drawing of 1e5 vertices is saved and is there after a reload", async () => {
   const n = 100000;
-  // A wavy closed outline of n vertices (a user's dropped file), coordinates in the hundreds.
-  const lines = [`${n} 2 0 0`];
-  for (let i = 0; i < n; i++) {
-    const t = (2 * Math.PI * i) / n;
-    const r = 300 + 20 * Math.sin(7 * t) + 5 * Math.cos(31 * t);
-    lines.push(`${i + 1} ${(r * Math.cos(t)).toFixed(6)} ${(r * Math.sin(t)).toFixed(6)}`);
-  }
-  lines.push(`${n} 0`);
-  for (let i = 0; i < n; i++) lines.push(`${i + 1} ${i + 1} ${((i + 1) % n) + 1}`);
-  lines.push("0");
-  const poly = lines.join("\n") + "\n";
+  const poly = wavy(n);
   const context = await env.browser.newContext({ viewport: { width: 1440, height: 900 } });
   const page = await context.newPage();
   await page.goto(`${env.server.url}/index.html`);

@@ -598,9 +598,12 @@ impl eframe::App for RefineryApp {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         // A large drawing is saved to IndexedDB after each edit (`save_now`); here only what
         // fits in local storage, and nothing while the saved drawing is read back.
-        let large = encode(&self.doc).is_some_and(|t| too_large_for_local(t.len()));
-        if self.settings.persist && !self.restoring && !large {
-            self.save_error = save_checked(storage, &self.doc).err();
+        if !self.settings.persist || self.restoring {
+            return;
+        }
+        let text = encode(&self.doc);
+        if !text.as_ref().is_some_and(|t| too_large_for_local(t.len())) {
+            self.save_error = save_checked(storage, &self.doc, text).err();
         }
     }
 

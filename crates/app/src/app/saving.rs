@@ -34,8 +34,9 @@ impl eframe::Storage for Capture {
 pub(super) fn save_checked(
     storage: &mut dyn eframe::Storage,
     doc: &Document,
+    text: Option<String>,
 ) -> Result<(), String> {
-    let text = encode(doc).ok_or("the drawing could not be encoded for saving")?;
+    let text = text.ok_or("the drawing could not be encoded for saving")?;
     let len = text.len();
     storage.set_string(STORED_KEY, text.clone());
     storage.flush();
@@ -147,7 +148,7 @@ impl RefineryApp {
                 let shared = self.shared.clone();
                 crate::store::put(self.save_count, text, move |r| shared.store_done(r));
             }
-            _ => self.save_error = save_checked(storage, &self.doc).err(),
+            text => self.save_error = save_checked(storage, &self.doc, text).err(),
         }
         self.dirty = false;
     }

@@ -188,28 +188,7 @@ fn build(
     }
     let origin = [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0];
     let rel = |p: Point| ((p.x - origin[0]) as f32, (p.y - origin[1]) as f32);
-    let bound = r.params().min_angle;
-    let lfs_at = |t: TriId| {
-        let [a, b, c] = m.tri_points(t);
-        let g = Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
-        lfs.map_or(f64::INFINITY, |l| l.at(g))
-    };
-    let size_over_lfs = |t: TriId| {
-        let [a, b, c] = m.tri_points(t);
-        refinery_engine::geometry::signed_area(a, b, c).abs().sqrt() / lfs_at(t)
-    };
-    let value = |t: TriId| match shading {
-        Shading::Density => size_over_lfs(t),
-        _ => lfs_at(t),
-    };
-    let (vlo, vhi) = if matches!(shading, Shading::Lfs | Shading::Density) && lfs.is_some() {
-        m.triangles()
-            .map(value)
-            .filter(|v| v.is_finite() && *v > 0.0)
-            .fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)))
-    } else {
-        (1.0, 1.0)
-    };
+    let color = triangle_colors(r, shading, lfs, colors::FILL);
     let n = m.num_triangles();
     let mut fill = Vec::with_capacity(3 * n);
     let mut edges = Vec::with_capacity(3 * n);
@@ -226,13 +205,8 @@ fn build(
     for t in m.triangles() {
         let ps = m.tri_points(t);
         area += refinery_engine::geometry::signed_area(ps[0], ps[1], ps[2]).abs();
-        let color = match shading {
-            Shading::Plain => colors::FILL,
-            Shading::Quality => colors::quality(min_angle_deg(ps[0], ps[1], ps[2]), bound),
-            Shading::Lfs => colors::lfs(lfs_at(t), vlo, vhi),
-            Shading::Density => colors::lfs(size_over_lfs(t), vlo, vhi),
-        };
-        fill.extend(ps.map(|p| vertex(p, color)));
+        let c = color(t);
+        fill.extend(ps.map(|p| vertex(p, c)));
         for e in Mesh::half_edges(t) {
             if m.twin(e).is_some_and(|tw| tw < e) {
                 continue; // each edge once

@@ -121,31 +121,6 @@ fn build_mesh(
         .map(|v| view.to_screen(rect, m.pt(v)))
         .collect();
     let vis = rect.expand(2.0);
-    let bound = r.params().min_angle;
-    let lfs_at = |t: TriId| {
-        let [a, b, c] = m.tri_points(t);
-        let g = Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
-        lfs.map_or(f64::INFINITY, |l| l.at(g))
-    };
-    let size_over_lfs = |t: TriId| {
-        let [a, b, c] = m.tri_points(t);
-        let area = refinery_engine::geometry::signed_area(a, b, c).abs();
-        area.sqrt() / lfs_at(t)
-    };
-    let value = |t: TriId| match shading {
-        Shading::Density => size_over_lfs(t),
-        _ => lfs_at(t),
-    };
-    let (lo, hi) = if matches!(shading, Shading::Lfs | Shading::Density) && lfs.is_some() {
-        m.triangles()
-            .map(value)
-            .filter(|v| v.is_finite() && *v > 0.0)
-            .fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
-                (lo.min(v), hi.max(v))
-            })
-    } else {
-        (1.0, 1.0)
-    };
     // Triangles in view and their mean size on screen: edges of sub-pixel triangles are
     // not drawn (they would only darken the fill and cost two thirds of the vertices).
     let mut visible: Vec<TriId> = Vec::with_capacity(m.num_triangles());
@@ -173,21 +148,13 @@ fn build_mesh(
             mix(colors::FILL.b(), colors::EDGE.b()),
         )
     };
+    let color = triangle_colors(r, shading, lfs, dense_fill);
     out.vertices.reserve(visible.len() * 3);
     out.indices.reserve(visible.len() * 3);
     for &t in &visible {
         let [a, b, c] = m.triangle(t);
         let p = [screen[a], screen[b], screen[c]];
-        let color = match shading {
-            Shading::Plain => dense_fill,
-            Shading::Quality => {
-                let [pa, pb, pc] = m.tri_points(t);
-                colors::quality(min_angle_deg(pa, pb, pc), bound)
-            }
-            Shading::Lfs => colors::lfs(lfs_at(t), lo, hi),
-            Shading::Density => colors::lfs(size_over_lfs(t), lo, hi),
-        };
-        tri(&mut out, p, color);
+        tri(&mut out, p, color(t));
     }
     for &t in &visible {
         for e in Mesh::half_edges(t) {

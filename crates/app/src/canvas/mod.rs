@@ -95,6 +95,49 @@ impl View {
 
 pub use crate::colors;
 
+/// The fill colour of each triangle of `r` for a shading (`plain` for [`Shading::Plain`]):
+/// quality by its smallest angle against the bound, lfs or size over lfs on a scale spanning
+/// the mesh's values (computed here, once). Shared by the CPU mesh and the GPU buffers.
+pub(crate) fn triangle_colors<'a>(
+    r: &'a Refiner,
+    shading: Shading,
+    lfs: Option<&'a LocalFeatureSize>,
+    plain: Color32,
+) -> impl Fn(TriId) -> Color32 + 'a {
+    let m = r.mesh();
+    let bound = r.params().min_angle;
+    let lfs_at = move |t: TriId| {
+        let [a, b, c] = m.tri_points(t);
+        let g = Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
+        lfs.map_or(f64::INFINITY, |l| l.at(g))
+    };
+    let size_over_lfs = move |t: TriId| {
+        let [a, b, c] = m.tri_points(t);
+        refinery_engine::geometry::signed_area(a, b, c).abs().sqrt() / lfs_at(t)
+    };
+    let value = move |t: TriId| match shading {
+        Shading::Density => size_over_lfs(t),
+        _ => lfs_at(t),
+    };
+    let (lo, hi) = if matches!(shading, Shading::Lfs | Shading::Density) && lfs.is_some() {
+        m.triangles()
+            .map(value)
+            .filter(|v| v.is_finite() && *v > 0.0)
+            .fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)))
+    } else {
+        (1.0, 1.0)
+    };
+    move |t: TriId| match shading {
+        Shading::Plain => plain,
+        Shading::Quality => {
+            let [pa, pb, pc] = m.tri_points(t);
+            colors::quality(min_angle_deg(pa, pb, pc), bound)
+        }
+        Shading::Lfs => colors::lfs(lfs_at(t), lo, hi),
+        Shading::Density => colors::lfs(size_over_lfs(t), lo, hi),
+    }
+}
+
 /// How triangles are filled.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum Shading {
