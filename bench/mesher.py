@@ -7,8 +7,11 @@ both tools is validated by ../shared/tools/check_mesh.py with --min-angle and --
 that fails validation fails the run. Prints, per input and angle, the triangle counts and the
 triangles below the bound of both, and the geometric means of the size ratio.
 
+With --area-fraction F both tools also get a maximum area of F times the input's bounding
+box (`-pq<angle>a<F*box>`), and the total process time of each is summed and compared.
+
 usage: bench/mesher.py [--angles 20,25,30,33] [--refinery-args "..."] [--both LETTERS]
-                       [--only NAME] [--triangle PATH]
+                       [--only NAME] [--triangle PATH] [--area-fraction F]
 """
 import argparse
 import glob
@@ -22,6 +25,9 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
+
+TIMES = {}  # total process seconds per tool
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.path.join(ROOT, "..", "shared")
@@ -184,18 +190,38 @@ def real_outlines(work, countries=24):
 BOTH = ""  # Triangle switches given to both tools (--both), e.g. "Y" or "YY"
 
 
-def run_tool(cmd, poly, angle, extra, timeout=600):
+def bbox_area(poly):
+    """The area of the bounding box of a .poly's vertices (or of its .node's)."""
+    def numbers(path):
+        with open(path) as f:
+            for line in f:
+                t = line.split("#")[0].split()
+                if t:
+                    yield t
+    rows = numbers(poly)
+    n = int(next(rows)[0])
+    if n == 0:
+        rows = numbers(poly[:-5] + ".node")
+        n = int(next(rows)[0])
+    pts = [(float(r[1]), float(r[2])) for _, r in zip(range(n), rows)]
+    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+    return (max(xs) - min(xs)) * (max(ys) - min(ys))
+
+
+def run_tool(cmd, poly, angle, extra, timeout=600, area=""):
     d = tempfile.mkdtemp(prefix="mesher-")
     src = os.path.join(d, "in.poly")
     shutil.copy(poly, src)
     node = poly[:-5] + ".node"
     if os.path.exists(node):
         shutil.copy(node, os.path.join(d, "in.node"))
-    args = [cmd, f"-pq{angle}{BOTH}Q"] + extra + [src]
+    args = [cmd, f"-pq{angle}{area}{BOTH}Q"] + extra + [src]
+    t0 = time.perf_counter()
     try:
         r = subprocess.run(args, capture_output=True, text=True, timeout=timeout)
     except subprocess.TimeoutExpired:
         return None, f"timeout after {timeout} s", d
+    TIMES[cmd] = TIMES.get(cmd, 0.0) + time.perf_counter() - t0
     if r.returncode != 0:
         return None, (r.stderr or r.stdout).strip()[-300:], d
     return os.path.join(d, "in.1"), r.stdout, d
@@ -219,6 +245,8 @@ def main():
     ap.add_argument("--triangle", default=None)
     ap.add_argument("--only", default=None, help="substring of the inputs to run")
     ap.add_argument("--both", default="", help="Triangle switch letters for both tools (e.g. Y)")
+    ap.add_argument("--area-fraction", type=float, default=None,
+                    help="also a maximum area of F times the bounding box, for both tools")
     args = ap.parse_args()
     global BOTH
     BOTH = args.both
@@ -228,7 +256,9 @@ def main():
     extra = args.refinery_args.split()
     work = tempfile.mkdtemp(prefix="mesher-corpus-")
     inputs = [c for c in corpus(work) if not args.only or args.only in c[0]]
-    print(f"# refinery {' '.join([f'-pq<angle>{BOTH}'] + extra)} vs triangle -pq<angle>{BOTH}; "
+    amark = f"a<{args.area_fraction:g}*box>" if args.area_fraction else ""
+    print(f"# refinery {' '.join([f'-pq<angle>{amark}{BOTH}'] + extra)} vs triangle "
+          f"-pq<angle>{amark}{BOTH}; "
           f"{len(inputs)} inputs; meshes validated by check_mesh.py")
     print(f"{'input':28} {'angle':>5} {'refinery':>9} {'triangle':>9} {'ratio':>6} "
           f"{'below(r)':>8} {'below(t)':>8}")
@@ -236,10 +266,12 @@ def main():
     logs = {a: [] for a in angles}
     worse_quality = {a: 0 for a in angles}
     for name, poly in inputs:
+        area = (f"a{args.area_fraction * bbox_area(poly):.15f}".rstrip("0")
+                if args.area_fraction else "")  # Triangle reads no exponent
         for a in angles:
             res = {}
             for tool, cmd, ex in (("refinery", ref, extra), ("triangle", tri, [])):
-                mesh, msg, d = run_tool(cmd, poly, a, ex)
+                mesh, msg, d = run_tool(cmd, poly, a, ex, area=area)
                 if mesh is None:
                     # An empty domain (Triangle writes an empty mesh, refinery says so).
                     res[tool] = "empty" if "domain is empty" in msg else None
@@ -280,6 +312,8 @@ def main():
         if logs[a]:
             print(f"{a:5g}  {math.exp(sum(logs[a]) / len(logs[a])):46.3f}  {len(logs[a]):6d}  "
                   f"{worse_quality[a]}")
+    print(f"\nprocess time in all: refinery {TIMES.get(ref, 0):.2f} s, triangle "
+          f"{TIMES.get(tri, 0):.2f} s (ratio {TIMES.get(ref, 0) / max(TIMES.get(tri, 1e-9), 1e-9):.3f})")
     shutil.rmtree(work, ignore_errors=True)
     if failures:
         print("\nfailures:")

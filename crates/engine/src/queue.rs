@@ -119,7 +119,80 @@ pub enum TriQueue {
         /// Bit b is set when queue b is nonempty.
         mask: u64,
     },
-    Shortest(std::collections::BTreeMap<i64, VecDeque<BadTri>>),
+    Shortest(Box<ShortestQueue>),
+}
+
+/// The first bucket index of [`ShortestQueue`]: keys (⌊4 log2 length⌋) from `-KEY_OFFSET`
+/// (below the smallest subnormal's) up; degenerate lengths share bucket 0.
+const KEY_OFFSET: i64 = 4 * 1075 + 4;
+/// Buckets of [`ShortestQueue`]: every key of a finite positive length.
+const KEYS: usize = (KEY_OFFSET + 4 * 1024 + 4) as usize;
+const WORDS: usize = KEYS.div_ceil(64);
+
+/// Triangle's order as an array of FIFO buckets by ⌊4 log2 length⌋ with a two-level bitmask
+/// of the nonempty ones: push and pop in constant time, no allocation once a bucket has been
+/// used (a map of buckets allocated and freed one whenever a bucket emptied).
+#[derive(Clone, Debug)]
+pub struct ShortestQueue {
+    buckets: Vec<VecDeque<BadTri>>,
+    /// Bit `k % 64` of word `k / 64`: bucket `k` is nonempty.
+    words: Vec<u64>,
+    /// Bit `w % 64` of `top[w / 64]`: word `w` is nonzero.
+    top: Vec<u64>,
+    len: usize,
+}
+
+impl Default for ShortestQueue {
+    fn default() -> Self {
+        ShortestQueue {
+            buckets: (0..KEYS).map(|_| VecDeque::new()).collect(),
+            words: vec![0; WORDS],
+            top: vec![0; WORDS.div_ceil(64)],
+            len: 0,
+        }
+    }
+}
+
+impl ShortestQueue {
+    fn index(len: f64) -> usize {
+        let k = shortest_key(len);
+        if k == i64::MIN {
+            0
+        } else {
+            (k + KEY_OFFSET).clamp(1, KEYS as i64 - 1) as usize
+        }
+    }
+
+    fn push(&mut self, item: BadTri) {
+        self.len += 1;
+        let k = Self::index(item.shortest);
+        self.buckets[k].push_back(item);
+        self.words[k / 64] |= 1 << (k % 64);
+        self.top[k / 4096] |= 1 << ((k / 64) % 64);
+    }
+
+    fn first(&self) -> Option<usize> {
+        let (t, &bits) = self.top.iter().enumerate().find(|(_, b)| **b != 0)?;
+        let w = t * 64 + bits.trailing_zeros() as usize;
+        Some(w * 64 + self.words[w].trailing_zeros() as usize)
+    }
+
+    fn pop(&mut self) -> Option<BadTri> {
+        let k = self.first()?;
+        let item = self.buckets[k].pop_front();
+        if self.buckets[k].is_empty() {
+            self.words[k / 64] &= !(1 << (k % 64));
+            if self.words[k / 64] == 0 {
+                self.top[k / 4096] &= !(1 << ((k / 64) % 64));
+            }
+        }
+        self.len -= 1;
+        item
+    }
+
+    fn iter(&self) -> impl Iterator<Item = &BadTri> {
+        self.buckets.iter().flat_map(|q| q.iter())
+    }
 }
 
 impl TriQueue {
@@ -157,10 +230,7 @@ impl TriQueue {
                 queues[b].push_back(item);
                 *mask |= 1u64 << b;
             }
-            TriQueue::Shortest(q) => q
-                .entry(shortest_key(item.shortest))
-                .or_default()
-                .push_back(item),
+            TriQueue::Shortest(q) => q.push(item),
         }
     }
 
@@ -179,14 +249,7 @@ impl TriQueue {
                 }
                 item
             }
-            TriQueue::Shortest(q) => {
-                let mut first = q.first_entry()?;
-                let item = first.get_mut().pop_front();
-                if first.get().is_empty() {
-                    first.remove();
-                }
-                item
-            }
+            TriQueue::Shortest(q) => q.pop(),
         }
     }
 
@@ -195,11 +258,14 @@ impl TriQueue {
             TriQueue::Fifo(q) => q.len(),
             TriQueue::Heap(h, _) => h.len(),
             TriQueue::Buckets { queues, .. } => queues.iter().map(|q| q.len()).sum::<usize>(),
-            TriQueue::Shortest(q) => q.values().map(|x| x.len()).sum(),
+            TriQueue::Shortest(q) => q.len,
         }
     }
 
     pub fn is_empty(&self) -> bool {
+        if let TriQueue::Shortest(q) = self {
+            return q.len == 0;
+        }
         self.len() == 0
     }
 
@@ -217,7 +283,7 @@ impl TriQueue {
                 .rev()
                 .flat_map(|q| q.iter().copied())
                 .collect(),
-            TriQueue::Shortest(q) => q.values().flat_map(|x| x.iter().copied()).collect(),
+            TriQueue::Shortest(q) => q.iter().copied().collect(),
         }
     }
 }
@@ -281,6 +347,60 @@ mod test {
         });
         let order: Vec<u32> = std::iter::from_fn(|| q.pop()).map(|b| b.tri.0).collect();
         assert_eq!(order, vec![2, 5, 6, 1, 3, 4]);
+    }
+
+    /// The bucket array pops in the order of a map of FIFO queues keyed by ⌊4 log2 length⌋
+    /// (degenerate lengths first), pushes and pops interleaved.
+    #[test]
+    fn shortest_pops_like_a_map_of_fifo_queues() {
+        let mut q = TriQueue::new(QueueOrder::Shortest);
+        let mut model: std::collections::BTreeMap<i64, VecDeque<u32>> = Default::default();
+        let mut seed = 12345u64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let mut popped = Vec::new();
+        let mut expected = Vec::new();
+        for id in 0..20_000u32 {
+            if rnd() % 3 == 0 {
+                let got = q.pop().map(|b| b.tri.0);
+                let want = model.first_entry().map(|mut e| {
+                    let v = e.get_mut().pop_front().unwrap();
+                    if e.get().is_empty() {
+                        e.remove();
+                    }
+                    v
+                });
+                popped.push(got);
+                expected.push(want);
+                continue;
+            }
+            let len = match rnd() % 50 {
+                0 => 0.0,
+                1 => f64::NAN,
+                2 => 1e-310,
+                3 => 1e300,
+                _ => f64::from_bits(rnd() % (1 << 62)).max(1e-12) * (rnd() % 7 + 1) as f64,
+            };
+            q.push(BadTri {
+                shortest: len,
+                ..bt(1.0, id)
+            });
+            model.entry(shortest_key(len)).or_default().push_back(id);
+            assert_eq!(q.len(), model.values().map(|x| x.len()).sum::<usize>());
+        }
+        let snap: Vec<u32> = q.snapshot().iter().map(|b| b.tri.0).collect();
+        let want: Vec<u32> = model.values().flat_map(|x| x.iter().copied()).collect();
+        assert_eq!(snap, want, "snapshot in pop order");
+        while let Some(b) = q.pop() {
+            popped.push(Some(b.tri.0));
+        }
+        expected.extend(want.into_iter().map(Some));
+        assert_eq!(popped, expected);
+        assert!(q.is_empty());
     }
 
     #[test]
