@@ -152,6 +152,7 @@
       back: (n = 1) => handle.command(JSON.stringify({ back: n })),
       seek: (n) => handle.command(JSON.stringify({ seek: n })),
       run: () => handle.command(JSON.stringify({ run: true })),
+      cancel: () => handle.command(JSON.stringify({ cancel: true })),
       reset: () => handle.command(JSON.stringify({ reset: true })),
       play: (on = true) => handle.command(JSON.stringify({ play: !!on })),
       setPslg: (polyText) => handle.command(JSON.stringify({ poly: String(polyText) })),

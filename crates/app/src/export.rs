@@ -194,6 +194,8 @@ pub enum Command {
     Back(u64),
     Seek(u64),
     Run,
+    /// Stop a run or play where it is (the Cancel button).
+    Cancel,
     Reset,
     Play(bool),
     /// An exercise's answer (parsed from `{x, y}`, `{segment: [a, b]}`, `"accept"`,

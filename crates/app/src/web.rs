@@ -51,7 +51,7 @@ impl WebHandle {
     }
 
     /// Sends a command: `{"step": n}`, `{"back": n}`, `{"seek": n}`, `{"run": true}`,
-    /// `{"reset": true}`, `{"play": bool}`, `{"poly": text}`, `{"options": {...}}`.
+    /// `{"cancel": true}`, `{"reset": true}`, `{"play": bool}`, `{"poly": text}`, `{"options": {...}}`.
     #[wasm_bindgen]
     pub fn command(&self, json: String) -> Result<(), JsValue> {
         let v: serde_json::Value =
@@ -65,6 +65,8 @@ impl WebHandle {
             Command::Seek(k)
         } else if v.get("run").is_some() {
             Command::Run
+        } else if v.get("cancel").is_some() {
+            Command::Cancel
         } else if v.get("reset").is_some() {
             Command::Reset
         } else if let Some(b) = v.get("play").and_then(|x| x.as_bool()) {

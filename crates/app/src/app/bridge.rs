@@ -47,6 +47,7 @@ impl RefineryApp {
                 Command::Back(n) => self.player.back(n),
                 Command::Seek(n) => self.player.seek(n),
                 Command::Run => self.player.run_to_end(),
+                Command::Cancel => self.player.cancel(),
                 Command::Reset => self.player.reset(),
                 Command::Play(on) => self.player.play(on),
             }

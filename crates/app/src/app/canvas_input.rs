@@ -159,8 +159,13 @@ impl RefineryApp {
         match &self.player.timeline {
             Ok(t) => {
                 let r = t.current();
-                // While running to the end, the drawing follows at a low rate.
-                let max_age = self.player.is_running().then_some(RUN_REDRAW_SECS);
+                // While running to the end, the drawing follows at a low rate: at most every
+                // RUN_REDRAW_SECS, or nine times what the last rebuild's frame cost beyond
+                // the engine's slice (with its upload: at 1e6 triangles in software WebGL
+                // that is about a second, where building the data alone is a tenth of it).
+                let running = self.player.is_running();
+                let max_age = running.then_some(RUN_REDRAW_SECS.max(9.0 * self.redraw_cost));
+                let built = (self.gpu.built_at(), self.cache.built_at());
                 // Large meshes on the GPU (buffers uploaded once per change), the rest as one
                 // cached epaint mesh.
                 use crate::canvas::GpuMode;
@@ -193,6 +198,9 @@ impl RefineryApp {
                         max_age,
                     )
                 });
+                if running && built != (self.gpu.built_at(), self.cache.built_at()) {
+                    self.redraw_measure = true;
+                }
                 painter.extend(overlay_shapes(r, &self.overlays, rect, &self.view));
                 // Where the engine split crossing segments: a visible note on the drawing.
                 for n in r.notes() {

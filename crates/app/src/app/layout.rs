@@ -169,7 +169,9 @@ impl RefineryApp {
                     self.player.play(!playing);
                 }
                 if self.player.is_running() {
-                    if self.icon_button(ui, "■", "Cancel", "Stop running") {
+                    let r = ui.add(self.icon("■")).on_hover_text("Stop running");
+                    self.remember("Cancel", &r);
+                    if super::toolbar::cancel_pressed(&r) {
                         self.player.cancel();
                     }
                 } else if self.icon_button(ui, "⇥", "Run to end", "Run to the end (End)") {

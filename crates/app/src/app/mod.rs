@@ -156,6 +156,10 @@ pub struct RefineryApp {
     touch_styled: bool,
     /// How long the last slice of a run took (seconds; the rest of the frame is the rest).
     last_slice: f64,
+    /// What the frame of the last mesh rebuild during a run cost beyond the engine's slice
+    /// (seconds; 0 when not running), and whether the next frame is to measure it.
+    redraw_cost: f64,
+    redraw_measure: bool,
     /// Why the last save failed (shown until a save succeeds).
     save_error: Option<String>,
     /// The canvas is being recorded as WebM (File > Record WebM).
@@ -323,6 +327,8 @@ impl RefineryApp {
             touch: false,
             touch_styled: false,
             last_slice: 0.0,
+            redraw_cost: 0.0,
+            redraw_measure: false,
             save_error: None,
             recording: false,
             running_vertices: 0,

@@ -105,6 +105,9 @@ impl RefineryApp {
         // [RUN_SLICE_MIN, RUN_SLICE_MAX] seconds, so Cancel and the counters still answer a
         // few times a second.
         let rest = (frame - self.last_slice).max(0.0);
+        if std::mem::take(&mut self.redraw_measure) {
+            self.redraw_cost = rest;
+        }
         let budget = (rest * RUN_SHARE / (1.0 - RUN_SHARE)).clamp(RUN_SLICE_MIN, RUN_SLICE_MAX);
         let t0 = web_time::Instant::now();
         if let Some(m) = self.player.advance(dt, budget) {
@@ -113,6 +116,7 @@ impl RefineryApp {
         self.last_slice = if self.player.is_running() {
             t0.elapsed().as_secs_f64()
         } else {
+            self.redraw_cost = 0.0;
             0.0
         };
         ui.ctx().request_repaint();

@@ -289,7 +289,11 @@ impl RefineryApp {
                     .text("steps/s"),
             );
             if p.is_running() {
-                if clicked(ui, "Cancel", "Stop running", &mut self.widgets) {
+                let r = ui.button("Cancel").on_hover_text("Stop running");
+                let rc = r.rect;
+                let rect = [rc.min.x, rc.min.y, rc.width(), rc.height()];
+                self.widgets.insert("Cancel".to_string(), rect);
+                if cancel_pressed(&r) {
                     p.cancel();
                 }
                 ui.spinner();
@@ -335,4 +339,11 @@ impl RefineryApp {
             self.player.seek(pos);
         }
     }
+}
+
+/// Cancel answers the press as well as the click. During a run a frame can last longer than
+/// egui's longest click (0.8 s of its frame clock), so a press and its release that fall in
+/// two frames would not make a click, and the run would go on.
+pub(super) fn cancel_pressed(r: &egui::Response) -> bool {
+    r.clicked() || r.is_pointer_button_down_on()
 }

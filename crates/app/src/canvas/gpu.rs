@@ -89,6 +89,11 @@ pub struct GpuMesh {
 }
 
 impl GpuMesh {
+    /// When the drawn data was last built (it changes with each rebuild).
+    pub fn built_at(&self) -> Option<web_time::Instant> {
+        self.built
+    }
+
     /// Did making the GL objects fail (the canvas then draws on the CPU)?
     pub fn failed(&self) -> Option<String> {
         self.shared.lock().ok().and_then(|s| s.failed.clone())

@@ -50,6 +50,11 @@ fn tri(m: &mut EMesh, p: [Pos2; 3], color: Color32) {
 }
 
 impl MeshCache {
+    /// When the drawn data was last built (it changes with each rebuild).
+    pub fn built_at(&self) -> Option<web_time::Instant> {
+        self.built
+    }
+
     /// The mesh as one shape in screen coordinates for this view; rebuilt on change.
     /// The tessellation of `r` for this view. With `max_age`, a shape of an earlier step of
     /// the same document and view is kept while younger than that many seconds, or than nine
