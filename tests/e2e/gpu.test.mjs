@@ -179,3 +179,74 @@ test("by default a small mesh is drawn on the CPU; a bad gpu option is an error"
   }, POLY);
   assert.match(err, /gpu="sometimes"/);
 });
+
+/** Pixels (of the widgets' canvas areas) that differ between two screenshots. */
+async function differing(idA, sA, idB, sB) {
+  const shots = [];
+  for (const [id, s] of [[idA, sA], [idB, sB]]) {
+    const png = await (await page.$(`#${id} canvas`)).screenshot({ path: artifact(`${id}.png`) });
+    shots.push([png.toString("base64"), s.canvas]);
+  }
+  return page.evaluate(async (shots) => {
+    const data = [];
+    for (const [b64, rect] of shots) {
+      const img = new Image();
+      img.src = "data:image/png;base64," + b64;
+      await img.decode();
+      const c = document.createElement("canvas");
+      c.width = img.width;
+      c.height = img.height;
+      const g = c.getContext("2d");
+      g.drawImage(img, 0, 0);
+      const [x0, y0, w, h] = rect.map(Math.round);
+      data.push(g.getImageData(x0, y0, w, h).data);
+    }
+    let n = 0;
+    for (let i = 0; i < data[0].length; i += 4) {
+      if (Math.abs(data[0][i] - data[1][i]) + Math.abs(data[0][i + 1] - data[1][i + 1]) +
+          Math.abs(data[0][i + 2] - data[1][i + 2]) > 0) n++;
+    }
+    return { n, total: data[0].length / 4 };
+  }, shots);
+}
+
+/** A gpu="on" widget fixed at an integer place of the page (two screenshots then align to
+ *  the pixel), stopped at step 0. */
+async function mountFixed(id, top) {
+  await page.evaluate(async ([id, poly, top]) => {
+    const el = document.createElement("div");
+    el.id = id;
+    Object.assign(el.style, { position: "fixed", left: "0px", top: `${top}px`, width: "600px",
+      zIndex: "10", background: "#fff" });
+    document.body.appendChild(el);
+    const w = await window.Refinery.mount(el, { poly, angle: 30, area: "0.001", mode: "lesson",
+      height: 320, gpu: "on" });
+    w.play(false);
+  }, [id, POLY, top]);
+  return waitWidget(page, id, (s) => s.started && s.frames > 2, `${id} mounted`);
+}
+
+test("stepping back updates only what changed and shows what a fresh upload shows", async () => {
+  // A: refined to the end, then back to the middle (only the textures' rows that differ are
+  // uploaded); B: a fresh widget seeked forward to the same step (all uploaded at once).
+  await mountFixed("back-a", 0);
+  await page.evaluate(() => document.getElementById("back-a").refinery.run());
+  const a = await waitWidget(page, "back-a", (s) => s.done && s.triangles > 1000, "back-a refined");
+  await painted("back-a");
+  const mid = Math.floor(a.step / 2);
+  await page.evaluate(([id, n]) => document.getElementById(id).refinery.seek(n), ["back-a", mid]);
+  await waitWidget(page, "back-a", (s) => s.step === mid && !s.running, "back-a at the middle");
+  await mountFixed("back-b", 400);
+  await page.evaluate(([id, n]) => document.getElementById(id).refinery.seek(n), ["back-b", mid]);
+  await waitWidget(page, "back-b", (s) => s.step === mid && !s.running, "back-b at the middle");
+  await page.mouse.move(890, 890);
+  const sA = await painted("back-a");
+  const sB = await painted("back-b");
+  assert.equal(sA.triangles, sB.triangles, "the same mesh");
+  assert.ok(sA.triangles < a.triangles, "the middle has fewer triangles than the end");
+  assert.equal(sA.draw, "gpu");
+  sameView(sA, sB, "same view");
+  const d = await differing("back-a", sA, "back-b", sB);
+  assert.ok(d.total > 10000, "a real canvas");
+  assert.equal(d.n, 0, `${d.n} of ${d.total} pixels differ between the stepped-back and the fresh picture`);
+});

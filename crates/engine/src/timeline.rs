@@ -79,10 +79,10 @@ impl Timeline {
 
     /// Total steps known (recorded so far).
     pub fn known_steps(&self) -> u64 {
-        self.events
-            .iter()
-            .filter(|e| !matches!(e, Event::Finished(_)))
-            .count() as u64
+        // Only the last event can be the end (no step of its own): constant time, for the
+        // toolbar and the state export read it every frame.
+        let end = matches!(self.events.last(), Some(Event::Finished(_)));
+        self.events.len() as u64 - end as u64
     }
 
     /// The steps the checkpoints were taken at (for tests and the memory report).
