@@ -67,6 +67,10 @@ const STRIDE: i32 = std::mem::size_of::<GpuVertex>() as i32;
 /// Texels per row of the slot and position textures.
 const ROW: usize = 1024;
 
+/// More runs of dirty rows, or more dirty rows, than these are uploaded as the whole texture.
+const MAX_RUNS: usize = 8;
+const MAX_DIRTY_ROWS: usize = 16;
+
 /// Flag bits of a slot: edge `k` drawn (the slot owns it and it is no subsegment), and alive.
 const EDGE_BIT: u32 = 1;
 const ALIVE: u32 = 128;
@@ -534,6 +538,15 @@ unsafe fn upload<T: Copy>(
         ));
     }
     gl.bind_texture(glow::TEXTURE_2D, Some(texture));
+    // Many dirty rows (after a long run or a far seek) go up as one whole texture in one
+    // call; texSubImage2D is for the few rows a step changes.
+    let runs = (0..rows)
+        .filter(|&y| m.dirty[y] && (y == 0 || !m.dirty[y - 1]))
+        .count();
+    let dirty = m.dirty.iter().filter(|&&d| d).count();
+    if runs > MAX_RUNS || dirty > MAX_DIRTY_ROWS {
+        m.realloc = true;
+    }
     if m.realloc {
         gl.tex_image_2d(
             glow::TEXTURE_2D,
