@@ -124,15 +124,28 @@ try {
     }
     rows.push({ area, triangles, engine: Math.min(...engine), app: Math.min(...app), back, memory, draw, pan });
   }
-  // The course page: navigation to the first widget drawn and answering.
-  const p2 = await browser.newPage({ viewport: { width: 1000, height: 900 } });
-  const t0 = Date.now();
-  await p2.goto(`${server.url}/web/course.html`);
-  await p2.waitForFunction(() => {
-    const el = document.getElementById("ruppert");
-    return el && el.refinery && el.refinery.state().frames > 0;
-  }, null, { timeout: 60000, polling: 10 });
-  const interactive = Date.now() - t0;
+  // The course page: navigation to the first widget drawn and answering, five times, each in
+  // a fresh browser context (no cache) once the page of the jobs above is closed (its 1e6
+  // mesh no longer keeps the software GPU busy); the browser's GPU process runs already, as
+  // a user's does.
+  await page.close();
+  const loads = [];
+  for (let k = 0; k < 5; k++) {
+    const ctx = await browser.newContext({ viewport: { width: 1000, height: 900 } });
+    const p2 = await ctx.newPage();
+    const t0 = Date.now();
+    await p2.goto(`${server.url}/web/course.html`);
+    await p2.waitForFunction(() => {
+      const el = document.getElementById("ruppert");
+      if (!el || !el.refinery) return false;
+      const s = el.refinery.state();
+      return s.frames > 0 && s.widgets && s.widgets["Step"];
+    }, null, { timeout: 60000, polling: 10 });
+    loads.push(Date.now() - t0);
+    await ctx.close();
+  }
+  loads.sort((a, b) => a - b);
+  const interactive = `best ${loads[0]}, median ${loads[2]} (of 5:${loads.map((x) => " " + x)})`;
   console.log("job (square with a hole, q30)   triangles  engine ms  app ms  app/engine  back ms  wasm MB  pan: frame CPU ms (median of 30), drawn by");
   for (const r of rows) {
     console.log(`area ${String(r.area).padEnd(24)} ${String(r.triangles).padStart(9)}  ${r.engine.toFixed(0).padStart(9)}  ${r.app.toFixed(0).padStart(6)}  ${(r.app / r.engine).toFixed(2).padStart(10)}  ${r.back === null ? "" : r.back.toFixed(0).padStart(7)}  ${r.memory === null ? "" : (r.memory / 2 ** 20).toFixed(0).padStart(7)}  ${r.pan === null ? "" : r.pan.toFixed(2).padStart(8) + "  " + r.draw}`);

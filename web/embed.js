@@ -23,8 +23,11 @@
   let wasm = null; // the module's exports (its memory)
   function engine() {
     if (!modulePromise) {
+      // The wasm is fetched while the glue module loads, not after it (streaming compile
+      // starts as its bytes arrive).
+      const bytes = fetch(new URL("pkg/refinery_app_bg.wasm", base).href);
       modulePromise = import(new URL("pkg/refinery_app.js", base).href).then(async (m) => {
-        wasm = await m.default();
+        wasm = await m.default({ module_or_path: bytes });
         return m;
       });
     }
@@ -193,6 +196,20 @@
     return m.refine_poly(String(polyText), JSON.stringify(params));
   }
 
+  /** Waits until widget `w` has drawn its first frame and the page has shown it (two more
+   *  animation frames), so the first widget of a page is interactive before the next one
+   *  starts: every widget has its own WebGL context and egui, and started together the first
+   *  could only show after all of them had drawn (0.3-0.5 s on a course page of seven). A
+   *  widget that is not laid out (no size) or draws no frame within 60 animation frames does
+   *  not hold up the others. */
+  async function shown(el, w) {
+    const raf = () => new Promise((r) => requestAnimationFrame(r));
+    if (!el.getClientRects().length) return;
+    for (let k = 0; k < 60 && !(w.state().frames > 0); k++) await raf();
+    await raf();
+    await raf();
+  }
+
   async function mountAll() {
     const els = Array.from(document.querySelectorAll("div[data-refinery]"));
     const widgets = [];
@@ -200,7 +217,9 @@
       if (el.refinery) continue;
       try {
         const o = await readOptions(el);
-        widgets.push(await mount(el, o));
+        const w = await mount(el, o);
+        widgets.push(w);
+        await shown(el, w);
       } catch (e) {
         if (!el.querySelector(".refinery-error")) showError(el, String(e && e.message ? e.message : e));
       }
@@ -208,6 +227,8 @@
     return widgets;
   }
 
+  // A page with widgets starts loading the engine at once (before DOMContentLoaded).
+  if (document.querySelector("div[data-refinery]")) engine();
   const ready = new Promise((resolve) => {
     const go = () => mountAll().then(resolve);
     if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", go);

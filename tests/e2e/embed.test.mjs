@@ -43,6 +43,11 @@ async function clickIn(page, id, name) {
 }
 
 test("the course page: independent widgets, the JS API, errors in place", async () => {
+  // The browser's GPU process started first (a user's browser runs already): a throwaway
+  // page makes a WebGL2 context, so the timing below is the page's own.
+  const warm = await browser.newPage();
+  await warm.evaluate(() => !!document.createElement("canvas").getContext("webgl2"));
+  await warm.close();
   const page = await browser.newPage({ viewport: { width: 1000, height: 900 } });
   const errors = [];
   page.on("pageerror", (e) => errors.push(String(e)));

@@ -187,6 +187,7 @@ impl RefineryApp {
         config: Option<EmbedConfig>,
     ) -> Result<Self, (Box<Self>, String)> {
         let _ = shared.ctx.set(cc.egui_ctx.clone());
+        cc.egui_ctx.set_fonts(fonts());
         // The full app persists; an embed or a link only if its options say so.
         let settings = match &config {
             None => Ok(Settings::default()),
@@ -628,4 +629,18 @@ impl eframe::App for RefineryApp {
     fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
         Some(&mut *self)
     }
+}
+
+/// egui's fonts, with Hack (embedded already, for monospace) also behind the proportional
+/// font: the step controls' arrows and triangles (⇤ ◀ ▶ ⇥ ▷ ‖ ▤) are in neither Ubuntu-Light
+/// nor egui's icons, and eframe would draw each missing glyph with the browser's 2D canvas and
+/// read its pixels back from the GPU (about 140 ms blocked in a widget's first frame).
+fn fonts() -> egui::FontDefinitions {
+    let mut f = egui::FontDefinitions::default();
+    if let Some(p) = f.families.get_mut(&egui::FontFamily::Proportional) {
+        if !p.iter().any(|n| n == "Hack") {
+            p.push("Hack".to_owned());
+        }
+    }
+    f
 }
