@@ -140,6 +140,9 @@
     const t0 = performance.now();
     try {
       await handle.start_with(canvas, JSON.stringify(opts));
+      // eframe's hidden text input (for typing into egui) is no Tab stop of its own: Tab
+      // reaches the canvas, and eframe moves the focus to the input when text is edited.
+      for (const i of el.querySelectorAll("input")) i.tabIndex = -1;
     } catch (e) {
       canvas.remove();
       showError(el, String(e && e.message ? e.message : e));

@@ -5,9 +5,9 @@
 // the cancelled step shows the same mesh again. Then `widget.cancel()` (the JS API) stops a
 // second long run the same way.
 //
-// The job has ~1e6 triangles and the page's CPU is throttled 8x (Chromium's emulation) while
+// The job has ~1e6 triangles and the page's CPU is throttled 16x (Chromium's emulation) while
 // the run goes, so that it spans many frames: a run's slice is at most 1 s of wall time a
-// frame, and the engine's work takes ~10 s of it throttled, however fast the machine is (a
+// frame, and the engine's work takes ~20 s of it throttled, however fast the machine is (a
 // loaded machine only makes it longer). The click, sent right after a state export that
 // shows the run going, lands in one of the next frames. Every wait is on the state export.
 import { test, before } from "node:test";
@@ -97,7 +97,7 @@ async function throttle(rate) {
 
 test("the Cancel button stops a long run to the end and leaves a consistent state", async () => {
   await mount("c1");
-  await throttle(8);
+  await throttle(16);
   await page.evaluate(() => document.getElementById("c1").refinery.run());
   const running = await waitWidget(page, "c1", (s) => s.running && s.step > 0 && s.widgets["Cancel"],
     "the run going, with its Cancel button", 240000);
@@ -115,7 +115,7 @@ test("the Cancel button stops a long run to the end and leaves a consistent stat
 
 test("widget.cancel() stops a long run the same way", async () => {
   await mount("c2");
-  await throttle(8);
+  await throttle(16);
   await page.evaluate(() => document.getElementById("c2").refinery.run());
   await waitWidget(page, "c2", (s) => s.running && s.step > 0, "the run going", 240000);
   await page.evaluate(() => document.getElementById("c2").refinery.cancel());
