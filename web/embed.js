@@ -206,15 +206,23 @@
    *  widget that is not laid out (no size) or draws no frame within 60 animation frames does
    *  not hold up the others. */
   async function shown(el, w) {
-    const raf = () => new Promise((r) => requestAnimationFrame(r));
+    // In a background tab animation frames wait until the tab is shown: 100 ms at most.
+    const raf = () => new Promise((r) => {
+      requestAnimationFrame(r);
+      setTimeout(r, 100);
+    });
     if (!el.getClientRects().length) return;
     for (let k = 0; k < 60 && !(w.state().frames > 0); k++) await raf();
     await raf();
     await raf();
   }
 
+  // Elements being mounted by a `mountAll` (a `scan()` meanwhile leaves them to it).
+  const pending = new WeakSet();
   async function mountAll() {
-    const els = Array.from(document.querySelectorAll("div[data-refinery]"));
+    const els = Array.from(document.querySelectorAll("div[data-refinery]"))
+      .filter((el) => !el.refinery && !pending.has(el));
+    els.forEach((el) => pending.add(el));
     const widgets = [];
     for (const el of els) {
       if (el.refinery) continue;
@@ -225,6 +233,8 @@
         await shown(el, w);
       } catch (e) {
         if (!el.querySelector(".refinery-error")) showError(el, String(e && e.message ? e.message : e));
+      } finally {
+        pending.delete(el);
       }
     }
     return widgets;

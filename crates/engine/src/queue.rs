@@ -368,7 +368,7 @@ mod test {
             if rnd() % 3 == 0 {
                 let got = q.pop().map(|b| b.tri.0);
                 let want = model.first_entry().map(|mut e| {
-                    let v = e.get_mut().pop_front().unwrap();
+                    let v = e.get_mut().pop_front().expect("a nonempty bucket");
                     if e.get().is_empty() {
                         e.remove();
                     }

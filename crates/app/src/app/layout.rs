@@ -169,7 +169,12 @@ impl RefineryApp {
                     self.player.play(!playing);
                 }
                 if self.player.is_running() {
-                    let r = ui.add(self.icon("■")).on_hover_text("Stop running");
+                    // Its own id, as in the toolbar: a late release must not click "Run to end".
+                    let icon = self.icon("■");
+                    let r = ui
+                        .push_id("cancel", |ui| ui.add(icon))
+                        .inner
+                        .on_hover_text("Stop running");
                     self.remember("Cancel", &r);
                     if super::toolbar::cancel_pressed(&r) {
                         self.player.cancel();

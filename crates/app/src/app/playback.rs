@@ -96,6 +96,9 @@ impl RefineryApp {
     /// Play and the runs advance in slices per frame, so the UI stays responsive.
     pub(super) fn advance(&mut self, ui: &egui::Ui) {
         if *self.player.motion() == crate::player::Motion::Still {
+            // Stopped (the end, a breakpoint or Cancel): the next run measures afresh.
+            self.redraw_cost = 0.0;
+            self.last_slice = 0.0;
             return;
         }
         let (dt, frame) = ui.input(|i| (i.stable_dt as f64, i.unstable_dt as f64));

@@ -289,7 +289,12 @@ impl RefineryApp {
                     .text("steps/s"),
             );
             if p.is_running() {
-                let r = ui.button("Cancel").on_hover_text("Stop running");
+                // An id of its own: "Run to end" takes this place when the run stops, and a
+                // release that arrives a frame after the cancelling press must not click it.
+                let r = ui
+                    .push_id("cancel", |ui| ui.button("Cancel"))
+                    .inner
+                    .on_hover_text("Stop running");
                 let rc = r.rect;
                 let rect = [rc.min.x, rc.min.y, rc.width(), rc.height()];
                 self.widgets.insert("Cancel".to_string(), rect);
