@@ -6,29 +6,8 @@
 // step back, the wasm memory the widget holds, and the CPU time per frame while panning it
 // (eframe's measure; the GPU path draws from 1e5 triangles). Last, the course page's first widget:
 // navigation to interactive. Prints one table; the README's figures come from it.
-import { startServer, launch } from "../tests/e2e/harness.mjs";
+import { startServer, launch, SQUARE_WITH_HOLE as POLY } from "../tests/e2e/harness.mjs";
 
-const POLY = `8 2 0 0
-1 0 0
-2 1 0
-3 1 1
-4 0 1
-5 0.35 0.35
-6 0.65 0.35
-7 0.65 0.65
-8 0.35 0.65
-8 0
-1 1 2
-2 2 3
-3 3 4
-4 4 1
-5 5 6
-6 6 7
-7 7 8
-8 8 5
-1
-1 0.5 0.5
-`;
 const areas = process.argv.slice(2).map(Number);
 // GPU=off (or on) in the environment mounts the widgets with that gpu option (default auto).
 const GPU = process.env.GPU || "auto";

@@ -12,29 +12,8 @@
 // shows the run going, lands in one of the next frames. Every wait is on the state export.
 import { test, before } from "node:test";
 import assert from "node:assert/strict";
-import { useBrowser, waitWidget } from "./harness.mjs";
+import { useBrowser, waitWidget, SQUARE_WITH_HOLE as POLY } from "./harness.mjs";
 
-const POLY = `8 2 0 0
-1 0 0
-2 1 0
-3 1 1
-4 0 1
-5 0.35 0.35
-6 0.65 0.35
-7 0.65 0.65
-8 0.35 0.65
-8 0
-1 1 2
-2 2 3
-3 3 4
-4 4 1
-5 5 6
-6 6 7
-7 7 8
-8 8 5
-1
-1 0.5 0.5
-`;
 const AREA = "0.0000014"; // ~1e6 triangles
 
 const env = useBrowser();

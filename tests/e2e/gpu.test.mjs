@@ -7,29 +7,8 @@
 // every wait is on the widgets' state export.
 import { test, before } from "node:test";
 import assert from "node:assert/strict";
-import { useBrowser, waitWidget, artifact } from "./harness.mjs";
+import { useBrowser, waitWidget, artifact, SQUARE_WITH_HOLE as POLY } from "./harness.mjs";
 
-const POLY = `8 2 0 0
-1 0 0
-2 1 0
-3 1 1
-4 0 1
-5 0.35 0.35
-6 0.65 0.35
-7 0.65 0.65
-8 0.35 0.65
-8 0
-1 1 2
-2 2 3
-3 3 4
-4 4 1
-5 5 6
-6 6 7
-7 7 8
-8 8 5
-1
-1 0.5 0.5
-`;
 const BACKGROUND = [250, 250, 252];
 
 const env = useBrowser();

@@ -163,3 +163,26 @@ export async function waitWidget(page, id, pred, what, timeout = 60000) {
     }
   }
 }
+
+/** The square with a hole (the engine's `Pslg::square_with_hole`) as a .poly text. */
+export const SQUARE_WITH_HOLE = `8 2 0 0
+1 0 0
+2 1 0
+3 1 1
+4 0 1
+5 0.35 0.35
+6 0.65 0.35
+7 0.65 0.65
+8 0.35 0.65
+8 0
+1 1 2
+2 2 3
+3 3 4
+4 4 1
+5 5 6
+6 6 7
+7 7 8
+8 8 5
+1
+1 0.5 0.5
+`;

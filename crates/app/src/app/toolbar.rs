@@ -295,9 +295,7 @@ impl RefineryApp {
                     .push_id("cancel", |ui| ui.button("Cancel"))
                     .inner
                     .on_hover_text("Stop running");
-                let rc = r.rect;
-                let rect = [rc.min.x, rc.min.y, rc.width(), rc.height()];
-                self.widgets.insert("Cancel".to_string(), rect);
+                put_rect(&mut self.widgets, "Cancel", &r);
                 if cancel_pressed(&r) {
                     p.cancel();
                 }

@@ -76,11 +76,13 @@ const EDGE_BIT: u32 = 1;
 const ALIVE: u32 = 128;
 
 /// One texture mirrored on the CPU: `data` holds `rows × ROW` texels of `T`, `dirty` the rows
-/// to upload at the next paint, `realloc` that the texture must be made again (grown).
+/// to upload at the next paint, `realloc` that the texture must be made again (grown); texels
+/// from `used` on are zero.
 struct Mirror<T> {
     data: Vec<T>,
     dirty: Vec<bool>,
     realloc: bool,
+    used: usize,
 }
 
 impl<T: Copy + PartialEq> Mirror<T> {
@@ -89,6 +91,7 @@ impl<T: Copy + PartialEq> Mirror<T> {
             data: Vec::new(),
             dirty: Vec::new(),
             realloc: true,
+            used: 0,
         }
     }
 
@@ -112,11 +115,13 @@ impl<T: Copy + PartialEq> Mirror<T> {
         }
     }
 
-    /// Zeroes texels from `n` to the end (slots or vertices no longer in the mesh).
+    /// Zeroes texels from `n` on (slots or vertices no longer in the mesh): those up to the
+    /// last `used`, the rest are zero already.
     fn clear_from(&mut self, n: usize, zero: T) {
-        for i in n..self.data.len() {
+        for i in n..self.used.min(self.data.len()) {
             self.set(i, zero);
         }
+        self.used = n;
     }
 }
 
