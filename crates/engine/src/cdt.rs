@@ -1,5 +1,6 @@
 //! Constrained Delaunay operations on the engine's mesh: walking, Bowyer–Watson cavities,
-//! vertex insertion (free and on a subsegment), Lawson flips, and deletion of free vertices.
+//! vertex insertion (free and on a subsegment) and Lawson flips (deletion of free vertices:
+//! [`crate::delete`]).
 //!
 //! Every insertion first *computes* its cavity without touching the mesh, so that a
 //! circumcenter that would encroach upon a subsegment can be rejected without
@@ -9,13 +10,22 @@ use crate::geometry::{incircle, orient2d, Point};
 use crate::mesh::{next, prev, EdgeId, Mesh, TriId, VertexId, NONE};
 
 /// Scratch arrays reused across operations (marks with an epoch, so clearing is O(1)).
-#[derive(Clone, Debug, Default)]
+/// Their contents never outlive an operation, so a clone (a checkpoint's) starts empty.
+#[derive(Debug, Default)]
 pub struct Scratch {
     tri_mark: Vec<u32>,
     epoch: u32,
     /// Per vertex: the new triangle whose edge leaves it (a cavity's fan), or `TriId::NONE`.
     vstart: Vec<TriId>,
     stack: Vec<TriId>,
+    /// A committed cavity's boundary: ends, outer twin, segment and region of each edge.
+    boundary: Vec<(VertexId, VertexId, EdgeId, u32, u32)>,
+}
+
+impl Clone for Scratch {
+    fn clone(&self) -> Scratch {
+        Scratch::default()
+    }
 }
 
 impl Scratch {
@@ -276,19 +286,17 @@ impl Mesh {
             None => ([VertexId::NONE, VertexId::NONE], NONE),
         };
         // Gather what the new triangles inherit before the cavity dies.
-        let info: Vec<(VertexId, VertexId, EdgeId, u32, u32)> = cav
-            .boundary
-            .iter()
-            .map(|&e| {
-                (
-                    self.org(e),
-                    self.dest(e),
-                    self.twin[e],
-                    self.seg[e],
-                    self.region[e.tri()],
-                )
-            })
-            .collect();
+        let mut info = std::mem::take(&mut scratch.boundary);
+        info.clear();
+        info.extend(cav.boundary.iter().map(|&e| {
+            (
+                self.org(e),
+                self.dest(e),
+                self.twin[e],
+                self.seg[e],
+                self.region[e.tri()],
+            )
+        }));
         for &t in &cav.tris {
             self.kill_tri(t);
         }
@@ -318,6 +326,7 @@ impl Mesh {
         for &(a, ..) in &info {
             scratch.vstart[a] = TriId::NONE;
         }
+        scratch.boundary = info;
         for &t in new_tris.iter() {
             self.touch_tri(t);
         }
@@ -428,105 +437,5 @@ impl Mesh {
             }
             e = t;
         }
-    }
-
-    /// Deletes the interior vertex `v`, re-triangulating its star polygon constrained
-    /// Delaunay: ear clipping (O(d²) for degree d, which Appendix A notes is fine because
-    /// degrees are small), then Lawson flips on the new diagonals. Returns the new triangles
-    /// (after flips) in `changed`, or `false` if `v` is not an interior vertex.
-    pub fn delete_vertex(&mut self, v: VertexId, changed: &mut Vec<TriId>) -> bool {
-        changed.clear();
-        let Some(star) = self.closed_star(v) else {
-            return false;
-        };
-        if star.iter().any(|&e| self.is_subsegment(e)) {
-            return false;
-        }
-        // Polygon vertices (ccw) and the outer side of each polygon edge p[i] -> p[i+1].
-        #[derive(Clone, Copy)]
-        enum Side {
-            Outer { twin: EdgeId, seg: u32 },
-            Inner(EdgeId),
-        }
-        let region = self.region[star[0].tri()];
-        let mut poly: Vec<VertexId> = Vec::with_capacity(star.len());
-        let mut side: Vec<Side> = Vec::with_capacity(star.len());
-        for &e in &star {
-            let o = next(e); // dest -> apex: the polygon edge opposite v
-            poly.push(self.org(o));
-            side.push(Side::Outer {
-                twin: self.twin[o],
-                seg: self.seg[o],
-            });
-        }
-        for &e in &star {
-            self.kill_tri(e.tri());
-        }
-        self.vert_edge[v] = EdgeId::NONE;
-        let mut diagonals: Vec<EdgeId> = Vec::new();
-        let attach = |m: &mut Mesh, h: EdgeId, s: Side| match s {
-            Side::Outer { twin, seg } => {
-                m.link(h, twin);
-                m.seg[h] = seg;
-            }
-            Side::Inner(g) => {
-                m.link(h, g);
-            }
-        };
-        while poly.len() > 3 {
-            let n = poly.len();
-            let mut ear = None;
-            'find: for i in 0..n {
-                let (ia, ib, ic) = ((i + n - 1) % n, i, (i + 1) % n);
-                let (a, b, c) = (self.pt(poly[ia]), self.pt(poly[ib]), self.pt(poly[ic]));
-                if orient2d(a, b, c) <= 0.0 {
-                    continue;
-                }
-                for (j, &w) in poly.iter().enumerate() {
-                    if j == ia || j == ib || j == ic {
-                        continue;
-                    }
-                    let q = self.pt(w);
-                    if orient2d(a, b, q) >= 0.0
-                        && orient2d(b, c, q) >= 0.0
-                        && orient2d(c, a, q) >= 0.0
-                    {
-                        continue 'find;
-                    }
-                }
-                ear = Some(i);
-                break;
-            }
-            let Some(i) = ear else {
-                // A star polygon always has an ear; this means the star was not simple.
-                break;
-            };
-            let (ia, ib, ic) = ((i + n - 1) % n, i, (i + 1) % n);
-            let t = self.alloc_tri([poly[ia], poly[ib], poly[ic]], region);
-            attach(self, t.edge(0), side[ia]);
-            attach(self, t.edge(1), side[ib]);
-            diagonals.push(t.edge(2));
-            changed.push(t);
-            // The polygon loses vertex ib; edge ia -> ic is the new diagonal c -> a reversed.
-            side[ia] = Side::Inner(t.edge(2));
-            poly.remove(ib);
-            side.remove(ib);
-        }
-        if poly.len() == 3 {
-            let t = self.alloc_tri([poly[0], poly[1], poly[2]], region);
-            attach(self, t.edge(0), side[0]);
-            attach(self, t.edge(1), side[1]);
-            attach(self, t.edge(2), side[2]);
-            changed.push(t);
-        }
-        for &t in changed.iter() {
-            self.touch_tri(t);
-        }
-        let mut stack = diagonals;
-        self.legalize(&mut stack, changed);
-        changed.sort_unstable();
-        changed.dedup();
-        changed.retain(|&t| self.is_alive(t));
-        true
     }
 }

@@ -24,6 +24,7 @@ pub mod build;
 pub mod cdt;
 pub mod cluster;
 pub mod debug;
+pub mod delete;
 pub mod diagnose;
 pub mod geometry;
 pub mod lfs;

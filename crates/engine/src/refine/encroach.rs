@@ -121,7 +121,7 @@ impl Refiner {
     /// (every visible free vertex in the circle) deletes, when the interior was refined before
     /// a long boundary subsegment became encroached (as with the shortest-edge-first queue and
     /// an area bound), most of the interior again: quadratic work for nothing.
-    fn free_apexes_to_delete(&self, e: EdgeId) -> Vec<VertexId> {
+    pub(super) fn free_apexes_to_delete(&self, e: EdgeId) -> Vec<VertexId> {
         let (x, y) = (
             self.mesh.pt(self.mesh.org(e)),
             self.mesh.pt(self.mesh.dest(e)),

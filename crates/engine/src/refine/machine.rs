@@ -135,6 +135,7 @@ impl Refiner {
             deleted_for: Vec::new(),
             lens_cos2,
             area_field: None,
+            unrecorded: false,
         };
         // Lines 3–5: test each subsegment of the initial triangulation for encroachment.
         // Each undirected subsegment once (from its lower half-edge), in slot order.
@@ -245,7 +246,11 @@ impl Refiner {
             .filter(|&e| self.mesh.is_subsegment(e))
     }
 
+    /// The cavity's triangles for the event (none inside [`Refiner::run`]).
     pub(super) fn record_cavity(&self) -> Vec<[VertexId; 3]> {
+        if self.unrecorded {
+            return Vec::new();
+        }
         self.cavity.tris.iter().map(|&t| self.mesh.tri[t]).collect()
     }
 
@@ -263,8 +268,10 @@ impl Refiner {
 
     /// Runs to the end and returns the final summary.
     pub fn run(&mut self) -> Summary {
+        self.unrecorded = true;
         loop {
             if let Event::Finished(s) = self.step() {
+                self.unrecorded = false;
                 return s;
             }
         }

@@ -168,6 +168,9 @@ pub struct Refiner {
     input_angle: f64,
     /// Area bounds by location, when refining a previous mesh with an `.area` file.
     area_field: Option<std::sync::Arc<AreaField>>,
+    /// Inside [`Refiner::run`], which drops the events: they are built without their
+    /// cavities (a copy and an allocation a step that no one reads).
+    unrecorded: bool,
 }
 
 impl Refiner {

@@ -8,7 +8,6 @@ impl Refiner {
     /// was consumed without an event.
     pub(super) fn split_subsegment(&mut self, e: EdgeId, entry: SegEntry) -> Option<Event> {
         let sub = self.subseg_ref(e);
-        let (m, how) = self.split_point(&sub);
         if !self.splittable(&sub) {
             self.seg_queue.pop_front();
             self.unsplittable += 1;
@@ -20,8 +19,19 @@ impl Refiner {
         }
         // Line 40 (lenses, Chew): delete the free vertices in the diametral circle that are
         // visible from the split point, one per step (§4.1, §6.4).
+        // The bound lens's deletions (Triangle's) do not depend on the split point, which
+        // (with shells and clusters) costs more than the deletion: it is found only once
+        // the subsegment is split.
+        let mut split = None;
         if self.params.encroachment.deletes() {
-            if let Some(&w) = self.free_vertices_to_delete(e, m).first() {
+            let doomed = if self.params.encroachment == Encroachment::BoundLens {
+                self.free_apexes_to_delete(e)
+            } else {
+                let (m, how) = self.split_point(&sub);
+                split = Some((m, how));
+                self.free_vertices_to_delete(e, m)
+            };
+            if let Some(&w) = doomed.first() {
                 let at = self.mesh.pt(w);
                 let mut changed = std::mem::take(&mut self.new_tris);
                 if self.mesh.delete_vertex(w, &mut changed) {
@@ -56,16 +66,18 @@ impl Refiner {
         if !self.budget_left() {
             return Some(self.finish(Stop::SteinerBudget));
         }
+        let (m, how) = split.unwrap_or_else(|| self.split_point(&sub));
         let tw = self.mesh.twin[e];
-        let seeds: Vec<TriId> = if tw == EdgeId::NONE {
-            vec![e.tri()]
+        let both = [e.tri(), tw.tri()];
+        let seeds = if tw == EdgeId::NONE {
+            &both[..1]
         } else {
-            vec![e.tri(), tw.tri()]
+            &both[..]
         };
         let mut cav = std::mem::take(&mut self.cavity);
         let ok = self
             .mesh
-            .valid_cavity(&mut self.scratch, &seeds, m, Some(e), &mut cav);
+            .valid_cavity(&mut self.scratch, seeds, m, Some(e), &mut cav);
         self.cavity = cav;
         if ok.is_err() {
             self.seg_queue.pop_front();

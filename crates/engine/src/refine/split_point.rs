@@ -137,10 +137,13 @@ impl Refiner {
     /// The distance from `p` to the nearest vertex of the current cavity's boundary: the
     /// insertion radius `p` gets (Fig. 10).
     pub(super) fn cavity_radius(&self, p: Point) -> f64 {
+        // One square root: it is monotone and correctly rounded, so this is the nearest
+        // distance exactly.
         self.cavity
             .boundary
             .iter()
-            .map(|&e| self.mesh.pt(self.mesh.org(e)).dist(p))
+            .map(|&e| self.mesh.pt(self.mesh.org(e)).dist2(p))
             .fold(f64::INFINITY, f64::min)
+            .sqrt()
     }
 }

@@ -1,0 +1,286 @@
+//! Deleting a free vertex from the constrained Delaunay triangulation (Fig. A.2, Line 40;
+//! Appendix A: "the typical vertex degree is usually so small in practice that even a
+//! simple O(m²)-time algorithm will suffice").
+//!
+//! The hole left by a deleted vertex `v` is its star polygon; the new triangles are the
+//! constrained Delaunay triangulation of that polygon, and nothing outside the star changes
+//! (a CDT is unique up to cocircular vertices, and every triangle not incident to `v` stays
+//! constrained Delaunay when `v` goes). The polygon is triangulated the way Triangle 1.6's
+//! `triangulatepolygon` does it: on a base edge, the polygon vertex whose circumcircle with
+//! the base holds no other candidate is the apex, and the two sides left are triangulated
+//! the same way. The plan is made before the mesh is touched and checked (every triangle
+//! counterclockwise, so they tile the polygon); a plan that fails the check — a degenerate
+//! star — is replaced by ear clipping followed by Lawson flips. Lawson's pass runs on the
+//! new diagonals in either case, so cocircular choices are settled by the same rule as
+//! everywhere else.
+
+use crate::geometry::{incircle, orient2d};
+use crate::mesh::{next, EdgeId, Mesh, TriId, VertexId};
+
+/// A planned triangle of the star polygon: corners as indices into the polygon, counter-
+/// clockwise, and the planned triangle (and its edge, 0 or 1) across its edge `hi → lo`.
+#[derive(Clone, Copy)]
+struct Planned {
+    corners: [usize; 3],
+    parent: Option<(usize, u32)>,
+}
+
+impl Mesh {
+    /// Deletes the interior vertex `v`, re-triangulating its star polygon constrained
+    /// Delaunay (see the module documentation). Returns the new triangles (after flips, if
+    /// any) in `changed`, sorted, or `false` (and changes nothing) if `v` is not an interior
+    /// vertex or an edge of its star is a subsegment.
+    pub fn delete_vertex(&mut self, v: VertexId, changed: &mut Vec<TriId>) -> bool {
+        changed.clear();
+        let Some(star) = self.closed_star(v) else {
+            return false;
+        };
+        if star.iter().any(|&e| self.is_subsegment(e)) {
+            return false;
+        }
+        let n = star.len();
+        // Polygon vertices (ccw) and, for each polygon edge p[i] -> p[i+1], the half-edge
+        // outside it and its segment id.
+        let mut poly: Vec<VertexId> = Vec::with_capacity(n);
+        let mut outer: Vec<(EdgeId, u32)> = Vec::with_capacity(n);
+        for &e in &star {
+            let o = next(e); // dest -> apex: the polygon edge opposite v
+            poly.push(self.org(o));
+            outer.push((self.twin[o], self.seg[o]));
+        }
+        let Some(plan) = self.plan_polygon(&poly) else {
+            return self.delete_vertex_by_ears(v, star, poly, outer, changed);
+        };
+        let region = self.region[star[0].tri()];
+        for &e in &star {
+            self.kill_tri(e.tri());
+        }
+        self.vert_edge[v] = EdgeId::NONE;
+        let mut diagonals = Vec::with_capacity(n);
+        for p in &plan {
+            let [lo, k, hi] = p.corners;
+            let t = self.alloc_tri([poly[lo], poly[k], poly[hi]], region);
+            // Edges lo -> k and k -> hi are polygon edges when adjacent; otherwise the
+            // sub-polygon planned after this triangle links to them.
+            for (h, a) in [(t.edge(0), lo), (t.edge(1), k)] {
+                let b = if h == t.edge(0) { k } else { hi };
+                if b == a + 1 {
+                    let (tw, sg) = outer[a];
+                    self.link(h, tw);
+                    self.seg[h] = sg;
+                }
+            }
+            match p.parent {
+                None => {
+                    let (tw, sg) = outer[n - 1];
+                    self.link(t.edge(2), tw);
+                    self.seg[t.edge(2)] = sg;
+                }
+                Some((q, k)) => {
+                    let h = changed[q].edge(k);
+                    self.link(t.edge(2), h);
+                    diagonals.push(h);
+                }
+            }
+            changed.push(t);
+        }
+        for &t in changed.iter() {
+            self.touch_tri(t);
+        }
+        self.legalize(&mut diagonals, changed);
+        changed.sort_unstable();
+        changed.dedup();
+        changed.retain(|&t| self.is_alive(t));
+        true
+    }
+
+    /// Triangle's `triangulatepolygon` on the polygon `poly` (ccw), as a plan: parents come
+    /// before their children. `None` if a planned triangle is not strictly counterclockwise.
+    fn plan_polygon(&self, poly: &[VertexId]) -> Option<Vec<Planned>> {
+        let n = poly.len();
+        let mut plan: Vec<Planned> = Vec::with_capacity(n.saturating_sub(2));
+        // Sub-polygons p[lo..=hi] on the base hi -> lo, with the planned triangle across it.
+        let mut todo: Vec<(usize, usize, Option<(usize, u32)>)> = vec![(0, n - 1, None)];
+        while let Some((lo, hi, parent)) = todo.pop() {
+            let (a, c) = (self.pt(poly[lo]), self.pt(poly[hi]));
+            let mut k = lo + 1;
+            let mut b = self.pt(poly[k]);
+            for t in lo + 2..hi {
+                let q = self.pt(poly[t]);
+                if incircle(a, b, c, q) > 0.0 {
+                    k = t;
+                    b = q;
+                }
+            }
+            if orient2d(a, b, c) <= 0.0 {
+                return None;
+            }
+            let me = plan.len();
+            plan.push(Planned {
+                corners: [lo, k, hi],
+                parent,
+            });
+            if k - lo >= 2 {
+                todo.push((lo, k, Some((me, 0))));
+            }
+            if hi - k >= 2 {
+                todo.push((k, hi, Some((me, 1))));
+            }
+        }
+        Some(plan)
+    }
+
+    /// The fallback: ear clipping of the star polygon (O(d²) for degree d), then Lawson
+    /// flips on the new diagonals.
+    fn delete_vertex_by_ears(
+        &mut self,
+        v: VertexId,
+        star: Vec<EdgeId>,
+        mut poly: Vec<VertexId>,
+        outer: Vec<(EdgeId, u32)>,
+        changed: &mut Vec<TriId>,
+    ) -> bool {
+        #[derive(Clone, Copy)]
+        enum Side {
+            Outer { twin: EdgeId, seg: u32 },
+            Inner(EdgeId),
+        }
+        let region = self.region[star[0].tri()];
+        let mut side: Vec<Side> = outer
+            .iter()
+            .map(|&(twin, seg)| Side::Outer { twin, seg })
+            .collect();
+        for &e in &star {
+            self.kill_tri(e.tri());
+        }
+        self.vert_edge[v] = EdgeId::NONE;
+        let mut diagonals: Vec<EdgeId> = Vec::new();
+        let attach = |m: &mut Mesh, h: EdgeId, s: Side| match s {
+            Side::Outer { twin, seg } => {
+                m.link(h, twin);
+                m.seg[h] = seg;
+            }
+            Side::Inner(g) => {
+                m.link(h, g);
+            }
+        };
+        while poly.len() > 3 {
+            let n = poly.len();
+            let mut ear = None;
+            'find: for i in 0..n {
+                let (ia, ib, ic) = ((i + n - 1) % n, i, (i + 1) % n);
+                let (a, b, c) = (self.pt(poly[ia]), self.pt(poly[ib]), self.pt(poly[ic]));
+                if orient2d(a, b, c) <= 0.0 {
+                    continue;
+                }
+                for (j, &w) in poly.iter().enumerate() {
+                    if j == ia || j == ib || j == ic {
+                        continue;
+                    }
+                    let q = self.pt(w);
+                    if orient2d(a, b, q) >= 0.0
+                        && orient2d(b, c, q) >= 0.0
+                        && orient2d(c, a, q) >= 0.0
+                    {
+                        continue 'find;
+                    }
+                }
+                ear = Some(i);
+                break;
+            }
+            let Some(i) = ear else {
+                // A star polygon always has an ear; this means the star was not simple.
+                break;
+            };
+            let (ia, ib, ic) = ((i + n - 1) % n, i, (i + 1) % n);
+            let t = self.alloc_tri([poly[ia], poly[ib], poly[ic]], region);
+            attach(self, t.edge(0), side[ia]);
+            attach(self, t.edge(1), side[ib]);
+            diagonals.push(t.edge(2));
+            changed.push(t);
+            // The polygon loses vertex ib; edge ia -> ic is the new diagonal c -> a reversed.
+            side[ia] = Side::Inner(t.edge(2));
+            poly.remove(ib);
+            side.remove(ib);
+        }
+        if poly.len() == 3 {
+            let t = self.alloc_tri([poly[0], poly[1], poly[2]], region);
+            attach(self, t.edge(0), side[0]);
+            attach(self, t.edge(1), side[1]);
+            attach(self, t.edge(2), side[2]);
+            changed.push(t);
+        }
+        for &t in changed.iter() {
+            self.touch_tri(t);
+        }
+        let mut stack = diagonals;
+        self.legalize(&mut stack, changed);
+        changed.sort_unstable();
+        changed.dedup();
+        changed.retain(|&t| self.is_alive(t));
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::geometry::Point;
+    use crate::mesh::{Mesh, VertexId};
+
+    /// The unit square as two triangles, its sides subsegments of segment 0.
+    fn square() -> Mesh {
+        let mut m = Mesh::default();
+        for p in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
+            m.add_vertex(Point::new(p.0, p.1));
+        }
+        let t0 = m.alloc_tri([VertexId(0), VertexId(1), VertexId(2)], 0);
+        let t1 = m.alloc_tri([VertexId(0), VertexId(2), VertexId(3)], 0);
+        m.link(t0.edge(2), t1.edge(0));
+        for e in [t0.edge(0), t0.edge(1), t1.edge(1), t1.edge(2)] {
+            m.seg[e] = 0;
+        }
+        m.rebuild_vert_edges();
+        m
+    }
+
+    /// Deleting each free vertex of a refined square keeps a valid constrained Delaunay
+    /// mesh whose triangles cover the same area, by either method.
+    #[test]
+    fn deletions_keep_the_mesh_delaunay() {
+        let mut m = square();
+        let mut scratch = crate::cdt::Scratch::default();
+        let mut cav = crate::cdt::Cavity::default();
+        let mut changed = Vec::new();
+        // A deterministic cloud of interior points, inserted by Bowyer–Watson.
+        let mut x = 0.318_f64;
+        let mut inserted = Vec::new();
+        for _ in 0..400 {
+            x = (x * 9301.0 + 0.49297) % 1.0;
+            let y = (x * 7.77 + 0.123) % 1.0;
+            let p = Point::new(0.02 + 0.96 * x, 0.02 + 0.96 * y);
+            let Some(t) = m.locate_point(p) else { continue };
+            if m.valid_cavity(&mut scratch, &[t], p, None, &mut cav)
+                .is_ok()
+            {
+                let v = m.add_vertex(p);
+                m.commit_cavity(&mut scratch, &cav, v, &mut changed);
+                let mut diagonals = Vec::new();
+                m.legalize(&mut diagonals, &mut changed);
+                inserted.push(v);
+            }
+        }
+        assert!(inserted.len() > 300, "{} inserted", inserted.len());
+        m.check_topology(true)
+            .expect("a Delaunay mesh before the deletions");
+        let area = m.area();
+        for (i, &v) in inserted.iter().enumerate() {
+            if i % 3 == 0 {
+                assert!(m.delete_vertex(v, &mut changed), "vertex {v} is interior");
+                assert!(changed.iter().all(|&t| m.is_alive(t)));
+                m.check_topology(true)
+                    .unwrap_or_else(|e| panic!("after deleting vertex {v}: {e}"));
+            }
+        }
+        assert!((m.area() - area).abs() < 1e-12, "{} vs {area}", m.area());
+    }
+}
