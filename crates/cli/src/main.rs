@@ -548,20 +548,27 @@ fn run(o: &Options) -> Result<(), String> {
     let base = if o.zero { 0 } else { parsed.base };
     let stem = output_stem(&path);
     let mut written: Vec<String> = Vec::new();
+    // The two large files are formatted and written at once, one per core.
+    let file = |ext: &str| PathBuf::from(format!("{}.{ext}", stem.display()));
+    let (node_path, ele_path) = (file("node"), file("ele"));
+    let save = |path: &PathBuf, text: String| {
+        std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+    };
+    let (node_done, ele_done) = std::thread::scope(|sc| {
+        let node = sc.spawn(|| save(&node_path, write_node(&out, base)));
+        let ele = save(&ele_path, write_ele(&out, base, with_attributes));
+        (node.join().expect("writing the .node"), ele)
+    });
+    node_done?;
+    written.push(node_path.display().to_string());
+    ele_done?;
+    written.push(ele_path.display().to_string());
     let mut write = |ext: &str, text: String| -> Result<(), String> {
         let path = PathBuf::from(format!("{}.{ext}", stem.display()));
         std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
         written.push(path.display().to_string());
         Ok(())
     };
-    // The two large files are formatted at once, one per core.
-    let (node_text, ele_text) = std::thread::scope(|sc| {
-        let node = sc.spawn(|| write_node(&out, base));
-        let ele = write_ele(&out, base, with_attributes);
-        (node.join().expect("formatting the .node"), ele)
-    });
-    write("node", node_text)?;
-    write("ele", ele_text)?;
     if o.poly && is_poly && !o.no_poly {
         write("poly", write_output_poly(&out, &pslg, base))?;
     }
