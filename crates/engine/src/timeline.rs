@@ -12,9 +12,12 @@ use crate::trace::{Event, Summary};
 /// bounded while a step back costs one restore and at most `interval` replays. During a long
 /// run (sparse recording, [`Timeline::set_sparse`]) checkpoints are taken only at steps
 /// `256·2^k`: their clones cost about twice the final mesh in all, where dense ones would cost
-/// many times it (a run to the end would spend more time copying than refining). A step back
-/// replays from the nearest checkpoint before the target and leaves one within 256 steps of
-/// it, so the steps back that follow are short. Replay is exact because refinement is
+/// many times it (a run to the end would spend more time copying than refining). One more
+/// trails the run: taken every [`TRAIL`] steps, it replaces the previous one, so a step back
+/// from wherever the run ends replays at most that many steps (one clone of the mesh every
+/// `TRAIL` steps; at 1e6 triangles eight full copies in all). A step back replays from the
+/// nearest checkpoint before the target and leaves one within 256 steps of it, so the steps
+/// back that follow are short. Replay is exact because refinement is
 /// deterministic (no hashing, no clocks).
 #[derive(Clone, Debug)]
 pub struct Timeline {
@@ -24,10 +27,18 @@ pub struct Timeline {
     interval: u64,
     events: Vec<Event>,
     sparse: bool,
+    /// The step of the trailing checkpoint of a sparse run, while it is kept.
+    trail: Option<u64>,
 }
 
 /// The finest spacing of checkpoints, and the first geometric one.
 const BASE: u64 = 256;
+
+/// The spacing of a sparse run's trailing checkpoint: the most a first step back after the
+/// run replays. Measured at 1e6 triangles (the square with a hole, q30): that step back took
+/// ~0.1 s natively and ~0.2 s in the app (0.4 and 0.6 s from the last geometric checkpoint);
+/// half the spacing halved the replay but doubled the copies (+15–25% on the run natively).
+pub const TRAIL: u64 = 1 << 15;
 
 /// Is `step` one of the geometric checkpoints (256·2^k) that sparse recording keeps?
 fn geometric(step: u64) -> bool {
@@ -44,6 +55,7 @@ impl Timeline {
             interval: BASE,
             events: Vec::new(),
             sparse: false,
+            trail: None,
         }
     }
 
@@ -98,6 +110,14 @@ impl Timeline {
     pub fn step(&mut self) -> Event {
         let ev = self.advance();
         let pos = self.position();
+        if self.sparse && pos.is_multiple_of(TRAIL) && !geometric(pos) {
+            // The trailing checkpoint moves up: the previous one goes first (its memory is
+            // what the new clone reuses).
+            self.drop_trail();
+            self.trail = Some(pos);
+            self.checkpoint_here(false);
+            return ev;
+        }
         let due = if self.sparse {
             geometric(pos)
         } else {
@@ -145,6 +165,15 @@ impl Timeline {
         }
     }
 
+    /// Drops the trailing checkpoint (unless it is also a geometric one).
+    fn drop_trail(&mut self) {
+        if let Some(s) = self.trail.take() {
+            if s != 0 && !geometric(s) {
+                self.checkpoints.retain(|r| r.steps() != s);
+            }
+        }
+    }
+
     /// Moves to step `n` (clamped to the end of the refinement when going forward).
     pub fn seek(&mut self, n: u64) {
         if n < self.position() {
@@ -152,14 +181,27 @@ impl Timeline {
                 .checkpoints
                 .partition_point(|r| r.steps() <= n)
                 .saturating_sub(1);
-            self.current = self.checkpoints[k].clone();
             // Replay without checkpoints, but leave one within BASE steps of the target.
             let near = n / BASE * BASE;
+            let from = self.checkpoints[k].steps();
+            if self.trail == Some(from) && near > from && !geometric(from) {
+                // The trailing checkpoint is replaced by the one left near the target: it
+                // becomes the current state itself (no copy, and no third mesh in memory).
+                self.trail = None;
+                self.current = self.checkpoints.remove(k);
+            } else {
+                self.current = self.checkpoints[k].clone();
+            }
             if near > self.position() {
                 while self.position() < near && !self.current.is_done() {
                     self.advance();
                 }
                 self.checkpoint_here(true);
+                // The new checkpoint is nearer the target than the trailing one: keeping both
+                // would hold one more copy of the mesh.
+                if self.trail.is_some_and(|s| s < near) {
+                    self.drop_trail();
+                }
             }
         }
         while self.position() < n && !self.current.is_done() {

@@ -226,6 +226,53 @@ fn sparse_recording_keeps_geometric_checkpoints_and_steps_back_exactly() {
     assert!(t.current().is_done());
 }
 
+/// A long sparse run keeps one more checkpoint, trailing it by less than `TRAIL` steps, so
+/// the first step back after the run replays at most that many; the step back's own near
+/// checkpoint then replaces it (no extra copy of the mesh is kept).
+#[test]
+fn a_long_sparse_run_keeps_a_trailing_checkpoint() {
+    use refinery_engine::timeline::TRAIL;
+    let p = Params {
+        min_angle: 25.0,
+        max_area: Some(4e-6),
+        ..Params::default()
+    };
+    let r = Refiner::new(&Pslg::square_with_hole(), p).expect("valid");
+    let mut t = Timeline::new(r.clone());
+    t.set_sparse(true);
+    t.run();
+    t.set_sparse(false);
+    let end = t.position();
+    assert!(end > 3 * TRAIL, "a run of {end} steps");
+    let geometric: Vec<u64> = std::iter::once(0)
+        .chain((0..).map(|k| 256u64 << k).take_while(|&s| s <= end))
+        .collect();
+    let trail = end / TRAIL * TRAIL;
+    let mut want = geometric.clone();
+    if !want.contains(&trail) {
+        want.push(trail);
+        want.sort_unstable();
+    }
+    assert_eq!(t.checkpoint_steps(), want, "{end} steps");
+    assert!(end - want.iter().max().copied().unwrap_or(0) < TRAIL);
+    t.back();
+    assert_eq!(t.position(), end - 1);
+    let near = (end - 1) / 256 * 256;
+    let mut after = geometric.clone();
+    after.push(near);
+    after.sort_unstable();
+    after.dedup();
+    assert_eq!(
+        t.checkpoint_steps(),
+        after,
+        "the near checkpoint replaces the trailing one"
+    );
+    let mut fresh = Timeline::new(r);
+    fresh.seek(end - 1);
+    assert!(fresh.current().mesh() == t.current().mesh());
+    assert_eq!(fresh.last_event(), t.last_event());
+}
+
 #[test]
 fn budget_stops_a_run_that_cannot_finish_and_says_so() {
     // A 1° wedge with Ruppert's algorithm at 30°: the subsegments at the apex encroach upon
