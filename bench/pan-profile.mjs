@@ -1,0 +1,89 @@
+// Where a frame of panning goes: `node bench/pan-profile.mjs [AREA]` mounts a widget of the
+// square with a hole (30 degrees, AREA, default 8e-6: ~1.8e5 triangles), runs it to the end,
+// pans with the right button for 60 moves under the CDP sampling profiler, and prints the
+// median frame CPU time (eframe's), the WebGL calls per frame (and the bytes of bufferData),
+// and the functions with the most self and inclusive time. Function names need a bundle
+// built with them: `KEEP_NAMES=1 scripts/build-web.sh`.
+import { startServer, launch, SQUARE_WITH_HOLE as POLY } from "../tests/e2e/harness.mjs";
+const area = Number(process.argv[2] || 8e-6);
+const server = await startServer();
+const browser = await launch();
+try {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+  await page.addInitScript(() => {
+    window.__gl = {};
+    const P = WebGL2RenderingContext.prototype;
+    for (const k of ["drawElements", "drawArrays", "bufferData", "scissor", "bufferSubData", "texSubImage2D", "useProgram", "bindTexture", "bindBuffer", "bindVertexArray", "uniform1i", "uniform2f", "viewport", "enable", "disable", "blendFuncSeparate", "activeTexture", "clear", "colorMask", "vertexAttribPointer", "enableVertexAttribArray"]) {
+      const f = P[k];
+      P[k] = function (...a) { window.__gl[k] = (window.__gl[k] || 0) + 1; if (k === "bufferData" && a[1] && a[1].byteLength !== undefined) { window.__gl.bytes = (window.__gl.bytes || 0) + a[1].byteLength; } return f.apply(this, a); };
+    }
+  });
+  await page.goto(`${server.url}/bench/app.html`);
+  await page.waitForFunction(() => window.Refinery, null, { timeout: 60000 });
+  await page.evaluate(() => window.Refinery.ready);
+  await page.evaluate(async ([poly, area]) => {
+    const el = document.getElementById("w");
+    const w = await window.Refinery.mount(el, { poly, angle: 30, area: String(area), budget: 2000000, height: 700, gpu: "auto" });
+    await new Promise((res) => { const f = () => (w.state().frames > 2 ? res() : setTimeout(f, 20)); f(); });
+    w.run();
+    await new Promise((res) => { const f = () => (w.state().done ? res() : setTimeout(f, 20)); f(); });
+  }, [POLY, area]);
+  const box = await (await page.$("#w canvas")).boundingBox();
+  const st = await page.evaluate(() => document.getElementById("w").refinery.state());
+  const [cx, cy, cw, ch] = st.canvas;
+  const x = box.x + cx + cw / 2, y = box.y + cy + ch / 2;
+  await page.mouse.click(x, y);
+  await page.mouse.move(x, y);
+  await page.mouse.down({ button: "right" });
+  const cdp = await page.context().newCDPSession(page);
+  const g0 = await page.evaluate(() => ({ ...window.__gl }));
+  const fr0 = await page.evaluate(() => document.getElementById("w").refinery.state().frames);
+  await cdp.send("Profiler.enable");
+  await cdp.send("Profiler.setSamplingInterval", { interval: 100 });
+  await cdp.send("Profiler.start");
+  const times = [];
+  for (let i = 1; i <= 60; i++) {
+    const f0 = await page.evaluate(() => document.getElementById("w").refinery.state().frames);
+    await page.mouse.move(x + 2 * i, y + 1 * i);
+    await page.waitForFunction((f0) => document.getElementById("w").refinery.state().frames > f0 + 1, f0, { polling: "raf" });
+    times.push(await page.evaluate(() => document.getElementById("w").refinery.state().frame_cpu_ms));
+  }
+  const { profile } = await cdp.send("Profiler.stop");
+  const g1 = await page.evaluate(() => ({ ...window.__gl }));
+  const fr1 = await page.evaluate(() => document.getElementById("w").refinery.state().frames);
+  console.log("frames", fr1 - fr0, Object.keys(g1).map((k) => `${k} ${((g1[k] - (g0[k] || 0)) / (fr1 - fr0)).toFixed(1)}`).join(", "));
+  await page.mouse.up({ button: "right" });
+  times.sort((a, b) => a - b);
+  console.log("frame_cpu_ms median", times[times.length >> 1], "draw", st.draw);
+  // self time per function
+  const byId = new Map(profile.nodes.map((n) => [n.id, n]));
+  const self = new Map();
+  const dt = profile.timeDeltas;
+  for (let i = 0; i < profile.samples.length; i++) {
+    const n = byId.get(profile.samples[i]);
+    const k = n.callFrame.functionName || `(${n.callFrame.url.split("/").pop()})`;
+    self.set(k, (self.get(k) || 0) + (dt[i] || 0));
+  }
+  // inclusive time: build parent map
+  const parent = new Map();
+  for (const n of profile.nodes) for (const c of n.children || []) parent.set(c, n.id);
+  const incl = new Map();
+  for (let i = 0; i < profile.samples.length; i++) {
+    const seen = new Set();
+    let id = profile.samples[i];
+    while (id !== undefined) {
+      const k = byId.get(id).callFrame.functionName;
+      if (!seen.has(k)) { incl.set(k, (incl.get(k) || 0) + (dt[i] || 0)); seen.add(k); }
+      id = parent.get(id);
+    }
+  }
+  const total = dt.reduce((a, b) => a + b, 0);
+  console.log("total ms", total / 1000);
+  const top = [...self.entries()].sort((a, b) => b[1] - a[1]).slice(0, 35);
+  for (const [k, v] of top) console.log("self", (v / 1000).toFixed(1).padStart(8), k.slice(0, 140));
+  const topi = [...incl.entries()].sort((a, b) => b[1] - a[1]).slice(0, 60);
+  for (const [k, v] of topi) console.log("incl", (v / 1000).toFixed(1).padStart(8), k.slice(0, 140));
+} finally {
+  await browser.close();
+  server.stop();
+}
