@@ -100,13 +100,14 @@ impl Mesh {
         let n = poly.len();
         let mut plan: Vec<Planned> = Vec::with_capacity(n.saturating_sub(2));
         // Sub-polygons p[lo..=hi] on the base hi -> lo, with the planned triangle across it.
-        let mut todo: Vec<(usize, usize, Option<(usize, u32)>)> = vec![(0, n - 1, None)];
+        type Todo = (usize, usize, Option<(usize, u32)>);
+        let mut todo: Vec<Todo> = vec![(0, n - 1, None)];
         while let Some((lo, hi, parent)) = todo.pop() {
             let (a, c) = (self.pt(poly[lo]), self.pt(poly[hi]));
             let mut k = lo + 1;
             let mut b = self.pt(poly[k]);
-            for t in lo + 2..hi {
-                let q = self.pt(poly[t]);
+            for (t, &w) in poly.iter().enumerate().take(hi).skip(lo + 2) {
+                let q = self.pt(w);
                 if incircle(a, b, c, q) > 0.0 {
                     k = t;
                     b = q;
@@ -252,7 +253,7 @@ mod tests {
         let mut cav = crate::cdt::Cavity::default();
         let mut changed = Vec::new();
         // A deterministic cloud of interior points, inserted by Bowyer–Watson.
-        let mut x = 0.318_f64;
+        let mut x = 0.3125_f64;
         let mut inserted = Vec::new();
         for _ in 0..400 {
             x = (x * 9301.0 + 0.49297) % 1.0;
