@@ -304,8 +304,8 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
 /// Triangle's shortest-edge-first queue, Triangle's rule for where shells apply
 /// ([`Params::local_shells`]) and Miller, Pav and Walkington's rule as Triangle applies it
 /// ([`Params::mpw`]). On 48 inputs (Triangle's examples, 29 real outlines, generated ones),
-/// 2026-12-16: 0.985/0.986/0.999/0.988 of Triangle's triangles at 20/25/30/33° and no run
-/// with more triangles below the bound than Triangle's; without MPW's rule
+/// 2026-12-17: 0.986/0.987/1.000/0.989 of Triangle's triangles at 20/25/30/33° and no run
+/// with more triangles below the bound than Triangle's; without MPW's rule (2026-12-16)
 /// 0.989/0.990/1.002/0.992.
 fn best() -> Params {
     Params {

@@ -339,6 +339,22 @@ fn all_cases_default_33_converge() {
 }
 
 #[test]
+fn all_cases_default_20_and_25_converge() {
+    // The same at the common bounds: Triangle finishes every case there, so must the default
+    // (fan_uneven_24's spokes, which all start at one vertex, once ended at the precision
+    // floor with 31,000 triangles against Triangle's 1,100 at 20°).
+    for q in [20.0, 25.0] {
+        run_all(
+            &format!("default{q}"),
+            Sw::q(q, "CS400000"),
+            &[],
+            true,
+            Claim::Terminator { lenses: false },
+        );
+    }
+}
+
+#[test]
 fn errors_name_the_file_and_line() {
     let dir = tmpdir("errors");
     let p = dir.join("bad.poly");

@@ -132,7 +132,12 @@ impl Refiner {
     /// meet at a vertex, at equal distances from it (within 0.1%): the edge subtends a small
     /// input angle with both ends on one concentric shell, and splitting the triangle would
     /// only start a cascade toward the apex. Such a skinny triangle is not split.
-    fn on_one_shell(&self, t: TriId, s: &crate::geometry::TriShape) -> bool {
+    ///
+    /// Triangle's test (`testtriangle`) finds the meeting vertex only where the segments
+    /// chain as the input gives them — the first's destination the second's origin, or the
+    /// first's origin the second's destination, the edge's ends taken counterclockwise — and
+    /// so does this one: spokes that all start at one vertex never match.
+    pub(super) fn on_one_shell(&self, t: TriId, s: &crate::geometry::TriShape) -> bool {
         let k = s.shortest_edge;
         let v = self.mesh.tri[t];
         let (p, q) = (v[k], v[(k + 1) % 3]);
@@ -146,8 +151,16 @@ impl Refiner {
         ) else {
             return false;
         };
-        let join = [sp.a, sp.b].into_iter().find(|&j| j == sq.a || j == sq.b);
-        let Some(j) = join else {
+        let oriented = |sg: &crate::build::Segment, i: u32| {
+            let o = self.seg_origin.get(i as usize).copied().unwrap_or(sg.a);
+            (o, if o == sg.a { sg.b } else { sg.a })
+        };
+        let ((o1, d1), (o2, d2)) = (oriented(sp, ip.seg), oriented(sq, iq.seg));
+        let j = if d1 == o2 {
+            d1
+        } else if o1 == d2 {
+            o1
+        } else {
             return false;
         };
         let pj = self.mesh.pt(j);

@@ -90,6 +90,24 @@ impl Refiner {
         let apex = seg_count.iter().map(|&c| c >= 2).collect();
         let budget = params.max_steiner.unwrap_or(usize::MAX) as u64;
         let initial = mesh.num_triangles() as u64;
+        // The end each input segment starts from (the one nearer its start, for a piece of a
+        // segment that passes through an input vertex; the lower id without an input).
+        let seg_origin = segments
+            .iter()
+            .map(|s| {
+                let Some(&[s0, _]) = pslg.segments.get(s.input as usize) else {
+                    return s.a;
+                };
+                let o = input_map.get(s0).copied().unwrap_or(s.a);
+                if o == s.a || o == s.b {
+                    return o;
+                }
+                match mesh.points.get(o.index()) {
+                    Some(&p) if mesh.points[s.b].dist2(p) < mesh.points[s.a].dist2(p) => s.b,
+                    _ => s.a,
+                }
+            })
+            .collect();
         let mut r = Refiner {
             tri_queue: TriQueue::new(params.queue),
             params,
@@ -136,6 +154,7 @@ impl Refiner {
             lens_cos2,
             area_field: None,
             unrecorded: false,
+            seg_origin,
         };
         // Lines 3–5: test each subsegment of the initial triangulation for encroachment.
         // Each undirected subsegment once (from its lower half-edge), in slot order.

@@ -171,6 +171,8 @@ pub struct Refiner {
     /// Inside [`Refiner::run`], which drops the events: they are built without their
     /// cavities (a copy and an allocation a step that no one reads).
     unrecorded: bool,
+    /// Each segment's origin as the input gives it (see [`Refiner::on_one_shell`]).
+    seg_origin: Vec<VertexId>,
 }
 
 impl Refiner {
