@@ -6,7 +6,7 @@
 // step back, the wasm memory the widget holds, and the CPU time per frame while panning it
 // (eframe's measure; the GPU path draws from 1e5 triangles). Last, the course page's first widget:
 // navigation to interactive. Prints one table; the README's figures come from it.
-import { startServer, launch, SQUARE_WITH_HOLE as POLY } from "../tests/e2e/harness.mjs";
+import { startServer, launch, panWidget, SQUARE_WITH_HOLE as POLY } from "../tests/e2e/harness.mjs";
 
 const areas = process.argv.slice(2).map(Number);
 // GPU=off (or on) in the environment mounts the widgets with that gpu option (default auto).
@@ -76,23 +76,7 @@ try {
         back = r.back; memory = r.memory; draw = r.draw;
         // Pan the final mesh with the mouse (right button) for 30 frames and read each
         // frame's CPU time (eframe's measure, exported as frame_cpu_ms).
-        const box = await (await page.$("#w canvas")).boundingBox();
-        const st = await page.evaluate(() => document.getElementById("w").refinery.state());
-        const [cx, cy, cw, ch] = st.canvas;
-        const x = box.x + cx + cw / 2, y = box.y + cy + ch / 2;
-        await page.mouse.click(x, y);
-        await page.mouse.move(x, y);
-        await page.mouse.down({ button: "right" });
-        const times = [];
-        for (let i = 1; i <= 30; i++) {
-          const f0 = await page.evaluate(() => document.getElementById("w").refinery.state().frames);
-          await page.mouse.move(x + 4 * i, y + 2 * i);
-          await page.waitForFunction((f0) => document.getElementById("w").refinery.state().frames > f0 + 1,
-            f0, { polling: "raf" });
-          const t = await page.evaluate(() => document.getElementById("w").refinery.state().frame_cpu_ms);
-          if (t !== null) times.push(t);
-        }
-        await page.mouse.up({ button: "right" });
+        const times = await panWidget(page, "w", 30, [4, 2]);
         times.sort((a, b) => a - b);
         pan = times.length ? times[Math.floor(times.length / 2)] : null;
         await page.evaluate(() => document.getElementById("w").refinery.destroy());

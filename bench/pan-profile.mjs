@@ -4,7 +4,7 @@
 // median frame CPU time (eframe's), the WebGL calls per frame (and the bytes of bufferData),
 // and the functions with the most self and inclusive time. Function names need a bundle
 // built with them: `KEEP_NAMES=1 scripts/build-web.sh`.
-import { startServer, launch, SQUARE_WITH_HOLE as POLY } from "../tests/e2e/harness.mjs";
+import { startServer, launch, panWidget, SQUARE_WITH_HOLE as POLY } from "../tests/e2e/harness.mjs";
 const area = Number(process.argv[2] || 8e-6);
 const server = await startServer();
 const browser = await launch();
@@ -28,31 +28,21 @@ try {
     w.run();
     await new Promise((res) => { const f = () => (w.state().done ? res() : setTimeout(f, 20)); f(); });
   }, [POLY, area]);
-  const box = await (await page.$("#w canvas")).boundingBox();
   const st = await page.evaluate(() => document.getElementById("w").refinery.state());
-  const [cx, cy, cw, ch] = st.canvas;
-  const x = box.x + cx + cw / 2, y = box.y + cy + ch / 2;
-  await page.mouse.click(x, y);
-  await page.mouse.move(x, y);
-  await page.mouse.down({ button: "right" });
   const cdp = await page.context().newCDPSession(page);
-  const g0 = await page.evaluate(() => ({ ...window.__gl }));
-  const fr0 = await page.evaluate(() => document.getElementById("w").refinery.state().frames);
-  await cdp.send("Profiler.enable");
-  await cdp.send("Profiler.setSamplingInterval", { interval: 100 });
-  await cdp.send("Profiler.start");
-  const times = [];
-  for (let i = 1; i <= 60; i++) {
-    const f0 = await page.evaluate(() => document.getElementById("w").refinery.state().frames);
-    await page.mouse.move(x + 2 * i, y + 1 * i);
-    await page.waitForFunction((f0) => document.getElementById("w").refinery.state().frames > f0 + 1, f0, { polling: "raf" });
-    times.push(await page.evaluate(() => document.getElementById("w").refinery.state().frame_cpu_ms));
-  }
-  const { profile } = await cdp.send("Profiler.stop");
-  const g1 = await page.evaluate(() => ({ ...window.__gl }));
-  const fr1 = await page.evaluate(() => document.getElementById("w").refinery.state().frames);
+  let g0, fr0, g1, fr1, profile;
+  const times = await panWidget(page, "w", 60, [2, 1], async (moves) => {
+    g0 = await page.evaluate(() => ({ ...window.__gl }));
+    fr0 = await page.evaluate(() => document.getElementById("w").refinery.state().frames);
+    await cdp.send("Profiler.enable");
+    await cdp.send("Profiler.setSamplingInterval", { interval: 100 });
+    await cdp.send("Profiler.start");
+    await moves();
+    ({ profile } = await cdp.send("Profiler.stop"));
+    g1 = await page.evaluate(() => ({ ...window.__gl }));
+    fr1 = await page.evaluate(() => document.getElementById("w").refinery.state().frames);
+  });
   console.log("frames", fr1 - fr0, Object.keys(g1).map((k) => `${k} ${((g1[k] - (g0[k] || 0)) / (fr1 - fr0)).toFixed(1)}`).join(", "));
-  await page.mouse.up({ button: "right" });
   times.sort((a, b) => a - b);
   console.log("frame_cpu_ms median", times[times.length >> 1], "draw", st.draw);
   // self time per function

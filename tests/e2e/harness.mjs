@@ -164,6 +164,32 @@ export async function waitWidget(page, id, pred, what, timeout = 60000) {
   }
 }
 
+/** Pans widget `#id` with the right button from its canvas's centre: `moves` moves of
+ *  `[dx, dy]` pixels each, every one waited on for two frames; returns each frame's CPU time
+ *  (eframe's, `frame_cpu_ms`; nulls left out). `around` wraps the moves while the button is
+ *  down (a profiler, for bench/pan-profile.mjs). */
+export async function panWidget(page, id, moves, [dx, dy], around = (f) => f()) {
+  const box = await (await page.$(`#${id} canvas`)).boundingBox();
+  const [cx, cy, cw, ch] = (await widgetState(page, id)).canvas;
+  const x = box.x + cx + cw / 2, y = box.y + cy + ch / 2;
+  await page.mouse.click(x, y);
+  await page.mouse.move(x, y);
+  await page.mouse.down({ button: "right" });
+  const times = [];
+  await around(async () => {
+    for (let i = 1; i <= moves; i++) {
+      const f0 = (await widgetState(page, id)).frames;
+      await page.mouse.move(x + dx * i, y + dy * i);
+      await page.waitForFunction(([id, f0]) => document.getElementById(id).refinery.state().frames > f0 + 1,
+        [id, f0], { polling: "raf" });
+      const t = (await widgetState(page, id)).frame_cpu_ms;
+      if (t !== null) times.push(t);
+    }
+  });
+  await page.mouse.up({ button: "right" });
+  return times;
+}
+
 /** The square with a hole (the engine's `Pslg::square_with_hole`) as a .poly text. */
 export const SQUARE_WITH_HOLE = `8 2 0 0
 1 0 0

@@ -564,8 +564,8 @@ fn run(o: &Options) -> Result<(), String> {
     ele_done?;
     written.push(ele_path.display().to_string());
     let mut write = |ext: &str, text: String| -> Result<(), String> {
-        let path = PathBuf::from(format!("{}.{ext}", stem.display()));
-        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let path = file(ext);
+        save(&path, text)?;
         written.push(path.display().to_string());
         Ok(())
     };

@@ -106,7 +106,7 @@ impl Mesh {
             let (a, c) = (self.pt(poly[lo]), self.pt(poly[hi]));
             let mut k = lo + 1;
             let mut b = self.pt(poly[k]);
-            for (t, &w) in poly.iter().enumerate().take(hi).skip(lo + 2) {
+            for (t, &w) in (lo + 2..hi).zip(&poly[lo + 2..hi]) {
                 let q = self.pt(w);
                 if incircle(a, b, c, q) > 0.0 {
                     k = t;
@@ -226,23 +226,7 @@ impl Mesh {
 #[cfg(test)]
 mod tests {
     use crate::geometry::Point;
-    use crate::mesh::{Mesh, VertexId};
-
-    /// The unit square as two triangles, its sides subsegments of segment 0.
-    fn square() -> Mesh {
-        let mut m = Mesh::default();
-        for p in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
-            m.add_vertex(Point::new(p.0, p.1));
-        }
-        let t0 = m.alloc_tri([VertexId(0), VertexId(1), VertexId(2)], 0);
-        let t1 = m.alloc_tri([VertexId(0), VertexId(2), VertexId(3)], 0);
-        m.link(t0.edge(2), t1.edge(0));
-        for e in [t0.edge(0), t0.edge(1), t1.edge(1), t1.edge(2)] {
-            m.seg[e] = 0;
-        }
-        m.rebuild_vert_edges();
-        m
-    }
+    use crate::mesh::test::square;
 
     /// Deleting each free vertex of a refined square keeps a valid constrained Delaunay
     /// mesh whose triangles cover the same area, by either method.

@@ -604,10 +604,11 @@ impl Mesh {
 }
 
 #[cfg(test)]
-mod test {
+pub(crate) mod test {
     use super::*;
 
-    /// Two triangles sharing the diagonal of the unit square.
+    /// Two triangles sharing the diagonal of the unit square, its sides subsegments of
+    /// segment 0.
     pub(crate) fn square() -> Mesh {
         let mut m = Mesh::default();
         for p in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {

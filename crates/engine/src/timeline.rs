@@ -165,12 +165,10 @@ impl Timeline {
         }
     }
 
-    /// Drops the trailing checkpoint (unless it is also a geometric one).
+    /// Drops the trailing checkpoint (never a geometric one: it is taken only off them).
     fn drop_trail(&mut self) {
         if let Some(s) = self.trail.take() {
-            if s != 0 && !geometric(s) {
-                self.checkpoints.retain(|r| r.steps() != s);
-            }
+            self.checkpoints.retain(|r| r.steps() != s);
         }
     }
 
@@ -184,7 +182,7 @@ impl Timeline {
             // Replay without checkpoints, but leave one within BASE steps of the target.
             let near = n / BASE * BASE;
             let from = self.checkpoints[k].steps();
-            if self.trail == Some(from) && near > from && !geometric(from) {
+            if self.trail == Some(from) && near > from {
                 // The trailing checkpoint is replaced by the one left near the target: it
                 // becomes the current state itself (no copy, and no third mesh in memory).
                 self.trail = None;

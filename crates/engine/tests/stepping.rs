@@ -182,11 +182,12 @@ fn timeline_thins_checkpoints_on_long_runs() {
     assert!(t.current().is_done());
 }
 
-#[test]
-fn sparse_recording_keeps_geometric_checkpoints_and_steps_back_exactly() {
+/// The square with a hole at 25° and the area bound, run to the end with sparse recording:
+/// the refiner at its start and the timeline.
+fn sparse_run(area: f64) -> (Refiner, Timeline) {
     let p = Params {
         min_angle: 25.0,
-        max_area: Some(2e-5),
+        max_area: Some(area),
         ..Params::default()
     };
     let r = Refiner::new(&Pslg::square_with_hole(), p).expect("valid");
@@ -194,6 +195,12 @@ fn sparse_recording_keeps_geometric_checkpoints_and_steps_back_exactly() {
     t.set_sparse(true);
     t.run();
     t.set_sparse(false);
+    (r, t)
+}
+
+#[test]
+fn sparse_recording_keeps_geometric_checkpoints_and_steps_back_exactly() {
+    let (r, mut t) = sparse_run(2e-5);
     let end = t.position();
     assert!(end > 20_000);
     // Only step 0 and the steps 256·2^k: a number that grows with the log of the run.
@@ -232,16 +239,7 @@ fn sparse_recording_keeps_geometric_checkpoints_and_steps_back_exactly() {
 #[test]
 fn a_long_sparse_run_keeps_a_trailing_checkpoint() {
     use refinery_engine::timeline::TRAIL;
-    let p = Params {
-        min_angle: 25.0,
-        max_area: Some(4e-6),
-        ..Params::default()
-    };
-    let r = Refiner::new(&Pslg::square_with_hole(), p).expect("valid");
-    let mut t = Timeline::new(r.clone());
-    t.set_sparse(true);
-    t.run();
-    t.set_sparse(false);
+    let (r, mut t) = sparse_run(4e-6);
     let end = t.position();
     assert!(end > 3 * TRAIL, "a run of {end} steps");
     let geometric: Vec<u64> = std::iter::once(0)
