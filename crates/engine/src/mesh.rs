@@ -216,6 +216,47 @@ impl Mesh {
         [self.pt(a), self.pt(b), self.pt(c)]
     }
 
+    /// Becomes a copy of `o` in this mesh's arrays (no allocation where they are large
+    /// enough; see [`crate::refine::Refiner`]'s step back).
+    pub(crate) fn assign_from(&mut self, o: &Mesh) {
+        let Mesh {
+            points,
+            vert_edge,
+            tri,
+            twin,
+            seg,
+            region,
+            pinched,
+            free,
+            live,
+        } = self;
+        points.clone_from(&o.points);
+        vert_edge.clone_from(&o.vert_edge);
+        tri.clone_from(&o.tri);
+        twin.clone_from(&o.twin);
+        seg.clone_from(&o.seg);
+        region.clone_from(&o.region);
+        pinched.clone_from(&o.pinched);
+        free.clone_from(&o.free);
+        *live = o.live;
+    }
+
+    /// Room for as many vertices and triangle slots as `other` has, exactly: a mesh that
+    /// will grow to about `other`'s size does not double its arrays on the way (see
+    /// [`crate::Timeline`]'s replay of a checkpoint in place).
+    pub(crate) fn reserve_like(&mut self, other: &Mesh) {
+        fn room<T, U>(v: &mut Vec<T>, o: &[U]) {
+            v.reserve_exact(o.len().saturating_sub(v.len()));
+        }
+        room(&mut self.points, &other.points);
+        room(&mut self.vert_edge, &other.vert_edge);
+        room(&mut self.pinched, &other.pinched);
+        room(&mut self.tri, &other.tri);
+        room(&mut self.region, &other.region);
+        room(&mut self.twin, &other.twin);
+        room(&mut self.seg, &other.seg);
+    }
+
     pub fn add_vertex(&mut self, p: Point) -> VertexId {
         self.points.push(p);
         self.vert_edge.push(EdgeId::NONE);

@@ -15,7 +15,8 @@ use crate::trace::{Event, Summary};
 /// many times it (a run to the end would spend more time copying than refining). One more
 /// trails the run: taken every [`TRAIL`] steps, it replaces the previous one, so a step back
 /// from wherever the run ends replays at most that many steps (one clone of the mesh every
-/// `TRAIL` steps; at 1e6 triangles eight full copies in all). A step back replays from the
+/// `TRAIL` steps; at 1e6 triangles eight full copies in all), and at the end of a long run it
+/// is replayed up to the last step (see [`Timeline::settle_trail`]). A step back replays from the
 /// nearest checkpoint before the target and leaves one within 256 steps of it, so the steps
 /// back that follow are short. Replay is exact because refinement is
 /// deterministic (no hashing, no clocks).
@@ -110,6 +111,10 @@ impl Timeline {
     pub fn step(&mut self) -> Event {
         let ev = self.advance();
         let pos = self.position();
+        if self.sparse && matches!(ev, Event::Finished(_)) {
+            self.settle_trail();
+            return ev;
+        }
         if self.sparse && pos.is_multiple_of(TRAIL) && !geometric(pos) {
             // The trailing checkpoint moves up: the previous one goes first (its memory is
             // what the new clone reuses).
@@ -117,6 +122,11 @@ impl Timeline {
             self.trail = Some(pos);
             self.checkpoint_here(false);
             return ev;
+        }
+        if self.sparse && pos.is_multiple_of(TRAIL) {
+            // A geometric checkpoint where the trail would be: it is the trail's successor,
+            // and the previous trailing one, further back, would only hold a copy.
+            self.drop_trail();
         }
         let due = if self.sparse {
             geometric(pos)
@@ -165,6 +175,35 @@ impl Timeline {
         }
     }
 
+    /// At the end of a sparse run, moves the trailing checkpoint up to the last multiple of
+    /// `BASE` before the final step, by replaying it in place (no copy): the first step back
+    /// then costs one copy of the mesh and fewer than `BASE` replayed steps instead of up to
+    /// `TRAIL` (at 1e6 triangles ~32,000 steps, ~80 ms in wasm). Only when the replay costs at
+    /// most an eighth of the run (always from `8 · TRAIL` steps on; a shorter run's first step
+    /// back replays little enough already), and only while the trail is the last checkpoint
+    /// (sorted order).
+    fn settle_trail(&mut self) {
+        let end = self.position();
+        let Some(t) = self.trail else { return };
+        let target = end.saturating_sub(1) / BASE * BASE;
+        if target <= t || (end - t) * 8 > end {
+            return;
+        }
+        let Some(cp) = self.checkpoints.last_mut() else {
+            return;
+        };
+        if cp.steps() != t {
+            return;
+        }
+        // The current state is the larger: without the room, the arrays would double.
+        cp.reserve_like(&self.current);
+        while cp.steps() < target && !cp.is_done() {
+            let ev = cp.step();
+            debug_assert_eq!(self.events.get(cp.steps() as usize - 1), Some(&ev));
+        }
+        self.trail = Some(cp.steps());
+    }
+
     /// Drops the trailing checkpoint (never a geometric one: it is taken only off them).
     fn drop_trail(&mut self) {
         if let Some(s) = self.trail.take() {
@@ -186,9 +225,12 @@ impl Timeline {
                 // The trailing checkpoint is replaced by the one left near the target: it
                 // becomes the current state itself (no copy, and no third mesh in memory).
                 self.trail = None;
-                self.current = self.checkpoints.remove(k);
+                let mut c = self.checkpoints.remove(k);
+                // Room to replay up to the state it replaces (no array doubles on the way).
+                c.reserve_like(&self.current);
+                self.current = c;
             } else {
-                self.current = self.checkpoints[k].clone();
+                self.current.assign_from(&self.checkpoints[k]);
             }
             if near > self.position() {
                 while self.position() < near && !self.current.is_done() {

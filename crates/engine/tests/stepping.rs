@@ -239,32 +239,66 @@ fn sparse_recording_keeps_geometric_checkpoints_and_steps_back_exactly() {
 #[test]
 fn a_long_sparse_run_keeps_a_trailing_checkpoint() {
     use refinery_engine::timeline::TRAIL;
-    let (r, mut t) = sparse_run(4e-6);
+    // 121,510 steps, the trail at 98,304: too far behind the end to replay it there (more
+    // than an eighth of the run), so the first step back replays from it.
+    let (r, mut t) = sparse_run(6e-6);
     let end = t.position();
-    assert!(end > 3 * TRAIL, "a run of {end} steps");
+    let trail = end / TRAIL * TRAIL;
+    assert!(
+        end > 3 * TRAIL && (end - trail) * 8 > end,
+        "a run of {end} steps"
+    );
     let geometric: Vec<u64> = std::iter::once(0)
         .chain((0..).map(|k| 256u64 << k).take_while(|&s| s <= end))
         .collect();
-    let trail = end / TRAIL * TRAIL;
     let mut want = geometric.clone();
-    if !want.contains(&trail) {
-        want.push(trail);
-        want.sort_unstable();
-    }
+    want.push(trail);
+    want.sort_unstable();
     assert_eq!(t.checkpoint_steps(), want, "{end} steps");
-    assert!(end - want.iter().max().copied().unwrap_or(0) < TRAIL);
     t.back();
     assert_eq!(t.position(), end - 1);
     let near = (end - 1) / 256 * 256;
     let mut after = geometric.clone();
     after.push(near);
     after.sort_unstable();
-    after.dedup();
     assert_eq!(
         t.checkpoint_steps(),
         after,
         "the near checkpoint replaces the trailing one"
     );
+    let mut fresh = Timeline::new(r);
+    fresh.seek(end - 1);
+    assert!(fresh.current().mesh() == t.current().mesh());
+    assert_eq!(fresh.last_event(), t.last_event());
+}
+
+#[test]
+fn a_long_run_ends_with_its_trailing_checkpoint_replayed_near_the_end() {
+    use refinery_engine::timeline::TRAIL;
+    // 180,446 steps, the trail at 163,840: replaying it to the end costs under an eighth of
+    // the run, so the run ends with it within 256 steps of the last step.
+    let (r, mut t) = sparse_run(4e-6);
+    let end = t.position();
+    let trail = end / TRAIL * TRAIL;
+    assert!(
+        end > 5 * TRAIL && (end - trail) * 8 <= end,
+        "a run of {end} steps"
+    );
+    let near = (end - 1) / 256 * 256;
+    assert!(near > trail);
+    let mut want: Vec<u64> = std::iter::once(0)
+        .chain((0..).map(|k| 256u64 << k).take_while(|&s| s <= end))
+        .collect();
+    want.push(near);
+    assert_eq!(t.checkpoint_steps(), want, "{end} steps");
+    // The checkpoint replayed in place is the state a fresh replay reaches.
+    let mut fresh = Timeline::new(r.clone());
+    fresh.seek(near);
+    assert!(fresh.current().mesh() == t.refiner_at(near).mesh());
+    // The step back starts from it (and keeps it): the checkpoints do not change.
+    t.back();
+    assert_eq!(t.position(), end - 1);
+    assert_eq!(t.checkpoint_steps(), want);
     let mut fresh = Timeline::new(r);
     fresh.seek(end - 1);
     assert!(fresh.current().mesh() == t.current().mesh());

@@ -176,6 +176,102 @@ pub struct Refiner {
 }
 
 impl Refiner {
+    /// Room for the mesh and the per-vertex arrays of `other`, a later state of the same run
+    /// (see [`Mesh::reserve_like`]).
+    /// Becomes a copy of `o`, in this refiner's arrays where they are large enough: a step
+    /// back copies a checkpoint over the current state, which is at least as large, so the
+    /// copy allocates nothing and the replay after it grows no array (a derived `clone`
+    /// allocates every array at its length, and the first steps after it reallocate them).
+    pub(crate) fn assign_from(&mut self, o: &Refiner) {
+        // Every field by name: a field added to the struct and not here does not compile.
+        let Refiner {
+            params,
+            mesh,
+            segments,
+            info,
+            apex,
+            rejected,
+            notes,
+            vertex_input,
+            input_map,
+            domain_area,
+            region_area,
+            ratio_bound,
+            floor,
+            seg_queue,
+            tri_queue,
+            phase,
+            steps,
+            steiner,
+            deleted,
+            unsplittable,
+            declined_splits,
+            declined,
+            step_limit,
+            last,
+            stop,
+            scratch,
+            cavity,
+            new_tris,
+            lops,
+            lopped_pending,
+            deleted_for,
+            lens_cos2,
+            input_angle,
+            area_field,
+            unrecorded,
+            seg_origin,
+        } = self;
+        params.clone_from(&o.params);
+        mesh.assign_from(&o.mesh);
+        segments.clone_from(&o.segments);
+        info.clone_from(&o.info);
+        apex.clone_from(&o.apex);
+        rejected.clone_from(&o.rejected);
+        notes.clone_from(&o.notes);
+        vertex_input.clone_from(&o.vertex_input);
+        input_map.clone_from(&o.input_map);
+        *domain_area = o.domain_area;
+        region_area.clone_from(&o.region_area);
+        *ratio_bound = o.ratio_bound;
+        *floor = o.floor;
+        seg_queue.clone_from(&o.seg_queue);
+        tri_queue.clone_from(&o.tri_queue);
+        *phase = o.phase;
+        *steps = o.steps;
+        *steiner = o.steiner;
+        *deleted = o.deleted;
+        *unsplittable = o.unsplittable;
+        *declined_splits = o.declined_splits;
+        declined.clone_from(&o.declined);
+        *step_limit = o.step_limit;
+        last.clone_from(&o.last);
+        stop.clone_from(&o.stop);
+        scratch.clone_from(&o.scratch);
+        cavity.clone_from(&o.cavity);
+        new_tris.clone_from(&o.new_tris);
+        lops.clone_from(&o.lops);
+        *lopped_pending = o.lopped_pending;
+        deleted_for.clone_from(&o.deleted_for);
+        *lens_cos2 = o.lens_cos2;
+        *input_angle = o.input_angle;
+        area_field.clone_from(&o.area_field);
+        *unrecorded = o.unrecorded;
+        seg_origin.clone_from(&o.seg_origin);
+    }
+
+    pub(crate) fn reserve_like(&mut self, other: &Refiner) {
+        self.mesh.reserve_like(&other.mesh);
+        self.info
+            .reserve_exact(other.info.len().saturating_sub(self.info.len()));
+        self.vertex_input.reserve_exact(
+            other
+                .vertex_input
+                .len()
+                .saturating_sub(self.vertex_input.len()),
+        );
+    }
+
     /// The parameters of this run (fixed: a change means a new refiner).
     pub fn params(&self) -> &Params {
         &self.params
