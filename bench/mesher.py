@@ -2,7 +2,8 @@
 """Refinery's CLI against Triangle 1.6 as a mesher, the way a user runs both: `-pq<angle>`
 and nothing else, on inputs nobody here tuned for — Triangle's own example files (from the
 PyPI source distribution `build_triangle.sh` unpacks) and generated outlines (smooth random
-polygons and random stars at sizes and seeds that are not in ../shared/cases). Every mesh of
+polygons and random stars at sizes and seeds that are not in ../shared/cases; fans, three
+segments and polygon corners at small angles). Every mesh of
 both tools is validated by ../shared/tools/check_mesh.py with --min-angle and --json; a mesh
 that fails validation fails the run. Prints, per input and angle, the triangle counts and the
 triangles below the bound of both, and the geometric means of the size ratio.
@@ -76,6 +77,80 @@ def corpus(work):
                                 "--seed", str(seed), "-o", dst], check=True,
                                capture_output=True)
                 out.append((name, dst))
+    out += small_angle_inputs(work)
+    return out
+
+
+def write_poly(path, pts, segs, holes=()):
+    """A .poly file (1-based): `pts` [(x, y)], `segs` [(i, j, marker)] 0-based."""
+    with open(path, "w") as f:
+        f.write(f"{len(pts)} 2 0 1\n")
+        for i, (x, y) in enumerate(pts):
+            f.write(f"{i + 1} {x!r} {y!r} 0\n")
+        f.write(f"{len(segs)} 1\n")
+        for k, (i, j, m) in enumerate(segs):
+            f.write(f"{k + 1} {i + 1} {j + 1} {m}\n")
+        f.write(f"{len(holes)}\n")
+        for k, (x, y) in enumerate(holes):
+            f.write(f"{k + 1} {x!r} {y!r}\n")
+
+
+def small_angle_inputs(work):
+    """Generated small input angles, at seeds of this script's own (none of them is in
+    ../shared/cases): fans of dangling spokes from one vertex with gaps from 0.3 degrees,
+    three segments meeting at 1-4 degrees, and polygons with one 2-8 degree corner, each in
+    (or as) a domain with other features."""
+    import random
+    out = []
+    box = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+    boxsegs = [(0, 1, 1), (1, 2, 1), (2, 3, 1), (3, 0, 1)]
+    for k in (8, 24):
+        for seed in (7, 8):
+            rnd = random.Random(1000 * k + seed)
+            pts, segs = list(box) + [(0.0, 0.0)], list(boxsegs)
+            a = rnd.uniform(0, 2 * math.pi)
+            for _ in range(k):
+                gap = rnd.uniform(0.3, 2.0) if rnd.random() < 0.5 else rnd.uniform(5.0, 20.0)
+                a += math.radians(gap)
+                r = rnd.uniform(0.2, 0.9)
+                pts.append((r * math.cos(a), r * math.sin(a)))
+                segs.append((4, len(pts) - 1, 0))
+            name = f"gen-fan-{k}-s{seed}"
+            write_poly(os.path.join(work, name + ".poly"), pts, segs)
+            out.append((name, os.path.join(work, name + ".poly")))
+    for phi in (1.0, 4.0):
+        for seed in (7, 8):
+            rnd = random.Random(int(100 * phi) + seed)
+            a0 = rnd.uniform(0, 2 * math.pi)
+            angles = [a0, a0 + math.radians(phi), a0 + math.radians(phi + rnd.uniform(100, 200))]
+            c = (rnd.uniform(-0.2, 0.2), rnd.uniform(-0.2, 0.2))
+            pts, segs = list(box) + [c], list(boxsegs)
+            for a in angles:
+                r = rnd.uniform(0.4, 0.7)
+                pts.append((c[0] + r * math.cos(a), c[1] + r * math.sin(a)))
+                segs.append((4, len(pts) - 1, 0))
+            name = f"gen-three-phi{phi:g}-s{seed}"
+            write_poly(os.path.join(work, name + ".poly"), pts, segs)
+            out.append((name, os.path.join(work, name + ".poly")))
+    for deg in (2.0, 8.0):
+        for seed in (7, 8):
+            rnd = random.Random(int(10 * deg) + seed)
+            rot = rnd.uniform(0, 2 * math.pi)
+            # The corner at the origin, two sides of lengths 3 and 2.2, closed by a bumpy arc
+            # far from it.
+            ring = [(0.0, 0.0), (3.0, 0.0)]
+            for i in range(1, 8):
+                t = math.radians(deg) * i / 8
+                r = rnd.uniform(2.4, 3.0)
+                ring.append((r * math.cos(t), r * math.sin(t)))
+            t = math.radians(deg)
+            ring.append((2.2 * math.cos(t), 2.2 * math.sin(t)))
+            ring = [(x * math.cos(rot) - y * math.sin(rot), x * math.sin(rot) + y * math.cos(rot))
+                    for x, y in ring]
+            segs = [(i, (i + 1) % len(ring), 1) for i in range(len(ring))]
+            name = f"gen-corner-{deg:g}deg-s{seed}"
+            write_poly(os.path.join(work, name + ".poly"), ring, segs)
+            out.append((name, os.path.join(work, name + ".poly")))
     return out
 
 

@@ -340,10 +340,11 @@ fn all_cases_default_33_converge() {
 
 #[test]
 fn all_cases_default_20_and_25_converge() {
-    // The same at the common bounds: Triangle finishes every case there, so must the default
-    // (fan_uneven_24's spokes, which all start at one vertex, once ended at the precision
-    // floor with 31,000 triangles against Triangle's 1,100 at 20°).
-    for q in [20.0, 25.0] {
+    // The same at the common bounds and between them: Triangle finishes every case there,
+    // so must the default (fan_uneven_24's spokes, which all start at one vertex, ended at
+    // the precision floor at 20.7° and 24° while a split's fan was judged before its vertex
+    // had a segment: 41,557 triangles at 24° against Triangle's 1,535).
+    for q in [20.0, 24.0, 25.0] {
         run_all(
             &format!("default{q}"),
             Sw::q(q, "CS400000"),

@@ -133,10 +133,18 @@ impl Refiner {
     /// input angle with both ends on one concentric shell, and splitting the triangle would
     /// only start a cascade toward the apex. Such a skinny triangle is not split.
     ///
-    /// Triangle's test (`testtriangle`) finds the meeting vertex only where the segments
-    /// chain as the input gives them — the first's destination the second's origin, or the
-    /// first's origin the second's destination, the edge's ends taken counterclockwise — and
-    /// so does this one: spokes that all start at one vertex never match.
+    /// Triangle's test (`testtriangle`) compares the ends of the two segments as its
+    /// traversal orients them (`segorg`/`segdest` of a subsegment follow the triangle edge it
+    /// was reached from, not the input's order: `insertsubseg` bonds it reversed), so for any
+    /// two segments that share an end on either side of the shortest edge, one of its two
+    /// tests (`dest1 == org2`, `org1 == dest2`) finds that end: the rule is geometric, and so
+    /// is this one. (An earlier reading took the input's orientation, which left spokes that
+    /// all start at one vertex unexempted: `fan_uneven_24` meshed to 4-6x Triangle's size.)
+    ///
+    /// The new vertex's segment is recorded before its fan is assessed (see
+    /// `Refiner::commit_vertex`): without it, the triangles made by a split on a shell were
+    /// judged before their vertex had a segment, and the cascade toward the apex that this
+    /// rule exists to stop went on to the precision floor.
     pub(super) fn on_one_shell(&self, t: TriId, s: &crate::geometry::TriShape) -> bool {
         let k = s.shortest_edge;
         let v = self.mesh.tri[t];
@@ -151,15 +159,10 @@ impl Refiner {
         ) else {
             return false;
         };
-        let oriented = |sg: &crate::build::Segment, i: u32| {
-            let o = self.seg_origin.get(i as usize).copied().unwrap_or(sg.a);
-            (o, if o == sg.a { sg.b } else { sg.a })
-        };
-        let ((o1, d1), (o2, d2)) = (oriented(sp, ip.seg), oriented(sq, iq.seg));
-        let j = if d1 == o2 {
-            d1
-        } else if o1 == d2 {
-            o1
+        let j = if sp.a == sq.a || sp.a == sq.b {
+            sp.a
+        } else if sp.b == sq.a || sp.b == sq.b {
+            sp.b
         } else {
             return false;
         };

@@ -90,24 +90,6 @@ impl Refiner {
         let apex = seg_count.iter().map(|&c| c >= 2).collect();
         let budget = params.max_steiner.unwrap_or(usize::MAX) as u64;
         let initial = mesh.num_triangles() as u64;
-        // The end each input segment starts from (the one nearer its start, for a piece of a
-        // segment that passes through an input vertex; the lower id without an input).
-        let seg_origin = segments
-            .iter()
-            .map(|s| {
-                let Some(&[s0, _]) = pslg.segments.get(s.input as usize) else {
-                    return s.a;
-                };
-                let o = input_map.get(s0).copied().unwrap_or(s.a);
-                if o == s.a || o == s.b {
-                    return o;
-                }
-                match mesh.points.get(o.index()) {
-                    Some(&p) if mesh.points[s.b].dist2(p) < mesh.points[s.a].dist2(p) => s.b,
-                    _ => s.a,
-                }
-            })
-            .collect();
         let mut r = Refiner {
             tri_queue: TriQueue::new(params.queue),
             params,
@@ -154,7 +136,6 @@ impl Refiner {
             lens_cos2,
             area_field: None,
             unrecorded: false,
-            seg_origin,
         };
         // Lines 3–5: test each subsegment of the initial triangulation for encroachment.
         // Each undirected subsegment once (from its lower half-edge), in slot order.
@@ -200,12 +181,14 @@ impl Refiner {
         self.new_tris = tris;
     }
 
-    /// Records the new vertex `v` (already added at its point), replaces the current cavity
-    /// by its fan (Line 16 / Line 44), and runs NEWVERTEX (Line 17 / Line 45).
+    /// Records the new vertex `v` (already added at its point; `seg` the segment whose
+    /// interior it lies in, or [`NONE`]), replaces the current cavity by its fan (Line 16 /
+    /// Line 44), and runs NEWVERTEX (Line 17 / Line 45). The vertex is fully recorded before
+    /// its fan is assessed: Miller, Pav and Walkington's rule reads its segment.
     pub(super) fn commit_vertex(
         &mut self,
         v: VertexId,
-        kind: VertexKind,
+        (kind, seg): (VertexKind, u32),
         parent: Option<Parent>,
         radius: f64,
         repaired: bool,
@@ -216,7 +199,7 @@ impl Refiner {
             radius,
             step: self.steps + 1,
             deleted: None,
-            seg: NONE,
+            seg,
         });
         self.vertex_input.push(NONE);
         self.steiner += 1;

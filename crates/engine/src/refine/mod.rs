@@ -171,8 +171,6 @@ pub struct Refiner {
     /// Inside [`Refiner::run`], which drops the events: they are built without their
     /// cavities (a copy and an allocation a step that no one reads).
     unrecorded: bool,
-    /// Each segment's origin as the input gives it (see [`Refiner::on_one_shell`]).
-    seg_origin: Vec<VertexId>,
 }
 
 impl Refiner {
@@ -220,7 +218,6 @@ impl Refiner {
             input_angle,
             area_field,
             unrecorded,
-            seg_origin,
         } = self;
         params.clone_from(&o.params);
         mesh.assign_from(&o.mesh);
@@ -257,7 +254,6 @@ impl Refiner {
         *input_angle = o.input_angle;
         area_field.clone_from(&o.area_field);
         *unrecorded = o.unrecorded;
-        seg_origin.clone_from(&o.seg_origin);
     }
 
     pub(crate) fn reserve_like(&mut self, other: &Refiner) {

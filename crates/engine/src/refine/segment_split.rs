@@ -111,8 +111,13 @@ impl Refiner {
         // subsegment are extremely skinny that can leave a fan edge not locally Delaunay (a
         // convex quadrilateral, so a flip restores it). Always re-legalize after a split: it
         // costs a few exact incircle tests (found by the robustness tests).
-        self.commit_vertex(v, VertexKind::Segment, Some(parent), radius, true);
-        self.info[v].seg = sub.seg;
+        self.commit_vertex(
+            v,
+            (VertexKind::Segment, sub.seg),
+            Some(parent),
+            radius,
+            true,
+        );
         // Lines 46–49: the two halves may be encroached by their other apices.
         for end in sub.ends {
             if let Some(h) = self.mesh.find_undirected(end, v) {

@@ -96,7 +96,7 @@ impl Refiner {
             let cavity = self.record_cavity();
             let radius = self.cavity_radius(cc);
             let v = self.mesh.add_vertex(cc);
-            self.commit_vertex(v, VertexKind::Free, parent, radius, repaired);
+            self.commit_vertex(v, (VertexKind::Free, NONE), parent, radius, repaired);
             return Event::InsertCircumcenter {
                 tri: bad.v,
                 at: cc,
