@@ -303,10 +303,11 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
 /// diametral lens of §6.4 at 30°, as Triangle 1.6 tests encroachment), Üngör's off-centers,
 /// Triangle's shortest-edge-first queue, Triangle's rule for where shells apply
 /// ([`Params::local_shells`]) and Miller, Pav and Walkington's rule as Triangle applies it
-/// ([`Params::mpw`]). On 48 inputs (Triangle's examples, 29 real outlines, generated ones),
-/// 2026-12-17: 0.986/0.987/1.000/0.989 of Triangle's triangles at 20/25/30/33° and no run
-/// with more triangles below the bound than Triangle's; without MPW's rule (2026-12-16)
-/// 0.989/0.990/1.002/0.992.
+/// ([`Params::mpw`]). On 60 inputs (Triangle's examples, 29 real outlines, generated
+/// outlines and small angles), 2026-12-17: 0.951/0.961/0.972/0.956 of Triangle's triangles
+/// at 20/25/30/33° (0.985/0.986/0.999/0.988 on the 48 without the small angles), and 4 of
+/// 240 runs with more triangles below the bound than Triangle's, all near generated small
+/// input angles; without MPW's rule (2026-12-16, 48 inputs) 0.989/0.990/1.002/0.992.
 fn best() -> Params {
     Params {
         encroachment: Encroachment::BoundLens,
