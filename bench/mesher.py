@@ -340,6 +340,8 @@ def main():
     failures = []
     logs = {a: [] for a in angles}
     worse_quality = {a: 0 for a in angles}
+    better_quality = {a: 0 for a in angles}
+    below_sum = {a: [0, 0] for a in angles}  # triangles below the bound, refinery / Triangle
     for name, poly in inputs:
         area = (f"a{args.area_fraction * bbox_area(poly):.15f}".rstrip("0")
                 if args.area_fraction else "")  # Triangle reads no exponent
@@ -376,17 +378,23 @@ def main():
                 logs[a].append(math.log(ratio))
                 if r[1] > t[1]:
                     worse_quality[a] += 1
+                elif r[1] < t[1]:
+                    better_quality[a] += 1
+                below_sum[a][0] += r[1]
+                below_sum[a][1] += t[1]
                 print(f"{name:28} {a:5g} {r[0]:9d} {t[0]:9d} {ratio:6.3f} {r[1]:8d} {t[1]:8d}")
             else:
                 print(f"{name:28} {a:5g} {'failed' if not r else r[0]:>9} "
                       f"{'failed' if not t else t[0]:>9}")
     print()
     print("angle  geometric mean of refinery/triangle triangles  inputs  "
-          "runs with more triangles below the bound than Triangle")
+          "runs with more / fewer triangles below the bound than Triangle  "
+          "triangles below the bound in all, refinery / Triangle")
     for a in angles:
         if logs[a]:
             print(f"{a:5g}  {math.exp(sum(logs[a]) / len(logs[a])):46.3f}  {len(logs[a]):6d}  "
-                  f"{worse_quality[a]}")
+                  f"{worse_quality[a]:>20} / {better_quality[a]:<40}  "
+                  f"{below_sum[a][0]} / {below_sum[a][1]}")
     print(f"\nprocess time in all: refinery {TIMES.get(ref, 0):.2f} s, triangle "
           f"{TIMES.get(tri, 0):.2f} s (ratio {TIMES.get(ref, 0) / max(TIMES.get(tri, 1e-9), 1e-9):.3f})")
     shutil.rmtree(work, ignore_errors=True)

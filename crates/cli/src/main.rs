@@ -298,6 +298,9 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
     Ok(o)
 }
 
+/// From this many triangles the `.node` and the `.ele` are written on two threads.
+const PARALLEL_OUTPUT: usize = 20_000;
+
 /// The engine's best, the default of `-q` (chosen by `bench/mesher.py` against Triangle on
 /// inputs nobody tuned for): the Terminator (§6.3) with lenses tied to the angle bound (the
 /// diametral lens of §6.4 at 30°, as Triangle 1.6 tests encroachment), Üngör's off-centers,
@@ -549,17 +552,26 @@ fn run(o: &Options) -> Result<(), String> {
     let base = if o.zero { 0 } else { parsed.base };
     let stem = output_stem(&path);
     let mut written: Vec<String> = Vec::new();
-    // The two large files are formatted and written at once, one per core.
+    // The two large files are formatted and written at once, one per core, when they are
+    // large: for a small mesh the thread costs more than it saves (a process of a few
+    // milliseconds, as `bench/mesher.py`'s small inputs are, spent a fifth of it there).
     let file = |ext: &str| PathBuf::from(format!("{}.{ext}", stem.display()));
     let (node_path, ele_path) = (file("node"), file("ele"));
     let save = |path: &PathBuf, text: String| {
         std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
     };
-    let (node_done, ele_done) = std::thread::scope(|sc| {
-        let node = sc.spawn(|| save(&node_path, write_node(&out, base)));
-        let ele = save(&ele_path, write_ele(&out, base, with_attributes));
-        (node.join().expect("writing the .node"), ele)
-    });
+    let (node_done, ele_done) = if out.triangles.len() < PARALLEL_OUTPUT {
+        (
+            save(&node_path, write_node(&out, base)),
+            save(&ele_path, write_ele(&out, base, with_attributes)),
+        )
+    } else {
+        std::thread::scope(|sc| {
+            let node = sc.spawn(|| save(&node_path, write_node(&out, base)));
+            let ele = save(&ele_path, write_ele(&out, base, with_attributes));
+            (node.join().expect("writing the .node"), ele)
+        })
+    };
     node_done?;
     written.push(node_path.display().to_string());
     ele_done?;
