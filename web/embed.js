@@ -15,7 +15,7 @@
   const MAX_ATTR = 4096;             // any other attribute
   const OPTIONS = ["poly", "src", "example", "lesson", "angle", "area", "encroachment", "terminator",
     "shells", "queue", "interior", "range-restricted", "offcenter", "corner-lop", "mpw",
-    "local-shells", "no-steiner", "convex-hull", "budget",
+    "local-shells", "presplit", "no-steiner", "convex-hull", "budget",
     "step", "autoplay", "speed", "mode", "exercise", "questions", "panels", "editable", "height",
     "gpu"];
 

@@ -41,6 +41,7 @@ pub struct EmbedConfig {
     pub corner_lop: Option<String>,
     pub mpw: Option<String>,
     pub local_shells: Option<String>,
+    pub presplit: Option<String>,
     /// `off`, `boundary` or `segments` (Triangle's `-Y`, `-YY`).
     pub no_steiner: Option<String>,
     pub convex_hull: Option<String>,
@@ -223,6 +224,7 @@ impl EmbedConfig {
             ("corner-lop", &self.corner_lop),
             ("mpw", &self.mpw),
             ("local-shells", &self.local_shells),
+            ("presplit", &self.presplit),
             ("no-steiner", &self.no_steiner),
             ("convex-hull", &self.convex_hull),
             ("queue", &self.queue),
@@ -479,6 +481,7 @@ mod test {
         let mut p = Params::default();
         p.set("mpw", "true").expect("mpw");
         p.set("local-shells", "true").expect("local-shells");
+        p.set("presplit", "true").expect("presplit");
         p.set("no-steiner", "segments").expect("no-steiner");
         p.set("convex-hull", "true").expect("convex-hull");
         p.set("budget", "100000").expect("a widget's budget");
@@ -489,7 +492,8 @@ mod test {
         let c = EmbedConfig::from_json(&serde_json::Value::Object(map).to_string())
             .expect("every pair is an option");
         let s = c.settings(&Params::default()).expect("valid");
-        assert!(s.params.mpw && s.params.local_shells && s.params.convex_hull);
+        assert!(s.params.mpw && s.params.local_shells && s.params.presplit);
+        assert!(s.params.convex_hull);
         assert_eq!(s.params.no_steiner, refinery_engine::SteinerBan::Segments);
         let e = EmbedConfig::from_json(r#"{"no-steiner": "everywhere"}"#)
             .and_then(|c| c.settings(&Params::default()))

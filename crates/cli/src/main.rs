@@ -50,8 +50,9 @@ Algorithm. By default the engine's best: the Terminator (section 6.3) with lense
 the angle bound (a vertex encroaches when it sees a subsegment at 180-2*angle degrees or more,
 as Triangle does; the diametral lens of section 6.4 at 30), off-centers, Triangle's
 shortest-edge-first queue, Triangle's rule for where shells apply (at an apex of 60
-degrees or more only while one triangle spans the angle) and Miller, Pav and Walkington's
-rule as Triangle applies it. The switches below change that;
+degrees or more only while one triangle spans the angle), Miller, Pav and Walkington's
+rule as Triangle applies it, and with an area bound subsegments split to the length the
+bounds need before the triangles are refined. The switches below change that;
 --ruppert starts from plain Ruppert instead (diametral circles, circumcenters, Appendix A's
 64 queues).
   --ruppert    plain Ruppert's algorithm (section 3) as the starting point
@@ -83,6 +84,9 @@ rule as Triangle applies it. The switches below change that;
   --paper-shells
                concentric shells at every apex, as section 6.2 states (the default uses
                them at a wide apex only while one triangle spans its angle, as Triangle does)
+  --presplit   with an area bound, split every subsegment longer than an edge of a triangle
+               meeting both bounds can be before refining the triangles (the default;
+               --no-presplit leaves it to be encroached, as Triangle does)
   --queue=Q    order of bad triangles: shortest (Triangle's), buckets (Appendix A), heap,
                fifo
   --trace=FILE write every refinement event to FILE as JSON lines
@@ -112,6 +116,8 @@ struct Options {
     mpw: bool,
     no_mpw: bool,
     paper_shells: bool,
+    presplit: bool,
+    no_presplit: bool,
     conforming: bool,
     jettison: bool,
     second_order: bool,
@@ -176,6 +182,8 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                 None if long == "mpw" => o.mpw = true,
                 None if long == "no-mpw" => o.no_mpw = true,
                 None if long == "paper-shells" => o.paper_shells = true,
+                None if long == "presplit" => o.presplit = true,
+                None if long == "no-presplit" => o.no_presplit = true,
                 None if long == "shells" => o.shells = true,
                 None if long == "chew" => o.chew = true,
                 None if long == "terminator" => o.terminator = Some(Default::default()),
@@ -306,7 +314,8 @@ const PARALLEL_OUTPUT: usize = 20_000;
 /// diametral lens of §6.4 at 30°, as Triangle 1.6 tests encroachment), Üngör's off-centers,
 /// Triangle's shortest-edge-first queue, Triangle's rule for where shells apply
 /// ([`Params::local_shells`]) and Miller, Pav and Walkington's rule as Triangle applies it
-/// ([`Params::mpw`]). On 60 inputs (Triangle's examples, 29 real outlines, generated
+/// ([`Params::mpw`]); with an area bound, subsegments are first split to the length both
+/// bounds need ([`Params::presplit`]). On 60 inputs (Triangle's examples, 29 real outlines, generated
 /// outlines and small angles), 2026-12-17: 0.951/0.961/0.972/0.956 of Triangle's triangles
 /// at 20/25/30/33° (0.985/0.986/0.999/0.988 on the 48 without the small angles), and 4 of
 /// 240 runs with more triangles below the bound than Triangle's, all near generated small
@@ -318,6 +327,7 @@ fn best() -> Params {
         offcenter: true,
         queue: QueueOrder::Shortest,
         local_shells: true,
+        presplit: true,
         mpw: true,
         ..Params::default()
     }
@@ -362,6 +372,10 @@ fn params_of(o: &Options, no_segments: bool) -> Params {
     }
     if o.paper_shells {
         p.local_shells = false;
+    }
+    p.presplit |= o.presplit;
+    if o.no_presplit {
+        p.presplit = false;
     }
     if o.conforming {
         // -D: a conforming Delaunay triangulation. Every subsegment's diametral circle ends

@@ -29,6 +29,10 @@ pub enum SplitReason {
     EncroachedByVertex(VertexId),
     /// A rejected circumcenter would have encroached upon it (Fig. A.1 Lines 18–25).
     EncroachedByRejected(u32),
+    /// It is longer than any edge of a triangle that meets both the angle and the area
+    /// bound, so it would be split anyway; split before the triangles are refined
+    /// ([`crate::Params::presplit`]).
+    TooLongForArea,
 }
 
 /// Where a subsegment was split.
@@ -286,6 +290,11 @@ impl Event {
                     }
                     SplitReason::EncroachedByRejected(r) => {
                         format!("rejected circumcenter r{r} would encroach upon it")
+                    }
+                    SplitReason::TooLongForArea => {
+                        "it is longer than a triangle meeting the angle and area bounds can \
+                         have beside it"
+                            .to_string()
                     }
                 };
                 format!(

@@ -119,6 +119,8 @@ fn flow_graph_counts_match_the_trace() {
                 let pk = match reason {
                     SplitReason::EncroachedByVertex(v) => r.vertex_info(*v).kind,
                     SplitReason::EncroachedByRejected(_) => VertexKind::Free,
+                    // No parent (Params::presplit): not an arrow of the flow graph.
+                    SplitReason::TooLongForArea => continue,
                 };
                 counts[kind_index(pk)][kind_index(VertexKind::Segment)] += 1;
             }

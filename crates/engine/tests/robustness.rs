@@ -170,6 +170,7 @@ pub fn random_params(rng: &mut Rng, budget: usize) -> Params {
         offcenter: rng.below(3) == 0,
         mpw: false,
         local_shells: rng.below(2) == 0,
+        presplit: rng.below(2) == 0,
         no_steiner,
     }
 }

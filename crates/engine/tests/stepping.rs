@@ -59,6 +59,7 @@ fn every_kind_of_event_is_explained_and_consistent() {
                     SplitReason::EncroachedByRejected(q) => {
                         assert_eq!(info.parent, Some(Parent::Rejected(*q)))
                     }
+                    SplitReason::TooLongForArea => assert_eq!(info.parent, None),
                 }
             }
             Event::InsertCircumcenter {
@@ -87,7 +88,7 @@ fn every_kind_of_event_is_explained_and_consistent() {
                 );
                 // The encroached subsegments are queued next, with the rejected vertex as parent.
                 let q: Vec<_> = r.seg_queue().collect();
-                assert!(q.iter().any(|e| e.by == Parent::Rejected(*rejected)));
+                assert!(q.iter().any(|e| e.by == Some(Parent::Rejected(*rejected))));
                 assert!(!r.rejected().is_empty());
             }
             Event::Finished(s) => {

@@ -93,7 +93,7 @@ impl Refiner {
         if let Some(w) = self.encroacher(e) {
             self.seg_queue.push_back(SegEntry {
                 ends: [self.mesh.org(e), self.mesh.dest(e)],
-                by: Parent::Vertex(w),
+                by: Some(Parent::Vertex(w)),
             });
             true
         } else {

@@ -172,7 +172,7 @@ impl Refiner {
             {
                 self.seg_queue.push_back(SegEntry {
                     ends: [self.mesh.org(e), self.mesh.dest(e)],
-                    by: Parent::Vertex(v),
+                    by: Some(Parent::Vertex(v)),
                 });
             } else if self.phase == Phase::Refining {
                 self.enqueue_if_bad(t);
@@ -312,6 +312,9 @@ impl Refiner {
                 }
             }
             if self.phase == Phase::Initial {
+                if self.params.presplit && self.queue_too_long() {
+                    continue;
+                }
                 // Lines 7–9: queue every bad triangle.
                 self.phase = Phase::Refining;
                 let ts: Vec<TriId> = self.mesh.triangles().collect();
@@ -337,6 +340,47 @@ impl Refiner {
             }
             return self.split_triangle(bad);
         }
+    }
+
+    /// [`Params::presplit`]: queues every subsegment longer than a triangle meeting both
+    /// bounds allows beside it; whether any was queued. Called until none is: each round
+    /// looks at the pieces of the last.
+    fn queue_too_long(&mut self) -> bool {
+        let theta = self.params.min_angle.min(60.0);
+        if theta <= 0.0 {
+            return false;
+        }
+        let k = 4.0 / theta.to_radians().tan();
+        let subsegments: Vec<EdgeId> = self.mesh.subsegments().collect();
+        let mut any = false;
+        for e in subsegments {
+            if self.is_declined(e) || self.is_banned(e) {
+                continue;
+            }
+            let tw = self.mesh.twin[e];
+            let limit = [e.tri(), tw.tri()]
+                .into_iter()
+                .take(if tw == EdgeId::NONE { 1 } else { 2 })
+                .filter_map(|t| self.area_limit(t))
+                .fold(f64::INFINITY, f64::min);
+            if !limit.is_finite() {
+                continue;
+            }
+            let (x, y) = (self.mesh.org(e), self.mesh.dest(e));
+            if self.mesh.pt(x).dist2(self.mesh.pt(y)) <= k * limit {
+                continue;
+            }
+            let sub = self.subseg_ref(e);
+            if self.clusters_of(&sub).iter().any(|c| c.is_some()) {
+                continue;
+            }
+            self.seg_queue.push_back(SegEntry {
+                ends: [x, y],
+                by: None,
+            });
+            any = true;
+        }
+        any
     }
 
     /// Fills the next lopped corner (§6.1): the fan of [`crate::lop::fill_corner`].

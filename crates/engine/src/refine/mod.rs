@@ -110,7 +110,9 @@ pub struct RejectedVertex {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SegEntry {
     pub ends: [VertexId; 2],
-    pub by: Parent,
+    /// The encroaching vertex or rejected circumcenter; `None` for a subsegment split
+    /// because it is longer than the area bound allows ([`Params::presplit`]).
+    pub by: Option<Parent>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

@@ -57,6 +57,13 @@ pub struct Params {
     /// Terminator needs. Off: shells at every apex, as §6.2 states. Beyond the paper; the
     /// mesher's default (`bench/mesher.py`: about 3% fewer triangles).
     pub local_shells: bool,
+    /// Before the triangles are refined, split every subsegment longer than any edge of a
+    /// triangle meeting both bounds can be (an edge of length L in a triangle with no angle
+    /// below θ leaves it an area of at least L² tan θ / 4), except at the apex of a
+    /// subsegment cluster (§6.3), where skinny triangles may stay. Such a subsegment would be
+    /// split later in any case, after the interior beside it had been refined, and the free
+    /// vertices in its diametral circle deleted with lenses. Beyond the paper.
+    pub presplit: bool,
     /// Where no Steiner vertex may go (Triangle's `-Y` and `-YY`): nowhere banned, not on the
     /// boundary (subsegments with the domain on one side only), or not on any segment. A
     /// subsegment that may not be split is never queued; a circumcenter that encroaches upon
@@ -233,6 +240,7 @@ impl Default for Params {
             offcenter: false,
             mpw: false,
             local_shells: false,
+            presplit: false,
             no_steiner: SteinerBan::Off,
         }
     }
@@ -260,6 +268,7 @@ pub const PARAM_NAMES: &[&str] = &[
     "corner-lop",
     "mpw",
     "local-shells",
+    "presplit",
     "no-steiner",
     "queue",
     "interior",
@@ -472,6 +481,7 @@ impl Params {
             "corner-lop" => self.corner_lop = flag("corner-lop", v)?,
             "mpw" => self.mpw = flag("mpw", v)?,
             "local-shells" => self.local_shells = flag("local-shells", v)?,
+            "presplit" => self.presplit = flag("presplit", v)?,
             "no-steiner" => self.no_steiner = v.parse()?,
             "queue" => self.queue = v.parse()?,
             "interior" => self.interior = choose("interior", v, INTERIORS)?,
@@ -513,6 +523,7 @@ impl Params {
             ("corner-lop", self.corner_lop),
             ("mpw", self.mpw),
             ("local-shells", self.local_shells),
+            ("presplit", self.presplit),
         ] {
             if on {
                 o.push((k, "true".into()));

@@ -97,27 +97,22 @@ impl Refiner {
         // The parent (§3.3): the encroaching vertex, or the rejected circumcenter; under
         // Chew's rule the vertex Lemma 5 names.
         let parent = match (self.params.encroachment, entry.by) {
-            (Encroachment::Chew, Parent::Rejected(rid)) => self.chew_parent(e, m, rid),
+            (Encroachment::Chew, Some(Parent::Rejected(rid))) => Some(self.chew_parent(e, m, rid)),
             (_, by) => by,
         };
         let key = sorted(sub.ends);
         self.deleted_for.retain(|(k, _)| *k != key);
         let v = self.mesh.add_vertex(m);
         let reason = match entry.by {
-            Parent::Vertex(p) => SplitReason::EncroachedByVertex(p),
-            Parent::Rejected(r) => SplitReason::EncroachedByRejected(r),
+            Some(Parent::Vertex(p)) => SplitReason::EncroachedByVertex(p),
+            Some(Parent::Rejected(r)) => SplitReason::EncroachedByRejected(r),
+            None => SplitReason::TooLongForArea,
         };
         // The split point is rounded off its segment's line; when the triangles beside the
         // subsegment are extremely skinny that can leave a fan edge not locally Delaunay (a
         // convex quadrilateral, so a flip restores it). Always re-legalize after a split: it
         // costs a few exact incircle tests (found by the robustness tests).
-        self.commit_vertex(
-            v,
-            (VertexKind::Segment, sub.seg),
-            Some(parent),
-            radius,
-            true,
-        );
+        self.commit_vertex(v, (VertexKind::Segment, sub.seg), parent, radius, true);
         // Lines 46–49: the two halves may be encroached by their other apices.
         for end in sub.ends {
             if let Some(h) = self.mesh.find_undirected(end, v) {

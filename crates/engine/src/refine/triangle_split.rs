@@ -179,7 +179,7 @@ impl Refiner {
             }
             self.seg_queue.push_back(SegEntry {
                 ends: s.ends,
-                by: Parent::Rejected(rid),
+                by: Some(Parent::Rejected(rid)),
             });
             queued += 1;
         }
