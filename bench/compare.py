@@ -205,6 +205,16 @@ def run_spade(poly, angle, area):
 REPEAT = 3
 
 
+def best_of(run):
+    """The fastest of REPEAT calls of `run` (a dict with "seconds"), or of up to 5 * REPEAT
+    when each takes under 0.3 s: on this kind of VM a 0.1 s process varies between about
+    0.07 and 0.12 s from one run to the next, and three runs did not find the floor."""
+    runs = [run() for _ in range(REPEAT)]
+    if max(r["seconds"] for r in runs) < 0.3:
+        runs += [run() for _ in range(4 * REPEAT)]
+    return min(runs, key=lambda x: x["seconds"])
+
+
 def refinery_phases(poly, switches, extra=()):
     """The CLI's own -V timing, best of REPEAT runs: (initial CDT ms, refinement ms)."""
     import re
@@ -261,19 +271,17 @@ def main():
     print(f"machine: {os.cpu_count()} cores; {time.strftime('%Y-%m-%d')}")
     print("time: whole processes (read .poly, mesh, write .node/.ele) for refinery and for Triangle's")
     print("C program (-O3); 'Tri call' is the PyPI package's triangulate() in memory; spade: its CDT +")
-    print("refine (no file output). Best of 3 each; ratio = refinery / other. MB: peak RSS of the process.")
+    print("refine (no file output). Best of 3 each (of 15 when under 0.3 s); ratio = refinery / other. MB: peak RSS of the process.")
     print("Every mesh of refinery and Triangle is validated by check_mesh.py; a failure stops the run.")
     print(f"{'input':44} {'refinery s':>10} {'Triangle s':>10} {'ratio':>6} {'Tri call s':>10} {'spade s':>8} {'ratio':>6}   "
           f"{'ref MB':>7} {'Tri MB':>7} {'spd MB':>7}   {'refinery':>9} {'Triangle':>9} {'spade':>9}  "
           f"{'us/tri ref':>10} {'us/tri spd':>10}")
     for name, poly, sw, extra in jobs:
         # Timed without -C (the engine's check is an extra pass), best of REPEAT; then checked.
-        r = min((run_refinery(poly, sw, extra, check_flag="") for _ in range(REPEAT)),
-                key=lambda x: x["seconds"])
+        r = best_of(lambda: run_refinery(poly, sw, extra, check_flag=""))
         run_refinery(poly, sw, extra, check_flag="C")
         check(poly, r["stem"], "refinery")
-        t = min((run_triangle_process(tri, poly, sw) for _ in range(REPEAT)),
-                key=lambda x: x["seconds"])
+        t = best_of(lambda: run_triangle_process(tri, poly, sw))
         check(t["poly"], t["stem"], "Triangle")
         calls = [run_triangle(poly, sw) for _ in range(REPEAT)]
         tc_s = min(c["seconds"] for c in calls) if all(calls) else float("nan")
