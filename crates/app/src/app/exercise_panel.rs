@@ -113,9 +113,9 @@ impl RefineryApp {
             if let Some(o) = &last {
                 ui.separator();
                 let (mark, color) = if o.correct {
-                    ("✔", Color32::from_rgb(30, 130, 60))
+                    ("√", Color32::from_rgb(30, 130, 60))
                 } else {
-                    ("✘", colors::ERROR)
+                    ("×", colors::ERROR)
                 };
                 ui.label(RichText::new(format!("{mark} {}", o.feedback)).color(color));
             }
