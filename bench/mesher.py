@@ -342,6 +342,7 @@ def main():
     worse_quality = {a: 0 for a in angles}
     better_quality = {a: 0 for a in angles}
     below_sum = {a: [0, 0] for a in angles}  # triangles below the bound, refinery / Triangle
+    away_sum = {a: [0, 0] for a in angles}  # of those, not near a small input angle
     for name, poly in inputs:
         area = (f"a{args.area_fraction * bbox_area(poly):.15f}".rstrip("0")
                 if args.area_fraction else "")  # Triangle reads no exponent
@@ -365,7 +366,8 @@ def main():
                     res[tool] = "empty"
                     continue
                 q = rep["quality"]
-                res[tool] = (rep["mesh_summary"]["n_triangles"], q["n_below_requested"])
+                res[tool] = (rep["mesh_summary"]["n_triangles"], q["n_below_requested"],
+                             q.get("n_below_requested_not_near_small_angle", 0))
             r, t = res.get("refinery"), res.get("triangle")
             if r == "empty" and t == "empty":
                 print(f"{name:28} {a:5g} {'(the domain is empty for both)':>40}")
@@ -382,6 +384,8 @@ def main():
                     better_quality[a] += 1
                 below_sum[a][0] += r[1]
                 below_sum[a][1] += t[1]
+                away_sum[a][0] += r[2]
+                away_sum[a][1] += t[2]
                 print(f"{name:28} {a:5g} {r[0]:9d} {t[0]:9d} {ratio:6.3f} {r[1]:8d} {t[1]:8d}")
             else:
                 print(f"{name:28} {a:5g} {'failed' if not r else r[0]:>9} "
@@ -389,12 +393,13 @@ def main():
     print()
     print("angle  geometric mean of refinery/triangle triangles  inputs  "
           "runs with more / fewer triangles below the bound than Triangle  "
-          "triangles below the bound in all, refinery / Triangle")
+          "triangles below the bound in all, refinery / Triangle (of them not near a small "
+          "input angle)")
     for a in angles:
         if logs[a]:
             print(f"{a:5g}  {math.exp(sum(logs[a]) / len(logs[a])):46.3f}  {len(logs[a]):6d}  "
                   f"{worse_quality[a]:>20} / {better_quality[a]:<40}  "
-                  f"{below_sum[a][0]} / {below_sum[a][1]}")
+                  f"{below_sum[a][0]} / {below_sum[a][1]} ({away_sum[a][0]} / {away_sum[a][1]})")
     print(f"\nprocess time in all: refinery {TIMES.get(ref, 0):.2f} s, triangle "
           f"{TIMES.get(tri, 0):.2f} s (ratio {TIMES.get(ref, 0) / max(TIMES.get(tri, 1e-9), 1e-9):.3f})")
     shutil.rmtree(work, ignore_errors=True)
