@@ -476,6 +476,28 @@ mod test {
     }
 
     #[test]
+    fn every_parameter_is_in_embed_js_and_the_readme() {
+        // embed.js passes only the attributes it lists; the README documents the vocabulary.
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let js = std::fs::read_to_string(root.join("web/embed.js")).expect("web/embed.js");
+        let start = js
+            .find("const OPTIONS = [")
+            .expect("embed.js lists its OPTIONS");
+        let options = &js[start..start + js[start..].find("];").expect("the list's end")];
+        let readme = std::fs::read_to_string(root.join("README.md")).expect("README.md");
+        for name in refinery_engine::refine::params::PARAM_NAMES {
+            assert!(
+                options.contains(&format!("\"{name}\"")),
+                "{name} is not among embed.js's OPTIONS"
+            );
+            assert!(
+                readme.contains(&format!("`{name}`")),
+                "{name} is not in the README"
+            );
+        }
+    }
+
+    #[test]
     fn every_parameter_is_an_embed_option() {
         // Each name of the one vocabulary is an attribute too (the link of Share uses them).
         let mut p = Params::default();
