@@ -6,6 +6,12 @@ use super::*;
 /// While a run to the end is in progress, the mesh is tessellated again at most this often
 /// (seconds); the status line and the step counter follow every frame.
 const RUN_REDRAW_SECS: f64 = 0.5;
+/// A run to the end redraws the mesh only once it has lasted this long (seconds): a shorter
+/// run is shown when it ends, as the engine alone would give it, and its step counter moves
+/// meanwhile. (In software WebGL one redraw of a 1e6-triangle mesh blocks for a few hundred
+/// milliseconds in `texImage2D`: a run of 1.4 s of engine time took 1.9-2.3 s with its
+/// redraws.)
+const RUN_FIRST_REDRAW_SECS: f64 = 2.0;
 
 /// The drawing tools.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -164,7 +170,14 @@ impl RefineryApp {
                 // the engine's slice (with its upload: at 1e6 triangles in software WebGL
                 // that is about a second, where building the data alone is a tenth of it).
                 let running = self.player.is_running();
-                let max_age = running.then_some(RUN_REDRAW_SECS.max(9.0 * self.redraw_cost));
+                let early = self
+                    .run_since
+                    .is_some_and(|t| t.elapsed().as_secs_f64() < RUN_FIRST_REDRAW_SECS);
+                let max_age = running.then_some(if early {
+                    f64::INFINITY
+                } else {
+                    RUN_REDRAW_SECS.max(9.0 * self.redraw_cost)
+                });
                 let built = (self.gpu.built_at(), self.cache.built_at());
                 // Large meshes on the GPU (buffers uploaded once per change), the rest as one
                 // cached epaint mesh.

@@ -160,6 +160,8 @@ pub struct RefineryApp {
     /// (seconds; 0 when not running), and whether the next frame is to measure it.
     redraw_cost: f64,
     redraw_measure: bool,
+    /// When the current run to the end (or play) began; `None` when still.
+    run_since: Option<web_time::Instant>,
     /// Why the last save failed (shown until a save succeeds).
     save_error: Option<String>,
     /// The canvas is being recorded as WebM (File > Record WebM).
@@ -330,6 +332,7 @@ impl RefineryApp {
             last_slice: 0.0,
             redraw_cost: 0.0,
             redraw_measure: false,
+            run_since: None,
             save_error: None,
             recording: false,
             running_vertices: 0,

@@ -7,6 +7,10 @@ const RUN_SHARE: f64 = 0.9;
 /// The shortest and the longest slice of a run per frame (seconds).
 const RUN_SLICE_MIN: f64 = 0.15;
 const RUN_SLICE_MAX: f64 = 1.0;
+/// The first slice of a run (seconds): a run the engine finishes within it ends in the frame
+/// it began, as the engine alone would, without a frame of drawing between its slices (in
+/// software WebGL one frame of a 1.8e5-triangle mesh costs 0.1-0.2 s of the GPU process).
+const RUN_FIRST_SLICE: f64 = 0.5;
 
 impl RefineryApp {
     /// Keyboard shortcuts: -> step, Shift+-> step ×N, <- back, Home reset, End run to the end,
@@ -99,7 +103,11 @@ impl RefineryApp {
             // Stopped (the end, a breakpoint or Cancel): the next run measures afresh.
             self.redraw_cost = 0.0;
             self.last_slice = 0.0;
+            self.run_since = None;
             return;
+        }
+        if self.player.is_running() && self.run_since.is_none() {
+            self.run_since = Some(web_time::Instant::now());
         }
         let (dt, frame) = ui.input(|i| (i.stable_dt as f64, i.unstable_dt as f64));
         // The engine gets nearly the whole frame while running: its slice is
@@ -111,7 +119,11 @@ impl RefineryApp {
         if std::mem::take(&mut self.redraw_measure) {
             self.redraw_cost = rest;
         }
-        let budget = (rest * RUN_SHARE / (1.0 - RUN_SHARE)).clamp(RUN_SLICE_MIN, RUN_SLICE_MAX);
+        let budget = if self.last_slice == 0.0 {
+            RUN_FIRST_SLICE
+        } else {
+            (rest * RUN_SHARE / (1.0 - RUN_SHARE)).clamp(RUN_SLICE_MIN, RUN_SLICE_MAX)
+        };
         let t0 = web_time::Instant::now();
         if let Some(m) = self.player.advance(dt, budget) {
             self.message = Some(m);

@@ -528,7 +528,8 @@ fn bytes<T: Copy>(data: &[T]) -> &[u8] {
     unsafe { std::slice::from_raw_parts(data.as_ptr().cast::<u8>(), std::mem::size_of_val(data)) }
 }
 
-/// Uploads one mirror: the whole texture after a growth, else the runs of dirty rows.
+/// Uploads one mirror: after a growth a new texture with the rows in use, else the dirty
+/// rows (in one span when there are many).
 unsafe fn upload<T: Copy>(
     gl: &glow::Context,
     texture: glow::Texture,
@@ -543,16 +544,23 @@ unsafe fn upload<T: Copy>(
         ));
     }
     gl.bind_texture(glow::TEXTURE_2D, Some(texture));
-    // Many dirty rows (after a long run or a far seek) go up as one whole texture in one
-    // call; texSubImage2D is for the few rows a step changes.
-    let runs = (0..rows)
-        .filter(|&y| m.dirty[y] && (y == 0 || !m.dirty[y - 1]))
-        .count();
-    let dirty = m.dirty.iter().filter(|&&d| d).count();
-    if runs > MAX_RUNS || dirty > MAX_DIRTY_ROWS {
-        m.realloc = true;
-    }
+    let sub = |y0: usize, y1: usize, data: &[T]| {
+        gl.tex_sub_image_2d(
+            glow::TEXTURE_2D,
+            0,
+            0,
+            y0 as i32,
+            ROW as i32,
+            (y1 - y0) as i32,
+            format,
+            ty,
+            glow::PixelUnpackData::Slice(Some(bytes(&data[y0 * ROW..y1 * ROW]))),
+        )
+    };
     if m.realloc {
+        // A grown texture: made zero-filled (as the rows from `used` on are), and only the
+        // rows in use go up: the rows double, so up to half of them are empty (at 1e6
+        // triangles in software WebGL the whole texture's upload blocked for ~0.6 s).
         gl.tex_image_2d(
             glow::TEXTURE_2D,
             0,
@@ -562,9 +570,26 @@ unsafe fn upload<T: Copy>(
             0,
             format,
             ty,
-            glow::PixelUnpackData::Slice(Some(bytes(&m.data))),
+            glow::PixelUnpackData::Slice(None),
         );
+        let used_rows = m.used.div_ceil(ROW).min(rows);
+        if used_rows > 0 {
+            sub(0, used_rows, &m.data);
+        }
         m.realloc = false;
+        m.dirty.iter_mut().for_each(|d| *d = false);
+        return Ok(());
+    }
+    // Many dirty rows (after a long run or a far seek) go up as one span in one call;
+    // separate calls are for the few runs of rows a step changes.
+    let runs = (0..rows)
+        .filter(|&y| m.dirty[y] && (y == 0 || !m.dirty[y - 1]))
+        .count();
+    let dirty = m.dirty.iter().filter(|&&d| d).count();
+    if runs > MAX_RUNS || dirty > MAX_DIRTY_ROWS {
+        let first = m.dirty.iter().position(|&d| d).unwrap_or(0);
+        let last = m.dirty.iter().rposition(|&d| d).map_or(0, |l| l + 1);
+        sub(first, last, &m.data);
         m.dirty.iter_mut().for_each(|d| *d = false);
         return Ok(());
     }
@@ -579,17 +604,7 @@ unsafe fn upload<T: Copy>(
             m.dirty[end] = false;
             end += 1;
         }
-        gl.tex_sub_image_2d(
-            glow::TEXTURE_2D,
-            0,
-            0,
-            y as i32,
-            ROW as i32,
-            (end - y) as i32,
-            format,
-            ty,
-            glow::PixelUnpackData::Slice(Some(bytes(&m.data[y * ROW..end * ROW]))),
-        );
+        sub(y, end, &m.data);
         y = end;
     }
     Ok(())
