@@ -103,6 +103,8 @@ impl FuzzParams {
             mpw: self.flags & 128 != 0,
             // The queue byte's high bit (the queue uses its low two bits).
             local_shells: self.queue & 128 != 0,
+            // Bit 2 of the queue byte.
+            presplit: self.queue & 4 != 0,
             // Bits 5 and 6 of the queue byte: -Y / -YY (never with corner-lopping).
             no_steiner: match (self.queue >> 5) & 3 {
                 _ if self.flags & 32 != 0 => SteinerBan::Off,
