@@ -106,7 +106,8 @@ impl RefineryApp {
             self.run_since = None;
             return;
         }
-        if self.player.is_running() && self.run_since.is_none() {
+        let starting = self.run_since.is_none();
+        if self.player.is_running() && starting {
             self.run_since = Some(web_time::Instant::now());
         }
         let (dt, frame) = ui.input(|i| (i.stable_dt as f64, i.unstable_dt as f64));
@@ -119,7 +120,7 @@ impl RefineryApp {
         if std::mem::take(&mut self.redraw_measure) {
             self.redraw_cost = rest;
         }
-        let budget = if self.last_slice == 0.0 {
+        let budget = if starting {
             RUN_FIRST_SLICE
         } else {
             (rest * RUN_SHARE / (1.0 - RUN_SHARE)).clamp(RUN_SLICE_MIN, RUN_SLICE_MAX)

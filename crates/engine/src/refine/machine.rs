@@ -357,11 +357,10 @@ impl Refiner {
             if self.is_declined(e) || self.is_banned(e) {
                 continue;
             }
-            let tw = self.mesh.twin[e];
-            let limit = [e.tri(), tw.tri()]
+            let limit = [e, self.mesh.twin[e]]
                 .into_iter()
-                .take(if tw == EdgeId::NONE { 1 } else { 2 })
-                .filter_map(|t| self.area_limit(t))
+                .filter(|&h| h != EdgeId::NONE)
+                .filter_map(|h| self.area_limit(h.tri()))
                 .fold(f64::INFINITY, f64::min);
             if !limit.is_finite() {
                 continue;
