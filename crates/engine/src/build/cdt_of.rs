@@ -34,7 +34,10 @@ pub(super) fn spade_cdt(
     // 30,000-gon), and a plain Hilbert order is slow there too (every new vertex lands
     // outside the hull of the previous ones); randomized rounds keep insertion O(n log n).
     let order = brio_order(points);
-    let mut cdt: Cdt = ConstrainedDelaunayTriangulation::new();
+    // Room for the vertices' triangulation (about 3n edges and 2n faces): spade's arrays do
+    // not grow on the way (splits of crossing segments may still add a little).
+    let n = points.len();
+    let mut cdt: Cdt = Cdt::with_capacity(n, 3 * n, 2 * n);
     let mut handle = vec![FixedVertexHandle::from_index(0); points.len()];
     for &i in &order {
         handle[i] = cdt

@@ -42,6 +42,9 @@ pub struct PolyFile {
 struct Lines<'a> {
     it: std::iter::Enumerate<std::str::Lines<'a>>,
     last: usize,
+    /// The tokens of the last line returned by [`Lines::next`] (one buffer for the file: a
+    /// line costs no allocation).
+    toks: Vec<&'a str>,
 }
 
 impl<'a> Lines<'a> {
@@ -49,25 +52,36 @@ impl<'a> Lines<'a> {
         Lines {
             it: s.lines().enumerate(),
             last: 0,
+            toks: Vec::new(),
         }
     }
-    /// The next line with content, as (line number, tokens without comments).
-    fn next(&mut self, what: &str) -> Result<(usize, Vec<&'a str>), ParseError> {
+    /// The next line with content, as (line number, tokens without comments). `what` names
+    /// the expected line in the error at the end of the file (formatted only then).
+    fn next(&mut self, what: impl std::fmt::Display) -> Result<(usize, &[&'a str]), ParseError> {
         for (i, raw) in self.it.by_ref() {
-            let l = raw.split('#').next().unwrap_or("").trim();
-            if l.is_empty() {
+            let l = match raw.find('#') {
+                Some(k) => &raw[..k],
+                None => raw,
+            };
+            self.toks.clear();
+            self.toks.extend(l.split_whitespace());
+            if self.toks.is_empty() {
                 continue;
             }
             self.last = i + 1;
-            return Ok((i + 1, l.split_whitespace().collect()));
+            return Ok((i + 1, &self.toks));
         }
         Err(ParseError {
             line: self.last,
             message: format!("the file ended where {what} was expected"),
         })
     }
+    /// [`Lines::next`] for a header line, whose tokens outlive the lines read after it.
+    fn header(&mut self, what: &str) -> Result<(usize, Vec<&'a str>), ParseError> {
+        self.next(what).map(|(l, t)| (l, t.to_vec()))
+    }
     fn next_opt(&mut self) -> Option<(usize, Vec<&'a str>)> {
-        self.next("").ok()
+        self.header("").ok()
     }
 }
 
@@ -145,7 +159,7 @@ fn read_vertices(
     };
     out.n_attributes = na;
     for i in 0..n {
-        let (ln, t) = lines.next(&format!("vertex {} of {n}", i + 1))?;
+        let (ln, t) = lines.next(format_args!("vertex {} of {n}", i + 1))?;
         let id = count(t.first(), ln, "the vertex number", usize::MAX / 2)?;
         if i == 0 {
             if id > 1 {
@@ -208,7 +222,7 @@ fn empty_file() -> PolyFile {
 pub fn parse_node(text: &str) -> Result<PolyFile, ParseError> {
     let mut lines = Lines::new(text);
     let mut out = empty_file();
-    let (hl, h) = lines.next("the header (number of vertices, 2, attributes, markers)")?;
+    let (hl, h) = lines.header("the header (number of vertices, 2, attributes, markers)")?;
     read_vertices(&mut lines, &mut out, hl, &h)?;
     Ok(out)
 }
@@ -218,7 +232,7 @@ pub fn parse_node(text: &str) -> Result<PolyFile, ParseError> {
 pub fn parse_poly(text: &str, node: Option<&str>) -> Result<PolyFile, ParseError> {
     let mut lines = Lines::new(text);
     let mut out = empty_file();
-    let (hl, h) = lines.next("the header (number of vertices, 2, attributes, markers)")?;
+    let (hl, h) = lines.header("the header (number of vertices, 2, attributes, markers)")?;
     read_vertices(&mut lines, &mut out, hl, &h)?;
     if out.pslg.vertices.is_empty() {
         match node {
@@ -235,14 +249,14 @@ pub fn parse_poly(text: &str, node: Option<&str>) -> Result<PolyFile, ParseError
         }
     }
     let nv = out.pslg.vertices.len();
-    let (sl, sh) = lines.next("the segment header (number of segments, markers)")?;
+    let (sl, sh) = lines.header("the segment header (number of segments, markers)")?;
     let ns = count(sh.first(), sl, "the number of segments", MAX_ITEMS)?;
     let sm = match sh.get(1) {
         Some(_) => count(sh.get(1), sl, "the number of segment boundary markers", 1)?,
         None => 0,
     };
     for i in 0..ns {
-        let (ln, t) = lines.next(&format!("segment {} of {ns}", i + 1))?;
+        let (ln, t) = lines.next(format_args!("segment {} of {ns}", i + 1))?;
         count(t.first(), ln, "the segment number", usize::MAX / 2)?;
         let mut ends = [0usize; 2];
         for (k, end) in ends.iter_mut().enumerate() {
@@ -284,7 +298,7 @@ pub fn parse_poly(text: &str, node: Option<&str>) -> Result<PolyFile, ParseError
     if let Some((hl, hh)) = lines.next_opt() {
         let nh = count(hh.first(), hl, "the number of holes", MAX_ITEMS)?;
         for i in 0..nh {
-            let (ln, t) = lines.next(&format!("hole {} of {nh}", i + 1))?;
+            let (ln, t) = lines.next(format_args!("hole {} of {nh}", i + 1))?;
             count(t.first(), ln, "the hole number", usize::MAX / 2)?;
             let x = num(t.get(1), ln, "the hole's x coordinate")?;
             let y = num(t.get(2), ln, "the hole's y coordinate")?;
@@ -293,7 +307,7 @@ pub fn parse_poly(text: &str, node: Option<&str>) -> Result<PolyFile, ParseError
         if let Some((rl, rh)) = lines.next_opt() {
             let nr = count(rh.first(), rl, "the number of regions", MAX_ITEMS)?;
             for i in 0..nr {
-                let (ln, t) = lines.next(&format!("region {} of {nr}", i + 1))?;
+                let (ln, t) = lines.next(format_args!("region {} of {nr}", i + 1))?;
                 count(t.first(), ln, "the region number", usize::MAX / 2)?;
                 let x = num(t.get(1), ln, "the region's x coordinate")?;
                 let y = num(t.get(2), ln, "the region's y coordinate")?;

@@ -20,7 +20,7 @@ pub struct EleFile {
 /// are `n_vertices` in number.
 pub fn parse_ele(text: &str, base: usize, n_vertices: usize) -> Result<EleFile, ParseError> {
     let mut lines = Lines::new(text);
-    let (hl, h) = lines.next("the header (number of triangles)")?;
+    let (hl, h) = lines.header("the header (number of triangles)")?;
     let n = count(h.first(), hl, "the number of triangles", MAX_ITEMS)?;
     let nodes = match h.get(1) {
         Some(_) => count(h.get(1), hl, "the number of nodes per triangle", 6)?,
@@ -43,7 +43,7 @@ pub fn parse_ele(text: &str, base: usize, n_vertices: usize) -> Result<EleFile, 
         lines: Vec::with_capacity(n),
     };
     for i in 0..n {
-        let (ln, t) = lines.next(&format!("triangle {} of {n}", i + 1))?;
+        let (ln, t) = lines.next(format_args!("triangle {} of {n}", i + 1))?;
         let id = count(t.first(), ln, "the triangle number", usize::MAX / 2)?;
         if id != i + base {
             return Err(ParseError {
@@ -92,7 +92,7 @@ pub fn parse_ele(text: &str, base: usize, n_vertices: usize) -> Result<EleFile, 
 /// them, numbered from `base`); zero or less means no bound.
 pub fn parse_area(text: &str, base: usize, n_triangles: usize) -> Result<Vec<f64>, ParseError> {
     let mut lines = Lines::new(text);
-    let (hl, h) = lines.next("the header (number of triangles)")?;
+    let (hl, h) = lines.header("the header (number of triangles)")?;
     let n = count(h.first(), hl, "the number of triangles", MAX_ITEMS)?;
     if n != n_triangles {
         return Err(ParseError {
@@ -102,7 +102,7 @@ pub fn parse_area(text: &str, base: usize, n_triangles: usize) -> Result<Vec<f64
     }
     let mut out = Vec::with_capacity(n);
     for i in 0..n {
-        let (ln, t) = lines.next(&format!("triangle {} of {n}", i + 1))?;
+        let (ln, t) = lines.next(format_args!("triangle {} of {n}", i + 1))?;
         let id = count(t.first(), ln, "the triangle number", usize::MAX / 2)?;
         if id != i + base {
             return Err(ParseError {

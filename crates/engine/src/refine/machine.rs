@@ -268,6 +268,17 @@ impl Refiner {
         Event::Finished(s)
     }
 
+    /// Makes room for a final mesh of about `vertices` vertices (the CLI's estimate), so that
+    /// refinement does not copy its arrays as they double and fault in each new block. Pages
+    /// a reservation never touches cost a native process nothing; the app does not reserve
+    /// (its wasm memory would be committed).
+    pub fn reserve(&mut self, vertices: usize) {
+        self.mesh.reserve(vertices);
+        let add = vertices.saturating_sub(self.info.len());
+        let _ = self.info.try_reserve(add);
+        let _ = self.vertex_input.try_reserve(add);
+    }
+
     /// Runs to the end and returns the final summary.
     pub fn run(&mut self) -> Summary {
         self.unrecorded = true;
