@@ -46,6 +46,10 @@ try {
           const f = () => (w.state().frames > 2 ? res() : setTimeout(f, 20));
           f();
         });
+        // The page's own next two frames: the widget's start (its first paints, shader
+        // compilation in the GPU process) is behind it, as when a user presses Run to end.
+        // Without it the first slice waited 60-190 ms for its frame.
+        await new Promise((res) => requestAnimationFrame(() => requestAnimationFrame(res)));
         const t0 = performance.now();
         w.run();
         let s;

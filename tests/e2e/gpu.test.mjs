@@ -229,3 +229,42 @@ test("stepping back updates only what changed and shows what a fresh upload show
   assert.ok(d.total > 10000, "a real canvas");
   assert.equal(d.n, 0, `${d.n} of ${d.total} pixels differ between the stepped-back and the fresh picture`);
 });
+
+test("a run past the GPU threshold: no CPU tessellation of the growing mesh, the GPU at the end, the CPU's let go", async () => {
+  // ~1e6 triangles from a CDT of 8 vertices (drawn on the CPU path before the run). While
+  // the run is young its mesh is not redrawn: the CPU tessellation held is the one of before
+  // the run, placed anew when the canvas moves (here the status line wraps once the run
+  // begins), never a new one of the growing mesh (that cost ~70 MB and a long frame at
+  // 300,000 triangles).
+  await page.evaluate(async (poly) => {
+    const el = document.createElement("div");
+    el.id = "gpu-run";
+    el.style.width = "600px";
+    document.body.prepend(el);
+    const w = await window.Refinery.mount(el, { poly, angle: 30, area: "0.0000014", budget: 2000000, height: 320 });
+    w.play(false);
+  }, POLY);
+  const before = await waitWidget(page, "gpu-run", (s) => s.started && s.frames > 2, "gpu-run mounted");
+  assert.equal(before.draw, "mesh");
+  assert.ok(before.cpu_mesh_triangles > 0 && before.cpu_mesh_triangles < 100);
+  const seen = await page.evaluate(async () => {
+    const w = document.getElementById("gpu-run").refinery;
+    const out = [];
+    w.run();
+    await new Promise((res) => {
+      const f = () => { const s = w.state(); out.push(s); if (s.done) res(); else setTimeout(f, 10); };
+      f();
+    });
+    return out.map((s) => ({ canvas: s.canvas, cpu: s.cpu_mesh_triangles, step: s.step, done: s.done }));
+  });
+  // Not vacuous: the run spanned frames (its first slice is half a second; the engine alone
+  // takes about 0.7 s natively for this job).
+  assert.ok(seen.some((s) => s.step > 0 && !s.done), "a frame in the middle of the run");
+  for (const s of seen) {
+    assert.ok(s.cpu <= before.cpu_mesh_triangles, `a CPU tessellation of ${s.cpu} triangles during the run`);
+  }
+  const after = await painted("gpu-run");
+  assert.ok(after.triangles > 100000, `${after.triangles} triangles`);
+  assert.equal(after.draw, "gpu");
+  assert.equal(after.cpu_mesh_triangles, 0, "the CPU tessellation is let go");
+});

@@ -17,6 +17,9 @@ pub struct StateSnapshot {
     /// Where the canvas drew the mesh in the last frame: `gpu` (vertex buffers and a paint
     /// callback) or `mesh` (one cached epaint mesh).
     pub draw: String,
+    /// Triangles in the CPU path's cached tessellation (0 when none is held: the GPU path
+    /// releases it).
+    pub cpu_mesh_triangles: usize,
     /// CPU time of the previous frame in milliseconds (eframe's measure), if known.
     pub frame_cpu_ms: Option<f64>,
     /// Why the GPU path could not be used (a shader error), if it failed.

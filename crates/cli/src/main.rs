@@ -517,12 +517,10 @@ fn run(o: &Options) -> Result<(), String> {
     // the input's vertices 2.5 times over (measured: 2.4 on a 10,000-vertex polygon with 20
     // holes at q25), within the Steiner budget. A low estimate only means growth as before.
     let input_vertices = r.mesh().num_vertices();
-    let estimate = match r.params().max_area {
-        Some(a) if a > 0.0 => (r.domain_area() / a).min(1e9) as usize,
-        _ => 0,
-    }
-    .max(input_vertices * 5 / 2)
-    .min(input_vertices + r.params().max_steiner.unwrap_or(0));
+    let estimate = r
+        .estimated_vertices()
+        .unwrap_or(0)
+        .max((input_vertices * 5 / 2).min(input_vertices + r.params().max_steiner.unwrap_or(0)));
     r.reserve(estimate);
     let t_cdt = t_start.elapsed();
     let summary = match &o.trace {

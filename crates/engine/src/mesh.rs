@@ -243,20 +243,17 @@ impl Mesh {
         *live = o.live;
     }
 
-    /// Room for as many vertices and triangle slots as `other` has, exactly: a mesh that
-    /// will grow to about `other`'s size does not double its arrays on the way (see
-    /// [`crate::Timeline`]'s replay of a checkpoint in place).
-    pub(crate) fn reserve_like(&mut self, other: &Mesh) {
-        fn room<T, U>(v: &mut Vec<T>, o: &[U]) {
-            v.reserve_exact(o.len().saturating_sub(v.len()));
-        }
-        room(&mut self.points, &other.points);
-        room(&mut self.vert_edge, &other.vert_edge);
-        room(&mut self.pinched, &other.pinched);
-        room(&mut self.tri, &other.tri);
-        room(&mut self.region, &other.region);
-        room(&mut self.twin, &other.twin);
-        room(&mut self.seg, &other.seg);
+    /// Room for as many vertices and triangle slots as `other` has (and an eighth more with
+    /// `slack`): a mesh that will grow to about `other`'s size does not double its arrays on
+    /// the way (see [`crate::Timeline`]'s replay of a checkpoint in place).
+    pub(crate) fn reserve_like(&mut self, other: &Mesh, slack: bool) {
+        room(&mut self.points, other.points.len(), slack);
+        room(&mut self.vert_edge, other.vert_edge.len(), slack);
+        room(&mut self.pinched, other.pinched.len(), slack);
+        room(&mut self.tri, other.tri.len(), slack);
+        room(&mut self.region, other.region.len(), slack);
+        room(&mut self.twin, other.twin.len(), slack);
+        room(&mut self.seg, other.seg.len(), slack);
     }
 
     /// Room for `vertices` vertices and the triangles (two per vertex) and half-edges they
@@ -549,6 +546,14 @@ impl Mesh {
                 signed_area(a, b, c)
             })
             .sum()
+    }
+}
+
+/// Makes `v`'s capacity at least `len` (and `len + len / 8` with `slack`, when it must grow).
+pub(crate) fn room<T>(v: &mut Vec<T>, len: usize, slack: bool) {
+    if v.capacity() < len {
+        let want = if slack { len + len / 8 } else { len };
+        v.reserve_exact(want - v.len());
     }
 }
 

@@ -62,7 +62,15 @@ impl Timeline {
 
     /// Sparse recording, for a long run: checkpoints only at steps 256·2^k (see the type's
     /// documentation). Off again for stepping.
+    /// Turning it on makes room for the final mesh where its size can be estimated
+    /// ([`Refiner::estimated_vertices`]): a run's arrays are then allocated once, before the
+    /// checkpoints, instead of doubling among them.
     pub fn set_sparse(&mut self, on: bool) {
+        if on && !self.sparse {
+            if let Some(n) = self.current.estimated_vertices() {
+                self.current.reserve(n);
+            }
+        }
         self.sparse = on;
     }
 
@@ -116,8 +124,20 @@ impl Timeline {
             return ev;
         }
         if self.sparse && pos.is_multiple_of(TRAIL) && !geometric(pos) {
-            // The trailing checkpoint moves up: the previous one goes first (its memory is
-            // what the new clone reuses).
+            // The trailing checkpoint moves up. While it is the last checkpoint it becomes a
+            // copy of the current state in its own arrays, grown by an eighth when short:
+            // dropping it and cloning anew left a hole a little too small for the next clone
+            // each time, and wasm memory never shrinks.
+            if let Some(cp) = self
+                .checkpoints
+                .last_mut()
+                .filter(|c| Some(c.steps()) == self.trail)
+            {
+                cp.reserve_like(&self.current, true);
+                cp.assign_from(&self.current);
+                self.trail = Some(pos);
+                return ev;
+            }
             self.drop_trail();
             self.trail = Some(pos);
             self.checkpoint_here(false);
@@ -196,7 +216,7 @@ impl Timeline {
             return;
         }
         // The current state is the larger: without the room, the arrays would double.
-        cp.reserve_like(&self.current);
+        cp.reserve_like(&self.current, false);
         while cp.steps() < target && !cp.is_done() {
             let ev = cp.step();
             debug_assert_eq!(self.events.get(cp.steps() as usize - 1), Some(&ev));
@@ -227,7 +247,7 @@ impl Timeline {
                 self.trail = None;
                 let mut c = self.checkpoints.remove(k);
                 // Room to replay up to the state it replaces (no array doubles on the way).
-                c.reserve_like(&self.current);
+                c.reserve_like(&self.current, false);
                 self.current = c;
             } else {
                 self.current.assign_from(&self.checkpoints[k]);

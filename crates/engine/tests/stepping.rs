@@ -421,3 +421,35 @@ fn every_variant_replays_exactly() {
         assert_eq!(all, t.events());
     }
 }
+
+/// Between two geometric checkpoints the trailing one moves up in place (a copy of the
+/// current state into its own arrays): each checkpoint a long sparse run keeps, the trailing
+/// one included, is the state a plain run reaches at its step.
+#[test]
+fn a_trailing_checkpoint_moved_in_place_is_the_state_at_its_step() {
+    use refinery_engine::timeline::TRAIL;
+    // 246,976 steps: the trail is taken at 6·TRAIL (after the geometric 4·TRAIL), moved in
+    // place to 7·TRAIL, and at the end replayed to within 256 steps of the last.
+    let (r, t) = sparse_run(2.9e-6);
+    let end = t.position();
+    assert!(end > 7 * TRAIL && end < 8 * TRAIL, "a run of {end} steps");
+    let steps = t.checkpoint_steps();
+    let near = (end - 1) / 256 * 256;
+    let mut want: Vec<u64> = std::iter::once(0)
+        .chain((0..).map(|k| 256u64 << k).take_while(|&s| s <= end))
+        .collect();
+    want.push(near);
+    assert_eq!(
+        steps, want,
+        "{end} steps: the geometric checkpoints and the trail"
+    );
+    let mut plain = r;
+    for &s in &steps {
+        while plain.steps() < s {
+            plain.step();
+        }
+        let cp = t.refiner_at(s);
+        assert!(plain.mesh() == cp.mesh(), "the checkpoint at {s}");
+        assert_eq!(plain.steiner_count(), cp.steiner_count(), "at {s}");
+    }
+}

@@ -109,6 +109,7 @@ impl RefineryApp {
         let mut s = StateSnapshot {
             started: true,
             draw: self.draw_path.into(),
+            cpu_mesh_triangles: self.cache.triangles(),
             frame_cpu_ms: self.frame_cpu_ms,
             gpu_error: self.gpu.failed(),
             panicked: false,

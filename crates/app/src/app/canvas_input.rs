@@ -181,15 +181,31 @@ impl RefineryApp {
                 let built = (self.gpu.built_at(), self.cache.built_at());
                 // Large meshes on the GPU (buffers uploaded once per change), the rest as one
                 // cached epaint mesh.
+                // Until a run redraws (its first RUN_FIRST_REDRAW_SECS) the mesh stays as it
+                // was drawn before the run: switching to the GPU when the mesh passes
+                // GPU_TRIANGLES would build and upload it at once (measured at 1e6: 5 MB of
+                // textures after the first slice, then the GPU process rasterizing 322,000
+                // stale triangles every frame, 270-690 ms between frames on this VM). So is
+                // the CPU path's tessellation, placed anew if the canvas or the view moves
+                // (the status line wraps differently once the run begins): a new one of the
+                // growing mesh would cost a long frame, and hold ~70 MB at 300,000 triangles.
                 use crate::canvas::GpuMode;
+                let by_size = r.mesh().num_triangles() >= crate::canvas::GPU_TRIANGLES;
+                let kept = self.draw_path == "mesh" && self.cache.holds(self.version, shading);
                 let gpu = self.has_gl
                     && self.gpu.failed().is_none()
                     && match self.settings.gpu {
                         GpuMode::On => true,
                         GpuMode::Off => false,
-                        GpuMode::Auto => r.mesh().num_triangles() >= crate::canvas::GPU_TRIANGLES,
+                        GpuMode::Auto if running && early => {
+                            !kept && (by_size || self.draw_path == "gpu")
+                        }
+                        GpuMode::Auto => by_size,
                     };
                 self.draw_path = if gpu { "gpu" } else { "mesh" };
+                if gpu {
+                    self.cache.release();
+                }
                 painter.add(if gpu {
                     self.gpu.shape(
                         r,

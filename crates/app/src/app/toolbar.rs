@@ -25,6 +25,8 @@ impl RefineryApp {
                     ui.label(ev.describe());
                 }
                 None => {
+                    // Two lines like a step's (the canvas does not move when a run starts).
+                    ui.label(RichText::new("Fig. A.1, lines 1–2").weak());
                     ui.label(CDT_SENTENCE);
                 }
             },

@@ -95,12 +95,16 @@ impl<T: Copy + PartialEq> Mirror<T> {
         }
     }
 
-    /// Room for `n` texels (whole rows, doubling), zero-filled; a growth remakes the texture.
+    /// Room for `n` texels (whole rows, growing by a quarter), zero-filled; a growth remakes
+    /// the texture. (Doubling left up to half of a 1e6-triangle mesh's 46 MB of mirrors
+    /// unused, on top of the run's peak: the mirrors are first filled when a run ends.)
     fn reserve(&mut self, n: usize, zero: T) {
         let rows = n.div_ceil(ROW).max(1);
         if rows > self.dirty.len() {
-            let rows = rows.next_power_of_two();
-            self.data.resize(rows * ROW, zero);
+            let rows = rows.max(self.dirty.len() + self.dirty.len() / 4);
+            let total = rows * ROW;
+            self.data.reserve_exact(total - self.data.len());
+            self.data.resize(total, zero);
             self.dirty = vec![false; rows];
             self.realloc = true;
         }

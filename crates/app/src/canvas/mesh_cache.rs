@@ -16,6 +16,27 @@ pub struct MeshCache {
     /// `max_age`).
     built: Option<web_time::Instant>,
     build_secs: f64,
+    /// The mesh triangles the shape was built from.
+    triangles: usize,
+}
+
+fn cache_key(version: u64, steps: u64, view: &View, rect: Rect, shading: Shading) -> CacheKey {
+    (
+        version,
+        steps,
+        [
+            view.center[0].to_bits(),
+            view.center[1].to_bits(),
+            view.scale.to_bits(),
+        ],
+        [
+            rect.min.x.to_bits(),
+            rect.min.y.to_bits(),
+            rect.max.x.to_bits(),
+            rect.max.y.to_bits(),
+        ],
+        shading,
+    )
 }
 
 fn quad(m: &mut EMesh, a: Pos2, b: Pos2, half: f32, color: Color32) {
@@ -55,6 +76,23 @@ impl MeshCache {
         self.built
     }
 
+    /// Is there a shape of this document and shading (of any step, view and canvas), which
+    /// [`MeshCache::shape`] with a `max_age` would keep?
+    pub fn holds(&self, version: u64, shading: Shading) -> bool {
+        self.shape.is_some() && self.key.is_some_and(|c| c.0 == version && c.4 == shading)
+    }
+
+    /// The mesh triangles of the held tessellation (0 when none is held).
+    pub fn triangles(&self) -> usize {
+        self.triangles
+    }
+
+    /// Forgets the shape (the mesh is drawn on the GPU: a tessellation of a large mesh kept
+    /// here would hold tens of megabytes for nothing).
+    pub fn release(&mut self) {
+        *self = MeshCache::default();
+    }
+
     /// The mesh as one shape in screen coordinates for this view; rebuilt on change.
     /// The tessellation of `r` for this view. With `max_age`, a shape of an earlier step of
     /// the same document and view is kept while younger than that many seconds, or than nine
@@ -72,35 +110,30 @@ impl MeshCache {
         lfs: Option<&LocalFeatureSize>,
         max_age: Option<f64>,
     ) -> Shape {
-        let key = (
-            version,
-            r.steps(),
-            [
-                view.center[0].to_bits(),
-                view.center[1].to_bits(),
-                view.scale.to_bits(),
-            ],
-            [
-                rect.min.x.to_bits(),
-                rect.min.y.to_bits(),
-                rect.max.x.to_bits(),
-                rect.max.y.to_bits(),
-            ],
-            shading,
-        );
+        let key = cache_key(version, r.steps(), view, rect, shading);
         let young = |c: &Self| {
             max_age.is_some_and(|a| {
                 c.built
                     .is_some_and(|b| b.elapsed().as_secs_f64() < a.max(9.0 * c.build_secs))
             })
         };
-        let same_but_step = self
-            .key
-            .is_some_and(|k| k.0 == key.0 && k.2 == key.2 && k.3 == key.3 && k.4 == key.4);
-        let keep = self.key == Some(key) || (same_but_step && young(self));
+        let same_doc = self.key.is_some_and(|k| k.0 == key.0 && k.4 == key.4);
+        let keep = self.key == Some(key) || (same_doc && young(self));
+        if keep {
+            if let (Some(k), Some(shape)) = (self.key, self.shape.as_mut()) {
+                if (k.2, k.3) != (key.2, key.3) {
+                    // A young shape of an earlier step on a moved canvas or view: the old
+                    // tessellation is placed anew (an affine map of its screen points)
+                    // rather than the growing mesh tessellated again.
+                    replace(Arc::make_mut(shape), (k.2, k.3), (key.2, key.3));
+                    self.key = Some((k.0, k.1, key.2, key.3, k.4));
+                }
+            }
+        }
         if !keep || self.shape.is_none() {
             let t0 = web_time::Instant::now();
             self.shape = Some(Arc::new(build_mesh(r, rect, view, shading, lfs)));
+            self.triangles = r.mesh().num_triangles();
             self.key = Some(key);
             self.build_secs = t0.elapsed().as_secs_f64();
             self.built = Some(web_time::Instant::now());
@@ -109,6 +142,27 @@ impl MeshCache {
             Some(s) => Shape::mesh(s.clone()),
             None => Shape::Noop,
         }
+    }
+}
+
+/// Moves the screen points of a tessellation made for one view and canvas rectangle (as in
+/// the cache key: bits of the view's centre and scale, of the rectangle's corners) to where
+/// another puts them: `q' = c1 + (q - c0) s1 / s0 + (w0 - w1) s1`, y flipped for the world.
+fn replace(m: &mut EMesh, (v0, r0): ([u64; 3], [u32; 4]), (v1, r1): ([u64; 3], [u32; 4])) {
+    let f = |b: [u32; 4]| {
+        let [x0, y0, x1, y1] = b.map(f32::from_bits);
+        ((x0 + x1) as f64 / 2.0, (y0 + y1) as f64 / 2.0)
+    };
+    let ((c0x, c0y), (c1x, c1y)) = (f(r0), f(r1));
+    let [w0x, w0y, s0] = v0.map(f64::from_bits);
+    let [w1x, w1y, s1] = v1.map(f64::from_bits);
+    let k = s1 / s0;
+    let (bx, by) = (c1x + (w0x - w1x) * s1, c1y - (w0y - w1y) * s1);
+    for v in &mut m.vertices {
+        v.pos = Pos2::new(
+            (bx + (v.pos.x as f64 - c0x) * k) as f32,
+            (by + (v.pos.y as f64 - c0y) * k) as f32,
+        );
     }
 }
 
@@ -182,4 +236,45 @@ fn build_mesh(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn a_tessellation_placed_anew_lands_where_the_new_view_puts_the_points() {
+        let (v0, r0) = (
+            View {
+                center: [0.5, 0.5],
+                scale: 400.0,
+            },
+            Rect::from_min_max(Pos2::new(287.0, 72.0), Pos2::new(940.0, 680.0)),
+        );
+        let (v1, r1) = (
+            View {
+                center: [0.3, 0.7],
+                scale: 650.0,
+            },
+            Rect::from_min_max(Pos2::new(287.0, 72.0), Pos2::new(940.0, 662.0)),
+        );
+        let world = [
+            Point::new(0.0, 0.0),
+            Point::new(1.0, 0.25),
+            Point::new(0.35, 0.9),
+        ];
+        let mut m = EMesh::default();
+        for p in world {
+            m.colored_vertex(v0.to_screen(r0, p), Color32::WHITE);
+        }
+        let (k0, k1) = (
+            cache_key(1, 0, &v0, r0, Shading::default()),
+            cache_key(1, 0, &v1, r1, Shading::default()),
+        );
+        replace(&mut m, (k0.2, k0.3), (k1.2, k1.3));
+        for (v, p) in m.vertices.iter().zip(world) {
+            let want = v1.to_screen(r1, p);
+            assert!((v.pos - want).length() < 1e-3, "{:?} for {want:?}", v.pos);
+        }
+    }
 }

@@ -268,15 +268,24 @@ impl Refiner {
         Event::Finished(s)
     }
 
-    /// Makes room for a final mesh of about `vertices` vertices (the CLI's estimate), so that
-    /// refinement does not copy its arrays as they double and fault in each new block. Pages
-    /// a reservation never touches cost a native process nothing; the app does not reserve
-    /// (its wasm memory would be committed).
+    /// Makes room for a final mesh of about `vertices` vertices, so that refinement does not
+    /// copy its arrays as they double (leaving holes in the heap; in wasm, memory never
+    /// shrinks) and a native process does not fault in each new block.
     pub fn reserve(&mut self, vertices: usize) {
         self.mesh.reserve(vertices);
         let add = vertices.saturating_sub(self.info.len());
         let _ = self.info.try_reserve(add);
         let _ = self.vertex_input.try_reserve(add);
+    }
+
+    /// With a global area bound, the final mesh's vertices estimated as one per bound's area
+    /// of the domain (the square with a hole at q30: 650,000 for 523,000; refinement leaves
+    /// most triangles between a third and the whole of the bound), within the Steiner budget.
+    pub fn estimated_vertices(&self) -> Option<usize> {
+        let a = self.params.max_area.filter(|&a| a > 0.0)?;
+        let n = (self.domain_area / a).min(1e9) as usize;
+        let budget = self.params.max_steiner.unwrap_or(usize::MAX);
+        Some(n.min(self.mesh.num_vertices().saturating_add(budget)))
     }
 
     /// Runs to the end and returns the final summary.

@@ -176,8 +176,6 @@ pub struct Refiner {
 }
 
 impl Refiner {
-    /// Room for the mesh and the per-vertex arrays of `other`, a later state of the same run
-    /// (see [`Mesh::reserve_like`]).
     /// Becomes a copy of `o`, in this refiner's arrays where they are large enough: a step
     /// back copies a checkpoint over the current state, which is at least as large, so the
     /// copy allocates nothing and the replay after it grows no array (a derived `clone`
@@ -258,16 +256,12 @@ impl Refiner {
         *unrecorded = o.unrecorded;
     }
 
-    pub(crate) fn reserve_like(&mut self, other: &Refiner) {
-        self.mesh.reserve_like(&other.mesh);
-        self.info
-            .reserve_exact(other.info.len().saturating_sub(self.info.len()));
-        self.vertex_input.reserve_exact(
-            other
-                .vertex_input
-                .len()
-                .saturating_sub(self.vertex_input.len()),
-        );
+    /// Room for the mesh and the per-vertex arrays of `other`, a later state of the same run
+    /// (see [`Mesh::reserve_like`]), and an eighth more with `slack`.
+    pub(crate) fn reserve_like(&mut self, other: &Refiner, slack: bool) {
+        self.mesh.reserve_like(&other.mesh, slack);
+        crate::mesh::room(&mut self.info, other.info.len(), slack);
+        crate::mesh::room(&mut self.vertex_input, other.vertex_input.len(), slack);
     }
 
     /// The parameters of this run (fixed: a change means a new refiner).
