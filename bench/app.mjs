@@ -4,7 +4,8 @@
 // the engine alone (`Refinery.refine`, best of 3), a widget's Run to end on the same job (the
 // full app, its log and statistics, best of 3) and their ratio; then, on each job, one
 // step back, the wasm memory the widget holds, and the CPU time per frame while panning it
-// (eframe's measure; the GPU path draws from 1e5 triangles). Last, the course page's first widget:
+// (eframe's measure; the GPU path draws from 1e5 triangles), and the same pan on a mesh of a few
+// hundred triangles (the floor: egui's panels and WebGL calls). Last, the course page's first widget:
 // navigation to interactive. Prints one table; the README's figures come from it.
 import { startServer, launch, panWidget, SQUARE_WITH_HOLE as POLY } from "../tests/e2e/harness.mjs";
 
@@ -91,6 +92,24 @@ try {
     }
     rows.push({ area, triangles, engine: Math.min(...engine), app: Math.min(...app), back, memory, draw, pan });
   }
+  // The floor under the pan figures: the same widget panning a mesh of a few hundred
+  // triangles (drawn with gpu="on", so the frame is the 1e6 frame's less the mesh's size):
+  // what egui's panels and the browser's WebGL calls cost a frame on this machine.
+  const floor = await page.evaluate(async (poly) => {
+    const el = document.getElementById("w");
+    el.innerHTML = "";
+    delete el.refinery;
+    const w = await window.Refinery.mount(el, { poly, angle: 30, area: "0.01", height: 700, gpu: "on" });
+    w.run();
+    await new Promise((res) => {
+      const f = () => (w.state().done && w.state().draw === "gpu" ? res() : setTimeout(f, 20));
+      f();
+    });
+    return w.state().triangles;
+  }, POLY);
+  const floorTimes = (await panWidget(page, "w", 30, [4, 2])).sort((a, b) => a - b);
+  const floorPan = floorTimes[Math.floor(floorTimes.length / 2)];
+  await page.evaluate(() => document.getElementById("w").refinery.destroy());
   // The course page: navigation to the first widget drawn and answering, five times, each in
   // a fresh browser context (no cache) once the page of the jobs above is closed (its 1e6
   // mesh no longer keeps the software GPU busy); the browser's GPU process runs already, as
@@ -117,6 +136,7 @@ try {
   for (const r of rows) {
     console.log(`area ${String(r.area).padEnd(24)} ${String(r.triangles).padStart(9)}  ${r.engine.toFixed(0).padStart(9)}  ${r.app.toFixed(0).padStart(6)}  ${(r.app / r.engine).toFixed(2).padStart(10)}  ${r.back === null ? "" : r.back.toFixed(0).padStart(7)}  ${r.memory === null ? "" : (r.memory / 2 ** 20).toFixed(0).padStart(7)}  ${r.pan === null ? "" : r.pan.toFixed(2).padStart(8) + "  " + r.draw}`);
   }
+  console.log(`pan floor: the same widget with ${floor} triangles (gpu="on"): frame CPU ${floorPan.toFixed(2)} ms (median of 30)`);
   console.log(`course page: first widget interactive ${interactive} ms after navigation`);
 } finally {
   await browser.close();
