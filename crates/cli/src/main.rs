@@ -583,14 +583,23 @@ fn run(o: &Options) -> Result<(), String> {
     let save = |path: &PathBuf, text: String| {
         std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
     };
+    // The .poly of the output (segments and holes), when written, goes with the .node.
+    let poly_path = (o.poly && is_poly && !o.no_poly).then(|| file("poly"));
+    let node_and_poly = || {
+        save(&node_path, write_node(&out, base))?;
+        match &poly_path {
+            Some(p) => save(p, write_output_poly(&out, &pslg, base)),
+            None => Ok(()),
+        }
+    };
     let (node_done, ele_done) = if out.triangles.len() < PARALLEL_OUTPUT {
         (
-            save(&node_path, write_node(&out, base)),
+            node_and_poly(),
             save(&ele_path, write_ele(&out, base, with_attributes)),
         )
     } else {
         std::thread::scope(|sc| {
-            let node = sc.spawn(|| save(&node_path, write_node(&out, base)));
+            let node = sc.spawn(node_and_poly);
             let ele = save(&ele_path, write_ele(&out, base, with_attributes));
             (node.join().expect("writing the .node"), ele)
         })
@@ -599,15 +608,15 @@ fn run(o: &Options) -> Result<(), String> {
     written.push(node_path.display().to_string());
     ele_done?;
     written.push(ele_path.display().to_string());
+    if let Some(p) = &poly_path {
+        written.push(p.display().to_string());
+    }
     let mut write = |ext: &str, text: String| -> Result<(), String> {
         let path = file(ext);
         save(&path, text)?;
         written.push(path.display().to_string());
         Ok(())
     };
-    if o.poly && is_poly && !o.no_poly {
-        write("poly", write_output_poly(&out, &pslg, base))?;
-    }
     if o.edges {
         write("edge", write_edge(&out, base))?;
     }
