@@ -255,13 +255,17 @@ test("a run past the GPU threshold: no CPU tessellation of the growing mesh, the
       const f = () => { const s = w.state(); out.push(s); if (s.done) res(); else setTimeout(f, 10); };
       f();
     });
-    return out.map((s) => ({ canvas: s.canvas, cpu: s.cpu_mesh_triangles, step: s.step, done: s.done }));
+    return out.map((s) => ({ cpu: s.cpu_mesh_triangles, step: s.step, done: s.done, draw: s.draw, time: s.time }));
   });
   // Not vacuous: the run spanned frames (its first slice is half a second; the engine alone
   // takes about 0.7 s natively for this job).
   assert.ok(seen.some((s) => s.step > 0 && !s.done), "a frame in the middle of the run");
   for (const s of seen) {
     assert.ok(s.cpu <= before.cpu_mesh_triangles, `a CPU tessellation of ${s.cpu} triangles during the run`);
+    // In the run's first 2 s (the app's clock, as its state reports it) the mesh stays on
+    // the path it was drawn on: no switch to the GPU, whose upload and redraw of the growing
+    // mesh each frame the change avoids.
+    if (!s.done && s.time - before.time < 1.5) assert.equal(s.draw, "mesh", `step ${s.step}`);
   }
   const after = await painted("gpu-run");
   assert.ok(after.triangles > 100000, `${after.triangles} triangles`);

@@ -265,6 +265,9 @@ impl Player {
             Motion::ToEnd | Motion::ToBreakpoint(_) | Motion::OverCascade => {
                 // A long run records sparsely: copying the mesh into dense checkpoints would
                 // cost more than refining it (see `Timeline`).
+                if !t.is_sparse() && self.motion == Motion::ToEnd {
+                    t.reserve_final();
+                }
                 t.set_sparse(true);
                 let start = web_time::Instant::now();
                 let mut stop = false;

@@ -55,6 +55,9 @@ fn main() {
         let mut last = None;
         let (timeline, _) = best(&mut || {
             let mut t = Timeline::new(Refiner::new(&pslg, params.clone()).expect("valid input"));
+            if sparse {
+                t.reserve_final(); // as the app's Run to end does
+            }
             t.set_sparse(sparse);
             t.run();
             t.set_sparse(false);

@@ -258,19 +258,20 @@ impl Mesh {
 
     /// Room for `vertices` vertices and the triangles (two per vertex) and half-edges they
     /// make, so that the arrays do not grow on the way; a reservation that fails is skipped
-    /// (the arrays grow as before).
+    /// (the arrays grow as before). The caller bounds `vertices` ([`crate::Refiner::reserve`]).
     pub fn reserve(&mut self, vertices: usize) {
+        let t = vertices.saturating_mul(2);
         let (v, t) = (
             vertices.saturating_sub(self.points.len()),
-            (2 * vertices).saturating_sub(self.tri.len()),
+            t.saturating_sub(self.tri.len()),
         );
-        let _ = self.points.try_reserve(v);
-        let _ = self.vert_edge.try_reserve(v);
-        let _ = self.pinched.try_reserve(v);
-        let _ = self.tri.try_reserve(t);
-        let _ = self.region.try_reserve(t);
-        let _ = self.twin.try_reserve(3 * t);
-        let _ = self.seg.try_reserve(3 * t);
+        let _ = self.points.try_reserve_exact(v);
+        let _ = self.vert_edge.try_reserve_exact(v);
+        let _ = self.pinched.try_reserve_exact(v);
+        let _ = self.tri.try_reserve_exact(t);
+        let _ = self.region.try_reserve_exact(t);
+        let _ = self.twin.try_reserve_exact(t.saturating_mul(3));
+        let _ = self.seg.try_reserve_exact(t.saturating_mul(3));
     }
 
     pub fn add_vertex(&mut self, p: Point) -> VertexId {

@@ -62,16 +62,21 @@ impl Timeline {
 
     /// Sparse recording, for a long run: checkpoints only at steps 256·2^k (see the type's
     /// documentation). Off again for stepping.
-    /// Turning it on makes room for the final mesh where its size can be estimated
-    /// ([`Refiner::estimated_vertices`]): a run's arrays are then allocated once, before the
-    /// checkpoints, instead of doubling among them.
     pub fn set_sparse(&mut self, on: bool) {
-        if on && !self.sparse {
-            if let Some(n) = self.current.estimated_vertices() {
-                self.current.reserve(n);
-            }
-        }
         self.sparse = on;
+    }
+
+    pub fn is_sparse(&self) -> bool {
+        self.sparse
+    }
+
+    /// Makes room for the final mesh where its size can be estimated
+    /// ([`Refiner::estimated_vertices`]), before a run to the end: its arrays are then
+    /// allocated once, before the checkpoints, instead of doubling among them.
+    pub fn reserve_final(&mut self) {
+        if let Some(n) = self.current.estimated_vertices() {
+            self.current.reserve(n);
+        }
     }
 
     pub fn current(&self) -> &Refiner {
@@ -124,14 +129,15 @@ impl Timeline {
             return ev;
         }
         if self.sparse && pos.is_multiple_of(TRAIL) && !geometric(pos) {
-            // The trailing checkpoint moves up. While it is the last checkpoint it becomes a
-            // copy of the current state in its own arrays, grown by an eighth when short:
-            // dropping it and cloning anew left a hole a little too small for the next clone
-            // each time, and wasm memory never shrinks.
+            // The trailing checkpoint moves up. While it is the last checkpoint and behind
+            // this step (a run again after a seek back finds it ahead, and moving it there
+            // would unsort the list) it becomes a copy of the current state in its own
+            // arrays, grown by an eighth when short: dropping it and cloning anew left a hole
+            // a little too small for the next clone each time, and wasm memory never shrinks.
             if let Some(cp) = self
                 .checkpoints
                 .last_mut()
-                .filter(|c| Some(c.steps()) == self.trail)
+                .filter(|c| Some(c.steps()) == self.trail && c.steps() < pos)
             {
                 cp.reserve_like(&self.current, true);
                 cp.assign_from(&self.current);

@@ -193,6 +193,7 @@ fn sparse_run(area: f64) -> (Refiner, Timeline) {
     };
     let r = Refiner::new(&Pslg::square_with_hole(), p).expect("valid");
     let mut t = Timeline::new(r.clone());
+    t.reserve_final();
     t.set_sparse(true);
     t.run();
     t.set_sparse(false);
@@ -428,8 +429,8 @@ fn every_variant_replays_exactly() {
 #[test]
 fn a_trailing_checkpoint_moved_in_place_is_the_state_at_its_step() {
     use refinery_engine::timeline::TRAIL;
-    // 246,976 steps: the trail is taken at 6·TRAIL (after the geometric 4·TRAIL), moved in
-    // place to 7·TRAIL, and at the end replayed to within 256 steps of the last.
+    // 246,976 steps: the trail is taken at 5·TRAIL (after the geometric 4·TRAIL), moved in
+    // place to 6·TRAIL and 7·TRAIL, and at the end replayed to within 256 steps of the last.
     let (r, t) = sparse_run(2.9e-6);
     let end = t.position();
     assert!(end > 7 * TRAIL && end < 8 * TRAIL, "a run of {end} steps");
@@ -452,4 +453,32 @@ fn a_trailing_checkpoint_moved_in_place_is_the_state_at_its_step() {
         assert!(plain.mesh() == cp.mesh(), "the checkpoint at {s}");
         assert_eq!(plain.steiner_count(), cp.steiner_count(), "at {s}");
     }
+}
+
+/// A run again after seeks back finds the trailing checkpoint ahead of it: the checkpoints
+/// stay sorted, without duplicates, and a step back from there is still exact.
+#[test]
+fn a_run_after_seeking_back_keeps_the_checkpoints_sorted() {
+    use refinery_engine::timeline::TRAIL;
+    let (r, mut t) = sparse_run(2.9e-6);
+    // Seeks leave checkpoints near 6.5·TRAIL and 5.9·TRAIL; the trail stays near the end.
+    t.seek(6 * TRAIL + TRAIL / 2);
+    t.seek(6 * TRAIL - TRAIL / 10);
+    // A run (sparse, as the app's run to a breakpoint) past 6·TRAIL, stopped there.
+    t.set_sparse(true);
+    while t.position() < 6 * TRAIL + 10 {
+        t.step();
+    }
+    t.set_sparse(false);
+    let steps = t.checkpoint_steps();
+    assert!(
+        steps.windows(2).all(|w| w[0] < w[1]),
+        "checkpoints out of order or repeated: {steps:?}"
+    );
+    t.back();
+    let mut plain = r;
+    while plain.steps() < t.position() {
+        plain.step();
+    }
+    assert!(plain.mesh() == t.current().mesh());
 }

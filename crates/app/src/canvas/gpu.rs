@@ -563,8 +563,8 @@ unsafe fn upload<T: Copy>(
     };
     if m.realloc {
         // A grown texture: made zero-filled (as the rows from `used` on are), and only the
-        // rows in use go up: the rows double, so up to half of them are empty (at 1e6
-        // triangles in software WebGL the whole texture's upload blocked for ~0.6 s).
+        // rows in use go up: the rows grow ahead of use, and the empty ones need no upload
+        // (at 1e6 triangles in software WebGL the whole texture's upload blocked for ~0.6 s).
         gl.tex_image_2d(
             glow::TEXTURE_2D,
             0,

@@ -271,11 +271,28 @@ impl Refiner {
     /// Makes room for a final mesh of about `vertices` vertices, so that refinement does not
     /// copy its arrays as they double (leaving holes in the heap; in wasm, memory never
     /// shrinks) and a native process does not fault in each new block.
+    ///
+    /// A reservation of more than an eighth of the address space is not made (in wasm, 512
+    /// MB: an estimate that large is a run the memory cannot hold either way, and a partial
+    /// reservation would only take room from the run's other arrays).
     pub fn reserve(&mut self, vertices: usize) {
+        use std::mem::size_of;
+        let per_vertex = size_of::<Point>()
+            + size_of::<EdgeId>()
+            + size_of::<bool>()
+            + size_of::<VertexInfo>()
+            + size_of::<u32>()
+            + 2 * (size_of::<[VertexId; 3]>() + 7 * size_of::<u32>());
+        if vertices
+            .checked_mul(per_vertex)
+            .is_none_or(|b| b > isize::MAX as usize / 4)
+        {
+            return;
+        }
         self.mesh.reserve(vertices);
         let add = vertices.saturating_sub(self.info.len());
-        let _ = self.info.try_reserve(add);
-        let _ = self.vertex_input.try_reserve(add);
+        let _ = self.info.try_reserve_exact(add);
+        let _ = self.vertex_input.try_reserve_exact(add);
     }
 
     /// With a global area bound, the final mesh's vertices estimated as one per bound's area
