@@ -95,16 +95,14 @@ impl<T: Copy + PartialEq> Mirror<T> {
         }
     }
 
-    /// Room for `n` texels (whole rows, growing by a quarter), zero-filled; a growth remakes
-    /// the texture. (Doubling left up to half of a 1e6-triangle mesh's 46 MB of mirrors
-    /// unused, on top of the run's peak: the mirrors are first filled when a run ends.)
+    /// Room for `n` texels (whole rows, growing by a quarter: doubling left up to half of a
+    /// 1e6-triangle mesh's 46 MB of mirrors unused), zero-filled; a growth remakes the texture.
     fn reserve(&mut self, n: usize, zero: T) {
         let rows = n.div_ceil(ROW).max(1);
         if rows > self.dirty.len() {
             let rows = rows.max(self.dirty.len() + self.dirty.len() / 4);
-            let total = rows * ROW;
-            self.data.reserve_exact(total - self.data.len());
-            self.data.resize(total, zero);
+            self.data.reserve_exact(rows * ROW - self.data.len());
+            self.data.resize(rows * ROW, zero);
             self.dirty = vec![false; rows];
             self.realloc = true;
         }
@@ -562,9 +560,8 @@ unsafe fn upload<T: Copy>(
         )
     };
     if m.realloc {
-        // A grown texture: made zero-filled (as the rows from `used` on are), and only the
-        // rows in use go up: the rows grow ahead of use, and the empty ones need no upload
-        // (at 1e6 triangles in software WebGL the whole texture's upload blocked for ~0.6 s).
+        // A grown texture: made zero-filled (as the rows from `used` on are); only the rows in
+        // use go up (at 1e6 triangles in software WebGL the whole one blocked for ~0.6 s).
         gl.tex_image_2d(
             glow::TEXTURE_2D,
             0,
