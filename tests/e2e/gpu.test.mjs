@@ -252,7 +252,8 @@ test("a run past the GPU threshold: no CPU tessellation of the growing mesh, the
     const out = [];
     w.run();
     await new Promise((res) => {
-      const f = () => { const s = w.state(); out.push(s); if (s.done) res(); else setTimeout(f, 10); };
+      // One sample per frame of the page (no timer): each of the widget's frames is seen.
+      const f = () => { const s = w.state(); out.push(s); if (s.done) res(); else requestAnimationFrame(f); };
       f();
     });
     return out.map((s) => ({ cpu: s.cpu_mesh_triangles, step: s.step, done: s.done, draw: s.draw, time: s.time }));

@@ -214,6 +214,10 @@ impl Player {
         }
     }
     pub fn run_to_end(&mut self) {
+        // Room for the final mesh once, before the run's first slice.
+        if let Ok(t) = &mut self.timeline {
+            t.reserve_final();
+        }
         self.motion = Motion::ToEnd;
     }
     pub fn run_to_breakpoint(&mut self, breakpoints: Vec<Breakpoint>) {
@@ -265,9 +269,6 @@ impl Player {
             Motion::ToEnd | Motion::ToBreakpoint(_) | Motion::OverCascade => {
                 // A long run records sparsely: copying the mesh into dense checkpoints would
                 // cost more than refining it (see `Timeline`).
-                if !t.is_sparse() && self.motion == Motion::ToEnd {
-                    t.reserve_final();
-                }
                 t.set_sparse(true);
                 let start = web_time::Instant::now();
                 let mut stop = false;

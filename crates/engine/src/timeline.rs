@@ -66,10 +66,6 @@ impl Timeline {
         self.sparse = on;
     }
 
-    pub fn is_sparse(&self) -> bool {
-        self.sparse
-    }
-
     /// Makes room for the final mesh where its size can be estimated
     /// ([`Refiner::estimated_vertices`]), before a run to the end: its arrays are then
     /// allocated once, before the checkpoints, instead of doubling among them.
