@@ -11,7 +11,7 @@ use refinery_engine::poly::{
     write_ele, write_neigh, write_node, write_output_poly, write_svg, write_voronoi, OutputMesh,
     OutputParts, PolyFile,
 };
-use refinery_engine::{Encroachment, Params, PriorMesh, QueueOrder, Refiner};
+use refinery_engine::{Encroachment, Params, PriorMesh, QueueOrder, Refiner, TerminatorOptions};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -46,7 +46,8 @@ const USAGE: &str =
 Triangle's -o (but -o2) -i -F -l -s -u -X -O -L -I -g -B -E -N -T are not implemented:
 each is an error.
 
-Algorithm. By default the engine's best: the Terminator (section 6.3) with lenses tied to
+Algorithm. By default the engine's best: the Terminator (section 6.3) with the conditions
+of its pseudocode (Fig. A.2: A-E; F off, --terminator gives A-F) and lenses tied to
 the angle bound (a vertex encroaches when it sees a subsegment at 180-2*angle degrees or more,
 as Triangle does; the diametral lens of section 6.4 at 30), off-centers, Triangle's
 shortest-edge-first queue, Triangle's rule for where shells apply (at an apex of 60
@@ -67,8 +68,12 @@ bounds need before the triangles are refined. The switches below change that;
   --terminator[=CONDS]
                the Terminator (section 6.3): concentric shells, and subsegment splits at
                small input angles declined unless one of the conditions CONDS holds
-               (letters A-F, default ABCDEF; append +edge to compare with the shortest
-               edge instead of the grandparent's insertion radius, section 6.5)
+               (letters A-F; --terminator alone is ABCDEF, the default without it ABCDE;
+               append +edge to compare with the shortest edge instead of the grandparent's
+               insertion radius, section 6.5)
+  --no-terminator
+               no Terminator: every encroached subsegment is split, on concentric shells
+               (section 6.2), as Triangle does (a comparison mode)
   --range-restricted
                keep subsegment lengths in legal ranges c*2^x (section 7.3)
   --interior-bound[=segfree|radius]
@@ -108,13 +113,14 @@ struct Options {
     lens: bool,
     shells: bool,
     chew: bool,
-    terminator: Option<refinery_engine::TerminatorOptions>,
+    terminator: Option<TerminatorOptions>,
     range_restricted: bool,
     interior: Option<refinery_engine::InteriorBound>,
     corner_lop: bool,
     offcenter: bool,
     mpw: bool,
     no_mpw: bool,
+    no_terminator: bool,
     paper_shells: bool,
     presplit: bool,
     no_presplit: bool,
@@ -187,6 +193,7 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                 None if long == "shells" => o.shells = true,
                 None if long == "chew" => o.chew = true,
                 None if long == "terminator" => o.terminator = Some(Default::default()),
+                None if long == "no-terminator" => o.no_terminator = true,
                 Some(("terminator", c)) => {
                     o.terminator = Some(c.parse().map_err(|e| format!("--terminator: {e}"))?)
                 }
@@ -310,20 +317,29 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
 const PARALLEL_OUTPUT: usize = 20_000;
 
 /// The engine's best, the default of `-q` (chosen by `bench/mesher.py` against Triangle on
-/// inputs nobody tuned for): the Terminator (§6.3) with lenses tied to the angle bound (the
-/// diametral lens of §6.4 at 30°, as Triangle 1.6 tests encroachment), Üngör's off-centers,
-/// Triangle's shortest-edge-first queue, Triangle's rule for where shells apply
-/// ([`Params::local_shells`]) and Miller, Pav and Walkington's rule as Triangle applies it
-/// ([`Params::mpw`]); with an area bound, subsegments are first split to the length both
-/// bounds need ([`Params::presplit`]). On 60 inputs (Triangle's examples, 29 real outlines, generated
-/// outlines and small angles), 2026-12-17: 0.951/0.961/0.972/0.956 of Triangle's triangles
-/// at 20/25/30/33° (0.985/0.986/0.999/0.988 on the 48 without the small angles), and 4 of
-/// 240 runs with more triangles below the bound than Triangle's, all near generated small
-/// input angles; without MPW's rule (2026-12-16, 48 inputs) 0.989/0.990/1.002/0.992.
+/// inputs nobody tuned for): the Terminator (§6.3; Fig. A.2's conditions A–E) with lenses
+/// tied to the angle bound (the diametral lens of §6.4 at 30°, as Triangle 1.6 tests
+/// encroachment), Üngör's off-centers, Triangle's shortest-edge-first queue, Triangle's rule
+/// for where shells apply ([`Params::local_shells`]) and Miller, Pav and Walkington's rule as
+/// Triangle applies it ([`Params::mpw`]); with an area bound, subsegments are first split to
+/// the length both bounds need ([`Params::presplit`]). On 60 inputs (Triangle's examples, 29
+/// real outlines, generated outlines and small angles), 2026-12-18: 0.949/0.958/0.969/0.952
+/// of Triangle's triangles at 20/25/30/33° (0.985/0.986/0.999/0.988 on the 48 without the
+/// small angles), and 2 of 240 runs with more triangles below the bound than Triangle's
+/// (4 with condition F), both near generated small input angles; without MPW's rule
+/// (2026-12-16, 48 inputs) 0.989/0.990/1.002/0.992.
 fn best() -> Params {
     Params {
         encroachment: Encroachment::BoundLens,
-        terminator: Some(Default::default()),
+        // Fig. A.2's SPLITPERMITTED (Lines 27–35) with Line 21's δ(t): conditions A–E.
+        // Condition F (§6.3, optional) is off: it lets a trigger vertex into a cluster whose
+        // rejected circumcenter has no ancestor on the subsegment's segment, and on fans of
+        // spokes that split one more shell ring of skinny triangles (gen-fan-8-s8 at 20°:
+        // 29 triangles below the bound with F, 20 without, Triangle 18).
+        terminator: Some(TerminatorOptions {
+            f: false,
+            ..Default::default()
+        }),
         offcenter: true,
         queue: QueueOrder::Shortest,
         local_shells: true,
@@ -358,6 +374,10 @@ fn params_of(o: &Options, no_segments: bool) -> Params {
     }
     if o.terminator.is_some() {
         p.terminator = o.terminator;
+    }
+    if o.no_terminator {
+        p.terminator = None;
+        p.shells = true;
     }
     p.shells |= o.shells;
     p.range_restricted |= o.range_restricted;

@@ -516,18 +516,84 @@ fn the_default_is_the_engines_best_and_ruppert_is_one_switch_away() {
     let ruppert = count(&["--ruppert"]);
     let explicit = count(&[
         "--ruppert",
-        "--terminator",
+        "--terminator=ABCDE",
         "--bound-lens",
         "--offcenter",
         "--queue=shortest",
     ]);
     assert_eq!(
         best, explicit,
-        "the default is the Terminator, bound lenses, off-centers, shortest first"
+        "the default is the Terminator (Fig. A.2's A–E), bound lenses, off-centers, shortest first"
     );
     assert!(
         (best as f64) < 0.8 * ruppert as f64,
         "the default ({best}) is not much smaller than plain Ruppert ({ruppert})"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Triangles below `angle` in `refinery -pq<angle> EXTRA FILE`'s mesh of `poly`, counted by
+/// check_mesh.py (not the engine).
+fn below_bound(dir: &Path, tag: &str, poly: &str, angle: f64, extra: &[&str]) -> u64 {
+    let p = dir.join(format!("{tag}.poly"));
+    std::fs::write(&p, poly).expect("write");
+    let out = Command::new(env!("CARGO_BIN_EXE_refinery"))
+        .arg(format!("-pq{angle}Q"))
+        .args(extra)
+        .arg(&p)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report = dir.join(format!("{tag}.json"));
+    let check = Command::new("python3")
+        .arg(shared().join("tools/check_mesh.py"))
+        .arg(&p)
+        .arg(dir.join(format!("{tag}.1")))
+        .args(["--min-angle", &angle.to_string(), "--json"])
+        .arg(&report)
+        .arg("--quiet")
+        .output()
+        .expect("python3");
+    assert!(
+        check.status.success(),
+        "{}",
+        String::from_utf8_lossy(&check.stdout)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("json");
+    v["quality"]["n_below_requested"]
+        .as_u64()
+        .expect("n_below_requested")
+}
+
+#[test]
+fn the_default_terminator_is_fig_a2_without_condition_f() {
+    // Eight dangling spokes from the origin in a box, gaps of 0.5° to 16° (bench/mesher.py's
+    // gen-fan-8-s8). With condition F (§6.3) a rejected circumcenter whose ancestors lie on
+    // other spokes may split a cluster's power-of-two subsegment, and the whole fan gets one
+    // more shell ring of skinny triangles: 29 below 20° against 20 without F (Triangle
+    // leaves 18). The default is Fig. A.2's SPLITPERMITTED, which has no F.
+    let fan = "13 2 0 1\n1 -1 -1 0\n2 1 -1 0\n3 1 1 0\n4 -1 1 0\n5 0 0 0\n\
+        6 0.29142694334095864 -0.005503174587849567 0\n7 0.4454860380900357 0.002126144844341903 0\n\
+        8 0.647329342035907 0.19216623926714127 0\n9 0.45904684117692174 0.14043076031993246 0\n\
+        10 0.5940576392998275 0.3450360568372222 0\n11 0.2362844309893331 0.17609939409141123 0\n\
+        12 0.52834338377156 0.48559110248535964 0\n13 0.2623709164112298 0.33657148610606974 0\n\
+        12 1\n1 1 2 1\n2 2 3 1\n3 3 4 1\n4 4 1 1\n5 5 6 0\n6 5 7 0\n7 5 8 0\n8 5 9 0\n\
+        9 5 10 0\n10 5 11 0\n11 5 12 0\n12 5 13 0\n0\n";
+    let dir = tmpdir("fig-a2");
+    let default = below_bound(&dir, "default", fan, 20.0, &[]);
+    let with_f = below_bound(&dir, "with-f", fan, 20.0, &["--terminator=ABCDEF"]);
+    assert!(
+        default < with_f,
+        "the default leaves {default} triangles below 20°, with condition F {with_f}"
+    );
+    assert!(
+        default <= 22,
+        "{default} triangles below 20° (Triangle leaves 18)"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
