@@ -34,6 +34,22 @@
     return modulePromise;
   }
 
+  // The engine alone (`Refinery.refine`): its own module, a twelfth of the app's, loaded
+  // on the first call.
+  let enginePromise = null;
+  let engineWasm = null;
+  function engineOnly() {
+    if (!enginePromise) {
+      const bytes = fetch(new URL("pkg-engine/refinery_engine_wasm_bg.wasm", base).href);
+      enginePromise = import(new URL("pkg-engine/refinery_engine_wasm.js", base).href)
+        .then(async (m) => {
+          engineWasm = await m.default({ module_or_path: bytes });
+          return m;
+        });
+    }
+    return enginePromise;
+  }
+
   function showError(box, message) {
     let e = box.querySelector(".refinery-error");
     if (!e) {
@@ -193,9 +209,10 @@
     return widget;
   }
 
-  /** The engine alone: refines a .poly text, returns typed arrays and statistics. */
+  /** The engine alone: refines a .poly text, returns typed arrays and statistics (the
+   *  engine-only module: a page that only meshes never loads the app). */
   async function refine(polyText, params = {}) {
-    const m = await engine();
+    const m = await engineOnly();
     return m.refine_poly(String(polyText), JSON.stringify(params));
   }
 
@@ -249,7 +266,11 @@
   });
   /** Mounts the `div[data-refinery]` elements added since (e.g. by a page's script). */
   const scan = () => mountAll();
-  /** Bytes of wasm memory the page's widgets and engine hold (0 before the first loads). */
-  const memoryBytes = () => (wasm && wasm.memory ? wasm.memory.buffer.byteLength : 0);
+  /** Bytes of wasm memory the page's widgets hold (0 before the first loads); with "engine",
+   *  the memory of `refine`'s module instead. */
+  const memoryBytes = (which) => {
+    const w = which === "engine" ? engineWasm : wasm;
+    return w && w.memory ? w.memory.buffer.byteLength : 0;
+  };
   window.Refinery = { ready, mount, refine, scan, memoryBytes };
 })();

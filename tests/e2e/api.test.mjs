@@ -114,3 +114,47 @@ test("data-src: a same-origin outline in the hundreds meshes in its own units", 
   assert.equal(s.triangles, alone);
   assert.ok(s.triangles >= 12 && s.triangles < 400, `${s.triangles} triangles`);
 });
+
+test("a page without widgets meshes with the engine-only module and never loads the app", async () => {
+  const p = await env.browser.newPage({ viewport: { width: 800, height: 600 } });
+  // Every wasm the page asks for, as the request starts (not when it ends).
+  const requested = [];
+  p.on("request", (q) => { if (q.url().endsWith(".wasm")) requested.push(q.url()); });
+  try {
+    await p.goto(`${env.server.url}/tests/e2e/fixtures/engine-only.html`);
+    await p.waitForFunction(() => window.Refinery, null, { timeout: 60000 });
+    const r = await p.evaluate(async () => {
+      // An L-shaped outline; plain Ruppert at 20 degrees (every input angle is 90 or 270).
+      const poly = "6 2 0 0\n1 0 0\n2 2 0\n3 2 1\n4 1 1\n5 1 2\n6 0 2\n6 0\n" +
+        "1 1 2\n2 2 3\n3 3 4\n4 4 5\n5 5 6\n6 6 1\n0\n";
+      const m = await window.Refinery.refine(poly, { angle: 20, area: 0.01 });
+      return { v: Array.from(m.vertices), t: Array.from(m.triangles), check: m.check,
+               complete: m.summary.complete, engineBytes: window.Refinery.memoryBytes("engine"),
+               appBytes: window.Refinery.memoryBytes() };
+    });
+    assert.equal(r.check, "ok");
+    assert.equal(r.complete, true);
+    assert.deepEqual(requested.map((n) => n.split("/").slice(-2).join("/")),
+      ["pkg-engine/refinery_engine_wasm_bg.wasm"], "the wasm the page fetched");
+    assert.ok(r.engineBytes > 0 && r.appBytes === 0, JSON.stringify([r.engineBytes, r.appBytes]));
+    // The mesh, judged by the test's own geometry: every angle at least 20 degrees, every
+    // triangle within the area bound, counterclockwise, and the areas summing to the L's 3.
+    let total = 0, minAngle = 180;
+    for (let k = 0; k < r.t.length; k += 3) {
+      const [a, b, c] = [r.t[k], r.t[k + 1], r.t[k + 2]].map((i) => [r.v[2 * i], r.v[2 * i + 1]]);
+      const area = ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])) / 2;
+      assert.ok(area > 0 && area <= 0.01 * (1 + 1e-9), `triangle ${k / 3}: area ${area}`);
+      total += area;
+      for (const [p, q, s] of [[a, b, c], [b, c, a], [c, a, b]]) {
+        const u = [q[0] - p[0], q[1] - p[1]], w = [s[0] - p[0], s[1] - p[1]];
+        const cos = (u[0] * w[0] + u[1] * w[1]) / Math.hypot(...u) / Math.hypot(...w);
+        minAngle = Math.min(minAngle, Math.acos(Math.min(1, Math.max(-1, cos))) * 180 / Math.PI);
+      }
+    }
+    assert.ok(Math.abs(total - 3) < 1e-9, `area ${total}`);
+    assert.ok(minAngle >= 20 - 1e-9, `smallest angle ${minAngle}`);
+    assert.ok(r.t.length / 3 >= 300, `${r.t.length / 3} triangles`);
+  } finally {
+    await p.close();
+  }
+});

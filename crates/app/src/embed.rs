@@ -389,34 +389,6 @@ pub fn share(doc: &Document, example: Option<&str>, base_url: &str) -> (String, 
     (link, snippet)
 }
 
-/// Parameters from a JSON object in the one vocabulary (numbers and booleans as their text).
-pub fn api_params(json: &str) -> Result<refinery_engine::Params, String> {
-    let mut params = refinery_engine::Params::default();
-    if json.trim().is_empty() {
-        return Ok(params);
-    }
-    let v: serde_json::Value =
-        serde_json::from_str(json).map_err(|e| format!("parameters: {e}"))?;
-    let serde_json::Value::Object(map) = v else {
-        return Err("parameters: expected an object".into());
-    };
-    for (k, v) in map {
-        let name = match k.as_str() {
-            "min_angle" => "angle",
-            "max_area" => "area",
-            "max_steiner" => "budget",
-            other => other,
-        };
-        let text = match v {
-            serde_json::Value::String(s) => s,
-            serde_json::Value::Null => continue,
-            other => other.to_string(),
-        };
-        params.set(name, &text)?;
-    }
-    Ok(params)
-}
-
 #[cfg(test)]
 mod test {
     use super::*;
@@ -448,31 +420,6 @@ mod test {
             let r = EmbedConfig::from_json(bad).and_then(|c| c.settings(&base));
             assert!(r.is_err(), "{bad} was accepted");
         }
-    }
-
-    #[test]
-    fn api_params_use_the_one_vocabulary() {
-        let p = api_params(r#"{"encroachment": "lenses", "terminator": "ACE+edge", "angle": 30, "area": 8e-6, "queue": "heap", "range-restricted": true}"#)
-            .expect("valid");
-        assert_eq!(p.encroachment, Encroachment::DiametralLens);
-        assert_eq!(p.terminator.map(|t| t.to_string()), Some("ACE+edge".into()));
-        assert_eq!((p.min_angle, p.max_area), (30.0, Some(8e-6)));
-        assert_eq!(p.queue, refinery_engine::QueueOrder::Heap);
-        assert!(p.range_restricted);
-        // The older names of the README still work.
-        let p = api_params(r#"{"min_angle": 28, "max_area": 0.5}"#).expect("valid");
-        assert_eq!((p.min_angle, p.max_area), (28.0, Some(0.5)));
-        // Rust's names and unknown keys are errors that list the valid ones.
-        let e = api_params(r#"{"encroachment": "DiametralLens"}"#).expect_err("Rust name");
-        assert!(e.contains("circles, lenses, chew"), "{e}");
-        let e = api_params(r#"{"angel": 30}"#).expect_err("unknown name");
-        assert!(e.contains("angle, area, encroachment"), "{e}");
-        // The text form round-trips.
-        let mut q = Params::default();
-        for (k, v) in p.pairs() {
-            q.set(k, &v).expect("pairs parse");
-        }
-        assert_eq!(q, p);
     }
 
     #[test]

@@ -242,7 +242,7 @@ fn find_cycle(edges: &BTreeSet<(Vec<String>, String, String)>) -> Option<String>
 #[test]
 fn no_source_file_over_700_lines() {
     let mut long = Vec::new();
-    for name in ["engine", "app"] {
+    for name in ["engine", "engine-wasm", "app"] {
         for (p, n) in load(name).lines {
             if n > 700 {
                 long.push(format!("{} ({n} lines)", p.display()));
@@ -273,7 +273,7 @@ fn files_with_unsafe(name: &str) -> Vec<String> {
 fn unsafe_code_only_in_the_gl_paint_callback() {
     // The workspace denies unsafe code; glow's GL calls are unsafe, so the app's GPU path
     // allows it in its one file. Nothing else may (the engine forbids it outright).
-    for name in ["engine", "cli", "spade-bench"] {
+    for name in ["engine", "engine-wasm", "cli", "spade-bench"] {
         assert_eq!(files_with_unsafe(name), Vec::<String>::new(), "{name}");
     }
     assert_eq!(files_with_unsafe("app"), vec!["canvas/gpu.rs".to_string()]);
