@@ -7,5 +7,5 @@ run:        ## build the web app and serve it on 127.0.0.1 (prints the URL)
 test:       ## every suite: fmt, clippy (native + wasm32), native, wasm-in-Chromium, browser e2e
 	scripts/test.sh
 
-web:        ## only build the web bundle into web/pkg
+web:        ## only build the web bundle into web/pkg (and the engine alone into web/pkg-engine)
 	scripts/build-web.sh

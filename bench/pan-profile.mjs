@@ -17,6 +17,17 @@ try {
       const f = P[k];
       P[k] = function (...a) { window.__gl[k] = (window.__gl[k] || 0) + 1; if (k === "bufferData" && a[1] && a[1].byteLength !== undefined) { window.__gl.bytes = (window.__gl.bytes || 0) + a[1].byteLength; } return f.apply(this, a); };
     }
+    // With __clips set: the bytes of bufferData per scissor rectangle (egui's clip rects:
+    // one per panel), for one frame.
+    const sc = P.scissor, bd = P.bufferData;
+    let clip = "";
+    P.scissor = function (...a) { clip = a.join(","); return sc.apply(this, a); };
+    P.bufferData = function (...a) {
+      if (window.__clips && a[1] && a[1].byteLength !== undefined) {
+        window.__clips[clip] = (window.__clips[clip] || 0) + a[1].byteLength;
+      }
+      return bd.apply(this, a);
+    };
   });
   await page.goto(`${server.url}/bench/app.html`);
   await page.waitForFunction(() => window.Refinery, null, { timeout: 60000 });
@@ -41,6 +52,15 @@ try {
     ({ profile } = await cdp.send("Profiler.stop"));
     g1 = await page.evaluate(() => ({ ...window.__gl }));
     fr1 = await page.evaluate(() => document.getElementById("w").refinery.state().frames);
+  });
+  // One frame of panning more, its upload bytes by clip rectangle (x,y,w,h in pixels).
+  await panWidget(page, "w", 2, [2, 1], async (moves) => {
+    await moves();
+    await page.evaluate(() => { window.__clips = {}; });
+    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+    const clips = await page.evaluate(() => { const c = window.__clips; window.__clips = null; return c; });
+    console.log("bufferData bytes of one frame by clip rectangle:",
+      Object.entries(clips).sort((a, b) => b[1] - a[1]).map(([k, v]) => `${k}: ${v}`).join("; "));
   });
   console.log("frames", fr1 - fr0, Object.keys(g1).map((k) => `${k} ${((g1[k] - (g0[k] || 0)) / (fr1 - fr0)).toFixed(1)}`).join(", "));
   times.sort((a, b) => a - b);

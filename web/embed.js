@@ -4,7 +4,8 @@
 //   <div data-refinery data-example="segments-at-5" data-angle="25" data-mode="lesson"></div>
 //
 // turns every <div data-refinery ...> into an independent live widget, and exposes
-// window.Refinery = { ready, mount(element, options), refine(polyText, params) }.
+// window.Refinery = { ready, mount(element, options), refine(polyText, params), scan(),
+// memoryBytes(which) }.
 // Attributes are untrusted: they are validated and bounded here (sizes, same origin) and again
 // by the engine (numeric ranges, names); a bad one shows an error inside that widget only.
 (() => {
@@ -19,36 +20,35 @@
     "step", "autoplay", "speed", "mode", "exercise", "questions", "panels", "editable", "height",
     "gpu"];
 
-  let modulePromise = null;
-  let wasm = null; // the module's exports (its memory)
-  function engine() {
-    if (!modulePromise) {
-      // The wasm is fetched while the glue module loads, not after it (streaming compile
-      // starts as its bytes arrive).
-      const bytes = fetch(new URL("pkg/refinery_app_bg.wasm", base).href);
-      modulePromise = import(new URL("pkg/refinery_app.js", base).href).then(async (m) => {
-        wasm = await m.default({ module_or_path: bytes });
-        return m;
-      });
-    }
-    return modulePromise;
+  // Loads the wasm-pack module `dir/name` (its `.js` glue and `_bg.wasm`) once; a failed load
+  // is forgotten, so that the next call tries again. The wasm is fetched while the glue
+  // module loads, not after it (streaming compile starts as its bytes arrive).
+  function loader(dir, name) {
+    let promise = null;
+    const load = () => {
+      if (!promise) {
+        const bytes = fetch(new URL(`${dir}/${name}_bg.wasm`, base).href);
+        bytes.catch(() => {}); // a failed fetch is reported by the glue's init, below
+        promise = import(new URL(`${dir}/${name}.js`, base).href)
+          .then(async (m) => {
+            load.exports = await m.default({ module_or_path: bytes });
+            return m;
+          })
+          .catch((e) => {
+            promise = null;
+            throw e;
+          });
+      }
+      return promise;
+    };
+    load.exports = null; // the module's wasm exports (its memory) once loaded
+    return load;
   }
-
-  // The engine alone (`Refinery.refine`): its own module, a twelfth of the app's, loaded
-  // on the first call.
-  let enginePromise = null;
-  let engineWasm = null;
-  function engineOnly() {
-    if (!enginePromise) {
-      const bytes = fetch(new URL("pkg-engine/refinery_engine_wasm_bg.wasm", base).href);
-      enginePromise = import(new URL("pkg-engine/refinery_engine_wasm.js", base).href)
-        .then(async (m) => {
-          engineWasm = await m.default({ module_or_path: bytes });
-          return m;
-        });
-    }
-    return enginePromise;
-  }
+  // The app (every widget).
+  const engine = loader("pkg", "refinery_app");
+  // The engine alone (`Refinery.refine`): its own module, about a twelfth of the app's,
+  // loaded on the first call.
+  const engineOnly = loader("pkg-engine", "refinery_engine_wasm");
 
   function showError(box, message) {
     let e = box.querySelector(".refinery-error");
@@ -258,7 +258,8 @@
   }
 
   // A page with widgets starts loading the engine at once (before DOMContentLoaded).
-  if (document.querySelector("div[data-refinery]")) engine();
+  // (A failed load is shown in each widget when it mounts, which tries again.)
+  if (document.querySelector("div[data-refinery]")) engine().catch(() => {});
   const ready = new Promise((resolve) => {
     const go = () => mountAll().then(resolve);
     if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", go);
@@ -269,7 +270,7 @@
   /** Bytes of wasm memory the page's widgets hold (0 before the first loads); with "engine",
    *  the memory of `refine`'s module instead. */
   const memoryBytes = (which) => {
-    const w = which === "engine" ? engineWasm : wasm;
+    const w = (which === "engine" ? engineOnly : engine).exports;
     return w && w.memory ? w.memory.buffer.byteLength : 0;
   };
   window.Refinery = { ready, mount, refine, scan, memoryBytes };

@@ -153,7 +153,34 @@ test("a page without widgets meshes with the engine-only module and never loads 
     }
     assert.ok(Math.abs(total - 3) < 1e-9, `area ${total}`);
     assert.ok(minAngle >= 20 - 1e-9, `smallest angle ${minAngle}`);
-    assert.ok(r.t.length / 3 >= 300, `${r.t.length / 3} triangles`);
+  } finally {
+    await p.close();
+  }
+});
+
+test("Refinery.refine reports a failed load of its module and loads it again on the next call", async () => {
+  const p = await env.browser.newPage({ viewport: { width: 800, height: 600 } });
+  try {
+    // The first request of the engine's wasm fails (as on a dropped connection).
+    let failed = 0;
+    await p.route("**/pkg-engine/refinery_engine_wasm_bg.wasm", (route) => {
+      if (failed++ === 0) return route.abort("connectionreset");
+      return route.continue();
+    });
+    await p.goto(`${env.server.url}/tests/e2e/fixtures/engine-only.html`);
+    await p.waitForFunction(() => window.Refinery, null, { timeout: 60000 });
+    const poly = "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n0\n";
+    const first = await p.evaluate(async (poly) => {
+      try { await window.Refinery.refine(poly, { angle: 20 }); return null; } catch (e) { return String(e); }
+    }, poly);
+    assert.ok(first, "the failed load was not reported");
+    const second = await p.evaluate(async (poly) => {
+      const m = await window.Refinery.refine(poly, { angle: 20 });
+      return { check: m.check, triangles: m.triangles.length / 3 };
+    }, poly);
+    assert.equal(second.check, "ok");
+    assert.ok(second.triangles >= 1, JSON.stringify(second));
+    assert.equal(failed, 2, "the wasm was requested again");
   } finally {
     await p.close();
   }

@@ -47,7 +47,7 @@ Triangle's -o (but -o2) -i -F -l -s -u -X -O -L -I -g -B -E -N -T are not implem
 each is an error.
 
 Algorithm. By default the engine's best: the Terminator (section 6.3) with the conditions
-of its pseudocode (Fig. A.2: A-E; F off, --terminator gives A-F) and lenses tied to
+of its pseudocode (Figs. A.1-A.2: A-E; F off, --terminator gives A-F) and lenses tied to
 the angle bound (a vertex encroaches when it sees a subsegment at 180-2*angle degrees or more,
 as Triangle does; the diametral lens of section 6.4 at 30), off-centers, Triangle's
 shortest-edge-first queue, Triangle's rule for where shells apply (at an apex of 60
@@ -70,10 +70,11 @@ bounds need before the triangles are refined. The switches below change that;
                small input angles declined unless one of the conditions CONDS holds
                (letters A-F; --terminator alone is ABCDEF, the default without it ABCDE;
                append +edge to compare with the shortest edge instead of the grandparent's
-               insertion radius, section 6.5)
+               insertion radius, section 6.5; =off for none)
   --no-terminator
-               no Terminator: every encroached subsegment is split, on concentric shells
-               (section 6.2), as Triangle does (a comparison mode)
+               no Terminator, with concentric shells (section 6.2; it turns --shells on):
+               every encroached subsegment is split, as Triangle does (a comparison mode;
+               --terminator=off is no Terminator and no shells)
   --range-restricted
                keep subsegment lengths in legal ranges c*2^x (section 7.3)
   --interior-bound[=segfree|radius]
@@ -113,7 +114,8 @@ struct Options {
     lens: bool,
     shells: bool,
     chew: bool,
-    terminator: Option<TerminatorOptions>,
+    /// `--terminator[=…]` as given: `Some(None)` is `--terminator=off`.
+    terminator: Option<Option<TerminatorOptions>>,
     range_restricted: bool,
     interior: Option<refinery_engine::InteriorBound>,
     corner_lop: bool,
@@ -192,10 +194,14 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                 None if long == "no-presplit" => o.no_presplit = true,
                 None if long == "shells" => o.shells = true,
                 None if long == "chew" => o.chew = true,
-                None if long == "terminator" => o.terminator = Some(Default::default()),
+                None if long == "terminator" => o.terminator = Some(Some(Default::default())),
                 None if long == "no-terminator" => o.no_terminator = true,
                 Some(("terminator", c)) => {
-                    o.terminator = Some(c.parse().map_err(|e| format!("--terminator: {e}"))?)
+                    // The parameters' one vocabulary: `off` (no Terminator), `on`, letters.
+                    o.terminator = Some(match c {
+                        "off" | "false" | "no" | "0" => None,
+                        c => Some(c.parse().map_err(|e| format!("--terminator: {e}"))?),
+                    })
                 }
                 None if long == "range-restricted" => o.range_restricted = true,
                 None if long == "interior-bound" => {
@@ -303,7 +309,21 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
             "-r refines the mesh's own triangles: -c (the convex hull) does not apply".into(),
         );
     }
-    if o.conforming && (o.lens || o.chew || o.bound_lens || o.terminator.is_some()) {
+    for (yes, no, a, b) in [
+        (
+            o.terminator.is_some(),
+            o.no_terminator,
+            "--terminator",
+            "--no-terminator",
+        ),
+        (o.mpw, o.no_mpw, "--mpw", "--no-mpw"),
+        (o.presplit, o.no_presplit, "--presplit", "--no-presplit"),
+    ] {
+        if yes && no {
+            return Err(format!("{a} and {b} contradict each other: choose one"));
+        }
+    }
+    if o.conforming && (o.lens || o.chew || o.bound_lens || matches!(o.terminator, Some(Some(_)))) {
         return Err(
             "-D (conforming Delaunay) uses diametral circles and no Terminator: drop \
                     --lens, --bound-lens, --chew and --terminator"
@@ -317,7 +337,7 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
 const PARALLEL_OUTPUT: usize = 20_000;
 
 /// The engine's best, the default of `-q` (chosen by `bench/mesher.py` against Triangle on
-/// inputs nobody tuned for): the Terminator (§6.3; Fig. A.2's conditions A–E) with lenses
+/// inputs nobody tuned for): the Terminator (§6.3; Figs. A.1–A.2's conditions A–E) with lenses
 /// tied to the angle bound (the diametral lens of §6.4 at 30°, as Triangle 1.6 tests
 /// encroachment), Üngör's off-centers, Triangle's shortest-edge-first queue, Triangle's rule
 /// for where shells apply ([`Params::local_shells`]) and Miller, Pav and Walkington's rule as
@@ -331,7 +351,8 @@ const PARALLEL_OUTPUT: usize = 20_000;
 fn best() -> Params {
     Params {
         encroachment: Encroachment::BoundLens,
-        // Fig. A.2's SPLITPERMITTED (Lines 27–35) with Line 21's δ(t): conditions A–E.
+        // Fig. A.2's SPLITPERMITTED (Lines 27–35: C, D, E, A) with Fig. A.1's Line 21, δ(t):
+        // B. Conditions A–E.
         // Condition F (§6.3, optional) is off: it lets a trigger vertex into a cluster whose
         // rejected circumcenter has no ancestor on the subsegment's segment, and on fans of
         // spokes that split one more shell ring of skinny triangles (gen-fan-8-s8 at 20°:
@@ -372,8 +393,8 @@ fn params_of(o: &Options, no_segments: bool) -> Params {
         p.encroachment = Encroachment::Chew;
         p.terminator = None;
     }
-    if o.terminator.is_some() {
-        p.terminator = o.terminator;
+    if let Some(t) = o.terminator {
+        p.terminator = t;
     }
     if o.no_terminator {
         p.terminator = None;

@@ -533,8 +533,8 @@ fn the_default_is_the_engines_best_and_ruppert_is_one_switch_away() {
 }
 
 /// Triangles below `angle` in `refinery -pq<angle> EXTRA FILE`'s mesh of `poly`, counted by
-/// check_mesh.py (not the engine).
-fn below_bound(dir: &Path, tag: &str, poly: &str, angle: f64, extra: &[&str]) -> u64 {
+/// check_mesh.py (not the engine), and the mesh's triangles.
+fn below_bound(dir: &Path, tag: &str, poly: &str, angle: f64, extra: &[&str]) -> (u64, u64) {
     let p = dir.join(format!("{tag}.poly"));
     std::fs::write(&p, poly).expect("write");
     let out = Command::new(env!("CARGO_BIN_EXE_refinery"))
@@ -565,9 +565,12 @@ fn below_bound(dir: &Path, tag: &str, poly: &str, angle: f64, extra: &[&str]) ->
     );
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("json");
-    v["quality"]["n_below_requested"]
+    let below = v["quality"]["n_below_requested"]
         .as_u64()
-        .expect("n_below_requested")
+        .expect("n_below_requested");
+    let ele = std::fs::read_to_string(dir.join(format!("{tag}.1.ele"))).expect("ele");
+    let triangles = ele.split_whitespace().next().and_then(|n| n.parse().ok());
+    (below, triangles.expect("the .ele's count"))
 }
 
 #[test]
@@ -585,8 +588,8 @@ fn the_default_terminator_is_fig_a2_without_condition_f() {
         12 1\n1 1 2 1\n2 2 3 1\n3 3 4 1\n4 4 1 1\n5 5 6 0\n6 5 7 0\n7 5 8 0\n8 5 9 0\n\
         9 5 10 0\n10 5 11 0\n11 5 12 0\n12 5 13 0\n0\n";
     let dir = tmpdir("fig-a2");
-    let default = below_bound(&dir, "default", fan, 20.0, &[]);
-    let with_f = below_bound(&dir, "with-f", fan, 20.0, &["--terminator=ABCDEF"]);
+    let (default, _) = below_bound(&dir, "default", fan, 20.0, &[]);
+    let (with_f, _) = below_bound(&dir, "with-f", fan, 20.0, &["--terminator=ABCDEF"]);
     assert!(
         default < with_f,
         "the default leaves {default} triangles below 20°, with condition F {with_f}"
@@ -594,6 +597,13 @@ fn the_default_terminator_is_fig_a2_without_condition_f() {
     assert!(
         default <= 22,
         "{default} triangles below 20° (Triangle leaves 18)"
+    );
+    // --no-terminator is the vocabulary's terminator=off with shells.
+    let none = below_bound(&dir, "none", fan, 20.0, &["--no-terminator"]);
+    let off = below_bound(&dir, "off", fan, 20.0, &["--terminator=off", "--shells"]);
+    assert_eq!(
+        none, off,
+        "--no-terminator against --terminator=off --shells"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

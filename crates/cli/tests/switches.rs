@@ -208,6 +208,19 @@ fn errors_exit_non_zero_and_say_what_is_wrong() {
         (vec!["-pq", "missing.poly"], "missing.poly"),
         (vec!["-pq", "a.poly", "b.poly"], "more than one input file"),
         (vec!["-pq", "--circles", "--lens", "a.poly"], "choose one"),
+        (
+            vec!["-pq", "--terminator=AC", "--no-terminator", "a.poly"],
+            "--terminator and --no-terminator",
+        ),
+        (
+            vec!["-pq", "--no-mpw", "--mpw", "a.poly"],
+            "--mpw and --no-mpw",
+        ),
+        (
+            vec!["-pq", "--presplit", "--no-presplit", "a.poly"],
+            "--presplit and --no-presplit",
+        ),
+        (vec!["-pq", "--terminator=offf", "a.poly"], "--terminator"),
         (vec!["-pq"], "usage: refinery"),
     ] {
         let out = refinery(&args, &dir);

@@ -1,5 +1,5 @@
-//! The Terminator's SPLITPERMITTED (§6.3; Fig. A.2, Lines 27–35): subsegment clusters at
-//! an apex and conditions A–F.
+//! The Terminator's SPLITPERMITTED (§6.3; Fig. A.2, Lines 27–35, which write C, D, E and A;
+//! B is Fig. A.1's Line 21, F §6.3's text): subsegment clusters at an apex and conditions A–F.
 
 use super::*;
 
@@ -13,7 +13,7 @@ impl Refiner {
         ]
     }
 
-    /// SPLITPERMITTED (Fig. A.2, Lines 27–35, with conditions A–F of §6.3) for subsegment
+    /// SPLITPERMITTED (Fig. A.2, Lines 27–35, with the conditions A–F of §6.3) for subsegment
     /// `s`, encroached upon by rejected circumcenter `rid` of a triangle that is too large
     /// (`large`, condition B) or not. `Ok` if the split may go ahead; otherwise the failed
     /// conditions.
