@@ -95,6 +95,38 @@ def write_poly(path, pts, segs, holes=()):
             f.write(f"{k + 1} {x!r} {y!r}\n")
 
 
+BOX = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+BOX_SEGMENTS = [(0, 1, 1), (1, 2, 1), (2, 3, 1), (3, 0, 1)]
+
+
+def fan_pslg(rnd, k):
+    """`k` dangling spokes (lengths 0.2-0.9) from the origin in the box [-1, 1]^2, each gap
+    0.3-2 or 5-20 degrees: (points, segments)."""
+    pts, segs = list(BOX) + [(0.0, 0.0)], list(BOX_SEGMENTS)
+    a = rnd.uniform(0, 2 * math.pi)
+    for _ in range(k):
+        gap = rnd.uniform(0.3, 2.0) if rnd.random() < 0.5 else rnd.uniform(5.0, 20.0)
+        a += math.radians(gap)
+        r = rnd.uniform(0.2, 0.9)
+        pts.append((r * math.cos(a), r * math.sin(a)))
+        segs.append((4, len(pts) - 1, 0))
+    return pts, segs
+
+
+def three_pslg(rnd, phi):
+    """Three segments from a point near the origin in the box, two of them `phi` degrees
+    apart and the third 100-200 degrees further: (points, segments)."""
+    a0 = rnd.uniform(0, 2 * math.pi)
+    angles = [a0, a0 + math.radians(phi), a0 + math.radians(phi + rnd.uniform(100, 200))]
+    c = (rnd.uniform(-0.2, 0.2), rnd.uniform(-0.2, 0.2))
+    pts, segs = list(BOX) + [c], list(BOX_SEGMENTS)
+    for a in angles:
+        r = rnd.uniform(0.4, 0.7)
+        pts.append((c[0] + r * math.cos(a), c[1] + r * math.sin(a)))
+        segs.append((4, len(pts) - 1, 0))
+    return pts, segs
+
+
 def small_angle_inputs(work):
     """Generated small input angles, at seeds of this script's own (none of them is in
     ../shared/cases): fans of dangling spokes from one vertex with gaps from 0.3 degrees,
@@ -102,33 +134,15 @@ def small_angle_inputs(work):
     (or as) a domain with other features."""
     import random
     out = []
-    box = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
-    boxsegs = [(0, 1, 1), (1, 2, 1), (2, 3, 1), (3, 0, 1)]
     for k in (8, 24):
         for seed in (7, 8):
-            rnd = random.Random(1000 * k + seed)
-            pts, segs = list(box) + [(0.0, 0.0)], list(boxsegs)
-            a = rnd.uniform(0, 2 * math.pi)
-            for _ in range(k):
-                gap = rnd.uniform(0.3, 2.0) if rnd.random() < 0.5 else rnd.uniform(5.0, 20.0)
-                a += math.radians(gap)
-                r = rnd.uniform(0.2, 0.9)
-                pts.append((r * math.cos(a), r * math.sin(a)))
-                segs.append((4, len(pts) - 1, 0))
+            pts, segs = fan_pslg(random.Random(1000 * k + seed), k)
             name = f"gen-fan-{k}-s{seed}"
             write_poly(os.path.join(work, name + ".poly"), pts, segs)
             out.append((name, os.path.join(work, name + ".poly")))
     for phi in (1.0, 4.0):
         for seed in (7, 8):
-            rnd = random.Random(int(100 * phi) + seed)
-            a0 = rnd.uniform(0, 2 * math.pi)
-            angles = [a0, a0 + math.radians(phi), a0 + math.radians(phi + rnd.uniform(100, 200))]
-            c = (rnd.uniform(-0.2, 0.2), rnd.uniform(-0.2, 0.2))
-            pts, segs = list(box) + [c], list(boxsegs)
-            for a in angles:
-                r = rnd.uniform(0.4, 0.7)
-                pts.append((c[0] + r * math.cos(a), c[1] + r * math.sin(a)))
-                segs.append((4, len(pts) - 1, 0))
+            pts, segs = three_pslg(random.Random(int(100 * phi) + seed), phi)
             name = f"gen-three-phi{phi:g}-s{seed}"
             write_poly(os.path.join(work, name + ".poly"), pts, segs)
             out.append((name, os.path.join(work, name + ".poly")))

@@ -25,29 +25,13 @@ R = mesher.refinery_binary()
 T = mesher.triangle_binary(None)
 W = tempfile.mkdtemp(prefix="refinery-small-angles-")
 def fan(k, seed):
-    rnd = random.Random(seed)
-    box = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
-    pts, segs = list(box) + [(0.0, 0.0)], [(0, 1, 1), (1, 2, 1), (2, 3, 1), (3, 0, 1)]
-    a = rnd.uniform(0, 2 * math.pi)
-    for _ in range(k):
-        gap = rnd.uniform(0.3, 2.0) if rnd.random() < 0.5 else rnd.uniform(5.0, 20.0)
-        a += math.radians(gap)
-        r = rnd.uniform(0.2, 0.9)
-        pts.append((r * math.cos(a), r * math.sin(a)))
-        segs.append((4, len(pts) - 1, 0))
-    return pts, segs
+    return mesher.fan_pslg(random.Random(seed), k)
+
+
 def three(phi, seed):
-    rnd = random.Random(seed)
-    a0 = rnd.uniform(0, 2 * math.pi)
-    angles = [a0, a0 + math.radians(phi), a0 + math.radians(phi + rnd.uniform(100, 200))]
-    c = (rnd.uniform(-0.2, 0.2), rnd.uniform(-0.2, 0.2))
-    box = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
-    pts, segs = list(box) + [c], [(0, 1, 1), (1, 2, 1), (2, 3, 1), (3, 0, 1)]
-    for a in angles:
-        r = rnd.uniform(0.4, 0.7)
-        pts.append((c[0] + r * math.cos(a), c[1] + r * math.sin(a)))
-        segs.append((4, len(pts) - 1, 0))
-    return pts, segs
+    return mesher.three_pslg(random.Random(seed), phi)
+
+
 inputs=[]
 for k in (5, 12, 30):
     for s in range(6):

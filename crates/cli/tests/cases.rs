@@ -9,6 +9,8 @@
 //! all 60° or more; the Terminator away from small input angles), Table 1's bound on the
 //! smallest angle for the Terminator, and the area bound always.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -537,40 +539,19 @@ fn the_default_is_the_engines_best_and_ruppert_is_one_switch_away() {
 fn below_bound(dir: &Path, tag: &str, poly: &str, angle: f64, extra: &[&str]) -> (u64, u64) {
     let p = dir.join(format!("{tag}.poly"));
     std::fs::write(&p, poly).expect("write");
-    let out = Command::new(env!("CARGO_BIN_EXE_refinery"))
-        .arg(format!("-pq{angle}Q"))
-        .args(extra)
-        .arg(&p)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report = dir.join(format!("{tag}.json"));
-    let check = Command::new("python3")
-        .arg(shared().join("tools/check_mesh.py"))
-        .arg(&p)
-        .arg(dir.join(format!("{tag}.1")))
-        .args(["--min-angle", &angle.to_string(), "--json"])
-        .arg(&report)
-        .arg("--quiet")
-        .output()
-        .expect("python3");
-    assert!(
-        check.status.success(),
-        "{}",
-        String::from_utf8_lossy(&check.stdout)
-    );
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("json");
-    let below = v["quality"]["n_below_requested"]
-        .as_u64()
-        .expect("n_below_requested");
-    let ele = std::fs::read_to_string(dir.join(format!("{tag}.1.ele"))).expect("ele");
-    let triangles = ele.split_whitespace().next().and_then(|n| n.parse().ok());
-    (below, triangles.expect("the .ele's count"))
+    let q = format!("-pq{angle}Q");
+    let name = format!("{tag}.poly");
+    let args: Vec<&str> = [q.as_str()]
+        .into_iter()
+        .chain(extra.iter().copied())
+        .chain([name.as_str()])
+        .collect();
+    common::ok(&common::refinery(&args, dir));
+    let mesh = dir.join(format!("{tag}.1"));
+    let v = common::check_mesh(&p, &mesh, &["--min-angle", &angle.to_string()]);
+    let below = v["quality"]["n_below_requested"].as_u64();
+    let triangles = common::read_mesh(&mesh).triangles.len() as u64;
+    (below.expect("n_below_requested"), triangles)
 }
 
 #[test]
