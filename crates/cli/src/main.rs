@@ -198,10 +198,8 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                 None if long == "no-terminator" => o.no_terminator = true,
                 Some(("terminator", c)) => {
                     // The parameters' one vocabulary: `off` (no Terminator), `on`, letters.
-                    o.terminator = Some(match c {
-                        "off" | "false" | "no" | "0" => None,
-                        c => Some(c.parse().map_err(|e| format!("--terminator: {e}"))?),
-                    })
+                    let t = TerminatorOptions::parse_setting(c);
+                    o.terminator = Some(t.map_err(|e| format!("--terminator: {e}"))?)
                 }
                 None if long == "range-restricted" => o.range_restricted = true,
                 None if long == "interior-bound" => {

@@ -180,6 +180,15 @@ impl TerminatorOptions {
         Ok(o)
     }
 
+    /// The `terminator` parameter's value (the CLI's `--terminator=…` too): `off` for no
+    /// Terminator, else as [`FromStr`](std::str::FromStr) (`on`, `none`, letters, `+edge`).
+    pub fn parse_setting(v: &str) -> Result<Option<TerminatorOptions>, String> {
+        match v {
+            "off" | "false" | "no" | "0" => Ok(None),
+            t => t.parse().map(Some),
+        }
+    }
+
     /// The enabled conditions as letters.
     pub fn letters(&self) -> String {
         [
@@ -469,12 +478,7 @@ impl Params {
                 }
             }
             "encroachment" => self.encroachment = v.parse()?,
-            "terminator" => {
-                self.terminator = match v {
-                    "off" | "false" | "no" | "0" => None,
-                    t => Some(t.parse()?),
-                }
-            }
+            "terminator" => self.terminator = TerminatorOptions::parse_setting(v)?,
             "shells" => self.shells = flag("shells", v)?,
             "range-restricted" => self.range_restricted = flag("range-restricted", v)?,
             "offcenter" => self.offcenter = flag("offcenter", v)?,
