@@ -13,7 +13,7 @@ try {
   await page.addInitScript(() => {
     window.__gl = {};
     const P = WebGL2RenderingContext.prototype;
-    for (const k of ["drawElements", "drawArrays", "bufferData", "scissor", "bufferSubData", "texSubImage2D", "useProgram", "bindTexture", "bindBuffer", "bindVertexArray", "uniform1i", "uniform2f", "viewport", "enable", "disable", "blendFuncSeparate", "activeTexture", "clear", "colorMask", "vertexAttribPointer", "enableVertexAttribArray"]) {
+    for (const k of ["getParameter", "getError", "getShaderParameter", "copyTexImage2D", "drawElements", "drawArrays", "bufferData", "scissor", "bufferSubData", "texSubImage2D", "useProgram", "bindTexture", "bindBuffer", "bindVertexArray", "uniform1i", "uniform2f", "viewport", "enable", "disable", "blendFuncSeparate", "activeTexture", "clear", "colorMask", "vertexAttribPointer", "enableVertexAttribArray"]) {
       const f = P[k];
       P[k] = function (...a) { window.__gl[k] = (window.__gl[k] || 0) + 1; if (k === "bufferData" && a[1] && a[1].byteLength !== undefined) { window.__gl.bytes = (window.__gl.bytes || 0) + a[1].byteLength; } return f.apply(this, a); };
     }

@@ -22,6 +22,14 @@ pub struct StateSnapshot {
     pub cpu_mesh_triangles: usize,
     /// CPU time of the previous frame in milliseconds (eframe's measure), if known.
     pub frame_cpu_ms: Option<f64>,
+    /// Frames drawn with the panels held still during a pan or zoom (their picture from the
+    /// gesture's first frame), and whether the last frame was one.
+    pub still_frames: u64,
+    pub still_last: bool,
+    /// Why the last frame was not held (or `held`), and why the GL context cannot hold a
+    /// picture, if it cannot.
+    pub still_why: String,
+    pub still_error: Option<String>,
     /// Why the GPU path could not be used (a shader error), if it failed.
     pub gpu_error: Option<String>,
     pub panicked: bool,

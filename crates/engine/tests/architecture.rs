@@ -270,13 +270,17 @@ fn files_with_unsafe(name: &str) -> Vec<String> {
 }
 
 #[test]
-fn unsafe_code_only_in_the_gl_paint_callback() {
-    // The workspace denies unsafe code; glow's GL calls are unsafe, so the app's GPU path
-    // allows it in its one file. Nothing else may (the engine forbids it outright).
+fn unsafe_code_only_in_the_gl_paint_callbacks() {
+    // The workspace denies unsafe code; glow's GL calls are unsafe, so the app's two paint
+    // callbacks allow it in their files: the GPU mesh and the panels' held picture. Nothing
+    // else may (the engine forbids it outright).
     for name in ["engine", "engine-wasm", "cli", "spade-bench"] {
         assert_eq!(files_with_unsafe(name), Vec::<String>::new(), "{name}");
     }
-    assert_eq!(files_with_unsafe("app"), vec!["canvas/gpu.rs".to_string()]);
+    assert_eq!(
+        files_with_unsafe("app"),
+        vec!["canvas/gpu.rs".to_string(), "canvas/still.rs".to_string()]
+    );
 }
 
 #[test]

@@ -111,6 +111,10 @@ impl RefineryApp {
             draw: self.draw_path.into(),
             cpu_mesh_triangles: self.cache.triangles(),
             frame_cpu_ms: self.frame_cpu_ms,
+            still_frames: self.still_frames,
+            still_last: self.still_last,
+            still_why: self.still_why.to_string(),
+            still_error: self.still.failed(),
             gpu_error: self.gpu.failed(),
             panicked: false,
             view: ViewSnapshot {

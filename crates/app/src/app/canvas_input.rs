@@ -64,8 +64,15 @@ pub(super) enum Inspected {
 
 impl RefineryApp {
     pub(super) fn canvas(&mut self, ui: &mut egui::Ui) {
-        let (resp, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
-        let rect = resp.rect;
+        // One id for the canvas whether the panels are laid out or held (still_frames.rs).
+        let rect = Rect::from_min_size(ui.available_rect_before_wrap().min, ui.available_size());
+        ui.advance_cursor_after_rect(rect);
+        let resp = ui.interact(
+            rect,
+            egui::Id::unique(super::still_frames::CANVAS_ID),
+            Sense::click_and_drag(),
+        );
+        let painter = ui.painter_at(rect);
         self.canvas_rect = rect;
         // Fit the drawing to the canvas when asked, and again while the canvas changes size
         // before the user has moved the view (egui sizes the panels over the first frames).
@@ -109,9 +116,14 @@ impl RefineryApp {
                 self.view.zoom_at(rect, pos, factor);
             }
         }
-        if (self.view.center, self.view.scale) != before {
+        let moved = (self.view.center, self.view.scale) != before;
+        if moved {
             self.view_moved = true;
         }
+        // A pan or zoom of the view (not a drag of a vertex): the next frame may hold the
+        // panels (still_frames.rs).
+        self.view_gesture =
+            self.dragging.is_none() && (multi.is_some() || pan_button || primary_pan || moved);
         let grid = grid_spacing(&self.view);
         let px = 1.0 / self.view.scale;
         let to_world = |app: &Self, p: Pos2| {

@@ -21,6 +21,7 @@ mod playback;
 mod saving;
 mod side_panel;
 mod stats_panel;
+mod still_frames;
 mod toolbar;
 
 use debugger_panel::DebuggerPanel;
@@ -103,6 +104,15 @@ pub struct RefineryApp {
     gpu: crate::canvas::GpuMesh,
     /// eframe draws with glow (a paint callback can run).
     has_gl: bool,
+    /// The panels' picture during a pan or zoom, the frames drawn with it, whether the last
+    /// frame's canvas moved the view, and the pictures copied in this gesture
+    /// (still_frames.rs).
+    still: crate::canvas::PanelStill,
+    still_frames: u64,
+    still_last: bool,
+    still_why: &'static str,
+    view_gesture: bool,
+    captures: u32,
     /// Where the mesh was drawn in the last frame: `gpu` or `mesh` (exported).
     draw_path: &'static str,
     /// CPU time of the previous frame (eframe's measure: update, tessellation, painting).
@@ -294,6 +304,12 @@ impl RefineryApp {
             view_moved: false,
             cache: MeshCache::default(),
             gpu: Default::default(),
+            still: Default::default(),
+            still_frames: 0,
+            still_last: false,
+            still_why: "",
+            view_gesture: false,
+            captures: 0,
             has_gl: false,
             draw_path: "mesh",
             frame_cpu_ms: None,
@@ -530,6 +546,56 @@ impl RefineryApp {
             }
         }
         self.arrange(ui.ctx());
+        if self.frames == 1 && self.has_gl {
+            let ctx = ui.ctx().clone();
+            let layer = egui::LayerId::new(egui::Order::Debug, egui::Id::unique("refinery.still"));
+            ctx.layer_painter(layer)
+                .add(self.still.prepare(ctx.content_rect()));
+        }
+        let key = self.still_key(ui.ctx());
+        let gesture = self.in_view_gesture(ui.ctx());
+        self.still_last = gesture.is_ok() && self.still.holds(key);
+        if self.still_last {
+            self.held_frame(ui);
+            let ctx = ui.ctx().clone();
+            self.still_why = "held";
+            if self.in_view_gesture(&ctx).is_err() || self.still_key(&ctx) != key {
+                self.still.release();
+            }
+        } else {
+            self.laid_out_frame(ui);
+            // The first frame of a pan or zoom: keep its picture (at most twice a gesture).
+            let ctx = ui.ctx().clone();
+            let now = self.in_view_gesture(&ctx);
+            self.still_why = match (gesture, now) {
+                (Err(why), _) | (_, Err(why)) => why,
+                _ => "no picture yet",
+            };
+            if self.still.failed().is_some() {
+                self.still_why = "the GL context cannot hold a picture (still_error)";
+            }
+            if now.is_ok() && self.still_key(&ctx) == key && self.captures < 2 {
+                self.captures += 1;
+                let layer =
+                    egui::LayerId::new(egui::Order::Debug, egui::Id::unique("refinery.still"));
+                ctx.layer_painter(layer)
+                    .add(self.still.capture(ctx.content_rect(), key));
+            } else if now.is_err() {
+                self.still.release();
+                self.captures = 0;
+            }
+        }
+        self.report_events();
+        let snap = self.snapshot();
+        self.announce(&snap);
+        if let Ok(mut g) = self.shared.snapshot.lock() {
+            *g = snap.clone();
+        }
+        export::publish(snap);
+    }
+
+    /// A frame with every panel laid out.
+    fn laid_out_frame(&mut self, ui: &mut egui::Ui) {
         let compact = self.layout == Layout::Compact;
         egui::Panel::top("controls").show(ui, |ui| {
             if compact {
@@ -554,13 +620,6 @@ impl RefineryApp {
             self.wide_panels(ui);
         }
         self.share_window(ui);
-        self.report_events();
-        let snap = self.snapshot();
-        self.announce(&snap);
-        if let Ok(mut g) = self.shared.snapshot.lock() {
-            *g = snap.clone();
-        }
-        export::publish(snap);
     }
 
     /// The desktop layout: the parameters left, the side tabs right, the canvas between.

@@ -6,16 +6,19 @@
 //! shape per triangle or per edge does not scale (see DESIGN-NOTES).
 
 //! Parts: [`mesh_cache`] (the cached tessellation of the mesh), [`gpu`] (the mesh in vertex
-//! buffers, drawn by a paint callback, for large meshes), [`highlight`] (the current
+//! buffers, drawn by a paint callback, for large meshes), [`still`] (the panels' picture
+//! held during a pan or zoom), [`highlight`] (the current
 //! event's shapes and what they show); here the view, the overlays, the grid and the ancestry.
 
 mod gpu;
 mod highlight;
 mod mesh_cache;
+mod still;
 
 pub use gpu::{GpuMesh, GpuMode, GPU_TRIANGLES};
 pub use highlight::{event_shapes, lens_outline, Highlight};
 pub use mesh_cache::MeshCache;
+pub use still::PanelStill;
 
 use egui::epaint::{Mesh as EMesh, Vertex};
 use egui::{Color32, Pos2, Rect, Shape, Stroke, Vec2};

@@ -13,6 +13,11 @@ impl Refiner {
         let mut min_cos: f64 = 1.0;
         let mut any = false;
         let mut bad = 0;
+        // `assess`'s ratio (never above the shape's) against its bound (never below this).
+        let lowest_bound = match self.params.interior {
+            Some(InteriorBound::SegmentFree) => self.ratio_bound.min(1.0),
+            _ => self.ratio_bound,
+        };
         for t in self.mesh.triangles() {
             let [a, b, c] = self.mesh.tri_points(t);
             any = true;
@@ -26,7 +31,11 @@ impl Refiner {
             } else {
                 min_cos = -1.0;
             }
-            if self.assess(t).is_some_and(|b| !b.soft) {
+            // A triangle within the lowest ratio bound any rule applies (and its area bound)
+            // is not bad: only the rest are assessed in full.
+            let may_be_bad =
+                s.ratio > lowest_bound || self.area_limit(t).is_some_and(|m| s.area > m);
+            if may_be_bad && self.assess(t).is_some_and(|b| !b.soft) {
                 bad += 1;
             }
         }

@@ -1,0 +1,124 @@
+//! When the panels are held still ([`crate::canvas::PanelStill`]): while the user pans or
+//! zooms the canvas and nothing the panels show changes, a frame lays out the canvas alone
+//! and draws the panels from the picture of the gesture's first frame (#18: the CPU time of
+//! a pan frame is the panels', not the mesh's).
+
+use super::*;
+use std::hash::{Hash, Hasher};
+
+/// The canvas's widget id: the same whether the panels are laid out or held (a drag must
+/// continue from one kind of frame to the other).
+pub(super) const CANVAS_ID: &str = "refinery.canvas";
+
+impl RefineryApp {
+    /// A digest of everything the panels show and of where they are: equal on two frames
+    /// only if the panels would be drawn the same (given no input reaches them).
+    pub(super) fn still_key(&self, ctx: &egui::Context) -> u64 {
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        self.version.hash(&mut h);
+        match &self.player.timeline {
+            Ok(t) => (t.position(), t.known_steps()).hash(&mut h),
+            Err(e) => e.to_string().hash(&mut h),
+        }
+        (self.player.is_playing(), self.player.is_running()).hash(&mut h);
+        (&self.message, &self.save_error, self.share.is_some()).hash(&mut h);
+        (self.history.undo_len(), self.step_n, self.snap_to_grid).hash(&mut h);
+        (
+            self.touch,
+            self.recording,
+            self.dirty,
+            self.example.as_deref(),
+        )
+            .hash(&mut h);
+        format!(
+            "{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}",
+            self.doc.params,
+            self.settings,
+            self.selection,
+            self.inspected,
+            self.tool,
+            self.side,
+            self.layout,
+            self.drawer,
+            self.overlays,
+            self.shading,
+        )
+        .hash(&mut h);
+        self.player
+            .exercise
+            .as_ref()
+            .map(|x| format!("{:?}", x.snapshot()))
+            .hash(&mut h);
+        let r = ctx.content_rect();
+        let c = self.canvas_rect;
+        for v in [
+            r.min.x, r.min.y, r.max.x, r.max.y, c.min.x, c.min.y, c.max.x, c.max.y,
+        ] {
+            v.to_bits().hash(&mut h);
+        }
+        ctx.pixels_per_point().to_bits().hash(&mut h);
+        format!("{:?}", ctx.theme()).hash(&mut h);
+        h.finish()
+    }
+
+    /// Is this frame part of a pan or zoom of the canvas, with nothing else on the screen
+    /// that moves: the pointer dragging the canvas (or a wheel or pinch over it) after a frame
+    /// in which the canvas moved the view, no popup, window, drawer or tooltip, no text field
+    /// with the keyboard, no run or play? `Err` says why not (exported as `still_why`).
+    pub(super) fn in_view_gesture(&self, ctx: &egui::Context) -> Result<(), &'static str> {
+        if !self.has_gl {
+            return Err("no GL context");
+        }
+        if !self.view_gesture {
+            return Err("the last frame did not move the view");
+        }
+        if self.player.is_running() || self.player.is_playing() {
+            return Err("running");
+        }
+        if self.share.is_some() || self.drawer.is_some() {
+            return Err("a window or drawer is open");
+        }
+        let canvas = egui::Id::unique(CANVAS_ID);
+        let (wheel, keys) = ctx.input(|i| {
+            let over = i
+                .pointer
+                .hover_pos()
+                .is_some_and(|p| self.canvas_rect.contains(p));
+            let wheel =
+                over && (i.smooth_scroll_delta() != egui::Vec2::ZERO || i.zoom_delta() != 1.0);
+            let keys = i.events.iter().any(|e| {
+                matches!(
+                    e,
+                    egui::Event::Key { .. } | egui::Event::Text(_) | egui::Event::Paste(_)
+                )
+            });
+            (wheel || i.multi_touch().is_some(), keys)
+        });
+        if !(ctx.dragged_id() == Some(canvas) || wheel) {
+            return Err("no drag, wheel or pinch on the canvas");
+        }
+        if keys || ctx.egui_wants_keyboard_input() {
+            return Err("keyboard input");
+        }
+        // Only the background layer (the panels and the canvas) is on the screen.
+        let only_background = ctx.memory(|m| {
+            m.areas()
+                .visible_layer_ids()
+                .iter()
+                .all(|l| l.order == egui::Order::Background)
+        });
+        if !only_background {
+            return Err("a popup, menu or tooltip is shown");
+        }
+        Ok(())
+    }
+
+    /// This frame with the panels held: their picture, then the canvas in its rectangle.
+    pub(super) fn held_frame(&mut self, ui: &mut egui::Ui) {
+        let screen = ui.ctx().content_rect();
+        ui.painter().add(self.still.draw(screen, self.canvas_rect));
+        let rect = self.canvas_rect;
+        ui.scope_builder(egui::UiBuilder::new().max_rect(rect), |ui| self.canvas(ui));
+        self.still_frames += 1;
+    }
+}

@@ -1,0 +1,273 @@
+//! The panels held still while the view moves (#18): during a pan or a zoom of the canvas
+//! nothing in the toolbar, the parameters, the side panel or the status line changes, yet
+//! egui (immediate mode) lays them out, tessellates them and uploads their vertices on every
+//! frame — about 300 KB and most of a pan frame's CPU time (`bench/pan-profile.mjs`). So the
+//! first frame of a gesture is drawn as usual and then copied from the framebuffer into a
+//! texture (`copyTexImage2D`, by a paint callback on the topmost layer, after everything else
+//! is painted); the frames after it, while the gesture lasts and nothing the panels show has
+//! changed, draw that picture everywhere but the canvas (one full-screen triangle, the canvas
+//! rectangle discarded) and lay out the canvas alone, in the rectangle it had.
+//!
+//! What "nothing has changed" means is the caller's key ([`crate::app`]'s `still_key`); the
+//! picture is released on the first frame that is not part of a gesture. The program and the
+//! texture are made, and one copy checked for a GL error, on the app's first frame: both wait
+//! for the GPU, which in the middle of a gesture may have frames of a large mesh queued. The copy is exact
+//! (RGBA bytes to RGBA bytes, blending off), so a held frame is the same picture, pixel for
+//! pixel, as the panels drawn anew (tests/e2e/still.test.mjs). If the GL context cannot do
+//! it (no in/out shader interface, a GL error), nothing is held and every frame is drawn in
+//! full.
+
+// glow's GL calls are `unsafe fn`s, sound with a current context, which egui_glow guarantees
+// inside a paint callback.
+#![allow(unsafe_code)]
+
+use eframe::egui_glow;
+use eframe::glow::{self, HasContext};
+use egui::{Rect, Shape};
+use std::sync::{Arc, Mutex};
+
+struct Gl {
+    program: glow::Program,
+    vao: glow::VertexArray,
+    texture: glow::Texture,
+    hole: Option<glow::UniformLocation>,
+}
+
+#[derive(Default)]
+struct Shared {
+    gl: Option<Gl>,
+    failed: Option<String>,
+    /// The key of the picture in the texture, once copied.
+    held: Option<u64>,
+    /// Its size in pixels.
+    size: [u32; 2],
+}
+
+/// The held picture of the panels, shared with the paint callbacks.
+#[derive(Default)]
+pub struct PanelStill {
+    shared: Arc<Mutex<Shared>>,
+}
+
+impl PanelStill {
+    /// Is the picture of the frame with `key` held? (Drawn only if the framebuffer still
+    /// has its size.)
+    pub fn holds(&self, key: u64) -> bool {
+        self.shared
+            .lock()
+            .is_ok_and(|s| s.failed.is_none() && s.held == Some(key))
+    }
+
+    /// Forgets the picture (the next gesture copies a new one).
+    pub fn release(&self) {
+        if let Ok(mut s) = self.shared.lock() {
+            s.held = None;
+        }
+    }
+
+    /// Why the GL context cannot hold a picture, if it cannot.
+    pub fn failed(&self) -> Option<String> {
+        self.shared.lock().ok().and_then(|s| s.failed.clone())
+    }
+
+    /// A paint callback, to be painted after everything else (on the topmost layer), that
+    /// copies the frame into the texture as the picture of `key`.
+    pub fn capture(&self, screen: Rect, key: u64) -> Shape {
+        let shared = self.shared.clone();
+        let callback = egui_glow::CallbackFn::new(move |info, painter| {
+            let gl = painter.gl();
+            let Ok(mut s) = shared.lock() else { return };
+            s.held = None;
+            // Made (and the copy tried) by `prepare` at the start: no call here waits for
+            // the GPU (a shader's compile status or a GL error would wait for every frame
+            // still queued, seconds of software rasterization at 1e6 triangles).
+            let Some(o) = s.gl.as_ref().filter(|_| s.failed.is_none()) else {
+                return;
+            };
+            let [w, h] = info.screen_size_px;
+            // SAFETY: a current GL context inside egui_glow's paint callback.
+            unsafe {
+                gl.bind_texture(glow::TEXTURE_2D, Some(o.texture));
+                gl.copy_tex_image_2d(glow::TEXTURE_2D, 0, glow::RGBA, 0, 0, w as i32, h as i32, 0);
+                gl.bind_texture(glow::TEXTURE_2D, None);
+            }
+            s.held = Some(key);
+            s.size = [w, h];
+        });
+        Shape::Callback(egui::PaintCallback {
+            rect: screen,
+            callback: Arc::new(callback),
+        })
+    }
+
+    /// A paint callback that makes the GL objects and tries one copy from the framebuffer,
+    /// checking for a GL error: to be painted once, on the first frame, while the GPU is idle
+    /// (both wait for it).
+    pub fn prepare(&self, screen: Rect) -> Shape {
+        let shared = self.shared.clone();
+        let callback = egui_glow::CallbackFn::new(move |_info, painter| {
+            let gl = painter.gl();
+            let Ok(mut s) = shared.lock() else { return };
+            let Some(o) = objects(gl, &mut s) else { return };
+            let texture = o.texture;
+            // SAFETY: a current GL context inside egui_glow's paint callback.
+            let err = unsafe {
+                // Errors of earlier calls are not this copy's.
+                for _ in 0..8 {
+                    if gl.get_error() == glow::NO_ERROR {
+                        break;
+                    }
+                }
+                gl.bind_texture(glow::TEXTURE_2D, Some(texture));
+                gl.copy_tex_image_2d(glow::TEXTURE_2D, 0, glow::RGBA, 0, 0, 1, 1, 0);
+                let err = gl.get_error();
+                gl.bind_texture(glow::TEXTURE_2D, None);
+                err
+            };
+            if err != glow::NO_ERROR {
+                s.failed = Some(format!("copyTexImage2D: GL error {err:#x}"));
+            }
+        });
+        Shape::Callback(egui::PaintCallback {
+            rect: screen,
+            callback: Arc::new(callback),
+        })
+    }
+
+    /// A paint callback drawing the held picture over `screen` except `hole` (the canvas,
+    /// in points), to be painted before the canvas.
+    pub fn draw(&self, screen: Rect, hole: Rect) -> Shape {
+        let shared = self.shared.clone();
+        let callback = egui_glow::CallbackFn::new(move |info, painter| {
+            let gl = painter.gl();
+            let Ok(mut s) = shared.lock() else { return };
+            if s.held.is_none() || s.size != info.screen_size_px {
+                return;
+            }
+            let Some(o) = objects(gl, &mut s) else { return };
+            let ppp = info.pixels_per_point;
+            let h = info.screen_size_px[1] as f32;
+            // The hole in window pixels, y from the bottom as gl_FragCoord counts.
+            let hole_px = [
+                hole.min.x * ppp,
+                h - hole.max.y * ppp,
+                hole.max.x * ppp,
+                h - hole.min.y * ppp,
+            ];
+            // SAFETY: a current GL context inside egui_glow's paint callback; egui_glow
+            // restores its own state (blending, scissor, program) after the callback.
+            unsafe {
+                gl.disable(glow::BLEND);
+                gl.disable(glow::SCISSOR_TEST);
+                gl.use_program(Some(o.program));
+                gl.uniform_4_f32(
+                    o.hole.as_ref(),
+                    hole_px[0],
+                    hole_px[1],
+                    hole_px[2],
+                    hole_px[3],
+                );
+                gl.active_texture(glow::TEXTURE0);
+                gl.bind_texture(glow::TEXTURE_2D, Some(o.texture));
+                gl.bind_vertex_array(Some(o.vao));
+                gl.draw_arrays(glow::TRIANGLES, 0, 3);
+                gl.bind_vertex_array(None);
+                gl.bind_texture(glow::TEXTURE_2D, None);
+            }
+        });
+        Shape::Callback(egui::PaintCallback {
+            rect: screen,
+            callback: Arc::new(callback),
+        })
+    }
+}
+
+/// One triangle over the whole viewport, from `gl_VertexID` alone.
+const VERTEX: &str = r#"
+void main() {
+    vec2 p = vec2(float((gl_VertexID & 1) * 4 - 1), float((gl_VertexID & 2) * 2 - 1));
+    gl_Position = vec4(p, 0.0, 1.0);
+}
+"#;
+
+/// The picture's texel at the fragment, except inside the hole.
+const FRAGMENT: &str = r#"
+precision highp float;
+uniform sampler2D u_picture;
+uniform vec4 u_hole;
+out vec4 out_color;
+void main() {
+    vec2 p = gl_FragCoord.xy;
+    if (p.x > u_hole.x && p.x < u_hole.z && p.y > u_hole.y && p.y < u_hole.w) {
+        discard;
+    }
+    out_color = texelFetch(u_picture, ivec2(p), 0);
+}
+"#;
+
+/// The GL objects, made on first use (`None`, with `failed` set, if they cannot be).
+fn objects<'a>(gl: &glow::Context, s: &'a mut Shared) -> Option<&'a Gl> {
+    if s.failed.is_some() {
+        return None;
+    }
+    if s.gl.is_none() {
+        // SAFETY: a current GL context inside egui_glow's paint callback.
+        match unsafe { make(gl) } {
+            Ok(o) => s.gl = Some(o),
+            Err(e) => {
+                s.failed = Some(e);
+                return None;
+            }
+        }
+    }
+    s.gl.as_ref()
+}
+
+unsafe fn make(gl: &glow::Context) -> Result<Gl, String> {
+    let version = egui_glow::ShaderVersion::get(gl);
+    if !version.is_new_shader_interface() {
+        return Err(format!("{version:?} has no in/out shader interface"));
+    }
+    let program = gl.create_program()?;
+    let mut shaders = Vec::new();
+    for (kind, src) in [
+        (glow::VERTEX_SHADER, VERTEX),
+        (glow::FRAGMENT_SHADER, FRAGMENT),
+    ] {
+        let sh = gl.create_shader(kind)?;
+        gl.shader_source(sh, &format!("{}\n{src}", version.version_declaration()));
+        gl.compile_shader(sh);
+        if !gl.get_shader_compile_status(sh) {
+            return Err(gl.get_shader_info_log(sh));
+        }
+        gl.attach_shader(program, sh);
+        shaders.push(sh);
+    }
+    gl.link_program(program);
+    if !gl.get_program_link_status(program) {
+        return Err(gl.get_program_info_log(program));
+    }
+    for sh in shaders {
+        gl.detach_shader(program, sh);
+        gl.delete_shader(sh);
+    }
+    let hole = gl.get_uniform_location(program, "u_hole");
+    let texture = gl.create_texture()?;
+    gl.bind_texture(glow::TEXTURE_2D, Some(texture));
+    for (p, v) in [
+        (glow::TEXTURE_MIN_FILTER, glow::NEAREST),
+        (glow::TEXTURE_MAG_FILTER, glow::NEAREST),
+        (glow::TEXTURE_WRAP_S, glow::CLAMP_TO_EDGE),
+        (glow::TEXTURE_WRAP_T, glow::CLAMP_TO_EDGE),
+    ] {
+        gl.tex_parameter_i32(glow::TEXTURE_2D, p, v as i32);
+    }
+    gl.bind_texture(glow::TEXTURE_2D, None);
+    let vao = gl.create_vertex_array()?;
+    Ok(Gl {
+        program,
+        vao,
+        texture,
+        hole,
+    })
+}
