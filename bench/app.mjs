@@ -9,6 +9,12 @@
 // navigation to interactive. Prints one table; the README's figures come from it.
 import { startServer, launch, panWidget, SQUARE_WITH_HOLE as POLY } from "../tests/e2e/harness.mjs";
 
+/** The lower quartile, median and upper quartile of `xs` (sorted here). */
+function quartiles(xs) {
+  const v = [...xs].sort((a, b) => a - b);
+  return [v[Math.floor(v.length / 4)], v[Math.floor(v.length / 2)], v[Math.floor((3 * v.length) / 4)]];
+}
+
 const areas = process.argv.slice(2).map(Number);
 // GPU=off (or on) in the environment mounts the widgets with that gpu option (default auto).
 const GPU = process.env.GPU || "auto";
@@ -83,7 +89,7 @@ try {
         // frame's CPU time (eframe's measure, exported as frame_cpu_ms).
         const times = await panWidget(page, "w", 30, [4, 2]);
         times.sort((a, b) => a - b);
-        pan = times.length ? times[Math.floor(times.length / 2)] : null;
+        pan = times.length ? quartiles(times) : null;
         await page.evaluate(() => document.getElementById("w").refinery.destroy());
       }
     }
@@ -108,7 +114,7 @@ try {
     return w.state().triangles;
   }, POLY);
   const floorTimes = (await panWidget(page, "w", 30, [4, 2])).sort((a, b) => a - b);
-  const floorPan = floorTimes[Math.floor(floorTimes.length / 2)];
+  const floorPan = quartiles(floorTimes);
   await page.evaluate(() => document.getElementById("w").refinery.destroy());
   // The course page: navigation to the first widget drawn and answering, five times, each in
   // a fresh browser context (no cache) once the page of the jobs above is closed (its 1e6
@@ -132,11 +138,11 @@ try {
   }
   loads.sort((a, b) => a - b);
   const interactive = `best ${loads[0]}, median ${loads[2]} (of 5:${loads.map((x) => " " + x)})`;
-  console.log("job (square with a hole, q30)   triangles  engine ms  app ms  app/engine  back ms  wasm MB  pan: frame CPU ms (median of 30), drawn by");
+  console.log("job (square with a hole, q30)   triangles  engine ms  app ms  app/engine  back ms  wasm MB  pan: frame CPU ms (quartiles of 30: lower / median / upper), drawn by");
   for (const r of rows) {
-    console.log(`area ${String(r.area).padEnd(24)} ${String(r.triangles).padStart(9)}  ${r.engine.toFixed(0).padStart(9)}  ${r.app.toFixed(0).padStart(6)}  ${(r.app / r.engine).toFixed(2).padStart(10)}  ${r.back === null ? "" : r.back.toFixed(0).padStart(7)}  ${r.memory === null ? "" : (r.memory / 2 ** 20).toFixed(0).padStart(7)}  ${r.pan === null ? "" : r.pan.toFixed(2).padStart(8) + "  " + r.draw}`);
+    console.log(`area ${String(r.area).padEnd(24)} ${String(r.triangles).padStart(9)}  ${r.engine.toFixed(0).padStart(9)}  ${r.app.toFixed(0).padStart(6)}  ${(r.app / r.engine).toFixed(2).padStart(10)}  ${r.back === null ? "" : r.back.toFixed(0).padStart(7)}  ${r.memory === null ? "" : (r.memory / 2 ** 20).toFixed(0).padStart(7)}  ${r.pan === null ? "" : r.pan.map((v) => v.toFixed(2)).join(" / ").padStart(18) + "  " + r.draw}`);
   }
-  console.log(`pan floor: the same widget with ${floor} triangles (gpu="on"): frame CPU ${floorPan.toFixed(2)} ms (median of 30)`);
+  console.log(`pan floor: the same widget with ${floor} triangles (gpu="on"): frame CPU ${floorPan.map((v) => v.toFixed(2)).join(" / ")} ms (quartiles of 30)`);
   console.log(`course page: first widget interactive ${interactive} ms after navigation`);
 } finally {
   await browser.close();

@@ -129,3 +129,39 @@ for (const screen of SCREENS) {
     await context.close();
   });
 }
+
+test("a change to what the panels show during a pan is drawn in full, then held anew", async () => {
+  await env.ready;
+  const context = await env.browser.newContext({ viewport: { width: 1440, height: 900 } });
+  const page = await context.newPage();
+  await page.goto(`${env.server.url}/index.html`);
+  let s = await settled(page, (t) => t.started && t.triangles > 0 && t.frames >= 3,
+    (t) => t.canvas, "the app to start");
+  const [cx, cy, cw, ch] = s.canvas;
+  const x0 = cx + cw / 2, y0 = cy + ch / 2;
+  await page.mouse.move(x0, y0);
+  await page.mouse.down({ button: "right" });
+  let k = 0;
+  const move = async () => {
+    k++;
+    const f = (await state(page)).frames;
+    await page.mouse.move(x0 - 3 * k, y0 - 2 * k);
+    return waitState(page, (t) => t.frames > f, `frame after move ${k}`);
+  };
+  let t;
+  do t = await move(); while (!t.still_last && k < 40);
+  assert.ok(t.still_last, "frames are held during the pan");
+  // A new drawing arrives from the page in the middle of the gesture (a triangle: 3 input
+  // vertices): the status line, the log and the counts change.
+  await page.evaluate(() => window.refinery.importText("tri.poly",
+    "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n0\n"));
+  const changed = await waitState(page, (u) => u.input_vertices === 3, "the new drawing");
+  assert.equal(changed.still_last, false,
+    `the first frame with the new drawing is drawn in full (${changed.still_why})`);
+  // Held again, with a picture of the new panels.
+  const heldFrom = changed.still_frames;
+  do t = await move(); while (!(t.still_last && t.still_frames > heldFrom) && k < 80);
+  assert.ok(t.still_last && t.still_frames > heldFrom, "held again after the change");
+  await page.mouse.up({ button: "right" });
+  await context.close();
+});

@@ -15,6 +15,7 @@ impl RefineryApp {
             .lock()
             .map(|mut g| std::mem::take(&mut *g))
             .unwrap_or_default();
+        self.commands_seen += cmds.len() as u64;
         for c in cmds {
             match c {
                 Command::SetPoly(text) => self.import("api.poly", &text),

@@ -67,6 +67,9 @@ struct PanelCx<'a> {
     message: &'a mut Option<String>,
 }
 
+/// Pictures of the panels copied in one gesture at most (still_frames.rs).
+const MAX_CAPTURES: u32 = 8;
+
 fn put_rect(widgets: &mut Widgets, name: &str, r: &egui::Response) {
     let rc = r.rect;
     widgets.insert(
@@ -111,6 +114,8 @@ pub struct RefineryApp {
     still_frames: u64,
     still_last: bool,
     still_why: &'static str,
+    /// Commands taken from the page so far (any may change what the panels show).
+    commands_seen: u64,
     view_gesture: bool,
     captures: u32,
     /// Where the mesh was drawn in the last frame: `gpu` or `mesh` (exported).
@@ -308,6 +313,7 @@ impl RefineryApp {
             still_frames: 0,
             still_last: false,
             still_why: "",
+            commands_seen: 0,
             view_gesture: false,
             captures: 0,
             has_gl: false,
@@ -564,17 +570,19 @@ impl RefineryApp {
             }
         } else {
             self.laid_out_frame(ui);
-            // The first frame of a pan or zoom: keep its picture (at most twice a gesture).
+            // A frame of a pan or zoom drawn in full: keep its picture (the copy is the GPU's
+            // work only; at most MAX_CAPTURES a gesture, should what the panels show keep
+            // changing).
             let ctx = ui.ctx().clone();
             let now = self.in_view_gesture(&ctx);
             self.still_why = match (gesture, now) {
                 (Err(why), _) | (_, Err(why)) => why,
-                _ => "no picture yet",
+                _ => "no picture of these panels yet",
             };
             if self.still.failed().is_some() {
                 self.still_why = "the GL context cannot hold a picture (still_error)";
             }
-            if now.is_ok() && self.still_key(&ctx) == key && self.captures < 2 {
+            if now.is_ok() && self.still_key(&ctx) == key && self.captures < MAX_CAPTURES {
                 self.captures += 1;
                 let layer =
                     egui::LayerId::new(egui::Order::Debug, egui::Id::unique("refinery.still"));

@@ -11,11 +11,14 @@ use std::hash::{Hash, Hasher};
 pub(super) const CANVAS_ID: &str = "refinery.canvas";
 
 impl RefineryApp {
-    /// A digest of everything the panels show and of where they are: equal on two frames
-    /// only if the panels would be drawn the same (given no input reaches them).
+    /// A digest of what the panels show and of where they are: equal on two frames only if
+    /// the panels would be drawn the same, given that no input reaches them (a gesture's
+    /// frames have none: `in_view_gesture`). The parameters, the settings and an exercise
+    /// change only by input to the panels, by a key, or by a command from the page (counted
+    /// in `commands_seen`): they are not formatted here, which would cost more than the rest.
     pub(super) fn still_key(&self, ctx: &egui::Context) -> u64 {
         let mut h = std::collections::hash_map::DefaultHasher::new();
-        self.version.hash(&mut h);
+        (self.version, self.commands_seen).hash(&mut h);
         match &self.player.timeline {
             Ok(t) => (t.position(), t.known_steps()).hash(&mut h),
             Err(e) => e.to_string().hash(&mut h),
@@ -31,9 +34,7 @@ impl RefineryApp {
         )
             .hash(&mut h);
         format!(
-            "{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}",
-            self.doc.params,
-            self.settings,
+            "{:?}{:?}{:?}{:?}{:?}{:?}{:?}{:?}",
             self.selection,
             self.inspected,
             self.tool,
@@ -44,11 +45,6 @@ impl RefineryApp {
             self.shading,
         )
         .hash(&mut h);
-        self.player
-            .exercise
-            .as_ref()
-            .map(|x| format!("{:?}", x.snapshot()))
-            .hash(&mut h);
         let r = ctx.content_rect();
         let c = self.canvas_rect;
         for v in [
