@@ -4,8 +4,10 @@
 // full: the screenshot taken on a held frame (the state export says the last frame was held,
 // and no frame came after it) and the screenshot after the button is released (a frame drawn
 // in full, the view unchanged) agree on every pixel outside the canvas, at device pixel
-// ratios 1 and 2 and at a laptop's, a tablet's and a phone's width. Not vacuous: frames were
-// held, the pan moved the mesh under the panels, and the panels have content.
+// ratios 1, 1.5 and 2 and at a laptop's, a tablet's and a phone's width. Not vacuous: frames
+// were held, the pan moved the mesh under the panels, and the panels have content. And a
+// change that reaches the panels during a pan (a drawing imported from the page) is in the
+// picture held after it.
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs";
@@ -16,6 +18,7 @@ const env = useBrowser();
 const SCREENS = [
   { name: "laptop-dpr1", width: 1440, height: 900, dpr: 1 },
   { name: "laptop-dpr2", width: 1440, height: 900, dpr: 2 },
+  { name: "laptop-dpr1.5", width: 1366, height: 768, dpr: 1.5 },
   { name: "tablet", width: 820, height: 1180, dpr: 2 },
   { name: "phone", width: 390, height: 844, dpr: 3 },
 ];
@@ -61,107 +64,122 @@ async function compare(page, a, b, hole, dpr) {
   }, [a.toString("base64"), b.toString("base64"), hole, dpr]);
 }
 
+/** A page of the app at `screen`'s size; its screenshots by DevTools (Playwright's make the
+ *  page draw frames: it emulates the viewport again; this one shows the last frame drawn). */
+async function openApp(screen) {
+  const context = await env.browser.newContext({
+    viewport: { width: screen.width, height: screen.height }, deviceScaleFactor: screen.dpr });
+  const page = await context.newPage();
+  const cdp = await context.newCDPSession(page);
+  const shoot = async (name) => {
+    const { data } = await cdp.send("Page.captureScreenshot", { format: "png" });
+    const png = Buffer.from(data, "base64");
+    fs.writeFileSync(artifact(name), png);
+    return png;
+  };
+  await page.goto(`${env.server.url}/index.html`);
+  const s = await settled(page, (t) => t.started && t.triangles > 0 && t.frames >= 3,
+    (t) => t.canvas, "the app to start");
+  return { context, page, shoot, s };
+}
+
+/** Moves the pointer (its button down) a step at a time, each waited on for a frame, until
+ *  a frame is held with more than `since` held frames in all; then a screenshot of a held
+ *  frame (every frame since that one was held). */
+async function untilHeld(page, shoot, step, name, since = 0) {
+  for (let k = 0; k < 40; k++) {
+    const f = (await state(page)).frames;
+    await step();
+    const t = await waitState(page, (t) => t.frames > f, "a frame after the move");
+    if (t.still_last && t.still_frames > since + 1) {
+      const shot = await shoot(name);
+      const u = await state(page);
+      if (u.frames - t.frames === u.still_frames - t.still_frames && u.still_last) {
+        return { shot, s: u };
+      }
+    }
+  }
+  assert.fail(`no frame was held during the pan (${name})`);
+}
+
+/** Releases the right button and returns a screenshot of a frame drawn in full with the view
+ *  of the held frame `held`. */
+async function releaseAndShoot(page, shoot, held, name) {
+  await page.mouse.up({ button: "right" });
+  const full = await waitState(page, (t) => t.frames > held.s.frames && !t.still_last,
+    "a frame drawn in full after the release");
+  assert.deepEqual(full.view, held.s.view, "the release did not move the view");
+  assert.deepEqual(full.canvas, held.s.canvas, "the canvas did not move");
+  const after = await shoot(name);
+  const u = await state(page);
+  assert.equal(u.still_frames, full.still_frames, "no frame held after the release");
+  assert.deepEqual(u.view, held.s.view, "the view as on the held frame");
+  return after;
+}
+
+/** The held frame and the frame drawn in full agree outside the canvas, and the panels
+ *  there have content. */
+async function assertSamePanels(page, held, after, dpr, what) {
+  const r = await compare(page, held.shot, after, held.s.canvas, dpr);
+  assert.ok(r.outside > 0.05 * r.size[0] * r.size[1],
+    `${what}: the panels cover ${r.outside} of ${r.size} pixels`);
+  assert.ok(r.colours > 20, `${what}: the panels have ${r.colours} colours`);
+  assert.equal(r.differ, 0,
+    `${what}: ${r.differ} of ${r.outside} pixels outside the canvas differ between the held frame and the frame drawn in full`);
+  return r;
+}
+
 for (const screen of SCREENS) {
   test(`a held frame is pixel for pixel the frame drawn in full (${screen.name})`, async () => {
     await env.ready;
-    const context = await env.browser.newContext({
-      viewport: { width: screen.width, height: screen.height }, deviceScaleFactor: screen.dpr });
-    const page = await context.newPage();
-    // DevTools' own screenshot: Playwright's makes the page draw frames (it emulates the
-    // viewport again), this one shows the last frame drawn.
-    const cdp = await context.newCDPSession(page);
-    const shoot = async (name) => {
-      const { data } = await cdp.send("Page.captureScreenshot", { format: "png" });
-      const png = Buffer.from(data, "base64");
-      fs.writeFileSync(artifact(name), png);
-      return png;
-    };
-    await page.goto(`${env.server.url}/index.html`);
-    let s = await settled(page, (t) => t.started && t.triangles > 0 && t.frames >= 3,
-      (t) => t.canvas, "the app to start");
-    const [cx, cy, cw, ch] = s.canvas;
+    const { context, page, shoot, s: s0 } = await openApp(screen);
+    const [cx, cy, cw, ch] = s0.canvas;
     // A refined mesh to pan.
     await page.mouse.click(cx + cw / 2, cy + ch / 2);
     await page.keyboard.press("End");
-    s = await waitState(page, (t) => t.done && !t.running, "the run to end");
+    let s = await waitState(page, (t) => t.done && !t.running, "the run to end");
     const x0 = cx + cw / 2, y0 = cy + ch / 2;
     await page.mouse.move(x0, y0);
     s = await waitState(page, (t) => t.frames > s.frames, "a frame with the pointer there");
     const before = await shoot(`still-${screen.name}-before.png`);
-    const start = s;
     await page.mouse.down({ button: "right" });
-    let held = null;
-    for (let k = 1; k <= 40 && !held; k++) {
-      const f = (await state(page)).frames;
-      await page.mouse.move(x0 - 4 * k, y0 - 3 * k);
-      const t = await waitState(page, (t) => t.frames > f, `frame after move ${k}`);
-      if (t.still_last && t.still_frames >= 2) {
-        // The screenshot shows a held frame if every frame since this one was held.
-        const shot = await shoot(`still-${screen.name}-held.png`);
-        const u = await state(page);
-        if (u.frames - t.frames === u.still_frames - t.still_frames && u.still_last) {
-          held = { shot, s: u };
-        }
-      }
-    }
-    assert.ok(held, `no frame was held during the pan (${screen.name})`);
-    await page.mouse.up({ button: "right" });
-    const full = await waitState(page, (t) => t.frames > held.s.frames && !t.still_last,
-      "a frame drawn in full after the release");
-    assert.deepEqual(full.view, held.s.view, "the release did not move the view");
-    assert.deepEqual(full.canvas, held.s.canvas, "the canvas did not move");
-    const after = await shoot(`still-${screen.name}-after.png`);
-    const u = await state(page);
-    assert.equal(u.still_frames, full.still_frames, "no frame held after the release");
-    assert.deepEqual(u.view, held.s.view, "the view as on the held frame");
-
-    const r = await compare(page, held.shot, after, held.s.canvas, screen.dpr);
-    assert.ok(r.outside > 0.05 * r.size[0] * r.size[1],
-      `${screen.name}: the panels cover ${r.outside} of ${r.size} pixels`);
-    assert.ok(r.colours > 20, `${screen.name}: the panels have ${r.colours} colours`);
-    assert.equal(r.differ, 0,
-      `${screen.name}: ${r.differ} of ${r.outside} pixels outside the canvas differ between the held frame and the frame drawn in full`);
+    let k = 0;
+    const step = () => { k++; return page.mouse.move(x0 - 4 * k, y0 - 3 * k); };
+    const held = await untilHeld(page, shoot, step, `still-${screen.name}-held.png`);
+    const after = await releaseAndShoot(page, shoot, held, `still-${screen.name}-after.png`);
+    await assertSamePanels(page, held, after, screen.dpr, screen.name);
     // Not vacuous: the pan moved the mesh under the panels.
     const moved = await compare(page, before, held.shot, held.s.canvas, screen.dpr);
     assert.ok(moved.differInside > 1000,
       `${screen.name}: the pan changed ${moved.differInside} canvas pixels`);
-    assert.ok(held.s.view.center_x !== start.view.center_x, "the view panned");
+    assert.ok(held.s.view.center_x !== s.view.center_x, "the view panned");
     await context.close();
   });
 }
 
 test("a change to what the panels show during a pan is drawn in full, then held anew", async () => {
   await env.ready;
-  const context = await env.browser.newContext({ viewport: { width: 1440, height: 900 } });
-  const page = await context.newPage();
-  await page.goto(`${env.server.url}/index.html`);
-  let s = await settled(page, (t) => t.started && t.triangles > 0 && t.frames >= 3,
-    (t) => t.canvas, "the app to start");
+  const screen = SCREENS[0];
+  const { context, page, shoot, s } = await openApp(screen);
   const [cx, cy, cw, ch] = s.canvas;
   const x0 = cx + cw / 2, y0 = cy + ch / 2;
   await page.mouse.move(x0, y0);
   await page.mouse.down({ button: "right" });
   let k = 0;
-  const move = async () => {
-    k++;
-    const f = (await state(page)).frames;
-    await page.mouse.move(x0 - 3 * k, y0 - 2 * k);
-    return waitState(page, (t) => t.frames > f, `frame after move ${k}`);
-  };
-  let t;
-  do t = await move(); while (!t.still_last && k < 40);
-  assert.ok(t.still_last, "frames are held during the pan");
+  const step = () => { k++; return page.mouse.move(x0 - 3 * k, y0 - 2 * k); };
+  const first = await untilHeld(page, shoot, step, "still-change-first.png");
   // A new drawing arrives from the page in the middle of the gesture (a triangle: 3 input
   // vertices): the status line, the log and the counts change.
   await page.evaluate(() => window.refinery.importText("tri.poly",
     "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n3 0\n1 1 2\n2 2 3\n3 3 1\n0\n"));
-  const changed = await waitState(page, (u) => u.input_vertices === 3, "the new drawing");
-  assert.equal(changed.still_last, false,
-    `the first frame with the new drawing is drawn in full (${changed.still_why})`);
-  // Held again, with a picture of the new panels.
-  const heldFrom = changed.still_frames;
-  do t = await move(); while (!(t.still_last && t.still_frames > heldFrom) && k < 80);
-  assert.ok(t.still_last && t.still_frames > heldFrom, "held again after the change");
-  await page.mouse.up({ button: "right" });
+  await waitState(page, (u) => u.input_vertices === 3, "the new drawing");
+  // Held again, and the held picture shows the new panels: it agrees with the frame drawn
+  // in full after the release (a picture kept from before the change would not).
+  const held = await untilHeld(page, shoot, step, "still-change-held.png", first.s.still_frames);
+  const after = await releaseAndShoot(page, shoot, held, "still-change-after.png");
+  await assertSamePanels(page, held, after, screen.dpr, "after the change");
+  // Not vacuous: the panels before the change looked different.
+  const r = await compare(page, first.shot, after, held.s.canvas, screen.dpr);
+  assert.ok(r.differ > 100, `the change altered ${r.differ} panel pixels`);
   await context.close();
 });

@@ -552,17 +552,18 @@ impl RefineryApp {
             }
         }
         self.arrange(ui.ctx());
-        if self.frames == 1 && self.has_gl {
+        let still_layer =
+            egui::LayerId::new(egui::Order::Debug, egui::Id::unique("refinery.still"));
+        if self.has_gl && self.still.unprepared() {
             let ctx = ui.ctx().clone();
-            let layer = egui::LayerId::new(egui::Order::Debug, egui::Id::unique("refinery.still"));
-            ctx.layer_painter(layer)
+            ctx.layer_painter(still_layer)
                 .add(self.still.prepare(ctx.content_rect()));
         }
         let key = self.still_key(ui.ctx());
         let gesture = self.in_view_gesture(ui.ctx());
         self.still_last = gesture.is_ok() && self.still.holds(key);
         if self.still_last {
-            self.held_frame(ui);
+            self.held_frame(ui, key);
             let ctx = ui.ctx().clone();
             self.still_why = "held";
             if self.in_view_gesture(&ctx).is_err() || self.still_key(&ctx) != key {
@@ -584,13 +585,15 @@ impl RefineryApp {
             }
             if now.is_ok() && self.still_key(&ctx) == key && self.captures < MAX_CAPTURES {
                 self.captures += 1;
-                let layer =
-                    egui::LayerId::new(egui::Order::Debug, egui::Id::unique("refinery.still"));
-                ctx.layer_painter(layer)
+                ctx.layer_painter(still_layer)
                     .add(self.still.capture(ctx.content_rect(), key));
             } else if now.is_err() {
                 self.still.release();
                 self.captures = 0;
+                if self.still.keeps_picture() {
+                    ctx.layer_painter(still_layer)
+                        .add(self.still.forget(ctx.content_rect()));
+                }
             }
         }
         self.report_events();

@@ -80,8 +80,8 @@ impl RefineryApp {
                 .pointer
                 .hover_pos()
                 .is_some_and(|p| self.canvas_rect.contains(p));
-            let wheel =
-                over && (i.smooth_scroll_delta() != egui::Vec2::ZERO || i.zoom_delta() != 1.0);
+            // As the canvas zooms: by the vertical scroll and the zoom delta.
+            let wheel = over && (i.smooth_scroll_delta().y != 0.0 || i.zoom_delta() != 1.0);
             let keys = i.events.iter().any(|e| {
                 matches!(
                     e,
@@ -110,9 +110,10 @@ impl RefineryApp {
     }
 
     /// This frame with the panels held: their picture, then the canvas in its rectangle.
-    pub(super) fn held_frame(&mut self, ui: &mut egui::Ui) {
+    pub(super) fn held_frame(&mut self, ui: &mut egui::Ui, key: u64) {
         let screen = ui.ctx().content_rect();
-        ui.painter().add(self.still.draw(screen, self.canvas_rect));
+        ui.painter()
+            .add(self.still.draw(screen, self.canvas_rect, key));
         let rect = self.canvas_rect;
         ui.scope_builder(egui::UiBuilder::new().max_rect(rect), |ui| self.canvas(ui));
         self.still_frames += 1;

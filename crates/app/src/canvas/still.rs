@@ -9,9 +9,11 @@
 //! rectangle discarded) and lay out the canvas alone, in the rectangle it had.
 //!
 //! What "nothing has changed" means is the caller's key ([`crate::app`]'s `still_key`); the
-//! picture is released on the first frame that is not part of a gesture. The program and the
-//! texture are made, and one copy checked for a GL error, on the app's first frame: both wait
-//! for the GPU, which in the middle of a gesture may have frames of a large mesh queued. The copy is exact
+//! picture is released on the first frame that is not part of a gesture (a draw already queued
+//! still draws it) and its texture shrunk to a pixel. The program and the texture are made,
+//! and one copy checked for a GL error, on the app's first frames: both wait for the GPU,
+//! which in the middle of a gesture may have frames of a large mesh queued; a copy larger than
+//! `MAX_TEXTURE_SIZE` is not tried (nothing is held). The copy is exact
 //! (RGBA bytes to RGBA bytes, blending off), so a held frame is the same picture, pixel for
 //! pixel, as the panels drawn anew (tests/e2e/still.test.mjs). If the GL context cannot do
 //! it (no in/out shader interface, a GL error), nothing is held and every frame is drawn in
@@ -31,16 +33,19 @@ struct Gl {
     vao: glow::VertexArray,
     texture: glow::Texture,
     hole: Option<glow::UniformLocation>,
+    max_size: u32,
 }
 
 #[derive(Default)]
 struct Shared {
     gl: Option<Gl>,
     failed: Option<String>,
-    /// The key of the picture in the texture, once copied.
-    held: Option<u64>,
-    /// Its size in pixels.
+    /// The key of the picture in the texture, and its size in pixels.
+    picture: Option<u64>,
     size: [u32; 2],
+    /// Frames may be held with the picture (cleared by `release`; a draw already queued
+    /// still draws the picture it was queued for).
+    held: bool,
 }
 
 /// The held picture of the panels, shared with the paint callbacks.
@@ -55,14 +60,53 @@ impl PanelStill {
     pub fn holds(&self, key: u64) -> bool {
         self.shared
             .lock()
-            .is_ok_and(|s| s.failed.is_none() && s.held == Some(key))
+            .is_ok_and(|s| s.failed.is_none() && s.held && s.picture == Some(key))
     }
 
-    /// Forgets the picture (the next gesture copies a new one).
+    /// No more frames are held with the picture (the next gesture copies a new one).
     pub fn release(&self) {
         if let Ok(mut s) = self.shared.lock() {
-            s.held = None;
+            s.held = false;
         }
+    }
+
+    /// Is a picture kept in the texture (to be shrunk with [`Self::forget`])?
+    pub fn keeps_picture(&self) -> bool {
+        self.shared
+            .lock()
+            .is_ok_and(|s| !s.held && s.picture.is_some())
+    }
+
+    /// Are the GL objects still to be made (by a [`Self::prepare`] callback)?
+    pub fn unprepared(&self) -> bool {
+        self.shared
+            .lock()
+            .is_ok_and(|s| s.gl.is_none() && s.failed.is_none())
+    }
+
+    /// A paint callback that shrinks the texture of a released picture to one pixel (a
+    /// picture of the whole framebuffer is 4–36 MB of GPU memory).
+    pub fn forget(&self, screen: Rect) -> Shape {
+        let shared = self.shared.clone();
+        let callback = egui_glow::CallbackFn::new(move |_info, painter| {
+            let gl = painter.gl();
+            let Ok(mut s) = shared.lock() else { return };
+            if s.held {
+                return; // a new picture was taken meanwhile
+            }
+            s.picture = None;
+            let Some(o) = s.gl.as_ref() else { return };
+            // SAFETY: a current GL context inside egui_glow's paint callback.
+            unsafe {
+                gl.bind_texture(glow::TEXTURE_2D, Some(o.texture));
+                gl.copy_tex_image_2d(glow::TEXTURE_2D, 0, glow::RGBA, 0, 0, 1, 1, 0);
+                gl.bind_texture(glow::TEXTURE_2D, None);
+            }
+        });
+        Shape::Callback(egui::PaintCallback {
+            rect: screen,
+            callback: Arc::new(callback),
+        })
     }
 
     /// Why the GL context cannot hold a picture, if it cannot.
@@ -77,7 +121,8 @@ impl PanelStill {
         let callback = egui_glow::CallbackFn::new(move |info, painter| {
             let gl = painter.gl();
             let Ok(mut s) = shared.lock() else { return };
-            s.held = None;
+            s.held = false;
+            s.picture = None;
             // Made (and the copy tried) by `prepare` at the start: no call here waits for
             // the GPU (a shader's compile status or a GL error would wait for every frame
             // still queued, seconds of software rasterization at 1e6 triangles).
@@ -85,13 +130,17 @@ impl PanelStill {
                 return;
             };
             let [w, h] = info.screen_size_px;
+            if w == 0 || h == 0 || w > o.max_size || h > o.max_size {
+                return; // nothing held: a copy this large would fail
+            }
             // SAFETY: a current GL context inside egui_glow's paint callback.
             unsafe {
                 gl.bind_texture(glow::TEXTURE_2D, Some(o.texture));
                 gl.copy_tex_image_2d(glow::TEXTURE_2D, 0, glow::RGBA, 0, 0, w as i32, h as i32, 0);
                 gl.bind_texture(glow::TEXTURE_2D, None);
             }
-            s.held = Some(key);
+            s.picture = Some(key);
+            s.held = true;
             s.size = [w, h];
         });
         Shape::Callback(egui::PaintCallback {
@@ -101,13 +150,16 @@ impl PanelStill {
     }
 
     /// A paint callback that makes the GL objects and tries one copy from the framebuffer,
-    /// checking for a GL error: to be painted once, on the first frame, while the GPU is idle
-    /// (both wait for it).
+    /// checking for a GL error: to be painted on the first frames, while the GPU is idle
+    /// (both wait for it), until [`Self::unprepared`] is false.
     pub fn prepare(&self, screen: Rect) -> Shape {
         let shared = self.shared.clone();
         let callback = egui_glow::CallbackFn::new(move |_info, painter| {
             let gl = painter.gl();
             let Ok(mut s) = shared.lock() else { return };
+            if s.gl.is_some() {
+                return; // prepared already
+            }
             let Some(o) = objects(gl, &mut s) else { return };
             let texture = o.texture;
             // SAFETY: a current GL context inside egui_glow's paint callback.
@@ -136,23 +188,25 @@ impl PanelStill {
 
     /// A paint callback drawing the held picture over `screen` except `hole` (the canvas,
     /// in points), to be painted before the canvas.
-    pub fn draw(&self, screen: Rect, hole: Rect) -> Shape {
+    pub fn draw(&self, screen: Rect, hole: Rect, key: u64) -> Shape {
         let shared = self.shared.clone();
         let callback = egui_glow::CallbackFn::new(move |info, painter| {
             let gl = painter.gl();
             let Ok(mut s) = shared.lock() else { return };
-            if s.held.is_none() || s.size != info.screen_size_px {
+            if s.picture != Some(key) || s.size != info.screen_size_px {
                 return;
             }
             let Some(o) = objects(gl, &mut s) else { return };
             let ppp = info.pixels_per_point;
             let h = info.screen_size_px[1] as f32;
-            // The hole in window pixels, y from the bottom as gl_FragCoord counts.
+            // The hole in window pixels, y from the bottom as gl_FragCoord counts, rounded as
+            // egui_glow rounds the canvas's clip rectangle for its scissor: the pixels whose
+            // centres are inside are exactly those the canvas paints.
             let hole_px = [
-                hole.min.x * ppp,
-                h - hole.max.y * ppp,
-                hole.max.x * ppp,
-                h - hole.min.y * ppp,
+                (hole.min.x * ppp).round(),
+                h - (hole.max.y * ppp).round(),
+                (hole.max.x * ppp).round(),
+                h - (hole.min.y * ppp).round(),
             ];
             // SAFETY: a current GL context inside egui_glow's paint callback; egui_glow
             // restores its own state (blending, scissor, program) after the callback.
@@ -269,5 +323,6 @@ unsafe fn make(gl: &glow::Context) -> Result<Gl, String> {
         vao,
         texture,
         hole,
+        max_size: gl.get_parameter_i32(glow::MAX_TEXTURE_SIZE).max(0) as u32,
     })
 }

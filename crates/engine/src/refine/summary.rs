@@ -32,9 +32,10 @@ impl Refiner {
                 min_cos = -1.0;
             }
             // A triangle within the lowest ratio bound any rule applies (and its area bound)
-            // is not bad: only the rest are assessed in full.
-            let may_be_bad =
-                s.ratio > lowest_bound || self.area_limit(t).is_some_and(|m| s.area > m);
+            // is not bad: only the rest are assessed in full. (A relative margin: `assess`
+            // computes its ratio otherwise and may round it up.)
+            let may_be_bad = s.ratio * (1.0 + 1e-12) > lowest_bound
+                || self.area_limit(t).is_some_and(|m| s.area > m);
             if may_be_bad && self.assess(t).is_some_and(|b| !b.soft) {
                 bad += 1;
             }
