@@ -7,7 +7,7 @@
 // every wait is on the widgets' state export.
 import { test, before } from "node:test";
 import assert from "node:assert/strict";
-import { useBrowser, waitWidget, artifact, SQUARE_WITH_HOLE as POLY } from "./harness.mjs";
+import { useBrowser, waitWidget, artifact, installPngDecoder, SQUARE_WITH_HOLE as POLY } from "./harness.mjs";
 
 const BACKGROUND = [250, 250, 252];
 
@@ -18,6 +18,7 @@ before(async () => {
   page = await env.browser.newPage({ viewport: { width: 900, height: 900 }, deviceScaleFactor: 1 });
   await page.goto(`${env.server.url}/web/course.html`);
   await page.evaluate(() => window.Refinery.ready);
+  await installPngDecoder(page);
 });
 
 async function mount(id, gpu) {
@@ -49,14 +50,7 @@ async function cells(id, s, shot) {
   const el = await page.$(`#${id} canvas`);
   const png = await el.screenshot({ path: artifact(shot) });
   return page.evaluate(async ([b64, rect, bg]) => {
-    const img = new Image();
-    img.src = "data:image/png;base64," + b64;
-    await img.decode();
-    const c = document.createElement("canvas");
-    c.width = img.width;
-    c.height = img.height;
-    const g = c.getContext("2d");
-    g.drawImage(img, 0, 0);
+    const g = await window.__png(b64);
     const [x0, y0, w, h] = rect.map(Math.round);
     const d = g.getImageData(x0, y0, w, h).data;
     const out = [];
@@ -169,14 +163,7 @@ async function differing(idA, sA, idB, sB) {
   return page.evaluate(async (shots) => {
     const data = [];
     for (const [b64, rect] of shots) {
-      const img = new Image();
-      img.src = "data:image/png;base64," + b64;
-      await img.decode();
-      const c = document.createElement("canvas");
-      c.width = img.width;
-      c.height = img.height;
-      const g = c.getContext("2d");
-      g.drawImage(img, 0, 0);
+      const g = await window.__png(b64);
       const [x0, y0, w, h] = rect.map(Math.round);
       data.push(g.getImageData(x0, y0, w, h).data);
     }

@@ -212,3 +212,22 @@ export const SQUARE_WITH_HOLE = `8 2 0 0
 1
 1 0.5 0.5
 `;
+
+/** Defines `window.__png(b64)` in the page (do it after each navigation): a 2D context holding
+ *  the base64 PNG, decoded by the page's own image decoder, for tests that read the pixels of
+ *  a screenshot (`g.getImageData(...)`; `g.canvas` has its size). */
+export async function installPngDecoder(page) {
+  await page.evaluate(() => {
+    window.__png = async (b64) => {
+      const img = new Image();
+      img.src = "data:image/png;base64," + b64;
+      await img.decode();
+      const c = document.createElement("canvas");
+      c.width = img.width;
+      c.height = img.height;
+      const g = c.getContext("2d");
+      g.drawImage(img, 0, 0);
+      return g;
+    };
+  });
+}

@@ -6,7 +6,7 @@
 // encroaches, a subsegment split, a free vertex deleted (Chew), a split declined (Terminator).
 import { test, before } from "node:test";
 import assert from "node:assert/strict";
-import { useBrowser, widgetState, waitWidget, artifact } from "./harness.mjs";
+import { useBrowser, widgetState, waitWidget, artifact, installPngDecoder } from "./harness.mjs";
 
 const COLORS = {
   new_vertex: [30, 150, 60],
@@ -33,6 +33,7 @@ before(async () => {
   await page.goto(`${env.server.url}/web/course.html`);
   await page.waitForFunction(() => window.Refinery, null, { timeout: 60000 });
   await page.evaluate(() => window.Refinery.ready);
+  await installPngDecoder(page);
 });
 
 /** Mounts a lesson-mode widget (400 px high) at the top of the page; returns its id. */
@@ -105,14 +106,7 @@ async function pixels(id, points, shot) {
   const el = await page.$(`#${id} canvas`);
   const png = await el.screenshot({ path: artifact(shot) });
   return page.evaluate(async ([b64, points]) => {
-    const img = new Image();
-    img.src = "data:image/png;base64," + b64;
-    await img.decode();
-    const c = document.createElement("canvas");
-    c.width = img.width;
-    c.height = img.height;
-    const g = c.getContext("2d");
-    g.drawImage(img, 0, 0);
+    const g = await window.__png(b64);
     return points.map(([x, y]) => Array.from(g.getImageData(Math.round(x), Math.round(y), 1, 1).data).slice(0, 3));
   }, [png.toString("base64"), points]);
 }

@@ -11,7 +11,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs";
-import { useBrowser, state, waitState, settled, artifact } from "./harness.mjs";
+import { useBrowser, state, waitState, settled, artifact, installPngDecoder } from "./harness.mjs";
 
 const env = useBrowser();
 
@@ -29,15 +29,8 @@ const SCREENS = [
 async function compare(page, a, b, hole, dpr) {
   return page.evaluate(async ([a, b, hole, dpr]) => {
     const load = async (b64) => {
-      const img = new Image();
-      img.src = "data:image/png;base64," + b64;
-      await img.decode();
-      const c = document.createElement("canvas");
-      c.width = img.width;
-      c.height = img.height;
-      const g = c.getContext("2d");
-      g.drawImage(img, 0, 0);
-      return g.getImageData(0, 0, img.width, img.height);
+      const g = await window.__png(b64);
+      return g.getImageData(0, 0, g.canvas.width, g.canvas.height);
     };
     const [A, B] = [await load(a), await load(b)];
     const [hx, hy, hw, hh] = hole.map((v) => v * dpr);
@@ -78,6 +71,7 @@ async function openApp(screen) {
     return png;
   };
   await page.goto(`${env.server.url}/index.html`);
+  await installPngDecoder(page);
   const s = await settled(page, (t) => t.started && t.triangles > 0 && t.frames >= 3,
     (t) => t.canvas, "the app to start");
   return { context, page, shoot, s };

@@ -272,14 +272,18 @@ fn files_with_unsafe(name: &str) -> Vec<String> {
 #[test]
 fn unsafe_code_only_in_the_gl_paint_callbacks() {
     // The workspace denies unsafe code; glow's GL calls are unsafe, so the app's two paint
-    // callbacks allow it in their files: the GPU mesh and the panels' held picture. Nothing
-    // else may (the engine forbids it outright).
+    // callbacks allow it in their files: the GPU mesh, the panels' held picture and their GL
+    // helpers. Nothing else may (the engine forbids it outright).
     for name in ["engine", "engine-wasm", "cli", "spade-bench"] {
         assert_eq!(files_with_unsafe(name), Vec::<String>::new(), "{name}");
     }
     assert_eq!(
         files_with_unsafe("app"),
-        vec!["canvas/gpu.rs".to_string(), "canvas/still.rs".to_string()]
+        vec![
+            "canvas/gl.rs".to_string(),
+            "canvas/gpu.rs".to_string(),
+            "canvas/still.rs".to_string()
+        ]
     );
 }
 

@@ -67,9 +67,6 @@ struct PanelCx<'a> {
     message: &'a mut Option<String>,
 }
 
-/// Pictures of the panels copied in one gesture at most (still_frames.rs).
-const MAX_CAPTURES: u32 = 8;
-
 fn put_rect(widgets: &mut Widgets, name: &str, r: &egui::Response) {
     let rc = r.rect;
     widgets.insert(
@@ -552,50 +549,7 @@ impl RefineryApp {
             }
         }
         self.arrange(ui.ctx());
-        let still_layer =
-            egui::LayerId::new(egui::Order::Debug, egui::Id::unique("refinery.still"));
-        if self.has_gl && self.still.unprepared() {
-            let ctx = ui.ctx().clone();
-            ctx.layer_painter(still_layer)
-                .add(self.still.prepare(ctx.content_rect()));
-        }
-        let key = self.still_key(ui.ctx());
-        let gesture = self.in_view_gesture(ui.ctx());
-        self.still_last = gesture.is_ok() && self.still.holds(key);
-        if self.still_last {
-            self.held_frame(ui, key);
-            let ctx = ui.ctx().clone();
-            self.still_why = "held";
-            if self.in_view_gesture(&ctx).is_err() || self.still_key(&ctx) != key {
-                self.still.release();
-            }
-        } else {
-            self.laid_out_frame(ui);
-            // A frame of a pan or zoom drawn in full: keep its picture (the copy is the GPU's
-            // work only; at most MAX_CAPTURES a gesture, should what the panels show keep
-            // changing).
-            let ctx = ui.ctx().clone();
-            let now = self.in_view_gesture(&ctx);
-            self.still_why = match (gesture, now) {
-                (Err(why), _) | (_, Err(why)) => why,
-                _ => "no picture of these panels yet",
-            };
-            if self.still.failed().is_some() {
-                self.still_why = "the GL context cannot hold a picture (still_error)";
-            }
-            if now.is_ok() && self.still_key(&ctx) == key && self.captures < MAX_CAPTURES {
-                self.captures += 1;
-                ctx.layer_painter(still_layer)
-                    .add(self.still.capture(ctx.content_rect(), key));
-            } else if now.is_err() {
-                self.still.release();
-                self.captures = 0;
-                if self.still.keeps_picture() {
-                    ctx.layer_painter(still_layer)
-                        .add(self.still.forget(ctx.content_rect()));
-                }
-            }
-        }
+        self.frame_panels(ui);
         self.report_events();
         let snap = self.snapshot();
         self.announce(&snap);

@@ -10,6 +10,9 @@ use std::hash::{Hash, Hasher};
 /// continue from one kind of frame to the other).
 pub(super) const CANVAS_ID: &str = "refinery.canvas";
 
+/// Pictures of the panels copied in one gesture at most.
+const MAX_CAPTURES: u32 = 8;
+
 impl RefineryApp {
     /// A digest of what the panels show and of where they are: equal on two frames only if
     /// the panels would be drawn the same, given that no input reaches them (a gesture's
@@ -117,5 +120,54 @@ impl RefineryApp {
         let rect = self.canvas_rect;
         ui.scope_builder(egui::UiBuilder::new().max_rect(rect), |ui| self.canvas(ui));
         self.still_frames += 1;
+    }
+
+    /// This frame's panels: held if the frame is part of a gesture and their picture is of
+    /// the same key, else laid out (and, in a gesture, copied for the frames after it).
+    pub(super) fn frame_panels(&mut self, ui: &mut egui::Ui) {
+        let still_layer =
+            egui::LayerId::new(egui::Order::Debug, egui::Id::unique("refinery.still"));
+        if self.has_gl && self.still.unprepared() {
+            let ctx = ui.ctx().clone();
+            ctx.layer_painter(still_layer)
+                .add(self.still.prepare(ctx.content_rect()));
+        }
+        let key = self.still_key(ui.ctx());
+        let gesture = self.in_view_gesture(ui.ctx());
+        self.still_last = gesture.is_ok() && self.still.holds(key);
+        if self.still_last {
+            self.held_frame(ui, key);
+            let ctx = ui.ctx().clone();
+            self.still_why = "held";
+            if self.in_view_gesture(&ctx).is_err() || self.still_key(&ctx) != key {
+                self.still.release();
+            }
+        } else {
+            self.laid_out_frame(ui);
+            // A frame of a pan or zoom drawn in full: keep its picture (the copy is the GPU's
+            // work only; at most MAX_CAPTURES a gesture, should what the panels show keep
+            // changing).
+            let ctx = ui.ctx().clone();
+            let now = self.in_view_gesture(&ctx);
+            self.still_why = match (gesture, now) {
+                (Err(why), _) | (_, Err(why)) => why,
+                _ => "no picture of these panels yet",
+            };
+            if self.still.failed().is_some() {
+                self.still_why = "the GL context cannot hold a picture (still_error)";
+            }
+            if now.is_ok() && self.still_key(&ctx) == key && self.captures < MAX_CAPTURES {
+                self.captures += 1;
+                ctx.layer_painter(still_layer)
+                    .add(self.still.capture(ctx.content_rect(), key));
+            } else if now.is_err() {
+                self.still.release();
+                self.captures = 0;
+                if self.still.keeps_picture() {
+                    ctx.layer_painter(still_layer)
+                        .add(self.still.forget(ctx.content_rect()));
+                }
+            }
+        }
     }
 }

@@ -445,63 +445,19 @@ void main() {
 }
 "#;
 
-/// Compiles and links a program of the two sources.
-unsafe fn program(
-    gl: &glow::Context,
-    version: &egui_glow::ShaderVersion,
-    vertex: &str,
-) -> Result<glow::Program, String> {
-    let program = gl.create_program()?;
-    let mut shaders = Vec::new();
-    for (kind, src) in [
-        (glow::VERTEX_SHADER, vertex),
-        (glow::FRAGMENT_SHADER, FRAGMENT),
-    ] {
-        let sh = gl.create_shader(kind)?;
-        gl.shader_source(sh, &format!("{}\n{src}", version.version_declaration()));
-        gl.compile_shader(sh);
-        if !gl.get_shader_compile_status(sh) {
-            return Err(gl.get_shader_info_log(sh));
-        }
-        gl.attach_shader(program, sh);
-        shaders.push(sh);
-    }
-    gl.bind_attrib_location(program, 0, "a_pos");
-    gl.bind_attrib_location(program, 1, "a_color");
-    gl.link_program(program);
-    if !gl.get_program_link_status(program) {
-        return Err(gl.get_program_info_log(program));
-    }
-    for sh in shaders {
-        gl.detach_shader(program, sh);
-        gl.delete_shader(sh);
-    }
-    Ok(program)
-}
-
 /// Compiles the programs, makes the textures and the subsegments' vertex array.
 unsafe fn make_objects(gl: &glow::Context) -> Result<GlObjects, String> {
     let version = egui_glow::ShaderVersion::get(gl);
     if !version.is_new_shader_interface() {
         return Err(format!("{version:?} has no in/out shader interface"));
     }
-    let slots = program(gl, &version, SLOT_VERTEX)?;
-    let lines = program(gl, &version, LINE_VERTEX)?;
-    let mut textures = Vec::new();
-    for _ in 0..3 {
-        let t = gl.create_texture()?;
-        gl.bind_texture(glow::TEXTURE_2D, Some(t));
-        for (p, v) in [
-            (glow::TEXTURE_MIN_FILTER, glow::NEAREST),
-            (glow::TEXTURE_MAG_FILTER, glow::NEAREST),
-            (glow::TEXTURE_WRAP_S, glow::CLAMP_TO_EDGE),
-            (glow::TEXTURE_WRAP_T, glow::CLAMP_TO_EDGE),
-        ] {
-            gl.tex_parameter_i32(glow::TEXTURE_2D, p, v as i32);
-        }
-        textures.push(t);
-    }
-    gl.bind_texture(glow::TEXTURE_2D, None);
+    let slots = super::gl::program(gl, &version, SLOT_VERTEX, FRAGMENT)?;
+    let lines = super::gl::program(gl, &version, LINE_VERTEX, FRAGMENT)?;
+    let textures = [
+        super::gl::texture(gl)?,
+        super::gl::texture(gl)?,
+        super::gl::texture(gl)?,
+    ];
     let empty_vao = gl.create_vertex_array()?;
     let vao = gl.create_vertex_array()?;
     let buf = gl.create_buffer()?;
@@ -516,7 +472,7 @@ unsafe fn make_objects(gl: &glow::Context) -> Result<GlObjects, String> {
     Ok(GlObjects {
         slots,
         lines,
-        textures: [textures[0], textures[1], textures[2]],
+        textures,
         empty_vao,
         subsegments: (vao, buf, 0),
         max_size: gl.get_parameter_i32(glow::MAX_TEXTURE_SIZE),

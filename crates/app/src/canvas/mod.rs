@@ -10,6 +10,7 @@
 //! held during a pan or zoom), [`highlight`] (the current
 //! event's shapes and what they show); here the view, the overlays, the grid and the ancestry.
 
+mod gl;
 mod gpu;
 mod highlight;
 mod mesh_cache;

@@ -282,41 +282,9 @@ unsafe fn make(gl: &glow::Context) -> Result<Gl, String> {
     if !version.is_new_shader_interface() {
         return Err(format!("{version:?} has no in/out shader interface"));
     }
-    let program = gl.create_program()?;
-    let mut shaders = Vec::new();
-    for (kind, src) in [
-        (glow::VERTEX_SHADER, VERTEX),
-        (glow::FRAGMENT_SHADER, FRAGMENT),
-    ] {
-        let sh = gl.create_shader(kind)?;
-        gl.shader_source(sh, &format!("{}\n{src}", version.version_declaration()));
-        gl.compile_shader(sh);
-        if !gl.get_shader_compile_status(sh) {
-            return Err(gl.get_shader_info_log(sh));
-        }
-        gl.attach_shader(program, sh);
-        shaders.push(sh);
-    }
-    gl.link_program(program);
-    if !gl.get_program_link_status(program) {
-        return Err(gl.get_program_info_log(program));
-    }
-    for sh in shaders {
-        gl.detach_shader(program, sh);
-        gl.delete_shader(sh);
-    }
+    let program = super::gl::program(gl, &version, VERTEX, FRAGMENT)?;
     let hole = gl.get_uniform_location(program, "u_hole");
-    let texture = gl.create_texture()?;
-    gl.bind_texture(glow::TEXTURE_2D, Some(texture));
-    for (p, v) in [
-        (glow::TEXTURE_MIN_FILTER, glow::NEAREST),
-        (glow::TEXTURE_MAG_FILTER, glow::NEAREST),
-        (glow::TEXTURE_WRAP_S, glow::CLAMP_TO_EDGE),
-        (glow::TEXTURE_WRAP_T, glow::CLAMP_TO_EDGE),
-    ] {
-        gl.tex_parameter_i32(glow::TEXTURE_2D, p, v as i32);
-    }
-    gl.bind_texture(glow::TEXTURE_2D, None);
+    let texture = super::gl::texture(gl)?;
     let vao = gl.create_vertex_array()?;
     Ok(Gl {
         program,
