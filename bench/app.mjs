@@ -88,7 +88,6 @@ try {
         // Pan the final mesh with the mouse (right button) for 30 frames and read each
         // frame's CPU time (eframe's measure, exported as frame_cpu_ms).
         const times = await panWidget(page, "w", 30, [4, 2]);
-        times.sort((a, b) => a - b);
         pan = times.length ? quartiles(times) : null;
         await page.evaluate(() => document.getElementById("w").refinery.destroy());
       }
@@ -113,7 +112,7 @@ try {
     });
     return w.state().triangles;
   }, POLY);
-  const floorTimes = (await panWidget(page, "w", 30, [4, 2])).sort((a, b) => a - b);
+  const floorTimes = await panWidget(page, "w", 30, [4, 2]);
   const floorPan = quartiles(floorTimes);
   await page.evaluate(() => document.getElementById("w").refinery.destroy());
   // The course page: navigation to the first widget drawn and answering, five times, each in

@@ -1,5 +1,5 @@
-//! GL helpers of the app's two paint callbacks ([`super::gpu`], [`super::still`]): a
-//! program of two shader sources, a texture read texel by texel.
+//! GL helpers of the app's two paint callbacks ([`super::gpu`], [`super::still`]): the
+//! callback shape, a program of two shader sources, a texture read texel by texel.
 
 // glow's GL calls are `unsafe fn`s, sound with a current context, which egui_glow guarantees
 // inside a paint callback (where these are called).
@@ -7,6 +7,18 @@
 
 use eframe::egui_glow;
 use eframe::glow::{self, HasContext};
+use std::sync::Arc;
+
+/// A shape that runs `f` when egui_glow paints it, with the viewport set to `rect`.
+pub(super) fn callback(
+    rect: egui::Rect,
+    f: impl Fn(egui::PaintCallbackInfo, &egui_glow::Painter) + Send + Sync + 'static,
+) -> egui::Shape {
+    egui::Shape::Callback(egui::PaintCallback {
+        rect,
+        callback: Arc::new(egui_glow::CallbackFn::new(f)),
+    })
+}
 
 /// Compiles and links a program of the two sources (attributes `a_pos` at 0, `a_color` at 1).
 pub(super) unsafe fn program(

@@ -251,7 +251,7 @@ impl GpuMesh {
         // One pixel in NDC, for the subsegments' second and third pass.
         let px = [2.0 / rect.width().max(1.0), 2.0 / rect.height().max(1.0)];
         let shared = self.shared.clone();
-        let callback = egui_glow::CallbackFn::new(move |_info, painter| {
+        super::gl::callback(rect, move |_info, painter| {
             let gl = painter.gl();
             let Ok(mut s) = shared.lock() else { return };
             if s.gl.is_none() && s.failed.is_none() {
@@ -278,10 +278,6 @@ impl GpuMesh {
                 }
                 draw(gl, &s, view);
             }
-        });
-        Shape::Callback(egui::PaintCallback {
-            rect,
-            callback: Arc::new(callback),
         })
     }
 }

@@ -88,7 +88,7 @@ impl PanelStill {
     /// picture of the whole framebuffer is 4–36 MB of GPU memory).
     pub fn forget(&self, screen: Rect) -> Shape {
         let shared = self.shared.clone();
-        let callback = egui_glow::CallbackFn::new(move |_info, painter| {
+        super::gl::callback(screen, move |_info, painter| {
             let gl = painter.gl();
             let Ok(mut s) = shared.lock() else { return };
             if s.held {
@@ -102,10 +102,6 @@ impl PanelStill {
                 gl.copy_tex_image_2d(glow::TEXTURE_2D, 0, glow::RGBA, 0, 0, 1, 1, 0);
                 gl.bind_texture(glow::TEXTURE_2D, None);
             }
-        });
-        Shape::Callback(egui::PaintCallback {
-            rect: screen,
-            callback: Arc::new(callback),
         })
     }
 
@@ -118,7 +114,7 @@ impl PanelStill {
     /// copies the frame into the texture as the picture of `key`.
     pub fn capture(&self, screen: Rect, key: u64) -> Shape {
         let shared = self.shared.clone();
-        let callback = egui_glow::CallbackFn::new(move |info, painter| {
+        super::gl::callback(screen, move |info, painter| {
             let gl = painter.gl();
             let Ok(mut s) = shared.lock() else { return };
             s.held = false;
@@ -142,10 +138,6 @@ impl PanelStill {
             s.picture = Some(key);
             s.held = true;
             s.size = [w, h];
-        });
-        Shape::Callback(egui::PaintCallback {
-            rect: screen,
-            callback: Arc::new(callback),
         })
     }
 
@@ -154,7 +146,7 @@ impl PanelStill {
     /// (both wait for it), until [`Self::unprepared`] is false.
     pub fn prepare(&self, screen: Rect) -> Shape {
         let shared = self.shared.clone();
-        let callback = egui_glow::CallbackFn::new(move |_info, painter| {
+        super::gl::callback(screen, move |_info, painter| {
             let gl = painter.gl();
             let Ok(mut s) = shared.lock() else { return };
             if s.gl.is_some() {
@@ -179,10 +171,6 @@ impl PanelStill {
             if err != glow::NO_ERROR {
                 s.failed = Some(format!("copyTexImage2D: GL error {err:#x}"));
             }
-        });
-        Shape::Callback(egui::PaintCallback {
-            rect: screen,
-            callback: Arc::new(callback),
         })
     }
 
@@ -190,7 +178,7 @@ impl PanelStill {
     /// in points), to be painted before the canvas.
     pub fn draw(&self, screen: Rect, hole: Rect, key: u64) -> Shape {
         let shared = self.shared.clone();
-        let callback = egui_glow::CallbackFn::new(move |info, painter| {
+        super::gl::callback(screen, move |info, painter| {
             let gl = painter.gl();
             let Ok(mut s) = shared.lock() else { return };
             if s.picture != Some(key) || s.size != info.screen_size_px {
@@ -228,10 +216,6 @@ impl PanelStill {
                 gl.bind_vertex_array(None);
                 gl.bind_texture(glow::TEXTURE_2D, None);
             }
-        });
-        Shape::Callback(egui::PaintCallback {
-            rect: screen,
-            callback: Arc::new(callback),
         })
     }
 }
