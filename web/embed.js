@@ -154,8 +154,20 @@
     const handle = new m.WebHandle();
     engagement(el, canvas, handle);
     const t0 = performance.now();
+    const before = document.activeElement;
     try {
       await handle.start_with(canvas, JSON.stringify(opts));
+      // eframe focuses its text agent when it starts (and the canvas on its next frame): a
+      // widget that mounts must not take the focus from the page (the reader may be tabbing
+      // or typing elsewhere; on a course page each widget in turn took it). Unless the focus
+      // was in the widget already, it goes back where it was.
+      if (el.contains(document.activeElement) && !el.contains(before)) {
+        if (before && before !== document.body && before.isConnected) {
+          before.focus({ preventScroll: true });
+        } else {
+          document.activeElement.blur();
+        }
+      }
       // eframe's hidden text input (for typing into egui) is no Tab stop of its own: Tab
       // reaches the canvas, and eframe moves the focus to the input when text is edited.
       for (const i of el.querySelectorAll("input")) i.tabIndex = -1;

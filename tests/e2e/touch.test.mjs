@@ -222,6 +222,13 @@ test("keyboard: Tab focuses a widget with a visible ring, a step is announced", 
   const canvasOf = (id) => `#${id} canvas`;
   const label = await page.getAttribute(canvasOf("ruppert"), "aria-label");
   assert.match(label, /polygon-with-holes/, `aria-label ${label}`);
+  // Every widget of the page mounted and drew, and none of them took the focus as it started
+  // (eframe focuses its app on start; each widget in turn took it, and Tab raced them).
+  await page.evaluate(() => window.Refinery.ready);
+  await page.waitForFunction(() => Array.from(document.querySelectorAll("div[data-refinery]"))
+    .every((el) => el.refinery && el.refinery.state().frames > 0), null, { timeout: 60000 });
+  const held = await page.evaluate(() => document.activeElement && document.activeElement.tagName);
+  assert.equal(held, "BODY", "no widget took the focus as it mounted");
   // Tab from the top of the page reaches the first widget's canvas.
   for (let k = 0; k < 20; k++) {
     await page.keyboard.press("Tab");
@@ -251,6 +258,32 @@ test("keyboard: Tab focuses a widget with a visible ring, a step is announced", 
   });
   assert.equal(live.aria, "polite");
   assert.equal(live.text, s.last_event);
+  await context.close();
+});
+
+test("keyboard: a widget that mounts leaves the focus where the reader has it", async () => {
+  const context = await env.browser.newContext({ viewport: { width: 1000, height: 900 } });
+  const page = await context.newPage();
+  await page.goto(`${env.server.url}/web/course.html`);
+  await page.evaluate(() => window.Refinery.ready);
+  // The reader types into a field of the page while a widget is added and mounts.
+  await page.evaluate(() => {
+    const i = document.createElement("input");
+    i.id = "reader-field";
+    document.body.prepend(i);
+    i.focus();
+    const d = document.createElement("div");
+    d.id = "late";
+    d.setAttribute("data-refinery", "");
+    d.setAttribute("data-example", "narrow-slot");
+    document.body.append(d);
+    window.Refinery.scan();
+  });
+  await waitWidget(page, "late", (t) => t.started && t.frames >= 2, "the widget added late");
+  await page.keyboard.type("ab");
+  const f = await page.evaluate(() => ({ id: document.activeElement.id,
+    value: document.getElementById("reader-field").value }));
+  assert.deepEqual(f, { id: "reader-field", value: "ab" }, "the field kept the focus and the keys");
   await context.close();
 });
 
