@@ -177,3 +177,28 @@ test("a change to what the panels show during a pan is drawn in full, then held 
   assert.ok(r.differ > 100, `the change altered ${r.differ} panel pixels`);
   await context.close();
 });
+
+test("a click on a panel in the frame after held frames reaches its button", async () => {
+  await env.ready;
+  const { context, page, s } = await openApp(SCREENS[0]);
+  assert.equal(s.step, 0);
+  const [bx, by, bw, bh] = s.widgets["Step"];
+  const [cx, cy, cw, ch] = s.canvas;
+  await page.mouse.move(cx + cw / 2, cy + ch / 2);
+  // Zoom by the wheel until a frame is held: its frame lays out the canvas alone, and no
+  // release follows a wheel to lay the panels out again.
+  let held = null;
+  for (let k = 0; k < 40 && !held; k++) {
+    const f = (await state(page)).frames;
+    await page.mouse.wheel(0, -40);
+    const t = await waitState(page, (t) => t.frames > f, "a frame after the wheel");
+    if (t.still_last) held = t;
+  }
+  assert.ok(held, "no frame was held during the zoom");
+  // The pointer goes to the Step button and clicks it, all in one frame's input as a quick
+  // hand does: the press must be hit-tested against the panels, not the held frame's canvas.
+  await page.mouse.click(bx + bw / 2, by + bh / 2);
+  const t = await waitState(page, (t) => t.step === 1, "the step of the click");
+  assert.equal(t.step, 1);
+  await context.close();
+});

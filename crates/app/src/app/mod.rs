@@ -111,6 +111,8 @@ pub struct RefineryApp {
     still_frames: u64,
     still_last: bool,
     still_why: &'static str,
+    /// Input held back a frame: a press on the panels right after a held frame (still_frames.rs).
+    deferred: Vec<egui::Event>,
     /// Commands taken from the page so far (any may change what the panels show).
     commands_seen: u64,
     view_gesture: bool,
@@ -310,6 +312,7 @@ impl RefineryApp {
             still_frames: 0,
             still_last: false,
             still_why: "",
+            deferred: Vec::new(),
             commands_seen: 0,
             view_gesture: false,
             captures: 0,
@@ -642,11 +645,12 @@ impl eframe::App for RefineryApp {
         }
     }
 
-    #[cfg(target_arch = "wasm32")]
     fn raw_input_hook(&mut self, ctx: &egui::Context, raw_input: &mut egui::RawInput) {
+        #[cfg(target_arch = "wasm32")]
         if let Some(c) = &self.canvas_element {
             crate::dpi::fit_backing_store(c, ctx, raw_input);
         }
+        self.defer_panel_press(ctx, raw_input);
     }
 
     fn persist_egui_memory(&self) -> bool {

@@ -112,6 +112,36 @@ impl RefineryApp {
         Ok(())
     }
 
+    /// Holds back, by one frame, a press on the panels that arrives right after a held frame.
+    /// egui hit-tests a press against the widgets of the frame before, and a held frame laid
+    /// out the canvas alone: a quick click on a button after a zoom by the wheel (the pointer's
+    /// move and press in one frame's input) was lost. The events before the press (the move)
+    /// go through and lay the panels out; the press and what follows come in the next frame.
+    pub(super) fn defer_panel_press(&mut self, ctx: &egui::Context, raw: &mut egui::RawInput) {
+        if !self.deferred.is_empty() {
+            let mut events = std::mem::take(&mut self.deferred);
+            events.append(&mut raw.events);
+            raw.events = events;
+        }
+        if !self.still_last {
+            return;
+        }
+        let canvas = self.canvas_rect;
+        let press = raw.events.iter().position(|e| match e {
+            egui::Event::PointerButton {
+                pressed: true, pos, ..
+            } => !canvas.contains(*pos),
+            egui::Event::Touch { phase, pos, .. } => {
+                *phase == egui::TouchPhase::Start && !canvas.contains(*pos)
+            }
+            _ => false,
+        });
+        if let Some(i) = press {
+            self.deferred = raw.events.split_off(i);
+            ctx.request_repaint();
+        }
+    }
+
     /// This frame with the panels held: their picture, then the canvas in its rectangle.
     pub(super) fn held_frame(&mut self, ui: &mut egui::Ui, key: u64) {
         let screen = ui.ctx().content_rect();
@@ -131,6 +161,9 @@ impl RefineryApp {
             let ctx = ui.ctx().clone();
             ctx.layer_painter(still_layer)
                 .add(self.still.prepare(ctx.content_rect()));
+        }
+        if !self.deferred.is_empty() {
+            ui.ctx().request_repaint(); // the held-back press comes in the next frame
         }
         let key = self.still_key(ui.ctx());
         let gesture = self.in_view_gesture(ui.ctx());
