@@ -205,14 +205,20 @@ def run_spade(poly, angle, area):
 REPEAT = 3
 
 
-def best_of(run):
-    """The fastest of REPEAT calls of `run` (a dict with "seconds"), or of up to 5 * REPEAT
-    when each takes under 0.3 s: on this kind of VM a 0.1 s process varies between about
-    0.07 and 0.12 s from one run to the next, and three runs did not find the floor."""
-    runs = [run() for _ in range(REPEAT)]
-    if max(r["seconds"] for r in runs) < 0.3:
-        runs += [run() for _ in range(4 * REPEAT)]
-    return min(runs, key=lambda x: x["seconds"])
+def paired(run_a, run_b):
+    """Alternated runs of `run_a` and `run_b` (REPEAT pairs; 31 when every run takes under
+    0.3 s): the fastest of each, and the median of the pairs' ratios a / b. A pair runs under
+    the same load, so the median ratio holds still where the machine's speed wanders (the
+    best of 15 of each side put the polygon with holes at 0.90 and 1.02 in two runs)."""
+    a, b, n = [], [], REPEAT
+    while len(a) < n:
+        a.append(run_a())
+        b.append(run_b())
+        if len(a) == REPEAT and max(r["seconds"] for r in a + b) < 0.3:
+            n = 31
+    ratios = sorted(x["seconds"] / max(y["seconds"], 1e-9) for x, y in zip(a, b))
+    return (min(a, key=lambda x: x["seconds"]), min(b, key=lambda x: x["seconds"]),
+            ratios[len(ratios) // 2])
 
 
 def refinery_phases(poly, switches, extra=()):
@@ -271,17 +277,18 @@ def main():
     print(f"machine: {os.cpu_count()} cores; {time.strftime('%Y-%m-%d')}")
     print("time: whole processes (read .poly, mesh, write .node/.ele) for refinery and for Triangle's")
     print("C program (-O3); 'Tri call' is the PyPI package's triangulate() in memory; spade: its CDT +")
-    print("refine (no file output). Best of 3 each (of 15 when under 0.3 s); ratio = refinery / other. MB: peak RSS of the process.")
+    print("refine (no file output). refinery and Triangle alternated, 3 pairs (31 when under 0.3 s): the best of each,")
+    print("ratio = refinery's best / the other's, 'pair med' = the median of the pairs' ratios. spade: best of 3. MB: peak RSS.")
     print("Every mesh of refinery and Triangle is validated by check_mesh.py; a failure stops the run.")
-    print(f"{'input':44} {'refinery s':>10} {'Triangle s':>10} {'ratio':>6} {'Tri call s':>10} {'spade s':>8} {'ratio':>6}   "
+    print(f"{'input':44} {'refinery s':>10} {'Triangle s':>10} {'ratio':>6} {'pair med':>8} {'Tri call s':>10} {'spade s':>8} {'ratio':>6}   "
           f"{'ref MB':>7} {'Tri MB':>7} {'spd MB':>7}   {'refinery':>9} {'Triangle':>9} {'spade':>9}  "
           f"{'us/tri ref':>10} {'us/tri spd':>10}")
     for name, poly, sw, extra in jobs:
-        # Timed without -C (the engine's check is an extra pass), best of REPEAT; then checked.
-        r = best_of(lambda: run_refinery(poly, sw, extra, check_flag=""))
+        # Timed without -C (the engine's check is an extra pass), alternated; then checked.
+        r, t, med = paired(lambda: run_refinery(poly, sw, extra, check_flag=""),
+                           lambda: run_triangle_process(tri, poly, sw))
         run_refinery(poly, sw, extra, check_flag="C")
         check(poly, r["stem"], "refinery")
-        t = best_of(lambda: run_triangle_process(tri, poly, sw))
         check(t["poly"], t["stem"], "Triangle")
         calls = [run_triangle(poly, sw) for _ in range(REPEAT)]
         tc_s = min(c["seconds"] for c in calls) if all(calls) else float("nan")
@@ -290,7 +297,7 @@ def main():
         cdt_ms, ref_ms = refinery_phases(poly, sw, extra)
         sp_s = (sp["cdt_seconds"] + sp["refine_seconds"]) if sp else float("nan")
         sp_tris = sp["triangles"] if sp else 0
-        print(f"{name:44} {r['seconds']:10.3f} {t['seconds']:10.3f} {r['seconds'] / max(t['seconds'], 1e-9):6.2f} "
+        print(f"{name:44} {r['seconds']:10.3f} {t['seconds']:10.3f} {r['seconds'] / max(t['seconds'], 1e-9):6.2f} {med:8.2f} "
               f"{tc_s:10.3f} {sp_s:8.3f} {r['seconds'] / sp_s if sp else float('nan'):6.2f}   "
               f"{r['peak_kb'] / 1024:7.1f} {t['peak_kb'] / 1024:7.1f} {(sp['peak_kb'] / 1024) if sp else float('nan'):7.1f}   "
               f"{r['triangles']:9d} {t['triangles']:9d} {sp_tris:9d}  "

@@ -8,8 +8,8 @@
 
 use refinery_engine::poly::{
     add_midside_nodes, output_mesh, parse_area, parse_ele, parse_node, parse_poly, write_edge,
-    write_ele, write_neigh, write_node, write_output_poly, write_svg, write_voronoi, OutputMesh,
-    OutputParts, PolyFile,
+    write_ele_to, write_neigh, write_node_to, write_output_poly_to, write_svg, write_voronoi,
+    OutputMesh, OutputParts, PolyFile,
 };
 use refinery_engine::{Encroachment, Params, PriorMesh, QueueOrder, Refiner, TerminatorOptions};
 use std::path::{Path, PathBuf};
@@ -625,21 +625,19 @@ fn run(o: &Options) -> Result<(), String> {
     // The .poly of the output (segments and holes), when written, goes with the .node.
     let poly_path = (o.poly && is_poly && !o.no_poly).then(|| file("poly"));
     let node_and_poly = || {
-        save(&node_path, write_node(&out, base))?;
+        save_text(&node_path, |w| write_node_to(w, &out, base))?;
         match &poly_path {
-            Some(p) => save(p, write_output_poly(&out, &pslg, base)),
+            Some(p) => save_text(p, |w| write_output_poly_to(w, &out, &pslg, base)),
             None => Ok(()),
         }
     };
+    let ele_only = || save_text(&ele_path, |w| write_ele_to(w, &out, base, with_attributes));
     let (node_done, ele_done) = if out.triangles.len() < PARALLEL_OUTPUT {
-        (
-            node_and_poly(),
-            save(&ele_path, write_ele(&out, base, with_attributes)),
-        )
+        (node_and_poly(), ele_only())
     } else {
         std::thread::scope(|sc| {
             let node = sc.spawn(node_and_poly);
-            let ele = save(&ele_path, write_ele(&out, base, with_attributes));
+            let ele = ele_only();
             (node.join().expect("writing the .node"), ele)
         })
     };
@@ -734,6 +732,44 @@ fn angle_histogram(m: &OutputMesh) -> String {
         ));
     }
     s
+}
+
+/// A text file the output writers append to through a 64 KB buffer (their
+/// [`std::fmt::Write`] sink): the file is never held whole in memory. (A `String` of the
+/// output's size, in fresh pages, was a third of the page faults of a 10,000-vertex polygon
+/// with 20 holes.)
+struct TextFile {
+    w: std::io::BufWriter<std::fs::File>,
+    err: Option<std::io::Error>,
+}
+
+impl std::fmt::Write for TextFile {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        use std::io::Write as _;
+        if self.err.is_some() {
+            return Err(std::fmt::Error);
+        }
+        self.w.write_all(s.as_bytes()).map_err(|e| {
+            self.err = Some(e);
+            std::fmt::Error
+        })
+    }
+}
+
+/// Writes the file at `path` by `write`; an error names the file.
+fn save_text(path: &Path, write: impl FnOnce(&mut TextFile)) -> Result<(), String> {
+    use std::io::Write as _;
+    let named = |e: std::io::Error| format!("{}: {e}", path.display());
+    let file = std::fs::File::create(path).map_err(named)?;
+    let mut t = TextFile {
+        w: std::io::BufWriter::with_capacity(1 << 16, file),
+        err: None,
+    };
+    write(&mut t);
+    if let Some(e) = t.err.take() {
+        return Err(named(e));
+    }
+    t.w.flush().map_err(named)
 }
 
 fn main() -> ExitCode {

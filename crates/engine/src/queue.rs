@@ -130,11 +130,20 @@ const KEYS: usize = (KEY_OFFSET + 4 * 1024 + 4) as usize;
 const WORDS: usize = KEYS.div_ceil(64);
 
 /// Triangle's order as an array of FIFO buckets by ⌊4 log2 length⌋ with a two-level bitmask
-/// of the nonempty ones: push and pop in constant time, no allocation once a bucket has been
-/// used (a map of buckets allocated and freed one whenever a bucket emptied).
+/// of the nonempty ones: push and pop in constant time. As in Triangle (`enqueuebadtri`,
+/// its pool of `badtriang` records), every bucket is a singly linked list through one pool of
+/// entries with a free list: the memory touched is the most entries queued at once, where a
+/// buffer per bucket kept every bucket's largest size (the buckets refinement passes through,
+/// finer and finer, each grew its own: 15% of the page faults of a 10,000-vertex polygon).
 #[derive(Clone, Debug)]
 pub struct ShortestQueue {
-    buckets: Vec<VecDeque<BadTri>>,
+    /// The first and last entry of each bucket ([`NIL`] when empty).
+    head: Vec<u32>,
+    tail: Vec<u32>,
+    /// Entries: the queued triangle and the next entry of its bucket (or of the free list).
+    pool: Vec<(BadTri, u32)>,
+    /// The first free entry of the pool ([`NIL`] if none).
+    free: u32,
     /// Bit `k % 64` of word `k / 64`: bucket `k` is nonempty.
     words: Vec<u64>,
     /// Bit `w % 64` of `top[w / 64]`: word `w` is nonzero.
@@ -142,10 +151,16 @@ pub struct ShortestQueue {
     len: usize,
 }
 
+/// No entry.
+const NIL: u32 = u32::MAX;
+
 impl Default for ShortestQueue {
     fn default() -> Self {
         ShortestQueue {
-            buckets: (0..KEYS).map(|_| VecDeque::new()).collect(),
+            head: vec![NIL; KEYS],
+            tail: vec![NIL; KEYS],
+            pool: Vec::new(),
+            free: NIL,
             words: vec![0; WORDS],
             top: vec![0; WORDS.div_ceil(64)],
             len: 0,
@@ -164,9 +179,23 @@ impl ShortestQueue {
     }
 
     fn push(&mut self, item: BadTri) {
-        self.len += 1;
         let k = Self::index(item.shortest);
-        self.buckets[k].push_back(item);
+        let e = if self.free != NIL {
+            let e = self.free;
+            self.free = self.pool[e as usize].1;
+            self.pool[e as usize] = (item, NIL);
+            e
+        } else {
+            // More than u32::MAX entries queued at once cannot happen: triangle ids are u32.
+            self.pool.push((item, NIL));
+            (self.pool.len() - 1) as u32
+        };
+        match self.tail[k] {
+            NIL => self.head[k] = e,
+            t => self.pool[t as usize].1 = e,
+        }
+        self.tail[k] = e;
+        self.len += 1;
         self.words[k / 64] |= 1 << (k % 64);
         self.top[k / 4096] |= 1 << ((k / 64) % 64);
     }
@@ -179,19 +208,31 @@ impl ShortestQueue {
 
     fn pop(&mut self) -> Option<BadTri> {
         let k = self.first()?;
-        let item = self.buckets[k].pop_front();
-        if self.buckets[k].is_empty() {
+        let e = self.head[k];
+        let (item, next) = self.pool[e as usize];
+        self.head[k] = next;
+        self.pool[e as usize].1 = self.free;
+        self.free = e;
+        if next == NIL {
+            self.tail[k] = NIL;
             self.words[k / 64] &= !(1 << (k % 64));
             if self.words[k / 64] == 0 {
                 self.top[k / 4096] &= !(1 << ((k / 64) % 64));
             }
         }
         self.len -= 1;
-        item
+        Some(item)
     }
 
-    fn iter(&self) -> impl Iterator<Item = &BadTri> {
-        self.buckets.iter().flat_map(|q| q.iter())
+    /// The entries in the order they would be popped.
+    fn iter(&self) -> impl Iterator<Item = &BadTri> + '_ {
+        self.head.iter().flat_map(move |&h| {
+            std::iter::successors((h != NIL).then_some(h), move |&e| {
+                let n = self.pool[e as usize].1;
+                (n != NIL).then_some(n)
+            })
+            .map(move |e| &self.pool[e as usize].0)
+        })
     }
 }
 
