@@ -3,7 +3,8 @@
 // controls are finger-sized, a pinch zooms around the fingers, a tap with the Vertex tool adds
 // a vertex where the finger was, and a swipe over a widget that is not in use scrolls the
 // page. Then the keyboard: Tab focuses a widget (with a visible ring), a step by keyboard is
-// announced in the widget's aria-live region. Waits on conditions of the state export only.
+// announced in the widget's aria-live region; a widget that mounts leaves the page's focus
+// alone; the app's ring shows once the keyboard is used. Waits on conditions of the state export only.
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { useBrowser, widgetState, waitWidget, waitState, artifact, toScreen, state } from "./harness.mjs";
@@ -284,6 +285,28 @@ test("keyboard: a widget that mounts leaves the focus where the reader has it", 
   const f = await page.evaluate(() => ({ id: document.activeElement.id,
     value: document.getElementById("reader-field").value }));
   assert.deepEqual(f, { id: "reader-field", value: "ab" }, "the field kept the focus and the keys");
+  await context.close();
+});
+
+test("keyboard: the app shows its focus ring once a key is used, not at every load", async () => {
+  const context = await env.browser.newContext({ viewport: { width: 1000, height: 900 } });
+  const page = await context.newPage();
+  await page.goto(`${env.server.url}/index.html`);
+  await appStarted(page);
+  const ring = () => page.evaluate(() => {
+    const c = document.getElementById("refinery_canvas");
+    const st = getComputedStyle(c);
+    return { focused: document.activeElement === c, outline: st.outlineStyle };
+  });
+  await page.waitForFunction(() => document.activeElement
+    === document.getElementById("refinery_canvas"), null, { timeout: 60000 });
+  assert.deepEqual(await ring(), { focused: true, outline: "none" }, "no ring at load");
+  await page.keyboard.press("Shift");
+  assert.deepEqual(await ring(), { focused: true, outline: "solid" }, "the ring after a key");
+  const s = await state(page);
+  const [cx, cy, cw, ch] = s.canvas;
+  await page.mouse.click(cx + cw / 2, cy + ch / 2);
+  assert.deepEqual(await ring(), { focused: true, outline: "none" }, "no ring after a click");
   await context.close();
 });
 
