@@ -100,6 +100,36 @@
     document.head.appendChild(st);
   }
 
+  // eframe focuses its hidden text input as it starts (then its canvas, on its frames, while
+  // it has the focus): a widget that mounts must not take the focus from the page (the reader
+  // may be tabbing or typing elsewhere; on a course page each widget in turn took it). While
+  // widgets start, the reader's focus is followed (every focus but a starting widget's own
+  // input), and when a widget has started with the focus in it, the focus goes back there.
+  let starting = 0;
+  let readerFocus = null;
+  const isStartingInput = (n) => n && n.tagName === "INPUT" && !!n.closest("[data-refinery-starting]");
+  document.addEventListener("focusin", (e) => {
+    if (starting > 0 && !isStartingInput(e.target)) readerFocus = e.target;
+  }, true);
+  function startingFocus(el, on) {
+    if (on) {
+      if (starting++ === 0) readerFocus = document.activeElement;
+      el.setAttribute("data-refinery-starting", "");
+      return;
+    }
+    if (!el.hasAttribute("data-refinery-starting")) return;
+    el.removeAttribute("data-refinery-starting");
+    starting--;
+    const a = document.activeElement;
+    if (!a || !el.contains(a) || a === readerFocus) return;
+    const back = readerFocus;
+    if (back && back !== document.body && back.isConnected) back.focus({ preventScroll: true });
+    // Nowhere to go back to, or it would not take the focus (disabled, hidden, inert).
+    if (el.contains(document.activeElement) && document.activeElement !== back) {
+      document.activeElement.blur();
+    }
+  }
+
   /** A widget takes the page's gestures (wheel, swipe, pinch) only while it is in use: after
    *  a tap or a click on it, or keyboard focus, until the user presses elsewhere on the page
    *  or the focus leaves it. Until then a swipe over it scrolls the page. */
@@ -128,6 +158,8 @@
     }, true);
     document.addEventListener("pointerdown", (e) => { if (!el.contains(e.target)) set(false); }, true);
     el.addEventListener("focusout", (e) => {
+      // Not when another widget's start takes the focus a moment (it comes back).
+      if (isStartingInput(e.relatedTarget)) return;
       if (!e.relatedTarget || !el.contains(e.relatedTarget)) set(false);
     });
   }
@@ -154,24 +186,15 @@
     const handle = new m.WebHandle();
     engagement(el, canvas, handle);
     const t0 = performance.now();
-    const before = document.activeElement;
+    startingFocus(el, true);
     try {
       await handle.start_with(canvas, JSON.stringify(opts));
-      // eframe focuses its text agent when it starts (and the canvas on its next frame): a
-      // widget that mounts must not take the focus from the page (the reader may be tabbing
-      // or typing elsewhere; on a course page each widget in turn took it). Unless the focus
-      // was in the widget already, it goes back where it was.
-      if (el.contains(document.activeElement) && !el.contains(before)) {
-        if (before && before !== document.body && before.isConnected) {
-          before.focus({ preventScroll: true });
-        } else {
-          document.activeElement.blur();
-        }
-      }
+      startingFocus(el, false);
       // eframe's hidden text input (for typing into egui) is no Tab stop of its own: Tab
       // reaches the canvas, and eframe moves the focus to the input when text is edited.
       for (const i of el.querySelectorAll("input")) i.tabIndex = -1;
     } catch (e) {
+      startingFocus(el, false);
       canvas.remove();
       showError(el, String(e && e.message ? e.message : e));
       throw e;

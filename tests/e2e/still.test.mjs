@@ -196,8 +196,16 @@ test("a click on a panel in the frame after held frames reaches its button", asy
   }
   assert.ok(held, "no frame was held during the zoom");
   // The pointer goes to the Step button and clicks it, all in one frame's input as a quick
-  // hand does: the press must be hit-tested against the panels, not the held frame's canvas.
-  await page.mouse.click(bx + bw / 2, by + bh / 2);
+  // hand does (dispatched in one task, so that no frame can come between the move and the
+  // press): the press must be hit-tested against the panels, not the held frame's canvas.
+  await page.evaluate(([x, y]) => {
+    const c = document.getElementById("refinery_canvas");
+    const o = { clientX: x, clientY: y, bubbles: true, cancelable: true, pointerId: 1,
+      pointerType: "mouse", isPrimary: true, button: 0 };
+    c.dispatchEvent(new MouseEvent("mousemove", { ...o, buttons: 0 }));
+    c.dispatchEvent(new PointerEvent("pointerdown", { ...o, buttons: 1 }));
+    c.dispatchEvent(new PointerEvent("pointerup", { ...o, buttons: 0 }));
+  }, [bx + bw / 2, by + bh / 2]);
   const t = await waitState(page, (t) => t.step === 1, "the step of the click");
   assert.equal(t.step, 1);
   await context.close();

@@ -288,6 +288,41 @@ test("keyboard: a widget that mounts leaves the focus where the reader has it", 
   await context.close();
 });
 
+test("keyboard: widgets that mount together leave an engaged widget its focus and its keys", async () => {
+  const context = await env.browser.newContext({ viewport: { width: 1000, height: 900 } });
+  const page = await context.newPage();
+  await page.goto(`${env.server.url}/web/course.html`);
+  await page.evaluate(() => window.Refinery.ready);
+  const s0 = await waitWidget(page, "ruppert", (t) => t.started && t.frames >= 2, "the first widget");
+  // The reader clicks the first widget: it is engaged and its canvas has the focus.
+  const b = await page.evaluate(() => {
+    const c = document.querySelector("#ruppert canvas").getBoundingClientRect();
+    return { x: c.left + c.width / 2, y: c.top + c.height / 2 };
+  });
+  await page.mouse.click(b.x, b.y);
+  await waitWidget(page, "ruppert", (t) => t.engaged, "the widget engaged by the click");
+  // Two widgets are mounted at once by the page's script (the public mount()).
+  await page.evaluate(async () => {
+    const make = (id) => {
+      const d = document.createElement("div");
+      d.id = id;
+      document.body.append(d);
+      return window.Refinery.mount(d, { example: "narrow-slot" });
+    };
+    await Promise.all([make("two-a"), make("two-b")]);
+  });
+  await waitWidget(page, "two-a", (t) => t.frames >= 1, "the first widget mounted");
+  await waitWidget(page, "two-b", (t) => t.frames >= 1, "the second widget mounted");
+  const f = await page.evaluate(() => ({
+    inFirst: document.activeElement === document.querySelector("#ruppert canvas"),
+    engaged: document.getElementById("ruppert").hasAttribute("data-engaged"),
+  }));
+  assert.deepEqual(f, { inFirst: true, engaged: true }, "the first widget kept the focus and stayed engaged");
+  await page.keyboard.press("ArrowRight");
+  await waitWidget(page, "ruppert", (t) => t.step === s0.step + 1, "a step by the keyboard");
+  await context.close();
+});
+
 test("keyboard: the app shows its focus ring once a key is used, not at every load", async () => {
   const context = await env.browser.newContext({ viewport: { width: 1000, height: 900 } });
   const page = await context.newPage();

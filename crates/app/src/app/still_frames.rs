@@ -115,15 +115,20 @@ impl RefineryApp {
     /// Holds back, by one frame, a press on the panels that arrives right after a held frame.
     /// egui hit-tests a press against the widgets of the frame before, and a held frame laid
     /// out the canvas alone: a quick click on a button after a zoom by the wheel (the pointer's
-    /// move and press in one frame's input) was lost. The events before the press (the move)
-    /// go through and lay the panels out; the press and what follows come in the next frame.
+    /// move and press in one frame's input: eframe runs a frame's logic at every press) was
+    /// lost. The events before the press (the move) go through and lay the panels out; the
+    /// press and what follows come in the next frame, and are never held back twice. Not while
+    /// a button or a finger is down (a drag or a pinch of the canvas goes on: held frames
+    /// follow, and holding its events back would stall the gesture).
     pub(super) fn defer_panel_press(&mut self, ctx: &egui::Context, raw: &mut egui::RawInput) {
         if !self.deferred.is_empty() {
             let mut events = std::mem::take(&mut self.deferred);
             events.append(&mut raw.events);
             raw.events = events;
+            return;
         }
-        if !self.still_last {
+        let idle = ctx.input(|i| !i.pointer.any_down() && !i.any_touches());
+        if !(self.still_last && idle) {
             return;
         }
         let canvas = self.canvas_rect;
