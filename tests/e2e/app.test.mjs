@@ -44,7 +44,7 @@ test("draw, choose lenses, step to a rejection, run, reload", async () => {
     // Not a double click: egui takes two clicks within 0.3 s of its clock as one, so the
     // next corner waits until the app's own time has moved on from the frame of this click
     // (conditions on the export).
-    const clicked = await framesAfter(page, before.frames, 1);
+    const clicked = await framesAfter(page, before.frames, 2); // a frame with the press in it, or later
     await appTimePast(page, clicked.time, 0.35);
   }
   const [fx, fy] = toScreen(s, corners[0]);
@@ -67,8 +67,9 @@ test("draw, choose lenses, step to a rejection, run, reload", async () => {
   // Step until a circumcenter is rejected.
   let rejected = null;
   for (let i = 0; i < 400 && !rejected; i++) {
+    const step = s.step;
     await clickWidget(page, "Step");
-    s = await state(page);
+    s = await waitState(page, (t) => t.step === step + 1, `step ${step + 1}`);
     if (s.last_event_kind === "reject") rejected = s;
   }
   assert.ok(rejected, "a circumcenter is rejected within 400 steps");
@@ -91,7 +92,7 @@ test("draw, choose lenses, step to a rejection, run, reload", async () => {
     `the log to show step ${s.step}`);
   assert.ok(s.log_rows[0] > 1, `the log scrolled (rows ${s.log_rows}, step ${s.step})`);
   await clickWidget(page, "Statistics");
-  s = await state(page);
+  s = await waitState(page, (t) => t.stats, "the statistics tab");
   assert.ok(s.stats, JSON.stringify(s));
   assert.equal(s.stats.triangles, s.triangles);
   assert.equal(s.stats.vertices, s.vertices);

@@ -38,8 +38,8 @@ test("breakpoint, flow graph, radius timeline, lessons", async () => {
   await clickWidget(page, "Lessons");
   for (const name of ["A rejected circumcenter", "The Terminator declines a split",
     "Mutual encroachment and concentric shells"]) {
-    const key = Object.keys((await state(page)).widgets).find((k) => k === `lesson: ${name}`);
-    assert.ok(key, name);
+    const key = `lesson: ${name}`;
+    await waitState(page, (t) => t.widgets && t.widgets[key], `the lesson entry "${name}"`);
     await clickWidget(page, key);
     const t = await waitState(page, (x) => x.message && x.message.includes(name), `lesson ${name}`);
     assert.ok(t.triangles > 0);

@@ -4,7 +4,8 @@
 // and the backing store has the device's resolution.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { startServer, launch, waitState, artifact, clickWidget, settled } from "./harness.mjs";
+import { startServer, launch, waitState, artifact, clickWidget, settled, settledWidget }
+  from "./harness.mjs";
 
 let server, browser;
 before(async () => {
@@ -72,12 +73,9 @@ test("an embedded widget's layout does not depend on the device pixel ratio", as
       deviceScaleFactor: dpr });
     const page = await context.newPage();
     await page.goto(`${server.url}/web/course.html`);
-    await page.waitForFunction(() => {
-      const el = document.getElementById("ruppert");
-      if (!el || !el.refinery) return false;
-      const s = el.refinery.state();
-      return s.started && s.frames > 0 && s.widgets && s.widgets["Step"];
-    }, null, { timeout: 60000 });
+    // The layout once it has settled (the same canvas and Step button on two frames).
+    await settledWidget(page, "ruppert", (s) => s.started && s.frames > 0 && s.widgets
+      && s.widgets["Step"], (s) => [s.canvas, s.widgets["Step"]], `the widget at ratio ${dpr}`);
     rects[dpr] = await page.evaluate(() => {
       const el = document.getElementById("ruppert");
       const s = el.refinery.state();

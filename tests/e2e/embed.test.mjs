@@ -6,7 +6,7 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs";
-import { startServer, launch, artifact } from "./harness.mjs";
+import { startServer, launch, artifact, waitWidget } from "./harness.mjs";
 
 let server, browser;
 before(async () => {
@@ -37,9 +37,12 @@ async function clickIn(page, id, name) {
     const r = document.querySelector(`#${id} canvas`).getBoundingClientRect();
     return { x: r.left, y: r.top };
   }, id);
+  const f = (await widgetState(page, id)).frames;
   await page.mouse.click(box.x + x + w / 2, box.y + y + h / 2);
+  // eframe handles the press at once and the release on a later frame (a hover frame may
+  // come first, so a caller that needs the click's effect waits on it).
   await page.waitForFunction(([id, f]) => document.getElementById(id).refinery.state().frames >= f + 2,
-    [id, s.frames], { timeout: 60000 });
+    [id, f], { timeout: 60000 });
 }
 
 test("the course page: independent widgets, the JS API, errors in place", async () => {
@@ -87,22 +90,23 @@ test("the course page: independent widgets, the JS API, errors in place", async 
 
   // Each widget answers its own controls; the others do not move.
   await clickIn(page, "ruppert", "Step");
+  await waitWidget(page, "ruppert", (t) => t.step === 1, "the first step by its button");
   await clickIn(page, "ruppert", "Step");
-  assert.equal((await widgetState(page, "ruppert")).step, 2);
+  await waitWidget(page, "ruppert", (t) => t.step === 2, "the second step by its button");
   assert.equal((await widgetState(page, "circles")).step, 0);
   assert.equal((await widgetState(page, "lenses")).step, 0);
   await clickIn(page, "lenses", "Step");
-  assert.equal((await widgetState(page, "lenses")).step, 1);
+  await waitWidget(page, "lenses", (t) => t.step === 1, "a step of the lenses widget");
   assert.equal((await widgetState(page, "circles")).step, 0);
   assert.equal((await widgetState(page, "ruppert")).step, 2);
   await clickIn(page, "circles", "Run to end");
   await page.waitForFunction(() => document.getElementById("circles").refinery.state().done,
     null, { timeout: 60000 });
   assert.equal((await widgetState(page, "lenses")).step, 1, "running one widget leaves the other");
-  // The autoplaying widget moves on its own.
-  const tStep = (await widgetState(page, "terminator")).step;
-  await page.waitForFunction((t) => document.getElementById("terminator").refinery.state().step > t,
-    tStep, { timeout: 60000 });
+  // The autoplaying widget moved on its own: nothing here steps it, and it stops at its
+  // last step (so "later than now" could wait for ever on a slow machine; past 0 cannot).
+  await page.waitForFunction(() => document.getElementById("terminator").refinery.state().step > 0,
+    null, { timeout: 60000 });
 
   // The JS API: subscribe, step, reset — each awaited as a condition on the page.
   await page.evaluate(() => {

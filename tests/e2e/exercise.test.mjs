@@ -7,7 +7,7 @@
 import { test, before } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs";
-import { useBrowser, waitWidget, artifact } from "./harness.mjs";
+import { useBrowser, waitWidget, settledWidget, artifact } from "./harness.mjs";
 
 const env = useBrowser();
 let page;
@@ -104,7 +104,10 @@ test("a click on the canvas answers where the point is", async () => {
   const ref = await waitWidget(page, "click-ref", (t) => t.exercise.asked === 1, "revealed");
   await mount("click", opts);
   await page.evaluate(() => document.getElementById("click").scrollIntoView());
-  const s = await awaiting("click", "a question");
+  // The question with the widget's canvas and view settled (they are fitted over its first
+  // frames; the click is judged within a fifth of the shortest edge).
+  const s = await settledWidget(page, "click", (t) => t.exercise && t.exercise.awaiting,
+    (t) => [t.canvas, t.view], "a question");
   assert.equal(s.exercise.step, ref.exercise.last.step);
   const d = ref.last_event_data;
   const at = d.InsertCircumcenter?.at ?? d.SplitSubsegment?.at;

@@ -123,6 +123,9 @@ test("the GPU path draws what the CPU path draws, before and after a pan", async
     await page.mouse.down({ button: "right" });
     await page.mouse.move(x + 90, y + 40, { steps: 4 });
     await page.mouse.up({ button: "right" });
+    // Two frames after the release: every event of the drag is handled while the widget is
+    // engaged (the click on the next widget disengages this one).
+    await painted(id);
     await waitWidget(page, id, (t) => t.view.center_x !== s.view.center_x, `${id} panned`);
   }
   // The pointer off both canvases (a hovered canvas shows the coordinates under it).

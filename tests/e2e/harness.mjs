@@ -69,8 +69,8 @@ export function artifact(name) {
   return path.join(ARTIFACTS, name);
 }
 
-/** Waits until egui has drawn frames after `frames`: the input sent since was processed.
- *  Moves the pointer off the widgets meanwhile, so that an idle app still draws. */
+/** Waits until egui has drawn `n` frames after `frames`: the input sent since was processed
+ *  (the caller makes sure frames come: an input event, or a running app). */
 export async function framesAfter(page, frames, n = 2) {
   return waitState(page, (t) => t.frames >= frames + n, `${n} frames after frame ${frames}`);
 }
@@ -79,12 +79,13 @@ export async function framesAfter(page, frames, n = 2) {
  *  panels and menus over their first frames). Moves the pointer so an idle app draws. */
 export async function settled(page, pred, pick, what) {
   let a = await waitState(page, pred, what);
-  for (let k = 0; ; k++) {
+  for (let k = 0; k < 100; k++) {
     await page.mouse.move(1 + (k % 2), 1); // an event, so egui draws another frame
     const b = await waitState(page, (t) => pred(t) && t.frames > a.frames, what);
     if (JSON.stringify(pick(b)) === JSON.stringify(pick(a))) return b;
     a = b;
   }
+  throw new Error(`${what} did not settle in 100 frames`);
 }
 
 /** Clicks the centre of the named widget of the page's app once its rectangle is settled,
@@ -101,10 +102,14 @@ export async function clickWidget(page, name) {
 /** Waits until the app's own clock (egui's input time, in the state export) is `secs` past
  *  `since`: for UI rules measured in time, such as two clicks not making a double click. */
 export async function appTimePast(page, since, secs) {
+  let last = await state(page);
   for (let k = 0; ; k++) {
     await page.mouse.move(1 + (k % 2), 1); // an event, so egui draws another frame
-    const t = await state(page);
+    // Each round waits for a frame after the move (a stuck app fails here, as waitState
+    // does, rather than hanging the suite).
+    const t = await waitState(page, (u) => u.frames > last.frames, "a frame of the app's clock");
     if (t.time >= since + secs) return t;
+    last = t;
   }
 }
 
@@ -162,6 +167,25 @@ export async function waitWidget(page, id, pred, what, timeout = 60000) {
       throw new Error(`${id}: timed out waiting for ${what}; last state: ${JSON.stringify(s)}`);
     }
   }
+}
+
+/** Waits until `pred` holds for widget `#id` and `pick(state)` is the same on two different
+ *  frames (a widget sizes its panels and fits its view over its first frames). Frames are
+ *  drawn by moving the pointer over a corner of the widget's canvas (a hover changes
+ *  nothing). */
+export async function settledWidget(page, id, pred, pick, what) {
+  let a = await waitWidget(page, id, pred, what);
+  for (let k = 0; k < 100; k++) {
+    const r = await page.evaluate((id) => {
+      const b = document.querySelector(`#${id} canvas`).getBoundingClientRect();
+      return { x: b.left, y: b.top };
+    }, id);
+    await page.mouse.move(r.x + 3 + (k % 2), r.y + 3);
+    const b = await waitWidget(page, id, (t) => pred(t) && t.frames > a.frames, what);
+    if (JSON.stringify(pick(b)) === JSON.stringify(pick(a))) return b;
+    a = b;
+  }
+  throw new Error(`${id}: ${what} did not settle in 100 frames`);
 }
 
 /** Pans widget `#id` with the right button from its canvas's centre: `moves` moves of

@@ -5,7 +5,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs";
-import { useBrowser, waitState, clickWidget, settled, toScreen, state, appTimePast }
+import { useBrowser, waitState, clickWidget, settled, toScreen, state, appTimePast, framesAfter }
   from "./harness.mjs";
 
 const env = useBrowser();
@@ -145,12 +145,13 @@ test("Select and Delete, Polyline, Hole: each tool edits the drawing", async () 
   const segs = s.input_segments, verts = s.input_vertices;
   // Outside the square (above it), so no click lands on a vertex or a segment.
   const pts = [[cx + cw * 0.3, cy + 30], [cx + cw * 0.5, cy + 60], [cx + cw * 0.7, cy + 30]];
-  let t0 = s.time;
   for (const [x, y] of pts) {
-    // Apart in the app's own time, so no two clicks make a double click.
+    // Apart in the app's own time, so no two clicks make a double click: the next waits
+    // until the app's clock is past a frame that has this click (its press or later).
+    const before = await state(page);
     await page.mouse.click(x, y);
-    s = await appTimePast(page, t0, 0.6);
-    t0 = s.time;
+    const clicked = await framesAfter(page, before.frames, 2);
+    s = await appTimePast(page, clicked.time, 0.4);
   }
   await page.keyboard.press("Enter");
   s = await waitState(page, (t) => t.input_segments === segs + 2, "the polyline");

@@ -23,18 +23,24 @@ async function appStarted(page) {
     && t.canvas[2] > 0, "the app to start");
 }
 
-/** The app's named control once its rectangle is the same on two frames (a menu is laid
+/** The app's state once `pick` of it is the same on two frames (a menu or the canvas is laid
  *  out over its first frames). Frames are asked for through the page's handle (a repaint
  *  request that changes nothing), since an emulated phone has no mouse to move. */
-async function settledControl(page, name) {
-  let a = await waitState(page, (t) => t.widgets && t.widgets[name], `control "${name}"`);
-  for (;;) {
+async function settledOn(page, pred, pick, what) {
+  let a = await waitState(page, pred, what);
+  for (let k = 0; k < 100; k++) {
     await page.evaluate(() => window.refinery.handle.set_engaged(true));
-    const b = await waitState(page, (t) => t.frames > a.frames && t.widgets[name],
-      `control "${name}"`);
-    if (JSON.stringify(b.widgets[name]) === JSON.stringify(a.widgets[name])) return b;
+    const b = await waitState(page, (t) => t.frames > a.frames && pred(t), what);
+    if (JSON.stringify(pick(b)) === JSON.stringify(pick(a))) return b;
     a = b;
   }
+  throw new Error(`${what} did not settle in 100 frames`);
+}
+
+/** The app's named control once its rectangle is the same on two frames. */
+async function settledControl(page, name) {
+  return settledOn(page, (t) => t.widgets && t.widgets[name], (t) => t.widgets[name],
+    `control "${name}"`);
 }
 
 /** Taps the centre of the app's named control. */
@@ -57,7 +63,8 @@ for (const [name, viewport] of Object.entries(DEVICES)) {
     const context = await touchContext(viewport);
     const page = await context.newPage();
     await page.goto(`${env.server.url}/index.html`);
-    const s = await appStarted(page);
+    await appStarted(page);
+    const s = await settledOn(page, (t) => t.canvas[2] > 0, (t) => t.canvas, "the canvas laid out");
     assert.equal(s.layout, "compact", `${name}: layout ${s.layout}`);
     assert.ok(s.touch, `${name}: touch-sized controls`);
     const [, , cw, ch] = s.canvas;
@@ -199,7 +206,14 @@ test("phone: a swipe over a lesson widget scrolls the page, and a tap then engag
   }
   await touch(cdp, "touchEnd", []);
   await page.waitForFunction((y0) => window.scrollY > y0 + 100, y0, { timeout: 30000 });
-  const s1 = await widgetState(page, "ruppert");
+  // A frame begun after the swipe has all of its events (a pointer hover asks for it).
+  const f1 = (await widgetState(page, "ruppert")).frames;
+  const c1 = await page.evaluate(() => {
+    const c = document.getElementById("ruppert").querySelector("canvas").getBoundingClientRect();
+    return { x: c.left + 3, y: c.top + 3 };
+  });
+  await page.mouse.move(c1.x, c1.y);
+  const s1 = await waitWidget(page, "ruppert", (t) => t.frames > f1, "a frame after the swipe");
   assert.deepEqual(s1.view, s0.view, "the widget did not pan under the page's swipe");
 
   // A tap on the widget engages it: its canvas then takes the gestures.
@@ -365,8 +379,10 @@ test("phone: a long press selects the vertex under the finger, whatever the tool
   s = await waitState(page, (t) => t.selection && t.selection.Vertex === k,
     `vertex ${k} selected by the long press`);
   assert.ok(s.time - t0 >= 0.7, `selected after ${s.time - t0} s, not by a tap`);
-  const frames = s.frames;
   await touch(cdp, "touchEnd", []);
+  // A frame begun after the release was sent has it (the app also repaints while a finger
+  // is down, so a frame counted from before could be one without it).
+  const frames = (await state(page)).frames;
   s = await waitState(page, (t) => t.frames > frames, "the frame of the release");
   assert.equal(s.input_vertices, 8, "the long press added no vertex");
   assert.deepEqual(s.selection, { Vertex: k });
