@@ -8,7 +8,10 @@ refinery and of Triangle by ../shared/tools/check_mesh.py: one that fails stops 
     python3 bench/compare.py            # all inputs
     python3 bench/compare.py --quick    # skip the largest inputs
 
-Every timing is the best of 3 runs. Times are wall-clock seconds of a whole process (read the
+refinery and Triangle run in alternated pairs (3 pairs; 31 when every run is under 0.3 s; each
+pair in the other order from the last), and the table gives the best of each and the median of
+the pairs' ratios; spade's and the `triangulate` call's timings are the best of 3. Times are
+wall-clock seconds of a whole process (read the
 .poly, mesh, write .node/.ele) for refinery and for Triangle's program; Triangle's
 `triangulate` call is timed alone too (in memory, no file output). Peak memory is the process's
 maximum resident set size.
@@ -212,8 +215,12 @@ def paired(run_a, run_b):
     best of 15 of each side put the polygon with holes at 0.90 and 1.02 in two runs)."""
     a, b, n = [], [], REPEAT
     while len(a) < n:
-        a.append(run_a())
-        b.append(run_b())
+        if len(a) % 2 == 0:  # each pair in the other order from the last
+            a.append(run_a())
+            b.append(run_b())
+        else:
+            b.append(run_b())
+            a.append(run_a())
         if len(a) == REPEAT and max(r["seconds"] for r in a + b) < 0.3:
             n = 31
     ratios = sorted(x["seconds"] / max(y["seconds"], 1e-9) for x, y in zip(a, b))
@@ -277,7 +284,7 @@ def main():
     print(f"machine: {os.cpu_count()} cores; {time.strftime('%Y-%m-%d')}")
     print("time: whole processes (read .poly, mesh, write .node/.ele) for refinery and for Triangle's")
     print("C program (-O3); 'Tri call' is the PyPI package's triangulate() in memory; spade: its CDT +")
-    print("refine (no file output). refinery and Triangle alternated, 3 pairs (31 when under 0.3 s): the best of each,")
+    print("refine (no file output). refinery and Triangle alternated, 3 pairs (31 when under 0.3 s), AB then BA: the best of each,")
     print("ratio = refinery's best / the other's, 'pair med' = the median of the pairs' ratios. spade: best of 3. MB: peak RSS.")
     print("Every mesh of refinery and Triangle is validated by check_mesh.py; a failure stops the run.")
     print(f"{'input':44} {'refinery s':>10} {'Triangle s':>10} {'ratio':>6} {'pair med':>8} {'Tri call s':>10} {'spade s':>8} {'ratio':>6}   "

@@ -135,7 +135,7 @@ const WORDS: usize = KEYS.div_ceil(64);
 /// entries with a free list: the memory touched is the most entries queued at once, where a
 /// buffer per bucket kept every bucket's largest size (the buckets refinement passes through,
 /// finer and finer, each grew its own: 15% of the page faults of a 10,000-vertex polygon).
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct ShortestQueue {
     /// The first and last entry of each bucket ([`NIL`] when empty).
     head: Vec<u32>,
@@ -153,6 +153,37 @@ pub struct ShortestQueue {
 
 /// No entry.
 const NIL: u32 = u32::MAX;
+
+/// A copy holds the entries queued, not the pool's free ones (the timeline keeps copies of
+/// the refiner as checkpoints, and the pool is as large as the queue ever was).
+impl Clone for ShortestQueue {
+    fn clone(&self) -> Self {
+        let mut q = ShortestQueue {
+            head: vec![NIL; KEYS],
+            tail: vec![NIL; KEYS],
+            pool: Vec::with_capacity(self.len),
+            free: NIL,
+            words: self.words.clone(),
+            top: self.top.clone(),
+            len: self.len,
+        };
+        for k in 0..KEYS {
+            let mut e = self.head[k];
+            while e != NIL {
+                let (item, next) = self.pool[e as usize];
+                let n = q.pool.len() as u32;
+                match q.tail[k] {
+                    NIL => q.head[k] = n,
+                    t => q.pool[t as usize].1 = n,
+                }
+                q.tail[k] = n;
+                q.pool.push((item, NIL));
+                e = next;
+            }
+        }
+        q
+    }
+}
 
 impl Default for ShortestQueue {
     fn default() -> Self {
@@ -186,9 +217,12 @@ impl ShortestQueue {
             self.pool[e as usize] = (item, NIL);
             e
         } else {
-            // More than u32::MAX entries queued at once cannot happen: triangle ids are u32.
+            // 2^32 - 1 entries queued at once (a dead triangle's entry stays until popped)
+            // would be 170 GB of pool: memory runs out long before the index does.
+            let e = u32::try_from(self.pool.len()).expect("a queue of under 2^32 triangles");
+            assert!(e != NIL, "a queue of under 2^32 triangles");
             self.pool.push((item, NIL));
-            (self.pool.len() - 1) as u32
+            e
         };
         match self.tail[k] {
             NIL => self.head[k] = e,
@@ -392,6 +426,45 @@ mod test {
 
     /// The bucket array pops in the order of a map of FIFO queues keyed by ⌊4 log2 length⌋
     /// (degenerate lengths first), pushes and pops interleaved.
+    /// A copy of the shortest-edge queue holds only its queued entries and pops as it does.
+    #[test]
+    fn shortest_copy_is_compact_and_pops_alike() {
+        let mut q = TriQueue::new(QueueOrder::Shortest);
+        for id in 0..300u32 {
+            let shortest = [1.0, 0.01, 3.0, 0.5, 1e-6][id as usize % 5] * (1.0 + id as f64 / 1e3);
+            q.push(BadTri {
+                shortest,
+                ..bt(1.0, id)
+            });
+        }
+        for _ in 0..200 {
+            q.pop();
+        }
+        let mut copy = q.clone();
+        if let (TriQueue::Shortest(a), TriQueue::Shortest(b)) = (&q, &copy) {
+            assert_eq!((a.len, b.len), (100, 100));
+            assert_eq!(a.pool.len(), 300, "the original keeps its free entries");
+            assert_eq!(b.pool.len(), 100, "the copy holds only the queued entries");
+        }
+        assert_eq!(copy.snapshot(), q.snapshot());
+        // Both go on alike, the copy's free list starting empty.
+        for id in 300..340u32 {
+            let t = BadTri {
+                shortest: 0.02 * id as f64,
+                ..bt(1.0, id)
+            };
+            q.push(t);
+            copy.push(t);
+        }
+        loop {
+            let (a, b) = (q.pop(), copy.pop());
+            assert_eq!(a, b);
+            if a.is_none() {
+                break;
+            }
+        }
+    }
+
     #[test]
     fn shortest_pops_like_a_map_of_fifo_queues() {
         let mut q = TriQueue::new(QueueOrder::Shortest);
