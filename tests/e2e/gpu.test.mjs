@@ -263,3 +263,76 @@ test("a run past the GPU threshold: no CPU tessellation of the growing mesh, the
   assert.equal(after.draw, "gpu");
   assert.equal(after.cpu_mesh_triangles, 0, "the CPU tessellation is let go");
 });
+
+test("a pan during a run draws the mesh reached, not the young picture placed anew", async () => {
+  // The CPU path (gpu="off"), a run long enough to pan in. While a run is young its picture
+  // is kept and placed anew as the canvas moves; a pan or zoom by the user draws the mesh of
+  // the step reached (the old picture, culled to the old view, left blanks and scaled edges).
+  await page.evaluate(async (poly) => {
+    const el = document.createElement("div");
+    el.id = "pan-run";
+    // Over the widgets of the tests before (some are fixed at the top of the page).
+    Object.assign(el.style, { position: "fixed", left: "0px", top: "0px", width: "600px",
+      zIndex: "20", background: "#fff" });
+    document.body.appendChild(el);
+    const w = await window.Refinery.mount(el, { poly, angle: 30, area: "0.000004", budget: 2000000,
+      height: 320, gpu: "off" });
+    w.play(false);
+  }, POLY);
+  const s0 = await waitWidget(page, "pan-run", (s) => s.started && s.frames > 2, "pan-run mounted");
+  const box = await (await page.$("#pan-run canvas")).boundingBox();
+  const [cx, cy, cw, ch] = s0.canvas;
+  const x = box.x + cx + cw / 6, y = box.y + cy + ch / 2; // beside the square, nothing to select
+  await page.mouse.click(x, y); // engages the widget
+  // The pan begins before the run (the run's frames are long: its slices take most of them).
+  await page.mouse.move(x, y);
+  await page.mouse.down({ button: "right" });
+  let f = (await waitWidget(page, "pan-run", () => true, "pan-run")).frames;
+  await page.mouse.move(x + 4, y + 2);
+  await waitWidget(page, "pan-run", (s) => s.frames > f, "a frame of the pan");
+  // The CPU slowed (as on a phone), so that the run, whose slices take most of each frame,
+  // spans frames enough to pan in.
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send("Emulation.setCPUThrottlingRate", { rate: 8 });
+  // Every frame of the widget sampled in the page while the run goes and the view is panned.
+  const sampling = page.evaluate(async () => {
+    const w = document.getElementById("pan-run").refinery;
+    const out = [];
+    w.run();
+    await new Promise((res) => {
+      let last = -1;
+      const f = () => {
+        const s = w.state();
+        if (s.frames !== last) {
+          last = s.frames;
+          out.push({ view: s.view, cpu: s.cpu_mesh_triangles, tris: s.triangles, running: s.running,
+            done: s.done, draw: s.draw });
+        }
+        if (s.done) res(); else requestAnimationFrame(f);
+      };
+      f();
+    });
+    return out;
+  });
+  // The pan goes on, a move a frame, until the run ends.
+  for (let k = 2; k < 200; k++) {
+    const s = await waitWidget(page, "pan-run", () => true, "pan-run");
+    if (s.done) break;
+    await page.mouse.move(x + 4 * k, y + 2 * k);
+    await waitWidget(page, "pan-run", (t) => t.frames > s.frames || t.done, "a frame of the pan");
+  }
+  await page.mouse.up({ button: "right" });
+  const seen = await sampling;
+  await cdp.send("Emulation.setCPUThrottlingRate", { rate: 1 });
+  await cdp.detach();
+  const panned = seen.filter((s, i) => i > 0 && s.running && !s.done
+    && s.view.center_x !== seen[i - 1].view.center_x);
+  // Not vacuous: frames of the run moved the view, and the mesh grew under them.
+  assert.ok(panned.length >= 1, `${panned.length} frames of the run moved the view`);
+  assert.ok(panned.some((s) => s.tris > 10 * s0.triangles), "the mesh grew during the pan");
+  for (const s of panned) {
+    assert.equal(s.draw, "mesh");
+    assert.equal(s.cpu, s.tris, "a frame that moved the view drew the mesh it had reached");
+  }
+  await page.evaluate(() => document.getElementById("pan-run").remove());
+});

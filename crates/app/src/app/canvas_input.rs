@@ -119,6 +119,7 @@ impl RefineryApp {
         let moved = (self.view.center, self.view.scale) != before;
         if moved {
             self.view_moved = true;
+            self.run_view_moved |= self.player.is_running();
         }
         // A pan or zoom of the view (not a drag of a vertex): the next frame may hold the
         // panels (still_frames.rs).
@@ -182,9 +183,12 @@ impl RefineryApp {
                 // the engine's slice (with its upload: at 1e6 triangles in software WebGL
                 // that is about a second, where building the data alone is a tenth of it).
                 let running = self.player.is_running();
-                let early = self
-                    .run_since
-                    .is_some_and(|t| t.elapsed().as_secs_f64() < RUN_FIRST_REDRAW_SECS);
+                // (Not once the user pans or zooms: then the mesh reached is drawn, on the
+                // GPU by its size.)
+                let early = !self.run_view_moved
+                    && self
+                        .run_since
+                        .is_some_and(|t| t.elapsed().as_secs_f64() < RUN_FIRST_REDRAW_SECS);
                 let max_age = running.then_some(if early {
                     f64::INFINITY
                 } else {
@@ -201,6 +205,8 @@ impl RefineryApp {
                 // the CPU path's tessellation, placed anew if the canvas or the view moves
                 // (the status line wraps differently once the run begins): a new one of the
                 // growing mesh would cost a long frame, and hold ~70 MB at 300,000 triangles.
+                // Once the user pans or zooms (run_view_moved) the rule ends: the mesh
+                // reached is drawn, on the GPU by its size.
                 use crate::canvas::GpuMode;
                 let by_size = r.mesh().num_triangles() >= crate::canvas::GPU_TRIANGLES;
                 let kept = self.draw_path == "mesh" && self.cache.holds(self.version, shading);
@@ -229,6 +235,10 @@ impl RefineryApp {
                         max_age,
                     )
                 } else {
+                    // A pan or zoom by the user in this frame draws the mesh reached on the
+                    // CPU path (a young tessellation placed anew would show blank where its
+                    // culled triangles were, and scale its edges' widths); the GPU path's
+                    // view is a uniform.
                     self.cache.shape(
                         r,
                         rect,
@@ -236,7 +246,7 @@ impl RefineryApp {
                         self.version,
                         shading,
                         lfs.as_ref(),
-                        max_age,
+                        max_age.filter(|_| !moved),
                     )
                 });
                 if running && built != (self.gpu.built_at(), self.cache.built_at()) {

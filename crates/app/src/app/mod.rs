@@ -177,6 +177,9 @@ pub struct RefineryApp {
     redraw_measure: bool,
     /// When the current run to the end (or play) began; `None` when still.
     run_since: Option<web_time::Instant>,
+    /// The user moved the view during this run: its first seconds' rule (the mesh drawn as
+    /// before the run) no longer holds.
+    run_view_moved: bool,
     /// Why the last save failed (shown until a save succeeds).
     save_error: Option<String>,
     /// The canvas is being recorded as WebM (File > Record WebM).
@@ -356,6 +359,7 @@ impl RefineryApp {
             redraw_cost: 0.0,
             redraw_measure: false,
             run_since: None,
+            run_view_moved: false,
             save_error: None,
             recording: false,
             running_vertices: 0,

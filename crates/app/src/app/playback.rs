@@ -109,6 +109,7 @@ impl RefineryApp {
         let starting = self.run_since.is_none();
         if self.player.is_running() && starting {
             self.run_since = Some(web_time::Instant::now());
+            self.run_view_moved = false;
         }
         let (dt, frame) = ui.input(|i| (i.stable_dt as f64, i.unstable_dt as f64));
         // The engine gets nearly the whole frame while running: its slice is

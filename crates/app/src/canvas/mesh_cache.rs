@@ -122,9 +122,11 @@ impl MeshCache {
         if keep {
             if let (Some(k), Some(shape)) = (self.key, self.shape.as_mut()) {
                 if (k.2, k.3) != (key.2, key.3) {
-                    // A young shape of an earlier step on a moved canvas or view: the old
-                    // tessellation is placed anew (an affine map of its screen points)
-                    // rather than the growing mesh tessellated again.
+                    // A young shape of an earlier step on a moved canvas or view (the
+                    // status line wraps anew as a run begins, and the view is fitted anew):
+                    // the old tessellation is placed anew (an affine map of its screen
+                    // points) rather than the growing mesh tessellated again. (A pan or zoom
+                    // by the user asks for no young shape: see the canvas.)
                     replace(Arc::make_mut(shape), (k.2, k.3), (key.2, key.3));
                     self.key = Some((k.0, k.1, key.2, key.3, k.4));
                 }
@@ -241,6 +243,64 @@ fn build_mesh(
 #[cfg(test)]
 mod test {
     use super::*;
+
+    /// During a run a young tessellation of an earlier step is kept on a moved canvas or a
+    /// refitted view (placed anew); asked with no age (a pan or zoom by the user, as the
+    /// canvas asks), the mesh of the step reached is drawn.
+    #[test]
+    fn a_young_shape_is_kept_on_a_moved_canvas_not_on_a_moved_view() {
+        let pslg = refinery_engine::Pslg {
+            vertices: vec![
+                Point::new(0.0, 0.0),
+                Point::new(1.0, 0.0),
+                Point::new(1.0, 1.0),
+                Point::new(0.0, 1.0),
+            ],
+            segments: vec![[0, 1], [1, 2], [2, 3], [3, 0]],
+            ..Default::default()
+        };
+        let params = refinery_engine::Params {
+            max_area: Some(0.001),
+            ..Default::default()
+        };
+        let mut r = refinery_engine::Refiner::new(&pslg, params).expect("a square");
+        let view = View {
+            center: [0.5, 0.5],
+            scale: 400.0,
+        };
+        let rect = Rect::from_min_max(Pos2::new(0.0, 0.0), Pos2::new(500.0, 500.0));
+        let mut cache = MeshCache::default();
+        let young = Some(f64::INFINITY);
+        let sh = Shading::default();
+        let _ = cache.shape(&r, rect, &view, 1, sh, None, young);
+        let before = cache.triangles;
+        for _ in 0..200 {
+            r.step();
+        }
+        assert!(r.mesh().num_triangles() > before, "the run made triangles");
+        // The canvas moves (a status line of another height): kept, placed anew.
+        let moved = Rect::from_min_max(Pos2::new(0.0, 0.0), Pos2::new(500.0, 482.0));
+        let _ = cache.shape(&r, moved, &view, 1, sh, None, young);
+        assert_eq!(cache.triangles, before, "kept on a moved canvas");
+        // The view is fitted anew to the moved canvas: kept, placed anew.
+        let fitted = View {
+            scale: 386.0,
+            ..view
+        };
+        let _ = cache.shape(&r, moved, &fitted, 1, sh, None, young);
+        assert_eq!(cache.triangles, before, "kept on a refitted view");
+        // The user pans: the mesh of the step reached.
+        let panned = View {
+            center: [0.4, 0.5],
+            ..fitted
+        };
+        let _ = cache.shape(&r, moved, &panned, 1, sh, None, None);
+        assert_eq!(
+            cache.triangles,
+            r.mesh().num_triangles(),
+            "drawn anew for the pan"
+        );
+    }
 
     #[test]
     fn a_tessellation_placed_anew_lands_where_the_new_view_puts_the_points() {
