@@ -58,6 +58,15 @@ async function touch(cdp, type, points) {
   });
 }
 
+/** The course page at a laptop's size, every widget of it mounted. */
+async function openCourse() {
+  const context = await env.browser.newContext({ viewport: { width: 1000, height: 900 } });
+  const page = await context.newPage();
+  await page.goto(`${env.server.url}/web/course.html`);
+  await page.evaluate(() => window.Refinery.ready);
+  return { context, page };
+}
+
 for (const [name, viewport] of Object.entries(DEVICES)) {
   test(`${name}: the app's canvas takes the screen and its controls are finger-sized`, async () => {
     const context = await touchContext(viewport);
@@ -277,10 +286,7 @@ test("keyboard: Tab focuses a widget with a visible ring, a step is announced", 
 });
 
 test("keyboard: a widget that mounts leaves the focus where the reader has it", async () => {
-  const context = await env.browser.newContext({ viewport: { width: 1000, height: 900 } });
-  const page = await context.newPage();
-  await page.goto(`${env.server.url}/web/course.html`);
-  await page.evaluate(() => window.Refinery.ready);
+  const { context, page } = await openCourse();
   // The reader types into a field of the page while a widget is added and mounts.
   await page.evaluate(() => {
     const i = document.createElement("input");
@@ -303,10 +309,7 @@ test("keyboard: a widget that mounts leaves the focus where the reader has it", 
 });
 
 test("keyboard: widgets that mount together leave an engaged widget its focus and its keys", async () => {
-  const context = await env.browser.newContext({ viewport: { width: 1000, height: 900 } });
-  const page = await context.newPage();
-  await page.goto(`${env.server.url}/web/course.html`);
-  await page.evaluate(() => window.Refinery.ready);
+  const { context, page } = await openCourse();
   const s0 = await waitWidget(page, "ruppert", (t) => t.started && t.frames >= 2, "the first widget");
   // The reader clicks the first widget: it is engaged and its canvas has the focus.
   const b = await page.evaluate(() => {
