@@ -111,8 +111,17 @@
   document.addEventListener("focusin", (e) => {
     if (starting > 0 && !isStartingInput(e.target)) readerFocus = e.target;
   }, true);
+  // The reader leaves the focus nowhere (a press on the page's background): nothing to give
+  // back. (A widget's own moves of the focus, between its input and its canvas, are not the
+  // reader's.)
+  document.addEventListener("focusout", (e) => {
+    if (starting > 0 && !e.relatedTarget && !(e.target.closest && e.target.closest(".refinery-widget"))) {
+      readerFocus = null;
+    }
+  }, true);
   function startingFocus(el, on) {
     if (on) {
+      if (el.hasAttribute("data-refinery-starting")) return; // mounted twice at once
       if (starting++ === 0) readerFocus = document.activeElement;
       el.setAttribute("data-refinery-starting", "");
       return;

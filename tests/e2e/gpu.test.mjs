@@ -315,16 +315,20 @@ test("a pan during a run draws the mesh reached, not the young picture placed an
     return out;
   });
   // The pan goes on, a move a frame, until the run ends.
-  for (let k = 2; k < 200; k++) {
-    const s = await waitWidget(page, "pan-run", () => true, "pan-run");
-    if (s.done) break;
-    await page.mouse.move(x + 4 * k, y + 2 * k);
-    await waitWidget(page, "pan-run", (t) => t.frames > s.frames || t.done, "a frame of the pan");
+  try {
+    for (let k = 2; k < 200; k++) {
+      const s = await waitWidget(page, "pan-run", () => true, "pan-run");
+      if (s.done) break;
+      await page.mouse.move(x + 4 * k, y + 2 * k);
+      await waitWidget(page, "pan-run", (t) => t.frames > s.frames || t.done, "a frame of the pan");
+    }
+  } finally {
+    // Whatever happened, the page as it was: the button up, the CPU at full speed.
+    await page.mouse.up({ button: "right" });
+    await cdp.send("Emulation.setCPUThrottlingRate", { rate: 1 });
+    await cdp.detach();
   }
-  await page.mouse.up({ button: "right" });
   const seen = await sampling;
-  await cdp.send("Emulation.setCPUThrottlingRate", { rate: 1 });
-  await cdp.detach();
   const panned = seen.filter((s, i) => i > 0 && s.running && !s.done
     && s.view.center_x !== seen[i - 1].view.center_x);
   // Not vacuous: frames of the run moved the view, and the mesh grew under them.
