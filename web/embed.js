@@ -105,30 +105,29 @@
   // may be tabbing or typing elsewhere; on a course page each widget in turn took it). While
   // widgets start, the reader's focus is followed (every focus but a starting widget's own
   // input), and when a widget has started with the focus in it, the focus goes back there.
-  let starting = 0;
   let readerFocus = null;
-  const isStartingInput = (n) => n && n.tagName === "INPUT" && !!n.closest("[data-refinery-starting]");
+  const STARTING = "data-refinery-starting";
+  const anyStarting = () => document.querySelector(`[${STARTING}]`) !== null;
+  const isStartingInput = (n) => n && n.tagName === "INPUT" && !!n.closest(`[${STARTING}]`);
   document.addEventListener("focusin", (e) => {
-    if (starting > 0 && !isStartingInput(e.target)) readerFocus = e.target;
+    if (anyStarting() && !isStartingInput(e.target)) readerFocus = e.target;
   }, true);
   // The reader leaves the focus nowhere (a press on the page's background): nothing to give
   // back. (A widget's own moves of the focus, between its input and its canvas, are not the
   // reader's.)
   document.addEventListener("focusout", (e) => {
-    if (starting > 0 && !e.relatedTarget && !(e.target.closest && e.target.closest(".refinery-widget"))) {
+    if (anyStarting() && !e.relatedTarget && !(e.target.closest && e.target.closest(".refinery-widget"))) {
       readerFocus = null;
     }
   }, true);
   function startingFocus(el, on) {
     if (on) {
-      if (el.hasAttribute("data-refinery-starting")) return; // mounted twice at once
-      if (starting++ === 0) readerFocus = document.activeElement;
-      el.setAttribute("data-refinery-starting", "");
+      if (!anyStarting()) readerFocus = document.activeElement;
+      el.setAttribute(STARTING, "");
       return;
     }
-    if (!el.hasAttribute("data-refinery-starting")) return;
-    el.removeAttribute("data-refinery-starting");
-    starting--;
+    if (!el.hasAttribute(STARTING)) return;
+    el.removeAttribute(STARTING);
     const a = document.activeElement;
     if (!a || !el.contains(a) || a === readerFocus) return;
     const back = readerFocus;
@@ -198,15 +197,15 @@
     startingFocus(el, true);
     try {
       await handle.start_with(canvas, JSON.stringify(opts));
-      startingFocus(el, false);
       // eframe's hidden text input (for typing into egui) is no Tab stop of its own: Tab
       // reaches the canvas, and eframe moves the focus to the input when text is edited.
       for (const i of el.querySelectorAll("input")) i.tabIndex = -1;
     } catch (e) {
-      startingFocus(el, false);
       canvas.remove();
       showError(el, String(e && e.message ? e.message : e));
       throw e;
+    } finally {
+      startingFocus(el, false);
     }
     const listeners = new Set();
     let timer = null;

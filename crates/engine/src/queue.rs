@@ -158,28 +158,9 @@ const NIL: u32 = u32::MAX;
 /// the refiner as checkpoints, and the pool is as large as the queue ever was).
 impl Clone for ShortestQueue {
     fn clone(&self) -> Self {
-        let mut q = ShortestQueue {
-            head: vec![NIL; KEYS],
-            tail: vec![NIL; KEYS],
-            pool: Vec::with_capacity(self.len),
-            free: NIL,
-            words: self.words.clone(),
-            top: self.top.clone(),
-            len: self.len,
-        };
-        for k in 0..KEYS {
-            let mut e = self.head[k];
-            while e != NIL {
-                let (item, next) = self.pool[e as usize];
-                let n = q.pool.len() as u32;
-                match q.tail[k] {
-                    NIL => q.head[k] = n,
-                    t => q.pool[t as usize].1 = n,
-                }
-                q.tail[k] = n;
-                q.pool.push((item, NIL));
-                e = next;
-            }
+        let mut q = ShortestQueue::default();
+        for item in self.iter() {
+            q.push(*item);
         }
         q
     }

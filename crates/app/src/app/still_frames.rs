@@ -142,8 +142,8 @@ impl RefineryApp {
             _ => false,
         });
         if let Some(i) = press {
+            // (The frame asks for the next one while events are held back: frame_panels.)
             self.deferred = raw.events.split_off(i);
-            ctx.request_repaint();
         }
     }
 
