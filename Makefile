@@ -1,5 +1,5 @@
 # The two commands of the README. Both install what is missing and skip what is there.
-.PHONY: run test web bench
+.PHONY: run test web dist bench
 
 run:        ## build the web app and serve it on 127.0.0.1 (prints the URL)
 	scripts/run.sh
@@ -9,3 +9,6 @@ test:       ## every suite: fmt, clippy (native + wasm32), native, wasm-in-Chrom
 
 web:        ## only build the web bundle into web/pkg (and the engine alone into web/pkg-engine)
 	scripts/build-web.sh
+
+dist:       ## one folder to upload (dist/web/, and dist/refinery-web.zip): app, widgets, iframe page, examples
+	scripts/dist.sh

@@ -6,7 +6,10 @@
 // step back, the wasm memory the widget holds, and the CPU time per frame while panning it
 // (eframe's measure; the GPU path draws from 1e5 triangles), and the same pan on a mesh of a few
 // hundred triangles (the floor: egui's panels and WebGL calls). Last, the course page's first widget:
-// navigation to interactive. Prints one table; the README's figures come from it.
+// navigation to interactive, and the interactive paper's (web/paper.html): its first widget
+// interactive after navigation, then a scroll to every widget in turn (each waited on until
+// live), the page's wasm memory and its widgets' census at the end. Prints one table; the
+// README's figures come from it. `node bench/app.mjs --pages` runs only the two pages.
 import { startServer, launch, panWidget, SQUARE_WITH_HOLE as POLY } from "../tests/e2e/harness.mjs";
 
 /** The lower quartile, median and upper quartile of `xs` (sorted here). */
@@ -15,10 +18,11 @@ function quartiles(xs) {
   return [v[Math.floor(v.length / 4)], v[Math.floor(v.length / 2)], v[Math.floor((3 * v.length) / 4)]];
 }
 
-const areas = process.argv.slice(2).map(Number);
+const PAGES_ONLY = process.argv.includes("--pages");
+const areas = process.argv.slice(2).filter((a) => a !== "--pages").map(Number);
 // GPU=off (or on) in the environment mounts the widgets with that gpu option (default auto).
 const GPU = process.env.GPU || "auto";
-const jobs = areas.length ? areas : [8e-6, 1.4e-6];
+const jobs = PAGES_ONLY ? [] : areas.length ? areas : [8e-6, 1.4e-6];
 const server = await startServer();
 const browser = await launch();
 const rows = [];
@@ -100,7 +104,7 @@ try {
   // The floor under the pan figures: the same widget panning a mesh of a few hundred
   // triangles (drawn with gpu="on", so the frame is the 1e6 frame's less the mesh's size):
   // what egui's panels and the browser's WebGL calls cost a frame on this machine.
-  const floor = await page.evaluate(async (poly) => {
+  const floor = PAGES_ONLY ? 0 : await page.evaluate(async (poly) => {
     const el = document.getElementById("w");
     el.innerHTML = "";
     delete el.refinery;
@@ -112,9 +116,8 @@ try {
     });
     return w.state().triangles;
   }, POLY);
-  const floorTimes = await panWidget(page, "w", 30, [4, 2]);
-  const floorPan = quartiles(floorTimes);
-  await page.evaluate(() => document.getElementById("w").refinery.destroy());
+  const floorPan = PAGES_ONLY ? null : quartiles(await panWidget(page, "w", 30, [4, 2]));
+  await page.evaluate(() => { const w = document.getElementById("w").refinery; if (w) w.destroy(); });
   // The course page: navigation to the first widget drawn and answering, five times, each in
   // a fresh browser context (no cache) once the page of the jobs above is closed (its 1e6
   // mesh no longer keeps the software GPU busy); the browser's GPU process runs already, as
@@ -141,8 +144,42 @@ try {
   for (const r of rows) {
     console.log(`area ${String(r.area).padEnd(24)} ${String(r.triangles).padStart(9)}  ${r.engine.toFixed(0).padStart(9)}  ${r.app.toFixed(0).padStart(6)}  ${(r.app / r.engine).toFixed(2).padStart(10)}  ${r.back === null ? "" : r.back.toFixed(0).padStart(7)}  ${r.memory === null ? "" : (r.memory / 2 ** 20).toFixed(0).padStart(7)}  ${r.pan === null ? "" : r.pan.map((v) => v.toFixed(2)).join(" / ").padStart(18) + "  " + r.draw}`);
   }
-  console.log(`pan floor: the same widget with ${floor} triangles (gpu="on"): frame CPU ${floorPan.map((v) => v.toFixed(2)).join(" / ")} ms (quartiles of 30)`);
+  if (floorPan) console.log(`pan floor: the same widget with ${floor} triangles (gpu="on"): frame CPU ${floorPan.map((v) => v.toFixed(2)).join(" / ")} ms (quartiles of 30)`);
   console.log(`course page: first widget interactive ${interactive} ms after navigation`);
+  // The interactive paper: three loads, each scrolled to every widget.
+  const paper = [];
+  for (let k = 0; k < 3; k++) {
+    const ctx = await browser.newContext({ viewport: { width: 1000, height: 900 } });
+    const p3 = await ctx.newPage();
+    const t0 = Date.now();
+    await p3.goto(`${server.url}/web/paper.html`);
+    await p3.waitForFunction(() => {
+      const el = document.querySelector("div[data-refinery]");
+      if (!el || !el.refinery) return false;
+      const s = el.refinery.state();
+      return s.live && s.frames > 0 && s.widgets && s.widgets["Step"];
+    }, null, { timeout: 60000, polling: 10 });
+    const first = Date.now() - t0;
+    const n = await p3.evaluate(() => document.querySelectorAll("div[data-refinery]").length);
+    const s0 = Date.now();
+    for (let i = 0; i < n; i++) {
+      await p3.evaluate((i) => document.querySelectorAll("div[data-refinery]")[i].scrollIntoView({ block: "center" }), i);
+      await p3.waitForFunction((i) => {
+        const el = document.querySelectorAll("div[data-refinery]")[i];
+        const s = el.refinery && el.refinery.state();
+        return !!el.querySelector(".refinery-error") || (s && s.live && s.frames > 1);
+      }, i, { timeout: 120000 });
+    }
+    const end = await p3.evaluate(() => ({ mem: window.Refinery.memoryBytes(), census: window.Refinery.census() }));
+    paper.push({ first, n, scroll: Date.now() - s0, mem: end.mem, live: end.census.live, parked: end.census.parked,
+      lost: end.census.lost });
+    await ctx.close();
+  }
+  const firsts = paper.map((r) => r.first).sort((a, b) => a - b);
+  console.log(`paper page (${paper[0].n} widgets): first widget interactive best ${firsts[0]}, median ${firsts[1]} ms ` +
+    `(of 3: ${paper.map((r) => r.first).join(", ")}); after a scroll to every widget (${paper.map((r) => (r.scroll / 1000).toFixed(0)).join(", ")} s): ` +
+    `wasm memory ${paper.map((r) => (r.mem / 2 ** 20).toFixed(0)).join(", ")} MB, ` +
+    `live ${paper[0].live}, parked ${paper[0].parked}, contexts lost ${paper.reduce((a, r) => a + r.lost, 0)}`);
 } finally {
   await browser.close();
   server.stop();

@@ -297,7 +297,7 @@ test("keyboard: a widget that mounts leaves the focus where the reader has it", 
     d.id = "late";
     d.setAttribute("data-refinery", "");
     d.setAttribute("data-example", "narrow-slot");
-    document.body.append(d);
+    i.after(d); // where the reader is (a widget far down the page starts when scrolled to)
     window.Refinery.scan();
   });
   await waitWidget(page, "late", (t) => t.started && t.frames >= 2, "the widget added late");

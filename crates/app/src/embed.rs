@@ -362,33 +362,6 @@ pub fn encode(s: &str) -> String {
     out
 }
 
-/// The URL fragment (`#k=v&...`) and the embed snippet for `doc`.
-pub fn share(doc: &Document, example: Option<&str>, base_url: &str) -> (String, String) {
-    let opts = options_for(doc, example);
-    let hash: Vec<String> = opts
-        .iter()
-        .map(|(k, v)| format!("{k}={}", encode(v)))
-        .collect();
-    let base = base_url.split('#').next().unwrap_or(base_url);
-    let link = format!("{base}#{}", hash.join("&"));
-    let attrs: Vec<String> = opts
-        .iter()
-        .map(|(k, v)| {
-            let v = v
-                .replace('&', "&amp;")
-                .replace('"', "&quot;")
-                .replace('<', "&lt;")
-                .replace('\n', "&#10;");
-            format!("data-{k}=\"{v}\"")
-        })
-        .collect();
-    let snippet = format!(
-        "<script src=\"web/embed.js\" defer></script>\n<div data-refinery {}></div>",
-        attrs.join(" ")
-    );
-    (link, snippet)
-}
-
 #[cfg(test)]
 mod test {
     use super::*;
@@ -468,41 +441,5 @@ mod test {
             .and_then(|c| c.settings(&Params::default()))
             .expect_err("bad value");
         assert!(e.contains("no-steiner") && e.contains("boundary"), "{e}");
-    }
-
-    #[test]
-    fn share_round_trips() {
-        let doc = Document::default();
-        let (link, snippet) = share(&doc, None, "http://x/index.html#old");
-        assert!(link.starts_with("http://x/index.html#poly="));
-        assert!(snippet.contains("data-refinery") && snippet.contains("data-poly="));
-        // Parse the fragment back.
-        let frag = link.split('#').nth(1).expect("fragment");
-        let mut map = serde_json::Map::new();
-        for kv in frag.split('&') {
-            let (k, v) = kv.split_once('=').expect("k=v");
-            let mut bytes = Vec::new();
-            let b = v.as_bytes();
-            let mut i = 0;
-            while i < b.len() {
-                if b[i] == b'%' {
-                    bytes.push(u8::from_str_radix(&v[i + 1..i + 3], 16).expect("hex"));
-                    i += 3;
-                } else {
-                    bytes.push(b[i]);
-                    i += 1;
-                }
-            }
-            map.insert(k.into(), String::from_utf8(bytes).expect("utf8").into());
-        }
-        let c = EmbedConfig::from_json(&serde_json::Value::Object(map).to_string()).expect("ok");
-        let s = c.settings(&Params::default()).expect("valid");
-        let g = s.pslg.expect("pslg");
-        // Markers come back as explicit zeros; the geometry is the same.
-        assert_eq!(
-            (&g.vertices, &g.segments, &g.holes),
-            (&doc.pslg.vertices, &doc.pslg.segments, &doc.pslg.holes)
-        );
-        assert_eq!(s.params, doc.params);
     }
 }

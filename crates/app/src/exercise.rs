@@ -16,11 +16,11 @@
 
 use refinery_engine::trace::SplitKind;
 use refinery_engine::{Event, Point, Refiner, VertexId};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
 
 /// A kind of question.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Kind {
     NextPoint,
@@ -153,7 +153,7 @@ impl Question {
 }
 
 /// How an answer was judged.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {
     pub kind: Kind,
     pub step: u64,
@@ -476,7 +476,36 @@ pub struct ExerciseSnapshot {
     pub last: Option<Outcome>,
 }
 
+/// An exercise's score as a widget parked off screen keeps it (#31): what was asked, what
+/// was right, which steps were asked about, the last answer.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Score {
+    pub asked: u32,
+    pub correct: u32,
+    pub steps: Vec<u64>,
+    pub last: Option<Outcome>,
+}
+
 impl Exercise {
+    pub fn score(&self) -> Score {
+        Score {
+            asked: self.asked,
+            correct: self.correct,
+            steps: self.asked_steps.iter().copied().collect(),
+            last: self.last.clone(),
+        }
+    }
+
+    /// The score of [`Self::score`] back (the question waiting, if any, is asked again).
+    pub fn restore(&mut self, s: &Score) {
+        self.asked = s.asked;
+        self.correct = s.correct;
+        self.asked_steps = s.steps.iter().copied().collect();
+        self.last = s.last.clone();
+        self.awaiting = None;
+    }
+
     pub fn snapshot(&self) -> ExerciseSnapshot {
         ExerciseSnapshot {
             kind: self

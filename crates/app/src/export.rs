@@ -104,6 +104,14 @@ pub struct StateSnapshot {
     pub save_error: Option<String>,
     /// What the Inspect tool shows: `{vertex, kind, ancestry}` or `{triangle, why}`.
     pub inspected: Option<serde_json::Value>,
+    /// The Share window's texts, while it is open.
+    pub share: Option<crate::authoring::ShareTexts>,
+    /// Steps of the lesson being written in the Lessons tab.
+    pub lesson_draft_steps: usize,
+    /// The canvas's shading (`plain`, `quality`, `lfs`, `density`) and the overlays on
+    /// (`radii`, `parents`, `kinds`, `rejected`).
+    pub shading: String,
+    pub overlays: Vec<String>,
     /// Exercise mode: `{kind, awaiting, asked, correct, max, prompt, step, last}`.
     pub exercise: Option<crate::exercise::ExerciseSnapshot>,
 }
@@ -157,7 +165,21 @@ pub struct Shared {
     pub disengaged: std::sync::atomic::AtomicBool,
     /// Results of IndexedDB writes and reads ([`crate::store`]), for the next frame.
     pub store: Mutex<Vec<crate::store::StoreResult>>,
+    /// Where a parked widget was (JSON of `app::Resume`), for the app that starts next on
+    /// this handle (set by the page before it starts).
+    pub resume: Mutex<Option<String>>,
+    /// Where the widget is, kept on every frame (so it is known even when its context or
+    /// its runner is gone): the document's packed form by document version, and the rest
+    /// (JSON of `app::Resume` without the document).
+    pub resume_doc: Mutex<(u64, Option<String>)>,
+    pub resume_rest: Mutex<String>,
+    /// The page asked for a picture of the next frame (a widget about to be parked), and
+    /// the picture once read.
+    pub picture_wanted: std::sync::atomic::AtomicBool,
+    pub picture: Mutex<Option<Picture>>,
 }
+
+pub use crate::canvas::Picture;
 
 impl Shared {
     pub fn request_repaint(&self) {
@@ -209,7 +231,76 @@ pub enum Command {
     Cancel,
     Reset,
     Play(bool),
+    /// What the canvas shows besides the mesh and the current step (a lesson step's
+    /// highlight): the overlays named (`radii`, `parents`, `kinds`, `rejected`; the others
+    /// off) and the shading, each when given.
+    View {
+        overlays: Option<crate::canvas::Overlays>,
+        shading: Option<crate::canvas::Shading>,
+    },
     /// An exercise's answer (parsed from `{x, y}`, `{segment: [a, b]}`, `"accept"`,
     /// `"reject"`).
     Answer(crate::exercise::Answer),
+}
+
+/// The page's `{view: {overlays: "radii,parents", shading: "quality"}}` (a lesson step's
+/// highlight) as a command; an unknown name is an error that lists the known ones.
+pub fn view_command(v: &serde_json::Value) -> Result<Command, String> {
+    let text = |k: &str| -> Result<Option<String>, String> {
+        match v.get(k) {
+            None | Some(serde_json::Value::Null) => Ok(None),
+            Some(serde_json::Value::String(s)) => Ok(Some(s.clone())),
+            Some(serde_json::Value::Array(a)) => a
+                .iter()
+                .map(|x| x.as_str().map(str::to_string))
+                .collect::<Option<Vec<_>>>()
+                .map(|l| Some(l.join(",")))
+                .ok_or_else(|| format!("view.{k}: names as strings")),
+            Some(_) => Err(format!("view.{k}: a string")),
+        }
+    };
+    if let Some(o) = v.as_object() {
+        if let Some(k) = o.keys().find(|k| *k != "overlays" && *k != "shading") {
+            return Err(format!("view: unknown \"{k}\" (overlays, shading)"));
+        }
+    } else {
+        return Err("view: an object {overlays, shading}".into());
+    }
+    let overlays = match text("overlays")? {
+        None => None,
+        Some(list) => {
+            let mut o = crate::canvas::Overlays::default();
+            for name in list
+                .split(',')
+                .map(str::trim)
+                .filter(|n| !n.is_empty() && *n != "none")
+            {
+                match name {
+                    "radii" => o.radii = true,
+                    "parents" => o.parents = true,
+                    "kinds" => o.kinds = true,
+                    "rejected" => o.rejected = true,
+                    _ => {
+                        return Err(format!(
+                        "view.overlays: unknown \"{name}\" (radii, parents, kinds, rejected, none)"
+                    ))
+                    }
+                }
+            }
+            Some(o)
+        }
+    };
+    let shading = match text("shading")?.as_deref() {
+        None => None,
+        Some("plain") => Some(crate::canvas::Shading::Plain),
+        Some("quality") => Some(crate::canvas::Shading::Quality),
+        Some("lfs") => Some(crate::canvas::Shading::Lfs),
+        Some("density") => Some(crate::canvas::Shading::Density),
+        Some(x) => {
+            return Err(format!(
+                "view.shading: unknown \"{x}\" (plain, quality, lfs, density)"
+            ))
+        }
+    };
+    Ok(Command::View { overlays, shading })
 }

@@ -6,6 +6,7 @@
 
 pub mod animation;
 pub mod app;
+pub mod authoring;
 pub mod canvas;
 pub mod colors;
 pub mod derived;

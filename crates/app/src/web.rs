@@ -7,6 +7,39 @@ use crate::export::{Command, Shared};
 use std::sync::Arc;
 use wasm_bindgen::prelude::*;
 
+/// Checks a widget's options (JSON of strings, as for `start_with`) without starting it: the
+/// page shows a bad option in its widget at once, not when the reader reaches it.
+#[wasm_bindgen]
+pub fn check_options(options_json: String) -> Result<(), JsValue> {
+    EmbedConfig::from_json(&options_json)
+        .and_then(|c| c.settings(&crate::doc::Document::default().params))
+        .map(|_| ())
+        .map_err(|e| JsValue::from_str(&e))
+}
+
+/// Steps `from..=to` as an animated SVG for a widget that is not running (parked off screen or
+/// not started yet): its document from its resume record or its options, refined here.
+#[wasm_bindgen]
+pub fn animation_svg_of(
+    options_json: String,
+    resume_json: Option<String>,
+    from: f64,
+    to: f64,
+) -> Result<String, JsValue> {
+    let bad = |x: f64| !(x.is_finite() && x >= 0.0 && x.fract() == 0.0);
+    if bad(from) || bad(to) {
+        return Err(JsValue::from_str(
+            "animationSvg(fromStep, toStep): whole step numbers from 0",
+        ));
+    }
+    let doc = crate::app::document_of(&options_json, resume_json.as_deref())
+        .map_err(|e| JsValue::from_str(&e))?;
+    let t = refinery_engine::Refiner::new(&doc.pslg, doc.params)
+        .map(refinery_engine::Timeline::new)
+        .map_err(|e| JsValue::from_str(&format!("no refinement: the input has an error: {e}")))?;
+    crate::animation::animation_svg(&t, from as u64, to as u64).map_err(|e| JsValue::from_str(&e))
+}
+
 /// The app running in one canvas. Several handles on one page are independent widgets.
 #[wasm_bindgen]
 pub struct WebHandle {
@@ -80,6 +113,8 @@ impl WebHandle {
             Command::Answer(
                 crate::exercise::Answer::from_json(a).map_err(|e| JsValue::from_str(&e))?,
             )
+        } else if let Some(view) = v.get("view") {
+            crate::export::view_command(view).map_err(|e| JsValue::from_str(&e))?
         } else if let Some(o) = v.get("options") {
             Command::SetOptions(o.to_string())
         } else {
@@ -118,6 +153,55 @@ impl WebHandle {
             .map(|mut g| std::mem::take(&mut *g))
             .unwrap_or_default();
         format!("[{}]", evs.join(","))
+    }
+
+    /// Where the running widget is (JSON of [`crate::app::Resume`]): read by the page just
+    /// before it parks the widget off screen (#31).
+    #[wasm_bindgen]
+    pub fn park_state(&self) -> Result<String, JsValue> {
+        if let Some(app) = self.runner.app_mut::<RefineryApp>() {
+            return serde_json::to_string(&app.park_state())
+                .map_err(|e| JsValue::from_str(&e.to_string()));
+        }
+        // Its runner is gone (a panic, a lost context): where it was at its last frame.
+        crate::app::latest_resume(&self.shared)
+            .ok_or_else(|| JsValue::from_str("the widget has drawn no frame"))
+    }
+
+    /// Hands a parked widget's record (from [`Self::park_state`]) to the app this handle
+    /// starts next: it comes back where it was.
+    #[wasm_bindgen]
+    pub fn set_resume(&self, json: String) {
+        if let Ok(mut g) = self.shared.resume.lock() {
+            *g = Some(json);
+        }
+    }
+
+    /// Asks for a picture of the next frame ([`Self::take_picture`] once drawn).
+    #[wasm_bindgen]
+    pub fn request_picture(&self) {
+        if let Ok(mut g) = self.shared.picture.lock() {
+            *g = None;
+        }
+        self.shared
+            .picture_wanted
+            .store(true, std::sync::atomic::Ordering::Relaxed);
+        self.shared.request_repaint();
+    }
+
+    /// The picture asked for, once a frame has drawn it: `{width, height, data}` (RGBA bytes,
+    /// bottom row first), or `undefined`.
+    #[wasm_bindgen]
+    pub fn take_picture(&self) -> JsValue {
+        let Some(p) = self.shared.picture.lock().ok().and_then(|mut g| g.take()) else {
+            return JsValue::UNDEFINED;
+        };
+        let o = js_sys::Object::new();
+        let set = |k: &str, v: &JsValue| js_sys::Reflect::set(&o, &JsValue::from_str(k), v);
+        let _ = set("width", &JsValue::from(p.width));
+        let _ = set("height", &JsValue::from(p.height));
+        let _ = set("data", &js_sys::Uint8Array::from(&p.rgba[..]).into());
+        o.into()
     }
 
     #[wasm_bindgen]

@@ -44,6 +44,17 @@ impl RefineryApp {
                     }
                 }
                 Command::Answer(a) => self.answer(a),
+                Command::View { overlays, shading } => {
+                    if let Some(o) = overlays {
+                        self.overlays = crate::canvas::Overlays {
+                            grid: self.overlays.grid,
+                            ..o
+                        };
+                    }
+                    if let Some(s) = shading {
+                        self.shading = s;
+                    }
+                }
                 Command::Step(n) => self.player.step(n),
                 Command::Back(n) => self.player.back(n),
                 Command::Seek(n) => self.player.seek(n),
@@ -154,6 +165,19 @@ impl RefineryApp {
             inspected: self.inspection(),
             exercise: self.player.exercise.as_ref().map(|x| x.snapshot()),
             save_error: self.save_error.clone(),
+            share: self.share_snapshot(),
+            lesson_draft_steps: self.lessons.draft.steps.len(),
+            shading: format!("{:?}", self.shading).to_lowercase(),
+            overlays: [
+                ("radii", self.overlays.radii),
+                ("parents", self.overlays.parents),
+                ("kinds", self.overlays.kinds),
+                ("rejected", self.overlays.rejected),
+            ]
+            .iter()
+            .filter(|(_, on)| *on)
+            .map(|(n, _)| n.to_string())
+            .collect(),
             ..Default::default()
         };
         match &self.player.timeline {

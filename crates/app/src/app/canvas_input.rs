@@ -77,11 +77,17 @@ impl RefineryApp {
         // Fit the drawing to the canvas when asked, and again while the canvas changes size
         // before the user has moved the view (egui sizes the panels over the first frames).
         if !self.fitted || (self.fit_rect != Some(rect) && !self.view_moved) {
-            if let Some((lo, hi)) = self.doc.pslg.bbox() {
-                self.view.fit(rect, lo, hi);
-            }
-            if !self.fitted {
-                self.view_moved = false;
+            if let Some(v) = self.resume_view.take().filter(|_| !self.fitted) {
+                // A parked widget back: the view it had (park.rs).
+                self.view = v;
+                self.view_moved = true;
+            } else {
+                if let Some((lo, hi)) = self.doc.pslg.bbox() {
+                    self.view.fit(rect, lo, hi);
+                }
+                if !self.fitted {
+                    self.view_moved = false;
+                }
             }
             self.fitted = true;
             self.fit_rect = Some(rect);

@@ -265,11 +265,7 @@ impl RefineryApp {
             ui.close();
         }
         if ui.button("Share…").clicked() {
-            self.share = Some(crate::embed::share(
-                &self.doc,
-                self.example.as_deref(),
-                &self.base_url,
-            ));
+            self.open_share();
             ui.close();
         }
     }

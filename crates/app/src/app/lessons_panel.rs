@@ -8,6 +8,8 @@ use crate::player::Player;
 pub(super) struct LessonsPanel {
     /// (lesson index, first step, last step).
     pub(super) open: Option<(usize, u64, u64)>,
+    /// The teacher's own lesson being written (share_window.rs).
+    pub(super) draft: super::share_window::Draft,
 }
 
 impl LessonsPanel {
@@ -20,7 +22,7 @@ impl LessonsPanel {
         widgets: &mut Widgets,
     ) -> Option<usize> {
         let mut chosen = None;
-        egui::ScrollArea::vertical().show(ui, |ui| {
+        {
             for (i, l) in crate::lessons::lessons().iter().enumerate() {
                 let open = self.open.is_some_and(|x| x.0 == i);
                 let r = ui.selectable_label(open, format!("{} ({})", l.name, l.section));
@@ -48,7 +50,7 @@ impl LessonsPanel {
                 }
                 ui.separator();
             }
-        });
+        }
         chosen
     }
 }

@@ -17,8 +17,10 @@ mod layout;
 mod lessons_panel;
 mod log_panel;
 mod params_panel;
+mod park;
 mod playback;
 mod saving;
+mod share_window;
 mod side_panel;
 mod stats_panel;
 mod still_frames;
@@ -44,6 +46,7 @@ use canvas_input::Inspected;
 pub use canvas_input::Tool;
 use egui::{Color32, Key, Modifiers, Pos2, Rect, RichText, Sense, Stroke};
 pub use layout::{Drawer, Layout};
+pub use park::{document_of, latest_resume, Resume};
 use refinery_engine::lfs::LocalFeatureSize;
 use refinery_engine::{
     Encroachment, InteriorBound, Point, Pslg, QueueOrder, RadiusRule, Refiner, TerminatorOptions,
@@ -99,6 +102,8 @@ pub struct RefineryApp {
     /// zoomed since (then a new canvas size keeps the view).
     fit_rect: Option<Rect>,
     view_moved: bool,
+    /// The view a parked widget had, for its first fit (park.rs).
+    resume_view: Option<View>,
     cache: MeshCache,
     /// The mesh in GPU buffers, for large meshes ([`crate::canvas::GpuMesh`]).
     gpu: crate::canvas::GpuMesh,
@@ -158,8 +163,8 @@ pub struct RefineryApp {
     example: Option<String>,
     /// The page's URL (for Share links).
     base_url: String,
-    /// Share dialog contents: the link and the embed snippet.
-    share: Option<(String, String)>,
+    /// The Share window, while open (share_window.rs).
+    share: Option<share_window::ShareWindow>,
     /// Events already handed to subscribers (the timeline position).
     reported: u64,
     inspected: Option<Inspected>,
@@ -244,6 +249,9 @@ impl RefineryApp {
             }
             Ok(s) => {
                 app.apply_settings(s, config.as_ref());
+                if let Some(r) = park::take_resume(&app.shared) {
+                    app.resume(r);
+                }
                 Ok(app)
             }
             Err(e) => {
@@ -309,6 +317,7 @@ impl RefineryApp {
             fitted: false,
             fit_rect: None,
             view_moved: false,
+            resume_view: None,
             cache: MeshCache::default(),
             gpu: Default::default(),
             still: Default::default(),
@@ -558,6 +567,8 @@ impl RefineryApp {
         self.arrange(ui.ctx());
         self.frame_panels(ui);
         self.report_events();
+        self.picture_if_asked(ui.ctx());
+        self.publish_resume();
         let snap = self.snapshot();
         self.announce(&snap);
         if let Ok(mut g) = self.shared.snapshot.lock() {

@@ -51,7 +51,14 @@ impl RefineryApp {
                 self.debugger.ui(ui, &mut cx, self.inspected.as_ref());
             }
             SideTab::Lessons => {
-                if let Some(i) = self.lessons.ui(ui, &mut self.player, &mut self.widgets) {
+                let chosen = egui::ScrollArea::vertical()
+                    .show(ui, |ui| {
+                        let chosen = self.lessons.ui(ui, &mut self.player, &mut self.widgets);
+                        self.lesson_editor(ui);
+                        chosen
+                    })
+                    .inner;
+                if let Some(i) = chosen {
                     self.open_lesson(i);
                 }
             }

@@ -36,41 +36,6 @@ impl RefineryApp {
         }
     }
 
-    pub(super) fn share_window(&mut self, ui: &mut egui::Ui) {
-        let Some((link, snippet)) = self.share.clone() else {
-            return;
-        };
-        let mut open = true;
-        egui::Window::new("Share")
-            .open(&mut open)
-            .default_width(520.0)
-            .show(ui.ctx(), |ui| {
-                ui.label("A link to this drawing and these settings:");
-                let mut l = link.clone();
-                ui.add(
-                    egui::TextEdit::multiline(&mut l)
-                        .desired_rows(2)
-                        .desired_width(f32::INFINITY),
-                );
-                if ui.button("Copy link").clicked() {
-                    ui.ctx().copy_text(link.clone());
-                }
-                ui.label("The snippet to paste into a course page:");
-                let mut s = snippet.clone();
-                ui.add(
-                    egui::TextEdit::multiline(&mut s)
-                        .desired_rows(4)
-                        .desired_width(f32::INFINITY),
-                );
-                if ui.button("Copy snippet").clicked() {
-                    ui.ctx().copy_text(snippet.clone());
-                }
-            });
-        if !open {
-            self.share = None;
-        }
-    }
-
     pub(super) fn file_menu(&mut self, ui: &mut egui::Ui) {
         let open = ui.button("Open .poly…");
         self.remember("Open .poly…", &open);
@@ -235,11 +200,7 @@ impl RefineryApp {
                 .on_hover_text("A link and an embed snippet for this drawing and settings");
             self.remember("Share", &share);
             if share.clicked() {
-                self.share = Some(crate::embed::share(
-                    &self.doc,
-                    self.example.as_deref(),
-                    &self.base_url,
-                ));
+                self.open_share();
             }
         });
     }

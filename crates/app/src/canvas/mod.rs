@@ -19,7 +19,7 @@ mod still;
 pub use gpu::{GpuMesh, GpuMode, GPU_TRIANGLES};
 pub use highlight::{event_shapes, lens_outline, Highlight};
 pub use mesh_cache::MeshCache;
-pub use still::PanelStill;
+pub use still::{frame_picture, PanelStill, Picture};
 
 use egui::epaint::{Mesh as EMesh, Vertex};
 use egui::{Color32, Pos2, Rect, Shape, Stroke, Vec2};

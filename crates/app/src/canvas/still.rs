@@ -278,3 +278,45 @@ unsafe fn make(gl: &glow::Context) -> Result<Gl, String> {
         max_size: gl.get_parameter_i32(glow::MAX_TEXTURE_SIZE).max(0) as u32,
     })
 }
+
+/// A frame as the framebuffer held it: RGBA, bottom row first (as `readPixels` reads).
+#[derive(Clone, Debug, Default)]
+pub struct Picture {
+    pub width: u32,
+    pub height: u32,
+    pub rgba: Vec<u8>,
+}
+
+/// A paint callback, to be painted after everything else (on the topmost layer), that reads
+/// the whole frame back (`readPixels`, RGBA bytes, bottom row first) and hands it to `done`:
+/// the picture a widget shows while it is parked off screen (#31). Asked for once, by the
+/// page, just before it parks the widget; the wait for the GPU is then the last thing the
+/// context does.
+pub fn frame_picture(screen: Rect, done: impl Fn(Picture) + Send + Sync + 'static) -> Shape {
+    super::gl::callback(screen, move |info, painter| {
+        let gl = painter.gl();
+        let [w, h] = info.screen_size_px;
+        if w == 0 || h == 0 {
+            return;
+        }
+        let mut rgba = vec![0u8; w as usize * h as usize * 4];
+        // SAFETY: a current GL context inside egui_glow's paint callback (its framebuffer is
+        // the one read); the buffer holds w × h RGBA pixels at the default pack alignment.
+        unsafe {
+            gl.read_pixels(
+                0,
+                0,
+                w as i32,
+                h as i32,
+                glow::RGBA,
+                glow::UNSIGNED_BYTE,
+                glow::PixelPackData::Slice(Some(&mut rgba)),
+            );
+        }
+        done(Picture {
+            width: w,
+            height: h,
+            rgba,
+        });
+    })
+}

@@ -1,0 +1,130 @@
+// `make dist`'s folder (#31), copied alone to an empty directory and served under a sub-path
+// of another server, as an author uploads it: the app, the course page (with a lesson read
+// from a .json beside it), the iframe page, and the interactive paper — every page without
+// errors, every widget on it live when scrolled to (web/paper.html's figures one by one).
+// Waits on the widgets' states only.
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import fs from "node:fs";
+import os from "node:os";
+import path from "node:path";
+import { execFileSync, spawn } from "node:child_process";
+import net from "node:net";
+import { useBrowser, ROOT, waitState, clickWidget, settled } from "./harness.mjs";
+
+const env = useBrowser();
+const SUB = "courses/geometry-2027/refinery";
+let site;
+let base;
+
+async function serve(dir) {
+  const srv = net.createServer();
+  srv.listen(0, "127.0.0.1");
+  await new Promise((r) => srv.on("listening", r));
+  const { port } = srv.address();
+  await new Promise((r) => srv.close(r));
+  const proc = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", dir],
+    { stdio: "ignore" });
+  for (let i = 0; i < 100; i++) {
+    const ok = await new Promise((res) => {
+      const s = net.connect(port, "127.0.0.1", () => { s.end(); res(true); });
+      s.on("error", () => res(false));
+    });
+    if (ok) break;
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  return { url: `http://127.0.0.1:${port}`, stop: () => proc.kill() };
+}
+
+before(async () => {
+  await env.ready;
+  execFileSync(path.join(ROOT, "scripts", "dist.sh"), ["--prebuilt"], { cwd: ROOT, stdio: "inherit" });
+  const root = fs.mkdtempSync(path.join(os.tmpdir(), "refinery-site-"));
+  const dest = path.join(root, SUB);
+  fs.mkdirSync(path.dirname(dest), { recursive: true });
+  fs.cpSync(path.join(ROOT, "dist", "web"), dest, { recursive: true });
+  // Only the folder: nothing of the repository beside it.
+  assert.ok(!fs.existsSync(path.join(root, "web")) && !fs.existsSync(path.join(root, "index.html")));
+  site = await serve(root);
+  base = `${site.url}/${SUB}`;
+});
+after(() => site && site.stop());
+
+async function open(url) {
+  const page = await env.browser.newPage({ viewport: { width: 1000, height: 850 } });
+  const errors = [];
+  page.on("pageerror", (e) => errors.push(String(e)));
+  const ours = (u) => !u.endsWith("/favicon.ico"); // the browser asks the site's root for it
+  page.on("requestfailed", (r) => { if (ours(r.url())) errors.push(`request failed: ${r.url()}`); });
+  page.on("response", (r) => { if (r.status() >= 400 && ours(r.url())) errors.push(`${r.status()} ${r.url()}`); });
+  await page.goto(url);
+  return { page, errors };
+}
+
+/** Scrolls to every widget of the page in turn; each must become live and draw its mesh. */
+async function everyWidgetLive(page) {
+  const ids = await page.evaluate(async () => {
+    await window.Refinery.ready;
+    return Array.from(document.querySelectorAll("div[data-refinery]")).map((el, i) => {
+      if (!el.id) el.id = `auto-${i}`;
+      return el.id;
+    });
+  });
+  for (const id of ids) {
+    await page.evaluate((id) => document.getElementById(id).scrollIntoView({ block: "center" }), id);
+    await page.waitForFunction((id) => {
+      const el = document.getElementById(id);
+      const err = el.querySelector(".refinery-error");
+      if (err) return true;
+      const s = el.refinery && el.refinery.state();
+      return s && s.live && s.frames > 1 && s.triangles > 0;
+    }, id, { timeout: 120000 });
+    const err = await page.evaluate((id) => {
+      const e = document.getElementById(id).querySelector(".refinery-error");
+      return e ? e.textContent : null;
+    }, id);
+    assert.equal(err, null, `${id}: ${err}`);
+  }
+  return ids;
+}
+
+test("the course page, under a sub-path, with a lesson from a .json beside it", async () => {
+  const { page, errors } = await open(`${base}/course.html`);
+  const ids = await everyWidgetLive(page);
+  assert.ok(ids.length >= 8, `${ids.length} widgets`);
+  const s = await page.evaluate(() => document.getElementById("own-lesson").refinery.state());
+  assert.equal(s.lesson_step.index, 0);
+  assert.match(await page.locator("#own-lesson .refinery-caption").textContent(), /constrained Delaunay/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("the interactive paper: every figure's widget becomes live when scrolled to", async () => {
+  const { page, errors } = await open(`${base}/paper.html`);
+  const ids = await everyWidgetLive(page);
+  assert.ok(ids.length >= 25, `${ids.length} widgets`);
+  const c = await page.evaluate(() => window.Refinery.census());
+  assert.ok(c.live <= c.cap, JSON.stringify(c));
+  assert.equal(c.lost, 0);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("the iframe page and the app, from the folder alone", async () => {
+  let { page, errors } = await open(`${base}/embed.html#example=narrow-slot&mode=lesson&angle=25`);
+  await page.waitForFunction(() => {
+    const el = document.getElementById("widget");
+    return el.refinery && el.refinery.state().live && el.refinery.state().triangles > 0;
+  }, null, { timeout: 90000 });
+  assert.deepEqual(errors, []);
+  await page.close();
+  ({ page, errors } = await open(`${base}/index.html`));
+  await waitState(page, (s) => s.started && s.triangles > 0, "the app");
+  // Share points at this copy's own embed.js and embed.html, beside the app.
+  await clickWidget(page, "Share");
+  const s = await settled(page, (t) => t.share, (t) => t.share, "Share");
+  assert.ok(s.share.snippet.includes(`src="${base}/embed.js"`), s.share.snippet);
+  assert.ok(s.share.frame_url.startsWith(`${base}/embed.html#`), s.share.frame_url);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
