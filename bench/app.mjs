@@ -10,7 +10,13 @@
 // interactive after navigation, then a scroll to every widget in turn (each waited on until
 // live), the page's wasm memory and its widgets' census at the end. Prints one table; the
 // README's figures come from it. `node bench/app.mjs --pages` runs only the two pages.
-import { startServer, launch, panWidget, SQUARE_WITH_HOLE as POLY } from "../tests/e2e/harness.mjs";
+import fs from "node:fs";
+import path from "node:path";
+import { startServer, launch, panWidget, ROOT, SQUARE_WITH_HOLE as POLY } from "../tests/e2e/harness.mjs";
+
+// What it prints is also appended, dated, to bench/results.md (the one file of measured runs).
+const printed = [];
+const say = (line) => { console.log(line); printed.push(line); };
 
 /** The lower quartile, median and upper quartile of `xs` (sorted here). */
 function quartiles(xs) {
@@ -140,12 +146,12 @@ try {
   }
   loads.sort((a, b) => a - b);
   const interactive = `best ${loads[0]}, median ${loads[2]} (of 5:${loads.map((x) => " " + x)})`;
-  console.log("job (square with a hole, q30)   triangles  engine ms  app ms  app/engine  back ms  wasm MB  pan: frame CPU ms (quartiles of 30: lower / median / upper), drawn by");
+  say("job (square with a hole, q30)   triangles  engine ms  app ms  app/engine  back ms  wasm MB  pan: frame CPU ms (quartiles of 30: lower / median / upper), drawn by");
   for (const r of rows) {
-    console.log(`area ${String(r.area).padEnd(24)} ${String(r.triangles).padStart(9)}  ${r.engine.toFixed(0).padStart(9)}  ${r.app.toFixed(0).padStart(6)}  ${(r.app / r.engine).toFixed(2).padStart(10)}  ${r.back === null ? "" : r.back.toFixed(0).padStart(7)}  ${r.memory === null ? "" : (r.memory / 2 ** 20).toFixed(0).padStart(7)}  ${r.pan === null ? "" : r.pan.map((v) => v.toFixed(2)).join(" / ").padStart(18) + "  " + r.draw}`);
+    say(`area ${String(r.area).padEnd(24)} ${String(r.triangles).padStart(9)}  ${r.engine.toFixed(0).padStart(9)}  ${r.app.toFixed(0).padStart(6)}  ${(r.app / r.engine).toFixed(2).padStart(10)}  ${r.back === null ? "" : r.back.toFixed(0).padStart(7)}  ${r.memory === null ? "" : (r.memory / 2 ** 20).toFixed(0).padStart(7)}  ${r.pan === null ? "" : r.pan.map((v) => v.toFixed(2)).join(" / ").padStart(18) + "  " + r.draw}`);
   }
-  if (floorPan) console.log(`pan floor: the same widget with ${floor} triangles (gpu="on"): frame CPU ${floorPan.map((v) => v.toFixed(2)).join(" / ")} ms (quartiles of 30)`);
-  console.log(`course page: first widget interactive ${interactive} ms after navigation`);
+  if (floorPan) say(`pan floor: the same widget with ${floor} triangles (gpu="on"): frame CPU ${floorPan.map((v) => v.toFixed(2)).join(" / ")} ms (quartiles of 30)`);
+  say(`course page: first widget interactive ${interactive} ms after navigation`);
   // The interactive paper: three loads, each scrolled to every widget.
   const paper = [];
   for (let k = 0; k < 3; k++) {
@@ -153,12 +159,12 @@ try {
     const p3 = await ctx.newPage();
     const t0 = Date.now();
     await p3.goto(`${server.url}/web/paper.html`);
-    await p3.waitForFunction(() => {
-      const el = document.querySelector("div[data-refinery]");
-      if (!el || !el.refinery) return false;
-      const s = el.refinery.state();
-      return s.live && s.frames > 0 && s.widgets && s.widgets["Step"];
-    }, null, { timeout: 60000, polling: 10 });
+    // The first widget to be interactive: the page opens on its title and contents, so the
+    // first widgets in or near the view start (the rest wait for the reader).
+    await p3.waitForFunction(() => Array.from(document.querySelectorAll("div[data-refinery]")).some((el) => {
+      const s = el.refinery && el.refinery.state();
+      return s && s.live && s.frames > 0 && s.widgets && s.widgets["Step"];
+    }), null, { timeout: 60000, polling: 10 });
     const first = Date.now() - t0;
     const n = await p3.evaluate(() => document.querySelectorAll("div[data-refinery]").length);
     const s0 = Date.now();
@@ -176,10 +182,12 @@ try {
     await ctx.close();
   }
   const firsts = paper.map((r) => r.first).sort((a, b) => a - b);
-  console.log(`paper page (${paper[0].n} widgets): first widget interactive best ${firsts[0]}, median ${firsts[1]} ms ` +
+  say(`paper page (${paper[0].n} widgets): first widget interactive best ${firsts[0]}, median ${firsts[1]} ms ` +
     `(of 3: ${paper.map((r) => r.first).join(", ")}); after a scroll to every widget (${paper.map((r) => (r.scroll / 1000).toFixed(0)).join(", ")} s): ` +
     `wasm memory ${paper.map((r) => (r.mem / 2 ** 20).toFixed(0)).join(", ")} MB, ` +
     `live ${paper[0].live}, parked ${paper[0].parked}, contexts lost ${paper.reduce((a, r) => a + r.lost, 0)}`);
+  fs.appendFileSync(path.join(ROOT, "bench", "results.md"),
+    `\n## bench/app.mjs ${process.argv.slice(2).join(" ")}, ${new Date().toISOString()}\n\n\`\`\`\n${printed.join("\n")}\n\`\`\`\n`);
 } finally {
   await browser.close();
   server.stop();

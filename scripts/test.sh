@@ -72,7 +72,7 @@ suite native tests 100 cargo test --workspace --no-fail-fast
 suite fuzz lint 0 scripts/fuzz.sh 20
 suite web-bundle lint 0 scripts/build-web.sh
 suite wasm tests 3 wasm-pack --log-level warn test --headless --chrome crates/app
-suite browser tests 65 node --test tests/e2e/
+suite browser tests 76 node --test tests/e2e/
 
 echo
 if [ ${#failed_suites[@]} -gt 0 ]; then

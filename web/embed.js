@@ -238,7 +238,8 @@
       if (s.phase !== "live") return;
       show(index(JSON.parse(s.handle.state()).step));
     };
-    setInterval(s.lessonTick, 100);
+    s.lessonTimer = setInterval(s.lessonTick, 100);
+    s.lessonBar = bar;
     show(index(s.opts.step !== undefined ? Number(s.opts.step) : l.steps[0].step));
   }
 
@@ -310,15 +311,24 @@
     };
     // Tab leaves the widget (egui would keep it for its own focus order and trap the
     // keyboard in the page): the key never reaches eframe, the browser moves the focus.
-    el.addEventListener("keydown", (e) => {
+    const tab = (e) => {
       if (e.key === "Tab" && !e.ctrlKey && !e.metaKey && !e.altKey) e.stopPropagation();
-    }, true);
-    document.addEventListener("pointerdown", (e) => { if (!el.contains(e.target)) s.setEngaged(false); }, true);
-    el.addEventListener("focusout", (e) => {
+    };
+    const away = (e) => { if (!el.contains(e.target)) s.setEngaged(false); };
+    const left = (e) => {
       // Not when another widget's start takes the focus a moment (it comes back).
       if (isStartingInput(e.relatedTarget)) return;
       if (!e.relatedTarget || !el.contains(e.relatedTarget)) s.setEngaged(false);
-    });
+    };
+    el.addEventListener("keydown", tab, true);
+    document.addEventListener("pointerdown", away, true);
+    el.addEventListener("focusout", left);
+    // Taken off when the widget is destroyed (the element may be mounted again).
+    s.unlisten = () => {
+      el.removeEventListener("keydown", tab, true);
+      document.removeEventListener("pointerdown", away, true);
+      el.removeEventListener("focusout", left);
+    };
   }
   function engageCanvas(s, canvas) {
     let down = null;
@@ -344,7 +354,8 @@
   // the nearest first, and never parks one for its distance.
   const LIVE_CAP = 8;
   const NEAR = "50% 0px";   // a widget this close to the viewport starts
-  const KEEP = "150% 0px";  // ...and one farther than this is parked (on a long page)
+  const KEEP = "150% 0px";  // ...one this close too, while 3 of the 8 are free; one farther
+                            // than this is parked (on a long page)
   const slots = [];
   let liveCount = 0;
 
@@ -373,7 +384,11 @@
           const t = e.target.__refinerySlot;
           if (t) {
             t.near = e.isIntersecting;
-            if (t.near) { touch(t); t.seen = true; }
+            if (t.near) {
+              touch(t);
+              t.seen = true;
+              if (t.phase === "lost" && t.losses <= 3) t.want = true;
+            }
           }
         }
         pump();
@@ -520,6 +535,7 @@
     s.parks++;
     s.why = why;
     setNote(s, "Paused off screen: it resumes when you scroll to it (or click here).");
+    setTimeout(pump, 0); // a command that came meanwhile, or a widget waiting for room
   }
   function remember(s) {
     try {
@@ -559,6 +575,7 @@
     const t0 = performance.now();
     try {
       const m = await engine();
+      if (s.phase !== "starting") { canvas.remove(); return; } // destroyed meanwhile
       handle = new m.WebHandle();
       if (s.resume) handle.set_resume(s.resume);
       // Frames count on across restarts (state().frames only rises).
@@ -579,6 +596,8 @@
     } catch (e) {
       if (s.handle === handle) stop(s);
       else canvas.remove();
+      if (handle) { try { handle.free(); } catch (f) { /* freed */ } }
+      if (s.phase === "destroyed") return;
       s.phase = "error";
       s.error = message(e);
       dropPicture(s);
@@ -589,17 +608,24 @@
     }
     if (s.handle !== handle) return; // lost while starting
     s.phase = "live";
+    s.want = false;
     touch(s);
     if (s.startedMs === null) s.startedMs = performance.now() - t0;
     s.starts++;
     if (s.listeners.size) listen(s);
     for (const k of s.wakers.splice(0)) k.resolve(s.widget);
-    // The picture stays over the canvas until the canvas has drawn (no blank between).
-    if (s.picture || s.note) {
-      shown(s.el, s).then(() => {
-        if (s.phase === "live" && s.handle === handle) { dropPicture(s); setNote(s, null); }
-      });
-    }
+    // The picture stays over the canvas until the canvas has drawn (no blank between); a
+    // widget that has drawn again is no longer counted as lost.
+    const drew = () => s.phase === "live" && s.handle === handle && JSON.parse(handle.state()).frames > 0;
+    const whenDrawn = async () => {
+      await shown(s.el, s);
+      while (s.phase === "live" && s.handle === handle && !drew()) await new Promise((r) => setTimeout(r, 250));
+      if (!drew()) return;
+      dropPicture(s);
+      setNote(s, null);
+      s.losses = 0;
+    };
+    if (s.picture || s.note || s.losses) whenDrawn();
     // Commands that came while it was parked, in order.
     const pending = s.pending.splice(0);
     for (const c of pending) {
@@ -639,9 +665,13 @@
           }
         }
         await Promise.all(parks);
+        // Those near the view; on a long page, while there is room to spare, also those a
+        // little farther (within KEEP), so that the next figure is ready as the reader gets
+        // there (the page opens on its title: its first figures start at once).
+        const spare = liveCount < LIVE_CAP - 2;
         const candidates = slots.filter((s) =>
           ["waiting", "parked", "lost"].includes(s.phase) &&
-          (s.want || (s.phase !== "lost" && (s.near || !many))));
+          (s.want || (s.phase !== "lost" && (s.near || !many || (spare && s.kept)))));
         if (!candidates.length) break;
         const rank = (s) => (s.want ? 0 : 1e9) + distance(s);
         candidates.sort((a, b) => rank(a) - rank(b));
@@ -650,6 +680,8 @@
           const room = makeRoom(next);
           if (!room) break;
           await room;
+          // Destroyed or started meanwhile: choose again.
+          if (!slots.includes(next) || !["waiting", "parked", "lost"].includes(next.phase)) continue;
         }
         next.want = false;
         try {
@@ -672,7 +704,9 @@
     const live = slots.filter((s) => s.phase === "live" && s !== next);
     live.sort((a, b) => cost(a) - cost(b));
     const victim = live[0];
-    if (!victim || (!next.want && (victim.near || victim.engaged))) return null;
+    // Only a widget in view (or near) may push out one in view; one the script calls far off
+    // waits, its commands queued, until one out of view can go.
+    if (!victim || ((!next.want || !next.near) && (victim.near || victim.engaged))) return null;
     return park(victim, "room");
   }
   // A widget the page's script calls stays live (not parked for its distance) until the
@@ -704,6 +738,7 @@
       const json = JSON.stringify(c);
       if (s.phase === "live") return s.handle.command(json);
       if (s.phase === "error") throw new Error(s.error);
+      if (engine.module) engine.module.check_command(json); // an error now, not when it runs
       s.pending.push(json);
       wake(s);
     };
@@ -777,6 +812,14 @@
           }
         };
       },
+      /** Sets the canvas's height in CSS pixels (100-4000), e.g. to follow an iframe. */
+      setHeight: (px) => {
+        const h = Number(px);
+        if (!(h >= 100 && h <= 4000)) throw new Error(`height ${px}: must be between 100 and 4000`);
+        s.height = h;
+        if (s.stage) s.stage.style.height = `${h}px`;
+        if (s.canvas) s.canvas.style.height = `${h}px`;
+      },
       /** Parks the widget now (its picture kept; it comes back when in view or woken). */
       park: () => park(s, "asked"),
       /** Makes the widget live (parking another if LIVE_CAP are); resolves once it runs. */
@@ -784,6 +827,7 @@
         if (s.phase === "live") return resolve(w);
         if (s.phase === "error") return reject(new Error(s.error));
         s.wakers.push({ resolve, reject });
+        pin(s);
         wake(s, true);
       }),
       destroy: () => {
@@ -791,6 +835,10 @@
         s.phase = "destroyed";
         dropPicture(s);
         setNote(s, null);
+        if (s.unlisten) s.unlisten();
+        if (s.lessonTimer) clearInterval(s.lessonTimer);
+        if (s.lessonBar) s.lessonBar.remove();
+        for (const k of s.wakers.splice(0)) k.reject(new Error("the widget was destroyed"));
         if (nearObserver) { nearObserver.unobserve(s.el); keepObserver.unobserve(s.el); }
         const i = slots.indexOf(s);
         if (i >= 0) slots.splice(i, 1);

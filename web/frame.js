@@ -38,19 +38,21 @@
   // Without a height of its own the widget fills the frame, and follows it when it resizes.
   function fill(opts) {
     if (opts.height !== undefined) return false;
-    opts.height = String(Math.max(100, Math.min(4000, window.innerHeight - extra())));
+    opts.height = String(Math.max(100, Math.min(4000, window.innerHeight)));
     return true;
   }
-  // What the frame shows besides the canvas (a lesson's captions).
+  // What the frame shows besides the canvas (a lesson's captions, an error), margins and all.
   const extra = () => {
-    let h = 0;
-    for (const c of el.children) if (!c.classList.contains("refinery-stage")) h += c.offsetHeight;
-    return h;
+    const stage = el.querySelector(".refinery-stage");
+    return Math.max(0, el.getBoundingClientRect().height - (stage ? stage.getBoundingClientRect().height : 0));
   };
+  const fit = (w) => w.setHeight(Math.max(100, Math.min(4000, Math.floor(window.innerHeight - extra()))));
 
+  // The height of what the frame shows (the widget's element: not the frame's own viewport,
+  // which a host that follows these messages would only ever grow).
   let lastHeight = -1;
   function sendHeight() {
-    const h = Math.ceil(document.documentElement.scrollHeight);
+    const h = Math.ceil(el.getBoundingClientRect().height);
     if (h !== lastHeight) {
       lastHeight = h;
       post({ type: "height", height: h });
@@ -87,6 +89,24 @@
     }
   }
 
+  // Messages from the host, from the start (before the widget runs they are answered "not
+  // ready").
+  let widget = null;
+  let summary = null;
+  window.addEventListener("message", (e) => {
+    if (e.source !== host) return;
+    const d = e.data;
+    if (!d || typeof d !== "object" || d.source !== "refinery") return; // not for us
+    try {
+      if (!widget) throw new Error("not ready yet (wait for the \"ready\" message)");
+      if (d.type === "command") command(widget, d);
+      else if (d.type === "state") post({ type: "state", state: summary() });
+      else throw new Error(`unknown message type "${d.type}"`);
+    } catch (err) {
+      post({ type: "error", message: "ignored: " + err.message });
+    }
+  });
+
   async function main() {
     let opts;
     try {
@@ -110,24 +130,12 @@
     for (let k = 0; k < 240 && !(w.state().frames > 0); k++) {
       await new Promise((r) => { requestAnimationFrame(r); setTimeout(r, 100); });
     }
-    const summary = () => {
+    summary = () => {
       const s = w.state();
       return { step: s.step, known_steps: s.known_steps, done: s.done, triangles: s.triangles,
         vertices: s.vertices, last_event: s.last_event || null, exercise: s.exercise || null,
         error: s.error || null };
     };
-    window.addEventListener("message", (e) => {
-      if (e.source !== host) return;
-      const d = e.data;
-      if (!d || typeof d !== "object" || d.source !== "refinery") return; // not for us
-      try {
-        if (d.type === "command") command(w, d);
-        else if (d.type === "state") post({ type: "state", state: summary() });
-        else throw new Error(`unknown message type "${d.type}"`);
-      } catch (err) {
-        post({ type: "error", message: "ignored: " + err.message });
-      }
-    });
     // Steps: every step forward (the last of each batch the widget reports), and any
     // move back.
     let reported = w.state().step;
@@ -156,12 +164,11 @@
     };
     setInterval(tick, 100);
     if (filling) {
-      window.addEventListener("resize", () => {
-        const h = Math.max(100, window.innerHeight - extra());
-        for (const n of el.querySelectorAll(".refinery-stage, .refinery-canvas")) n.style.height = `${h}px`;
-      });
+      fit(w); // the captions under it, now that they are there
+      window.addEventListener("resize", () => fit(w));
     }
-    new ResizeObserver(sendHeight).observe(document.documentElement);
+    new ResizeObserver(sendHeight).observe(el);
+    widget = w;
     post({ type: "ready", state: summary() });
     sendHeight();
   }

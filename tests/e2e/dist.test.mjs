@@ -8,33 +8,14 @@ import assert from "node:assert/strict";
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
-import { execFileSync, spawn } from "node:child_process";
-import net from "node:net";
-import { useBrowser, ROOT, waitState, clickWidget, settled } from "./harness.mjs";
+import { execFileSync } from "node:child_process";
+import { useBrowser, startServer, ROOT, waitState, clickWidget, settled } from "./harness.mjs";
 
 const env = useBrowser();
 const SUB = "courses/geometry-2027/refinery";
 let site;
 let base;
 
-async function serve(dir) {
-  const srv = net.createServer();
-  srv.listen(0, "127.0.0.1");
-  await new Promise((r) => srv.on("listening", r));
-  const { port } = srv.address();
-  await new Promise((r) => srv.close(r));
-  const proc = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", dir],
-    { stdio: "ignore" });
-  for (let i = 0; i < 100; i++) {
-    const ok = await new Promise((res) => {
-      const s = net.connect(port, "127.0.0.1", () => { s.end(); res(true); });
-      s.on("error", () => res(false));
-    });
-    if (ok) break;
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  return { url: `http://127.0.0.1:${port}`, stop: () => proc.kill() };
-}
 
 before(async () => {
   await env.ready;
@@ -45,7 +26,7 @@ before(async () => {
   fs.cpSync(path.join(ROOT, "dist", "web"), dest, { recursive: true });
   // Only the folder: nothing of the repository beside it.
   assert.ok(!fs.existsSync(path.join(root, "web")) && !fs.existsSync(path.join(root, "index.html")));
-  site = await serve(root);
+  site = await startServer(root);
   base = `${site.url}/${SUB}`;
 });
 after(() => site && site.stop());

@@ -8,34 +8,13 @@ import assert from "node:assert/strict";
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
-import { spawn } from "node:child_process";
-import net from "node:net";
-import { useBrowser } from "./harness.mjs";
+import { useBrowser, startServer } from "./harness.mjs";
 
 const env = useBrowser();
 let host = null;
 let page;
 
 
-/** A second static server: the host page's own origin. */
-async function serve(dir) {
-  const srv = net.createServer();
-  srv.listen(0, "127.0.0.1");
-  await new Promise((r) => srv.on("listening", r));
-  const { port } = srv.address();
-  await new Promise((r) => srv.close(r));
-  const proc = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", dir],
-    { stdio: "ignore" });
-  for (let i = 0; i < 100; i++) {
-    const ok = await new Promise((res) => {
-      const s = net.connect(port, "127.0.0.1", () => { s.end(); res(true); });
-      s.on("error", () => res(false));
-    });
-    if (ok) break;
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  return { url: `http://127.0.0.1:${port}`, stop: () => proc.kill() };
-}
 
 before(async () => {
   await env.ready;
@@ -63,7 +42,7 @@ before(async () => {
   });
   window.send = (id, msg) => document.getElementById(id).contentWindow.postMessage(msg, "*");
 </script></body></html>`);
-  host = await serve(dir);
+  host = await startServer(dir);
   page = await env.browser.newPage({ viewport: { width: 900, height: 1000 } });
   await page.goto(`${host.url}/host.html`);
 });
@@ -89,9 +68,15 @@ test("the frame says ready and its height, from its own origin", async () => {
     const h = await waitMsg(id, (m) => m.type === "height" && m.height >= 300, `${id} height`);
     assert.ok(h.height < 1000, `a height in CSS pixels: ${h.height}`);
   }
-  // The host sized the frame by it: the widget fills it, nothing cut off.
+  // The host sized the frame by it: the widget fills it, nothing cut off, and the frame does
+  // not grow on its own (a host that follows the heights ends at the content's).
   const r = await page.evaluate(() => document.getElementById("le").getBoundingClientRect().height);
   assert.ok(r >= 300, `frame height ${r}`);
+  const f = frameOf("le");
+  const content = await f.evaluate(() => Math.ceil(document.getElementById("widget").getBoundingClientRect().height));
+  const hs = (await msgs("le", "height")).map((m) => m.height);
+  assert.equal(hs[hs.length - 1], content, `the last height is the content's: ${hs}`);
+  assert.ok(hs.length <= 4, `a few height messages, not a growing loop: ${hs}`);
 });
 
 test("an exercise answered by a real click in the frame reaches the host", async () => {

@@ -22,10 +22,12 @@ async function freePort() {
   return port;
 }
 
-export async function startServer() {
+/** A static server of `dir` (the repository by default) on 127.0.0.1 and a free port: a
+ *  second one is another origin (a host page embedding an iframe, a copy of `make dist`). */
+export async function startServer(dir = ROOT) {
   const port = await freePort();
   const proc = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1",
-    "--directory", ROOT], { stdio: "ignore" });
+    "--directory", dir], { stdio: "ignore" });
   // Wait until it accepts connections.
   for (let i = 0; i < 100; i++) {
     const ok = await new Promise((res) => {

@@ -155,6 +155,12 @@ test("a parked widget comes back with its step, its view and its exercise's scor
     null, { timeout: 60000 });
   assert.equal(await page.locator("#w1 .refinery-picture").count(), 1, "a picture while parked");
   assert.equal(await page.locator("#w1 canvas.refinery-canvas").count(), 0, "no canvas (no context) while parked");
+  // A bad call on a parked widget is an error at once (not when it wakes), and wakes nothing.
+  const bad = await page.evaluate(() => {
+    try { document.getElementById("w1").refinery.back(-2); return "accepted"; } catch (e) { return String(e); }
+  });
+  assert.match(bad, /unknown command/);
+  assert.equal((await wstate(1)).lifecycle, "parked");
   const back = await visit(1);
   assert.equal(back.step, answered.step, "the step");
   assert.deepEqual([back.exercise.asked, back.exercise.correct], [answered.exercise.asked, answered.exercise.correct],

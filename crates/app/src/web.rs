@@ -7,6 +7,48 @@ use crate::export::{Command, Shared};
 use std::sync::Arc;
 use wasm_bindgen::prelude::*;
 
+/// A command of the widget API, checked: what [`WebHandle::command`] would do, or the error
+/// it would give (the page checks a command for a parked widget before queueing it).
+#[wasm_bindgen]
+pub fn check_command(json: String) -> Result<(), JsValue> {
+    parse_command(&json).map(|_| ())
+}
+
+fn parse_command(json: &str) -> Result<Command, JsValue> {
+    let v: serde_json::Value =
+        serde_json::from_str(json).map_err(|e| JsValue::from_str(&e.to_string()))?;
+    let n = |k: &str| v.get(k).and_then(|x| x.as_u64());
+    let c = if let Some(k) = n("step") {
+        Command::Step(k)
+    } else if let Some(k) = n("back") {
+        Command::Back(k)
+    } else if let Some(k) = n("seek") {
+        Command::Seek(k)
+    } else if v.get("run").is_some() {
+        Command::Run
+    } else if v.get("cancel").is_some() {
+        Command::Cancel
+    } else if v.get("reset").is_some() {
+        Command::Reset
+    } else if let Some(b) = v.get("play").and_then(|x| x.as_bool()) {
+        Command::Play(b)
+    } else if let Some(p) = v.get("poly").and_then(|x| x.as_str()) {
+        if p.len() > crate::embed::MAX_POLY_BYTES {
+            return Err(JsValue::from_str("poly: too large"));
+        }
+        Command::SetPoly(p.to_string())
+    } else if let Some(a) = v.get("answer") {
+        Command::Answer(crate::exercise::Answer::from_json(a).map_err(|e| JsValue::from_str(&e))?)
+    } else if let Some(view) = v.get("view") {
+        crate::export::view_command(view).map_err(|e| JsValue::from_str(&e))?
+    } else if let Some(o) = v.get("options") {
+        Command::SetOptions(o.to_string())
+    } else {
+        return Err(JsValue::from_str(&format!("unknown command {json}")));
+    };
+    Ok(c)
+}
+
 /// Checks a widget's options (JSON of strings, as for `start_with`) without starting it: the
 /// page shows a bad option in its widget at once, not when the reader reaches it.
 #[wasm_bindgen]
@@ -84,43 +126,11 @@ impl WebHandle {
     }
 
     /// Sends a command: `{"step": n}`, `{"back": n}`, `{"seek": n}`, `{"run": true}`,
-    /// `{"cancel": true}`, `{"reset": true}`, `{"play": bool}`, `{"poly": text}`, `{"options": {...}}`.
+    /// `{"cancel": true}`, `{"reset": true}`, `{"play": bool}`, `{"poly": text}`,
+    /// `{"options": {...}}`, `{"answer": ...}`, `{"view": {...}}` (see [`check_command`]).
     #[wasm_bindgen]
     pub fn command(&self, json: String) -> Result<(), JsValue> {
-        let v: serde_json::Value =
-            serde_json::from_str(&json).map_err(|e| JsValue::from_str(&e.to_string()))?;
-        let n = |k: &str| v.get(k).and_then(|x| x.as_u64());
-        let c = if let Some(k) = n("step") {
-            Command::Step(k)
-        } else if let Some(k) = n("back") {
-            Command::Back(k)
-        } else if let Some(k) = n("seek") {
-            Command::Seek(k)
-        } else if v.get("run").is_some() {
-            Command::Run
-        } else if v.get("cancel").is_some() {
-            Command::Cancel
-        } else if v.get("reset").is_some() {
-            Command::Reset
-        } else if let Some(b) = v.get("play").and_then(|x| x.as_bool()) {
-            Command::Play(b)
-        } else if let Some(p) = v.get("poly").and_then(|x| x.as_str()) {
-            if p.len() > crate::embed::MAX_POLY_BYTES {
-                return Err(JsValue::from_str("poly: too large"));
-            }
-            Command::SetPoly(p.to_string())
-        } else if let Some(a) = v.get("answer") {
-            Command::Answer(
-                crate::exercise::Answer::from_json(a).map_err(|e| JsValue::from_str(&e))?,
-            )
-        } else if let Some(view) = v.get("view") {
-            crate::export::view_command(view).map_err(|e| JsValue::from_str(&e))?
-        } else if let Some(o) = v.get("options") {
-            Command::SetOptions(o.to_string())
-        } else {
-            return Err(JsValue::from_str(&format!("unknown command {json}")));
-        };
-        self.shared.push(c);
+        self.shared.push(parse_command(&json)?);
         Ok(())
     }
 
