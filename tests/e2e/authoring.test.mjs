@@ -46,10 +46,19 @@ test("a lesson written in the app, shared as a snippet, plays on a fresh page", 
     && t.share.snippet.includes("Three steps on"), (t) => t.share, "Share with the lesson");
   const { snippet, frame_url: frameUrl } = s.share;
   assert.ok(snippet.includes('data-example="narrow-slot"'), snippet);
+  // The lesson being written is kept with the drawing: a reload finds it.
+  await page.reload();
+  const again = await waitState(page, (t) => t.started && t.frames > 2, "the app reloaded");
+  assert.equal(again.lesson_draft_steps, 2, "the lesson survives a reload");
   assert.ok(snippet.includes(`src="${env.server.url}/web/embed.js"`), snippet);
-  // The preview shows the frame as it will look.
+  // The preview shows the frame as it will look (Share opened again after the reload).
+  await clickWidget(page, "Lessons");
+  await clickWidget(page, "lesson share");
+  const s2 = await settled(page, (t) => t.share && t.share.frame_url.includes("Three%20steps%20on"),
+    (t) => t.share, "Share again, with the lesson kept");
   await clickWidget(page, "share preview");
-  await page.waitForFunction((u) => document.getElementById("preview_frame").src === u, frameUrl, { timeout: 30000 });
+  await page.waitForFunction((u) => document.getElementById("preview_frame").src === u,
+    s2.share.frame_url, { timeout: 30000 });
 
   // A fresh page: the snippet pasted in (its script element made anew, as a parser would).
   const fresh = await env.browser.newPage({ viewport: { width: 900, height: 900 } });

@@ -16,7 +16,7 @@ use crate::embed::{encode, options_for};
 use serde_json::json;
 
 /// One step of a teacher's lesson.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DraftStep {
     pub step: u64,
     pub caption: String,
@@ -24,8 +24,9 @@ pub struct DraftStep {
     pub shading: Shading,
 }
 
-/// A teacher's lesson, as written in the Lessons tab.
-#[derive(Clone, Debug, Default, PartialEq)]
+/// A teacher's lesson, as written in the Lessons tab (kept in the browser with the drawing).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct LessonDraft {
     pub title: String,
     pub steps: Vec<DraftStep>,

@@ -10,6 +10,8 @@ pub(super) struct LessonsPanel {
     pub(super) open: Option<(usize, u64, u64)>,
     /// The teacher's own lesson being written (share_window.rs).
     pub(super) draft: super::share_window::Draft,
+    /// The draft as last saved (share_window.rs).
+    pub(super) saved: Option<super::share_window::Draft>,
 }
 
 impl LessonsPanel {

@@ -235,6 +235,14 @@ impl RefineryApp {
                     .is_some_and(|t| t.starts_with(crate::store::MARKER))
             });
         let mut app = Self::with_document(saved.unwrap_or_default());
+        if persist {
+            if let Some(l) = cc.storage.and_then(|s| {
+                eframe::get_value::<crate::authoring::LessonDraft>(s, share_window::LESSON_KEY)
+            }) {
+                app.lessons.saved = Some(l.clone());
+                app.lessons.draft = l;
+            }
+        }
         app.shared = shared;
         app.has_gl = cc.gl.is_some();
         if in_database {
@@ -646,6 +654,7 @@ impl eframe::App for RefineryApp {
         }
         self.ui_root(ui);
         self.save_now(Some(frame));
+        self.save_lesson(frame);
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

@@ -261,3 +261,20 @@ impl RefineryApp {
 
 /// The lesson being written (kept with the Lessons tab's state).
 pub(super) type Draft = LessonDraft;
+
+/// Where the full app keeps the lesson being written (beside the drawing).
+pub(super) const LESSON_KEY: &str = "refinery.lesson";
+
+impl RefineryApp {
+    /// Saves the lesson being written when it changed (the full app: a reload keeps it).
+    pub(super) fn save_lesson(&mut self, frame: &mut eframe::Frame) {
+        if !self.settings.persist || self.lessons.saved.as_ref() == Some(&self.lessons.draft) {
+            return;
+        }
+        if let Some(s) = frame.storage_mut() {
+            eframe::set_value(s, LESSON_KEY, &self.lessons.draft);
+            s.flush();
+            self.lessons.saved = Some(self.lessons.draft.clone());
+        }
+    }
+}
