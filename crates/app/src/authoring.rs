@@ -33,16 +33,7 @@ pub struct LessonDraft {
 }
 
 fn overlay_names(o: &Overlays) -> String {
-    let names: Vec<&str> = [
-        ("radii", o.radii),
-        ("parents", o.parents),
-        ("kinds", o.kinds),
-        ("rejected", o.rejected),
-    ]
-    .iter()
-    .filter(|(_, on)| *on)
-    .map(|(n, _)| *n)
-    .collect();
+    let names = o.names();
     if names.is_empty() {
         "none".into()
     } else {

@@ -168,16 +168,12 @@ impl RefineryApp {
             share: self.share_snapshot(),
             lesson_draft_steps: self.lessons.draft.steps.len(),
             shading: format!("{:?}", self.shading).to_lowercase(),
-            overlays: [
-                ("radii", self.overlays.radii),
-                ("parents", self.overlays.parents),
-                ("kinds", self.overlays.kinds),
-                ("rejected", self.overlays.rejected),
-            ]
-            .iter()
-            .filter(|(_, on)| *on)
-            .map(|(n, _)| n.to_string())
-            .collect(),
+            overlays: self
+                .overlays
+                .names()
+                .into_iter()
+                .map(String::from)
+                .collect(),
             ..Default::default()
         };
         match &self.player.timeline {

@@ -168,6 +168,22 @@ pub struct Overlays {
     pub grid: bool,
 }
 
+impl Overlays {
+    /// The names of the overlays on (the grid aside), as lessons and the state export say
+    /// them: `radii`, `parents`, `kinds`, `rejected`.
+    pub fn names(&self) -> Vec<&'static str> {
+        [
+            ("radii", self.radii),
+            ("parents", self.parents),
+            ("kinds", self.kinds),
+            ("rejected", self.rejected),
+        ]
+        .into_iter()
+        .filter_map(|(n, on)| on.then_some(n))
+        .collect()
+    }
+}
+
 /// Most overlay shapes drawn at once (beyond, the overlay says it is thinned).
 pub const OVERLAY_LIMIT: usize = 4000;
 
