@@ -2,7 +2,8 @@
 # Installs what Refinery needs, skipping whatever is already there (idempotent).
 #   scripts/setup.sh run    the wasm toolchain (for building and serving the web app)
 #   scripts/setup.sh test   that, plus Chromium, chromedriver, npm packages, rustfmt/clippy,
-#                           and Python's numpy + shapely for the independent mesh checker
+#                           and Python's numpy + shapely for the independent mesh checker,
+#                           meshio, ezdxf and svgelements for the formats tests' oracles
 # Versions follow ../shared/TOOLCHAIN.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -66,6 +67,13 @@ setup_test() {
       || python3 -m pip install --quiet --break-system-packages numpy shapely 2>/dev/null \
       || { $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
            $SUDO apt-get install -y -qq python3-numpy python3-shapely; }
+  fi
+  # The importers' and exporters' oracles (tests/formats_oracle.py): other programs' readers
+  # of SVG (svgelements), DXF (ezdxf) and .msh/.vtu (meshio), pinned.
+  if ! python3 -c "import meshio, ezdxf, svgelements" 2>/dev/null; then
+    say "installing meshio, ezdxf and svgelements (the formats tests' independent readers)"
+    python3 -m pip install --quiet meshio==5.3.5 ezdxf==1.4.5 svgelements==1.9.6 2>/dev/null \
+      || python3 -m pip install --quiet --break-system-packages meshio==5.3.5 ezdxf==1.4.5 svgelements==1.9.6
   fi
 }
 

@@ -147,6 +147,17 @@ struct Options {
     edges: bool,
     neighbors: bool,
     no_poly: bool,
+    /// `--holes=auto` (found by nesting or the drawing's fill rule) or `--holes=given`.
+    holes: Option<bool>,
+    /// `--msh[=4.1|2.2]`: also write gmsh's `.msh`.
+    msh: Option<refinery_formats::msh::Version>,
+    /// `--vtu`: also write VTK's `.vtu`.
+    vtu: bool,
+    /// `--size=EXPR` and `--size-floor=L`: a size field.
+    size: Option<String>,
+    size_floor: Option<f64>,
+    /// `--tolerance=T`: curve flattening for SVG and DXF, relative to the drawing's size.
+    tolerance: Option<f64>,
     file: Option<String>,
 }
 
@@ -222,6 +233,35 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                 Some(("svg", f)) => o.svg = Some(Some(f.to_string())),
                 Some(("queue", q)) => {
                     o.queue = Some(q.parse().map_err(|e| format!("--queue: {e}"))?)
+                }
+                Some(("holes", h)) => {
+                    o.holes = Some(match h {
+                        "auto" => true,
+                        "given" => false,
+                        _ => {
+                            return Err(format!(
+                                "--holes={h}: auto (found from the segments) or given (the hole points as written)"
+                            ))
+                        }
+                    })
+                }
+                None if long == "msh" => o.msh = Some(refinery_formats::msh::Version::V41),
+                Some(("msh", v)) => {
+                    o.msh = Some(refinery_formats::msh::Version::parse(v).map_err(|e| format!("--msh: {e}"))?)
+                }
+                None if long == "vtu" => o.vtu = true,
+                Some(("size", e)) => {
+                    refinery_engine::field::SizeExpr::parse(e).map_err(|e| format!("--{e}"))?;
+                    o.size = Some(e.to_string());
+                }
+                Some(("size-floor", f)) => {
+                    o.size_floor = Some(
+                        refinery_engine::refine::params::number("--size-floor", f, 0.0, f64::MAX)
+                            .and_then(|x| if x > 0.0 { Ok(x) } else { Err("--size-floor must be positive".into()) })?,
+                    )
+                }
+                Some(("tolerance", t)) => {
+                    o.tolerance = Some(refinery_engine::refine::params::number("--tolerance", t, 1e-9, 0.49)?)
                 }
                 _ => return Err(format!("unknown option --{long}")),
             }
@@ -432,6 +472,8 @@ fn params_of(o: &Options, no_segments: bool) -> Params {
         1 => refinery_engine::SteinerBan::Boundary,
         _ => refinery_engine::SteinerBan::Segments,
     };
+    p.size.clone_from(&o.size);
+    p.size_floor = o.size_floor;
     p
 }
 
@@ -455,17 +497,50 @@ fn run(o: &Options) -> Result<(), String> {
     let file = o.file.as_ref().ok_or("no input file")?;
     let mut path = PathBuf::from(file);
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    let drawing = refinery_formats::Format::of_name(&path.to_string_lossy())
+        .filter(|_| !o.refine && ext != "poly" && ext != "node");
     if o.refine && (ext == "ele" || ext == "area") {
         // `-r box.1.ele` names the mesh as well as `-r box.1`.
         path = path.with_extension(if o.poly { "poly" } else { "node" });
-    } else if ext != "poly" && ext != "node" {
+    } else if drawing.is_none() && ext != "poly" && ext != "node" {
         path = PathBuf::from(format!("{file}.{}", if o.poly { "poly" } else { "node" }));
     }
-    let is_poly = path.extension().and_then(|e| e.to_str()) == Some("poly");
+    let is_poly = drawing.is_some() || path.extension().and_then(|e| e.to_str()) == Some("poly");
     let t_start = std::time::Instant::now();
-    let text = read(&path)?;
+    let text = if drawing.is_some() {
+        // A DXF may be in its code page (ANSI_1252): only text entities, not read, use it.
+        let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        String::from_utf8_lossy(&bytes).into_owned()
+    } else {
+        read(&path)?
+    };
     let name = path.display().to_string();
-    let parsed: PolyFile = if is_poly {
+    let mut names = refinery_formats::msh::Names::default();
+    let parsed: PolyFile = if let Some(format) = drawing {
+        // SVG, DXF, GeoJSON: a PSLG with its holes decided by the drawing's own rule.
+        let opts = refinery_formats::ImportOptions {
+            tolerance: o.tolerance.unwrap_or(1e-3),
+            holes: o.holes != Some(false),
+        };
+        let imp =
+            refinery_formats::import(&text, format, &opts).map_err(|e| format!("{name}: {e}"))?;
+        if !o.quiet {
+            for n in &imp.notes {
+                eprintln!("refinery: {name}: note: {n}");
+            }
+        }
+        names.markers = imp.marker_names.clone();
+        names.attributes = imp.region_names.clone();
+        PolyFile {
+            pslg: imp.pslg,
+            base: 1,
+            n_attributes: 0,
+            attributes: Vec::new(),
+            vertex_lines: Vec::new(),
+            segment_lines: Vec::new(),
+            needs_node_file: false,
+        }
+    } else if is_poly {
         let f = parse_poly(&text, None).map_err(|e| format!("{name}: {e}"))?;
         if f.needs_node_file {
             let node_path = path.with_extension("node");
@@ -477,11 +552,22 @@ fn run(o: &Options) -> Result<(), String> {
     } else {
         parse_node(&text).map_err(|e| format!("{name}: {e}"))?
     };
+    if o.tolerance.is_some() && drawing.is_none() {
+        return Err(
+            "--tolerance flattens the curves of an SVG or DXF drawing; this input has none".into(),
+        );
+    }
     let mut pslg = parsed.pslg.clone();
-    if !(o.poly && is_poly) {
+    if !(o.poly && is_poly) && drawing.is_none() {
         pslg.segments.clear();
         pslg.holes.clear();
         pslg.regions.clear();
+    }
+    if o.holes == Some(true) && drawing.is_none() {
+        // Holes by nesting, added to those the file gives (written to the output .poly).
+        let found =
+            refinery_engine::faces::holes_by_nesting(&pslg).map_err(|e| format!("{name}: {e}"))?;
+        pslg.holes.extend(found);
     }
     let params = params_of(o, pslg.segments.is_empty() && !o.refine);
     if o.area.is_none() {
@@ -548,8 +634,20 @@ fn run(o: &Options) -> Result<(), String> {
         }
     })?;
     if !o.quiet {
-        for n in r.notes() {
+        // A drawing's outlines cross and repeat often: its first notes, and how many more.
+        let shown = if drawing.is_some() && !o.verbose {
+            8
+        } else {
+            usize::MAX
+        };
+        for n in r.notes().iter().take(shown) {
             eprintln!("refinery: {name}: note: {n}");
+        }
+        if r.notes().len() > shown {
+            eprintln!(
+                "refinery: {name}: note: and {} more repairs of the drawing's segments (-V lists them)",
+                r.notes().len() - shown
+            );
         }
     }
     // Room for the final mesh: about one vertex per area bound of the domain with -a, else
@@ -623,7 +721,7 @@ fn run(o: &Options) -> Result<(), String> {
         std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
     };
     // The .poly of the output (segments and holes), when written, goes with the .node.
-    let poly_path = (o.poly && is_poly && !o.no_poly).then(|| file("poly"));
+    let poly_path = ((o.poly || drawing.is_some()) && is_poly && !o.no_poly).then(|| file("poly"));
     let node_and_poly = || {
         save_text(&node_path, |w| write_node_to(w, &out, base))?;
         match &poly_path {
@@ -664,6 +762,12 @@ fn run(o: &Options) -> Result<(), String> {
         let (vnode, vedge) = write_voronoi(&out, base);
         write("v.node", vnode)?;
         write("v.edge", vedge)?;
+    }
+    if let Some(v) = o.msh {
+        write("msh", refinery_formats::msh::write(&out, &names, v))?;
+    }
+    if o.vtu {
+        write("vtu", refinery_formats::vtu::write(&out))?;
     }
     if let Some(svg) = &o.svg {
         match svg {

@@ -26,6 +26,8 @@ pub mod cluster;
 pub mod debug;
 pub mod delete;
 pub mod diagnose;
+pub mod faces;
+pub mod field;
 pub mod geometry;
 pub mod lfs;
 pub mod lop;

@@ -204,6 +204,8 @@ pub enum InputError {
     NotATiling { triangles: f64, union: f64 },
     #[error("the constrained Delaunay triangulation could not be built: {0}")]
     Triangulation(String),
+    #[error("{message}")]
+    BadSize { message: String },
 }
 
 /// The input items an [`InputError`] is about, as data (the app draws them in red).

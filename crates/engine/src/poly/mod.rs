@@ -266,8 +266,13 @@ pub fn parse_poly(text: &str, node: Option<&str>) -> Result<PolyFile, ParseError
                 "the second endpoint"
             };
             let v = count(t.get(1 + k), ln, what, usize::MAX / 2)?;
-            if v < out.base || v - out.base >= nv.max(usize::from(out.needs_node_file) * usize::MAX)
-            {
+            // Without the vertices (in the .node, read in a second pass) the numbering is
+            // not known yet: that pass checks the endpoints against the .node's.
+            if out.needs_node_file {
+                *end = v;
+                continue;
+            }
+            if v < out.base || v - out.base >= nv {
                 return Err(ParseError {
                     line: ln,
                     message: format!(

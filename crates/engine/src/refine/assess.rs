@@ -16,7 +16,7 @@ impl Refiner {
     pub(crate) fn assess(&self, t: TriId) -> Option<BadTri> {
         let [a, b, c] = self.mesh.tri_points(t);
         let s = tri_shape(a, b, c);
-        let large = self.area_limit(t).is_some_and(|m| s.area > m);
+        let large = self.area_limit(t).is_some_and(|m| s.area > m) || self.exceeds_size(t);
         let ratio = if self.params.terminator.is_some() {
             self.non_input_ratio(t, &s)
         } else if self.params.shells && self.bears_small_input_angle(t) {
@@ -104,7 +104,20 @@ impl Refiner {
     pub(super) fn is_too_large(&self, t: TriId) -> bool {
         let [a, b, c] = self.mesh.tri_points(t);
         let area = crate::geometry::signed_area(a, b, c);
-        self.area_limit(t).is_some_and(|m| area > m)
+        self.area_limit(t).is_some_and(|m| area > m) || self.exceeds_size(t)
+    }
+
+    /// Has triangle `t` an edge longer than the size field at the edge's midpoint?
+    pub(super) fn exceeds_size(&self, t: TriId) -> bool {
+        let Some(f) = &self.size_field else {
+            return false;
+        };
+        let p = self.mesh.tri_points(t);
+        (0..3).any(|k| {
+            let (a, b) = (p[k], p[(k + 1) % 3]);
+            let h = f.at((a.x + b.x) / 2.0, (a.y + b.y) / 2.0);
+            a.dist2(b) > h * h
+        })
     }
 
     /// The area bound of triangle `t`: the smallest of the global one, its region's and,

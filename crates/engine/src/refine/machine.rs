@@ -7,6 +7,17 @@ impl Refiner {
     /// Builds the initial CDT of `pslg` (Fig. A.1 Lines 1–2) and queues the encroached
     /// subsegments (Lines 3–5).
     pub fn new(pslg: &Pslg, params: Params) -> Result<Refiner, InputError> {
+        params.validate()?;
+        // holes=auto: the hole points nesting finds, added to those given.
+        let auto;
+        let pslg = if params.holes_auto {
+            let mut p = pslg.clone();
+            p.holes.extend(crate::faces::holes_by_nesting(pslg)?);
+            auto = p;
+            &auto
+        } else {
+            pslg
+        };
         let opts = BuildOptions {
             convex_hull: params.convex_hull,
             keep_exterior: params.keep_exterior,
@@ -135,8 +146,15 @@ impl Refiner {
             deleted_for: Vec::new(),
             lens_cos2,
             area_field: None,
+            size_field: None,
             unrecorded: false,
         };
+        if let Some(e) = &r.params.size {
+            let e = crate::field::SizeExpr::parse(e)
+                .map_err(|message| InputError::BadSize { message })?;
+            let floor = r.default_size_floor();
+            r.size_field = Some(crate::field::SizeField::of_expr(e, floor));
+        }
         // Lines 3–5: test each subsegment of the initial triangulation for encroachment.
         // Each undirected subsegment once (from its lower half-edge), in slot order.
         let subsegments: Vec<EdgeId> = r.mesh.subsegments().collect();

@@ -30,6 +30,7 @@ mod machine;
 pub mod params;
 mod prior;
 mod segment_split;
+mod size;
 mod split_point;
 mod summary;
 mod terminator;
@@ -170,6 +171,8 @@ pub struct Refiner {
     input_angle: f64,
     /// Area bounds by location, when refining a previous mesh with an `.area` file.
     area_field: Option<std::sync::Arc<AreaField>>,
+    /// The size field ([`Params::size`] or a function set by [`Refiner::set_size_field`]).
+    size_field: Option<crate::field::SizeField>,
     /// Inside [`Refiner::run`], which drops the events: they are built without their
     /// cavities (a copy and an allocation a step that no one reads).
     unrecorded: bool,
@@ -217,6 +220,7 @@ impl Refiner {
             lens_cos2,
             input_angle,
             area_field,
+            size_field,
             unrecorded,
         } = self;
         params.clone_from(&o.params);
@@ -253,6 +257,7 @@ impl Refiner {
         *lens_cos2 = o.lens_cos2;
         *input_angle = o.input_angle;
         area_field.clone_from(&o.area_field);
+        size_field.clone_from(&o.size_field);
         *unrecorded = o.unrecorded;
     }
 

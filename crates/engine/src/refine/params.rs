@@ -71,6 +71,17 @@ pub struct Params {
     /// stays as it is: the angle bound is then not guaranteed (Triangle's behaviour).
     /// Beyond the paper.
     pub no_steiner: SteinerBan,
+    /// A size field (`size=` in the text form): the longest edge wanted at `(x, y)`, as an
+    /// expression ([`crate::field::SizeExpr`]: `0.02 + 0.1*hypot(x-1, y)`). A triangle with an
+    /// edge longer than the field at the edge's midpoint is split at its circumcenter, as
+    /// Triangle's `triunsuitable` would. Beyond the paper.
+    pub size: Option<String>,
+    /// The floor of the size field (`size-floor=`): it is never followed below this length.
+    /// `None`: a thousandth of the domain's bounding-box diagonal.
+    pub size_floor: Option<f64>,
+    /// Holes by nesting (`holes=auto`): hole points are found from the segments alone
+    /// ([`crate::faces::holes_by_nesting`]: faces at even depth), added to those given.
+    pub holes_auto: bool,
 }
 
 /// Segments on which refinement may not put vertices ([`Params::no_steiner`]).
@@ -251,6 +262,9 @@ impl Default for Params {
             local_shells: false,
             presplit: false,
             no_steiner: SteinerBan::Off,
+            size: None,
+            size_floor: None,
+            holes_auto: false,
         }
     }
 }
@@ -283,6 +297,9 @@ pub const PARAM_NAMES: &[&str] = &[
     "interior",
     "budget",
     "convex-hull",
+    "size",
+    "size-floor",
+    "holes",
 ];
 
 /// Parses one of `choices` (`(text, value)`), or says which texts are valid.
@@ -456,6 +473,16 @@ impl Params {
                 angle: self.min_angle,
             });
         }
+        if let Some(e) = &self.size {
+            crate::field::SizeExpr::parse(e).map_err(|message| InputError::BadSize { message })?;
+        }
+        if let Some(f) = self.size_floor {
+            if !(f.is_finite() && f > 0.0) {
+                return Err(InputError::BadSize {
+                    message: format!("size-floor {f} is not a positive number"),
+                });
+            }
+        }
         Ok(())
     }
 
@@ -497,6 +524,36 @@ impl Params {
                 }
             }
             "convex-hull" => self.convex_hull = flag("convex-hull", v)?,
+            "size" => {
+                self.size = if v.is_empty() || v == "none" {
+                    None
+                } else {
+                    crate::field::SizeExpr::parse(v)?;
+                    Some(v.to_string())
+                }
+            }
+            "size-floor" => {
+                self.size_floor = if v == "auto" || v == "none" {
+                    None
+                } else {
+                    let f = number("size-floor", v, 0.0, f64::MAX)?;
+                    if f <= 0.0 {
+                        return Err(format!("size-floor=\"{v}\": must be positive (or auto)"));
+                    }
+                    Some(f)
+                }
+            }
+            "holes" => {
+                self.holes_auto = match v {
+                    "auto" => true,
+                    "given" | "file" => false,
+                    _ => {
+                        return Err(format!(
+                    "holes=\"{v}\": auto (found by nesting) or given (the hole points as written)"
+                ))
+                    }
+                }
+            }
             _ => {
                 return Err(format!(
                     "unknown parameter \"{name}\" (the parameters are {})",
@@ -548,6 +605,15 @@ impl Params {
         }
         if self.convex_hull {
             o.push(("convex-hull", "true".into()));
+        }
+        if let Some(e) = &self.size {
+            o.push(("size", e.clone()));
+        }
+        if let Some(f) = self.size_floor {
+            o.push(("size-floor", format!("{f}")));
+        }
+        if self.holes_auto {
+            o.push(("holes", "auto".into()));
         }
         o
     }

@@ -35,7 +35,8 @@ impl Refiner {
             // is not bad: only the rest are assessed in full. (A relative margin: `assess`
             // computes its ratio otherwise and may round it up.)
             let may_be_bad = s.ratio * (1.0 + 1e-12) > lowest_bound
-                || self.area_limit(t).is_some_and(|m| s.area > m);
+                || self.area_limit(t).is_some_and(|m| s.area > m)
+                || self.exceeds_size(t);
             if may_be_bad && self.assess(t).is_some_and(|b| !b.soft) {
                 bad += 1;
             }

@@ -1,0 +1,597 @@
+//! DXF in (ASCII, every version from R12's AC1009 back to AC1003 and up to AC1032): the
+//! entities of the `ENTITIES` section, and of the blocks an `INSERT` there places (with its
+//! position, scale, rotation and rows/columns), become segments:
+//! `LINE`; `LWPOLYLINE` and 2D `POLYLINE`/`VERTEX`/`SEQEND` with their bulges (arcs between
+//! vertices); `ARC`; `CIRCLE`; `ELLIPSE` (whole or an arc); `SPLINE` (B-spline of any degree,
+//! rational or not, by its control points, or its fit points when it has none). Entities in
+//! an object coordinate system whose extrusion is (0, 0, −1) — a mirrored drawing, common
+//! from CAD — are mapped to world coordinates (the arbitrary axis algorithm's x becomes −x).
+//! Each layer becomes a segment marker (1, 2, ... in order of first use; the names are kept).
+//! Text, dimensions, hatches, 3D faces and meshes are not geometry to mesh and are skipped
+//! (counted in the notes). Holes are decided by nesting: a DXF has no fill.
+
+use crate::{diagonal, flatten, Builder, ImportError, ImportOptions, Imported};
+use refinery_engine::Point;
+use std::collections::HashMap;
+
+/// One entity: its type, its line in the file, and its group codes in order.
+#[derive(Clone, Debug)]
+struct Entity {
+    kind: String,
+    line: usize,
+    codes: Vec<(i32, String)>,
+}
+
+impl Entity {
+    fn get(&self, code: i32) -> Option<&str> {
+        self.codes
+            .iter()
+            .find(|(c, _)| *c == code)
+            .map(|(_, v)| v.as_str())
+    }
+    fn f(&self, code: i32, default: f64) -> Result<f64, ImportError> {
+        match self.get(code) {
+            None => Ok(default),
+            Some(v) => v
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| {
+                    ImportError(format!(
+                        "dxf: line {}: {} group {code} '{}' is not a number",
+                        self.line,
+                        self.kind,
+                        v.trim()
+                    ))
+                }),
+        }
+    }
+    fn all(&self, code: i32) -> Result<Vec<f64>, ImportError> {
+        self.codes
+            .iter()
+            .filter(|(c, _)| *c == code)
+            .map(|(_, v)| {
+                v.trim()
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| {
+                        ImportError(format!(
+                            "dxf: line {}: {} group {code} '{}' is not a number",
+                            self.line,
+                            self.kind,
+                            v.trim()
+                        ))
+                    })
+            })
+            .collect()
+    }
+    fn layer(&self) -> &str {
+        self.get(8).map(str::trim).unwrap_or("0")
+    }
+    /// The extrusion direction's z (group 230), −1 for a mirrored object coordinate system.
+    fn mirrored(&self) -> bool {
+        self.f(230, 1.0).map(|z| z < 0.0).unwrap_or(false)
+    }
+}
+
+/// The group-code/value pairs of the file, with the line of each code.
+fn pairs(text: &str) -> Result<Vec<(usize, i32, String)>, ImportError> {
+    if text.starts_with("AutoCAD Binary DXF") {
+        return Err(ImportError(
+            "dxf: a binary DXF; save it as ASCII DXF (refinery reads ASCII DXF)".into(),
+        ));
+    }
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = Vec::with_capacity(lines.len() / 2);
+    let mut i = 0;
+    while i + 1 < lines.len() {
+        let code = lines[i].trim();
+        let code: i32 = code.parse().map_err(|_| {
+            ImportError(format!(
+                "dxf: line {}: '{}' is not a group code (a DXF is pairs of lines: code, value)",
+                i + 1,
+                code
+            ))
+        })?;
+        out.push((i + 1, code, lines[i + 1].trim_end_matches('\r').to_string()));
+        i += 2;
+    }
+    Ok(out)
+}
+
+/// Splits the pairs of a section into entities (each starts at a group 0).
+fn entities(pairs: &[(usize, i32, String)]) -> Vec<Entity> {
+    let mut out: Vec<Entity> = Vec::new();
+    for (line, code, value) in pairs {
+        if *code == 0 {
+            out.push(Entity {
+                kind: value.trim().to_string(),
+                line: *line,
+                codes: Vec::new(),
+            });
+        } else if let Some(e) = out.last_mut() {
+            e.codes.push((*code, value.clone()));
+        }
+    }
+    out
+}
+
+/// The sections of the file by name: the pairs between `0 SECTION / 2 NAME` and `0 ENDSEC`.
+fn sections(pairs: &[(usize, i32, String)]) -> HashMap<String, &[(usize, i32, String)]> {
+    let mut out = HashMap::new();
+    let mut i = 0;
+    while i < pairs.len() {
+        if pairs[i].1 == 0 && pairs[i].2.trim() == "SECTION" && i + 1 < pairs.len() {
+            let name = pairs[i + 1].2.trim().to_string();
+            let start = i + 2;
+            let mut j = start;
+            while j < pairs.len() && !(pairs[j].1 == 0 && pairs[j].2.trim() == "ENDSEC") {
+                j += 1;
+            }
+            out.insert(name, &pairs[start..j]);
+            i = j + 1;
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+/// A placement: world = rotate·scale·local + offset (applied innermost first).
+#[derive(Clone, Copy)]
+struct Place {
+    a: [f64; 6],
+}
+
+impl Place {
+    const ID: Place = Place {
+        a: [1.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+    };
+    fn apply(&self, p: Point) -> Point {
+        let a = &self.a;
+        Point::new(
+            a[0] * p.x + a[1] * p.y + a[4],
+            a[2] * p.x + a[3] * p.y + a[5],
+        )
+    }
+    /// `self` after `inner` (inner applied first).
+    fn then(&self, inner: &Place) -> Place {
+        let (o, i) = (&self.a, &inner.a);
+        Place {
+            a: [
+                o[0] * i[0] + o[1] * i[2],
+                o[0] * i[1] + o[1] * i[3],
+                o[2] * i[0] + o[3] * i[2],
+                o[2] * i[1] + o[3] * i[3],
+                o[0] * i[4] + o[1] * i[5] + o[4],
+                o[2] * i[4] + o[3] * i[5] + o[5],
+            ],
+        }
+    }
+}
+
+/// A polyline of the drawing, in world coordinates, with its layer.
+struct Piece {
+    pts: Vec<Point>,
+    closed: bool,
+    layer: String,
+}
+
+/// Curves are kept exact until the drawing's size is known: each is flattened afterwards.
+enum Curve {
+    Poly(Vec<(Point, f64)>, bool),
+    Arc(Point, f64, f64, f64),
+    Ellipse(Point, Point, f64, f64, f64),
+    Spline(usize, Vec<f64>, Vec<Point>, Vec<f64>, bool),
+}
+
+struct Reader<'a> {
+    blocks: HashMap<String, Vec<Entity>>,
+    curves: Vec<(Curve, Place, bool, String)>,
+    skipped: HashMap<String, usize>,
+    depth: usize,
+    _p: std::marker::PhantomData<&'a ()>,
+}
+
+pub fn import(text: &str, opts: &ImportOptions) -> Result<Imported, ImportError> {
+    let pairs = pairs(text.trim_start_matches('\u{feff}'))?;
+    let secs = sections(&pairs);
+    let ents = secs
+        .get("ENTITIES")
+        .ok_or_else(|| ImportError("dxf: the file has no ENTITIES section".into()))?;
+    let mut r = Reader {
+        blocks: HashMap::new(),
+        curves: Vec::new(),
+        skipped: HashMap::new(),
+        depth: 0,
+        _p: std::marker::PhantomData,
+    };
+    if let Some(b) = secs.get("BLOCKS") {
+        let mut name: Option<String> = None;
+        let mut body = Vec::new();
+        for e in entities(b) {
+            match e.kind.as_str() {
+                "BLOCK" => {
+                    name = e.get(2).map(|s| s.trim().to_string());
+                    body.clear();
+                }
+                "ENDBLK" => {
+                    if let Some(n) = name.take() {
+                        r.blocks.insert(n, std::mem::take(&mut body));
+                    }
+                }
+                _ => body.push(e),
+            }
+        }
+    }
+    let list = entities(ents);
+    r.read(&list, &Place::ID)?;
+    let mut out = Imported {
+        units: units(secs.get("HEADER").copied()),
+        ..Default::default()
+    };
+    // Flatten with a tolerance relative to the drawing's size.
+    let mut pieces: Vec<Piece> = Vec::new();
+    let boxes: Vec<Vec<Point>> = r
+        .curves
+        .iter()
+        .map(|(c, pl, m, _)| bounds(c, pl, *m))
+        .collect();
+    let tol = opts.tolerance * diagonal(boxes.iter().map(Vec::as_slice));
+    for (c, pl, mirrored, layer) in &r.curves {
+        let (pts, closed) = flatten_curve(c, tol);
+        let pts: Vec<Point> = pts
+            .into_iter()
+            .map(|p| pl.apply(if *mirrored { Point::new(-p.x, p.y) } else { p }))
+            .collect();
+        pieces.push(Piece {
+            pts,
+            closed,
+            layer: layer.clone(),
+        });
+    }
+    let mut layers: Vec<String> = Vec::new();
+    // CAD pieces meet up to rounding (an ARC's computed ends, a LINE's written ones).
+    let mut b = Builder::snapping(1e-7 * diagonal(pieces.iter().map(|p| p.pts.as_slice())));
+    for p in &pieces {
+        let k = match layers.iter().position(|l| *l == p.layer) {
+            Some(k) => k,
+            None => {
+                layers.push(p.layer.clone());
+                layers.len() - 1
+            }
+        };
+        b.polyline(&p.pts, p.closed && p.pts.len() >= 3, (k + 1) as i32);
+    }
+    out.marker_names = layers
+        .into_iter()
+        .enumerate()
+        .map(|(k, l)| ((k + 1) as i32, l))
+        .collect();
+    let mut skipped: Vec<_> = r.skipped.into_iter().collect();
+    skipped.sort();
+    for (kind, n) in skipped {
+        out.notes
+            .push(format!("{n} {kind} skipped (not geometry to mesh)"));
+    }
+    let mut pslg = b.pslg;
+    if opts.holes && !pslg.segments.is_empty() {
+        pslg.holes = refinery_engine::faces::holes_by_nesting(&pslg)
+            .map_err(|e| ImportError(format!("finding the holes: {e}")))?;
+    }
+    out.pslg = pslg;
+    Ok(out)
+}
+
+fn units(header: Option<&[(usize, i32, String)]>) -> Option<String> {
+    let h = header?;
+    let i = h
+        .iter()
+        .position(|(_, c, v)| *c == 9 && v.trim() == "$INSUNITS")?;
+    let code: i32 = h.get(i + 1)?.2.trim().parse().ok()?;
+    let name = match code {
+        1 => "in",
+        2 => "ft",
+        4 => "mm",
+        5 => "cm",
+        6 => "m",
+        7 => "km",
+        8 => "microinches",
+        9 => "mils",
+        10 => "yd",
+        13 => "µm",
+        14 => "dm",
+        _ => return None,
+    };
+    Some(name.to_string())
+}
+
+impl Reader<'_> {
+    fn skip(&mut self, kind: &str) {
+        *self.skipped.entry(kind.to_string()).or_default() += 1;
+    }
+
+    fn read(&mut self, list: &[Entity], place: &Place) -> Result<(), ImportError> {
+        let mut i = 0;
+        while i < list.len() {
+            let e = &list[i];
+            let layer = e.layer().to_string();
+            let m = e.mirrored();
+            match e.kind.as_str() {
+                "LINE" => {
+                    let a = Point::new(e.f(10, 0.0)?, e.f(20, 0.0)?);
+                    let b = Point::new(e.f(11, 0.0)?, e.f(21, 0.0)?);
+                    self.curves.push((
+                        Curve::Poly(vec![(a, 0.0), (b, 0.0)], false),
+                        *place,
+                        false,
+                        layer,
+                    ));
+                }
+                "LWPOLYLINE" => {
+                    let closed = e.f(70, 0.0)? as i64 & 1 == 1;
+                    let mut verts: Vec<(Point, f64)> = Vec::new();
+                    let mut x = None;
+                    for (c, v) in &e.codes {
+                        let num = || {
+                            v.trim()
+                                .parse::<f64>()
+                                .ok()
+                                .filter(|x| x.is_finite())
+                                .ok_or_else(|| {
+                                    ImportError(format!(
+                                        "dxf: line {}: LWPOLYLINE group {c} '{}' is not a number",
+                                        e.line,
+                                        v.trim()
+                                    ))
+                                })
+                        };
+                        match c {
+                            10 => x = Some(num()?),
+                            20 => verts.push((Point::new(x.take().unwrap_or(0.0), num()?), 0.0)),
+                            42 => {
+                                if let Some(last) = verts.last_mut() {
+                                    last.1 = num()?;
+                                }
+                            }
+                            _ => {}
+                        }
+                    }
+                    self.curves
+                        .push((Curve::Poly(verts, closed), *place, m, layer));
+                }
+                "POLYLINE" => {
+                    let flags = e.f(70, 0.0)? as i64;
+                    let mut verts = Vec::new();
+                    let mut j = i + 1;
+                    while j < list.len() && list[j].kind == "VERTEX" {
+                        let v = &list[j];
+                        let vf = v.f(70, 0.0)? as i64;
+                        // Spline frame control points (16) and polyface records (128 without 64).
+                        if vf & 16 == 0 && !(vf & 128 != 0 && vf & 64 == 0) {
+                            verts.push((Point::new(v.f(10, 0.0)?, v.f(20, 0.0)?), v.f(42, 0.0)?));
+                        }
+                        j += 1;
+                    }
+                    if j < list.len() && list[j].kind == "SEQEND" {
+                        j += 1;
+                    }
+                    if flags & (16 | 64) != 0 {
+                        self.skip("polygon or polyface meshes");
+                    } else {
+                        self.curves
+                            .push((Curve::Poly(verts, flags & 1 == 1), *place, m, layer));
+                    }
+                    i = j;
+                    continue;
+                }
+                "ARC" => {
+                    let c = Point::new(e.f(10, 0.0)?, e.f(20, 0.0)?);
+                    let (r, a0, a1) = (e.f(40, 0.0)?, e.f(50, 0.0)?, e.f(51, 360.0)?);
+                    let mut sweep = (a1 - a0).rem_euclid(360.0);
+                    if sweep == 0.0 {
+                        sweep = 360.0;
+                    }
+                    self.curves.push((
+                        Curve::Arc(c, r, a0.to_radians(), sweep.to_radians()),
+                        *place,
+                        m,
+                        layer,
+                    ));
+                }
+                "CIRCLE" => {
+                    let c = Point::new(e.f(10, 0.0)?, e.f(20, 0.0)?);
+                    self.curves.push((
+                        Curve::Arc(c, e.f(40, 0.0)?, 0.0, std::f64::consts::TAU),
+                        *place,
+                        m,
+                        layer,
+                    ));
+                }
+                "ELLIPSE" => {
+                    // Centre and major axis are in world coordinates; the extrusion only
+                    // says which way the parameter turns.
+                    let c = Point::new(e.f(10, 0.0)?, e.f(20, 0.0)?);
+                    let u = Point::new(e.f(11, 1.0)?, e.f(21, 0.0)?);
+                    let ratio = e.f(40, 1.0)?;
+                    let (t0, t1) = (e.f(41, 0.0)?, e.f(42, std::f64::consts::TAU)?);
+                    let mut sweep = (t1 - t0).rem_euclid(std::f64::consts::TAU);
+                    if sweep < 1e-12 {
+                        sweep = std::f64::consts::TAU;
+                    }
+                    let ratio = if m { -ratio } else { ratio };
+                    self.curves.push((
+                        Curve::Ellipse(c, u, ratio, t0, sweep),
+                        *place,
+                        false,
+                        layer,
+                    ));
+                }
+                "SPLINE" => {
+                    let flags = e.f(70, 0.0)? as i64;
+                    let degree = e.f(71, 3.0)? as usize;
+                    let knots = e.all(40)?;
+                    let weights = e.all(41)?;
+                    let (xs, ys) = (e.all(10)?, e.all(20)?);
+                    let ctrl: Vec<Point> = xs
+                        .iter()
+                        .zip(&ys)
+                        .map(|(&x, &y)| Point::new(x, y))
+                        .collect();
+                    if ctrl.is_empty() {
+                        let (fx, fy) = (e.all(11)?, e.all(21)?);
+                        let fit: Vec<(Point, f64)> = fx
+                            .iter()
+                            .zip(&fy)
+                            .map(|(&x, &y)| (Point::new(x, y), 0.0))
+                            .collect();
+                        self.curves
+                            .push((Curve::Poly(fit, flags & 1 == 1), *place, false, layer));
+                    } else {
+                        self.curves.push((
+                            Curve::Spline(degree, knots, ctrl, weights, flags & 1 == 1),
+                            *place,
+                            false,
+                            layer,
+                        ));
+                    }
+                }
+                "INSERT" => self.insert(e, place)?,
+                "VERTEX" | "SEQEND" => {}
+                other => self.skip(other),
+            }
+            i += 1;
+        }
+        Ok(())
+    }
+
+    fn insert(&mut self, e: &Entity, place: &Place) -> Result<(), ImportError> {
+        let name = e.get(2).map(str::trim).unwrap_or("").to_string();
+        let Some(body) = self.blocks.get(&name).cloned() else {
+            return Err(ImportError(format!(
+                "dxf: line {}: INSERT of block '{name}', which the BLOCKS section does not define",
+                e.line
+            )));
+        };
+        if self.depth > 16 {
+            return Err(ImportError(format!(
+                "dxf: line {}: blocks nested more than 16 deep (block '{name}' inserts itself?)",
+                e.line
+            )));
+        }
+        let at = Point::new(e.f(10, 0.0)?, e.f(20, 0.0)?);
+        let (sx, sy) = (e.f(41, 1.0)?, e.f(42, 1.0)?);
+        let rot = e.f(50, 0.0)?.to_radians();
+        let (cols, rows) = (
+            e.f(70, 1.0)?.max(1.0) as usize,
+            e.f(71, 1.0)?.max(1.0) as usize,
+        );
+        let (dc, dr) = (e.f(44, 0.0)?, e.f(45, 0.0)?);
+        let (s, c) = rot.sin_cos();
+        let mirror = if e.mirrored() { -1.0 } else { 1.0 };
+        for row in 0..rows.min(1000) {
+            for col in 0..cols.min(1000) {
+                // Block base point (group 10 of BLOCK) is taken as the origin.
+                let off = Point::new(col as f64 * dc, row as f64 * dr);
+                let local = Place {
+                    a: [
+                        c * sx,
+                        -s * sy,
+                        s * sx,
+                        c * sy,
+                        at.x + c * off.x - s * off.y,
+                        at.y + s * off.x + c * off.y,
+                    ],
+                };
+                let local = Place {
+                    a: [
+                        mirror * local.a[0],
+                        mirror * local.a[1],
+                        local.a[2],
+                        local.a[3],
+                        mirror * local.a[4],
+                        local.a[5],
+                    ],
+                };
+                self.depth += 1;
+                let r = self.read(&body, &place.then(&local));
+                self.depth -= 1;
+                r?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Points bounding a curve (before its placement is applied: the placement maps them).
+fn bounds(c: &Curve, pl: &Place, mirrored: bool) -> Vec<Point> {
+    let pts: Vec<Point> = match c {
+        Curve::Poly(v, _) => v.iter().map(|p| p.0).collect(),
+        Curve::Arc(c, r, _, _) => vec![Point::new(c.x - r, c.y - r), Point::new(c.x + r, c.y + r)],
+        Curve::Ellipse(c, u, _, _, _) => {
+            let r = (u.x * u.x + u.y * u.y).sqrt();
+            vec![Point::new(c.x - r, c.y - r), Point::new(c.x + r, c.y + r)]
+        }
+        Curve::Spline(_, _, ctrl, _, _) => ctrl.clone(),
+    };
+    pts.into_iter()
+        .map(|p| pl.apply(if mirrored { Point::new(-p.x, p.y) } else { p }))
+        .collect()
+}
+
+fn flatten_curve(c: &Curve, tol: f64) -> (Vec<Point>, bool) {
+    match c {
+        Curve::Poly(v, closed) => {
+            let mut out = Vec::new();
+            if let Some(&(p0, _)) = v.first() {
+                out.push(p0);
+            }
+            let n = v.len();
+            let m = if *closed { n } else { n.saturating_sub(1) };
+            for i in 0..m {
+                let (a, bulge) = v[i];
+                let b = v[(i + 1) % n].0;
+                flatten::bulge(a, b, bulge, tol, &mut out);
+            }
+            if *closed && out.len() > 1 && out.first() == out.last() {
+                out.pop();
+            }
+            out.dedup();
+            (out, *closed)
+        }
+        Curve::Arc(c, r, a0, sweep) => {
+            let u = Point::new(*r, 0.0);
+            let v = Point::new(0.0, *r);
+            if (*sweep - std::f64::consts::TAU).abs() < 1e-12 {
+                (flatten::full_ellipse(*c, u, v, tol), true)
+            } else {
+                let mut out = vec![Point::new(c.x + r * a0.cos(), c.y + r * a0.sin())];
+                flatten::ellipse(*c, u, v, *a0, *sweep, tol, &mut out);
+                (out, false)
+            }
+        }
+        Curve::Ellipse(c, u, ratio, t0, sweep) => {
+            // The minor axis: the major turned a quarter counterclockwise, times the ratio.
+            let v = Point::new(-u.y * ratio, u.x * ratio);
+            if (*sweep - std::f64::consts::TAU).abs() < 1e-12 {
+                (flatten::full_ellipse(*c, *u, v, tol), true)
+            } else {
+                let (s, k) = t0.sin_cos();
+                let mut out = vec![Point::new(c.x + k * u.x + s * v.x, c.y + k * u.y + s * v.y)];
+                flatten::ellipse(*c, *u, v, *t0, *sweep, tol, &mut out);
+                (out, false)
+            }
+        }
+        Curve::Spline(degree, knots, ctrl, weights, closed) => {
+            let mut pts = flatten::bspline(*degree, knots, ctrl, weights, tol);
+            pts.dedup();
+            let closed = *closed || (pts.len() > 2 && pts.first() == pts.last());
+            if closed && pts.len() > 1 && pts.first() == pts.last() {
+                pts.pop();
+            }
+            (pts, closed)
+        }
+    }
+}
