@@ -60,7 +60,18 @@ def svg_material(path):
     root = ET.parse(path).getroot()
     vb = root.get("viewBox")
     vb = [float(t) for t in vb.replace(",", " ").split()] if vb else None
-    svg = se.SVG.parse(path, reify=True)
+    # What browsers do not render is not drawn: Inkscape's flowRoot (a draft of SVG 1.2 whose
+    # flowRegion holds a plain rect) and elements outside the SVG namespace.
+    import io
+
+    tree = ET.parse(path)
+    ns = "{http://www.w3.org/2000/svg}"
+    for parent in list(tree.iter()):
+        for child in list(parent):
+            tag = child.tag if isinstance(child.tag, str) else ""
+            if tag == ns + "flowRoot" or (tag.startswith("{") and not tag.startswith(ns)):
+                parent.remove(child)
+    svg = se.SVG.parse(io.StringIO(ET.tostring(tree.getroot(), encoding="unicode")), reify=True)
     W = parse_length(root.get("width"), vb[2] if vb else 100) if root.get("width") else (vb[2] if vb else 100)
     H = parse_length(root.get("height"), vb[3] if vb else 100) if root.get("height") else (vb[3] if vb else 100)
     if vb:
@@ -77,6 +88,7 @@ def svg_material(path):
         if e.values.get("visibility") == "hidden" or e.values.get("display") == "none":
             continue
         p = se.Path(e)
+        p.reify()  # a shape that cannot hold its transform (a skewed rect) keeps it aside
         rings = []
         for sub in p.as_subpaths():
             sub = se.Path(sub)

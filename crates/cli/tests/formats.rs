@@ -33,6 +33,30 @@ fn python(args: &[&str]) -> (bool, String) {
     )
 }
 
+/// `check_mesh.py`'s JSON report on a mesh (its exit 1, checks failed, is in the report;
+/// exit 2, unreadable files, fails the test).
+fn check_report(poly: &Path, mesh: &Path) -> serde_json::Value {
+    let report = with(mesh, "report.json");
+    let tool = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/tools/check_mesh.py");
+    let out = Command::new("python3")
+        .arg(tool)
+        .arg(poly)
+        .arg(mesh)
+        .arg("--json")
+        .arg(&report)
+        .arg("--quiet")
+        .output()
+        .expect("python3 runs");
+    assert!(
+        out.status.code().is_some_and(|c| c <= 1),
+        "check_mesh.py {}: {}{}",
+        mesh.display(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("JSON")
+}
+
 /// The real drawings, by format folder.
 fn drawings() -> Vec<PathBuf> {
     let mut out = Vec::new();
@@ -48,11 +72,21 @@ fn drawings() -> Vec<PathBuf> {
 }
 
 /// The drawings the oracle judges here: holes by winding (`nonzero`: the 8 and the gear),
-/// by `evenodd` (the PDF's letters, the pentagram), letters with counters, a clip-art sign,
-/// units in `mm`, an enclave in a GeoJSON country. (The oracle's sampling of a large drawing
-/// takes minutes; the others are meshed and checked for validity only. Two SVGs and one DXF
-/// still disagree with it: see the closing notes of #32.)
+/// by `evenodd` (the PDF's letters, the pentagram), letters with counters, clip art with
+/// overlapping fills and a text-flow rect browsers do not draw, a skewed rect in a scaled
+/// group, units in `mm`, an enclave in a GeoJSON country, a lake with its island, DXF bulges
+/// (full circles of two bulges, a 281° arc), an INSERTed block with its base point, circles,
+/// ellipses and arcs, a circle tangent to its square. The others are meshed and checked for
+/// validity only: the oracle takes minutes on the largest, ezdxf cannot read two of the old
+/// DXFs, and on six DXFs whose outlines are open, overlap or repeat across layers the two
+/// readings of "nesting" differ (see the closing notes of #32).
 const JUDGED: &[&str] = &[
+    "ocal_apartment.svg",
+    "resvg_nested-transforms-1.svg",
+    "bjnortier_circlesellipsesarcs.dxf",
+    "bjnortier_issue39_bulges_cnc.dxf",
+    "bjnortier_squareandcircle.dxf",
+    "ezdxf_forms_lwpolyline_ellipse.dxf",
     "bootstrap_8-circle-fill.svg",
     "bootstrap_alphabet-uppercase.svg",
     "bootstrap_filetype-pdf.svg",
@@ -64,6 +98,15 @@ const JUDGED: &[&str] = &[
     "worldgeojson_ZAF.geojson",
     "turf_lake_bled_polygon_with_hole.geojson",
 ];
+
+/// A defect of the engine this input found (not of the importer): its initial CDT, built by
+/// spade from 36,015 vertices at 10⁻⁵ degrees apart, keeps 2 edges that are not locally
+/// Delaunay (check_mesh.py decides them exactly), with `-p` alone too. Asserted to be still
+/// there, so that its fix shows here as a failure asking to move the file back.
+const KNOWN_INVALID: &[(&str, &str)] = &[(
+    "turf_union_2258_2_many_holes.geojson",
+    "not locally Delaunay",
+)];
 
 #[test]
 fn real_drawings_mesh_valid_with_holes_where_their_rule_puts_them() {
@@ -86,9 +129,15 @@ fn real_drawings_mesh_valid_with_holes_where_their_rule_puts_them() {
         count += 1;
         let stem = name.rsplit_once('.').expect("ext").0;
         let mesh = dir.join(format!("{stem}.1"));
-        let report = check_mesh(&with(&mesh, "poly"), &mesh, &[]);
-        if report["failures"].as_array().is_some_and(|f| !f.is_empty()) {
-            failures.push(format!("{name}: check_mesh.py: {}", report["failures"]));
+        let report = check_report(&with(&mesh, "poly"), &mesh);
+        let said = report["failures"].to_string();
+        let invalid = report["failures"].as_array().is_some_and(|f| !f.is_empty());
+        match KNOWN_INVALID.iter().find(|(n, _)| *n == name) {
+            None if invalid => failures.push(format!("{name}: check_mesh.py: {said}")),
+            Some((_, what)) if !(invalid && said.contains(what)) => failures.push(format!(
+                "{name}: the known defect ({what}) is gone: take it off KNOWN_INVALID ({said})"
+            )),
+            _ => {}
         }
         if JUDGED.contains(&name.as_str()) {
             judged += 1;

@@ -188,7 +188,8 @@ enum Curve {
 }
 
 struct Reader<'a> {
-    blocks: HashMap<String, Vec<Entity>>,
+    /// Each block's entities and its base point (group 10 of `BLOCK`).
+    blocks: HashMap<String, (Vec<Entity>, Point)>,
     curves: Vec<(Curve, Place, bool, String)>,
     skipped: HashMap<String, usize>,
     depth: usize,
@@ -210,16 +211,18 @@ pub fn import(text: &str, opts: &ImportOptions) -> Result<Imported, ImportError>
     };
     if let Some(b) = secs.get("BLOCKS") {
         let mut name: Option<String> = None;
+        let mut base = Point::new(0.0, 0.0);
         let mut body = Vec::new();
         for e in entities(b) {
             match e.kind.as_str() {
                 "BLOCK" => {
                     name = e.get(2).map(|s| s.trim().to_string());
+                    base = Point::new(e.f(10, 0.0)?, e.f(20, 0.0)?);
                     body.clear();
                 }
                 "ENDBLK" => {
                     if let Some(n) = name.take() {
-                        r.blocks.insert(n, std::mem::take(&mut body));
+                        r.blocks.insert(n, (std::mem::take(&mut body), base));
                     }
                 }
                 _ => body.push(e),
@@ -469,7 +472,7 @@ impl Reader<'_> {
 
     fn insert(&mut self, e: &Entity, place: &Place) -> Result<(), ImportError> {
         let name = e.get(2).map(str::trim).unwrap_or("").to_string();
-        let Some(body) = self.blocks.get(&name).cloned() else {
+        let Some((body, base)) = self.blocks.get(&name).cloned() else {
             return Err(ImportError(format!(
                 "dxf: line {}: INSERT of block '{name}', which the BLOCKS section does not define",
                 e.line
@@ -493,7 +496,7 @@ impl Reader<'_> {
         let mirror = if e.mirrored() { -1.0 } else { 1.0 };
         for row in 0..rows.min(1000) {
             for col in 0..cols.min(1000) {
-                // Block base point (group 10 of BLOCK) is taken as the origin.
+                // The block's base point goes to the insertion point (plus the cell's offset).
                 let off = Point::new(col as f64 * dc, row as f64 * dr);
                 let local = Place {
                     a: [
@@ -515,8 +518,11 @@ impl Reader<'_> {
                         local.a[5],
                     ],
                 };
+                let to_base = Place {
+                    a: [1.0, 0.0, 0.0, 1.0, -base.x, -base.y],
+                };
                 self.depth += 1;
-                let r = self.read(&body, &place.then(&local));
+                let r = self.read(&body, &place.then(&local).then(&to_base));
                 self.depth -= 1;
                 r?;
             }

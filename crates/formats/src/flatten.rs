@@ -49,14 +49,19 @@ pub fn cubic(a: Point, b: Point, c: Point, d: Point, tol: f64, out: &mut Vec<Poi
     }
 }
 
-/// Pieces for an arc of radius `r` turning through `sweep` radians (sagitta ≤ tol).
+/// Pieces for an arc of radius `r` turning through `sweep` radians: sagitta ≤ tol, and never
+/// more than 45° a piece (an arc smaller than the tolerance keeps its shape: a tiny circle
+/// is an octagon, not a chord).
 fn arc_pieces(r: f64, sweep: f64, tol: f64) -> usize {
+    let least = (sweep.abs() / std::f64::consts::FRAC_PI_4).ceil().max(1.0);
     let r = r.abs();
-    if r <= tol || !r.is_finite() {
-        return 1;
-    }
-    let step = 2.0 * (1.0 - tol / r).clamp(-1.0, 1.0).acos();
-    let n = (sweep.abs() / step.max(1e-9)).ceil();
+    let by_tol = if r <= tol || !r.is_finite() {
+        1.0
+    } else {
+        let step = 2.0 * (1.0 - tol / r).clamp(-1.0, 1.0).acos();
+        (sweep.abs() / step.max(1e-9)).ceil()
+    };
+    let n = by_tol.max(least);
     if n.is_finite() {
         (n as usize).clamp(1, 4096)
     } else {

@@ -16,6 +16,7 @@ mod fonts;
 mod layout;
 mod lessons_panel;
 mod log_panel;
+mod open;
 mod params_panel;
 mod park;
 mod playback;
@@ -462,42 +463,6 @@ impl RefineryApp {
     pub fn set_tool(&mut self, t: Tool) {
         self.tool = t;
         self.drawing.clear();
-    }
-
-    /// Imports a Triangle `.poly` (or `.node`) text; errors name the line and leave the
-    /// drawing as it was.
-    pub fn import(&mut self, name: &str, text: &str) {
-        if let Some(e) = text.strip_prefix('\u{0}') {
-            self.message = Some(format!("{name}: could not be read: {e}"));
-            return;
-        }
-        let points_only = name.to_ascii_lowercase().ends_with(".node");
-        let parsed = if points_only {
-            refinery_engine::poly::parse_node(text)
-        } else {
-            refinery_engine::poly::parse_poly(text, None)
-        };
-        match parsed {
-            Ok(f) => {
-                // An area bound is in the units of the drawing it was set for: an imported
-                // input starts without one (a quality mesh of the size its geometry needs).
-                // A .node file is points: as with Triangle, their convex hull is meshed.
-                let params = refinery_engine::Params {
-                    max_area: None,
-                    convex_hull: self.doc.params.convex_hull
-                        || (points_only && f.pslg.segments.is_empty()),
-                    ..self.doc.params.clone()
-                };
-                self.load(Document {
-                    pslg: f.pslg,
-                    params,
-                });
-                self.message = Some(format!(
-                    "Imported {name} (no area bound: set one in its units if you want one)."
-                ));
-            }
-            Err(e) => self.message = Some(format!("{name}: {e} (the drawing is unchanged)")),
-        }
     }
 
     /// Makes the next frame panic (to test the page's panic display).

@@ -43,7 +43,10 @@ impl RefineryApp {
             crate::files::open_dialog();
             ui.close();
         }
-        ui.label(RichText::new("or drop a .poly / .node file on the page").small());
+        ui.label(
+            RichText::new("or drop a .poly, .node, .svg, .dxf or .geojson file on the page")
+                .small(),
+        );
         let save = ui.button("Save drawing as .poly");
         self.remember("Save drawing as .poly", &save);
         if save.clicked() {
@@ -70,6 +73,24 @@ impl RefineryApp {
                 let b = crate::files::save("mesh.ele", &ele, "text/plain");
                 self.message = Some(format!("{a} {b}"));
                 ui.close();
+            }
+            for (label, file) in [("Export .msh", "mesh.msh"), ("Export .vtu", "mesh.vtu")] {
+                let b = ui.button(label);
+                put_rect(&mut self.widgets, label, &b);
+                if b.clicked() {
+                    let m = out();
+                    let text = if file.ends_with(".msh") {
+                        refinery_formats::msh::write(
+                            &m,
+                            &Default::default(),
+                            refinery_formats::msh::Version::V41,
+                        )
+                    } else {
+                        refinery_formats::vtu::write(&m)
+                    };
+                    self.message = Some(crate::files::save(file, &text, "text/plain"));
+                    ui.close();
+                }
             }
             let svg = ui.button("Export mesh as SVG");
             put_rect(&mut self.widgets, "Export mesh as SVG", &svg);

@@ -1,0 +1,61 @@
+// Drawings in, solver meshes out, in the app (#32): an SVG from a public icon set (the letters
+// PDF on a page, holes by `fill-rule="evenodd"`), dropped on the canvas as a user drops a
+// file, shows its outline with the holes its fill rule makes; it refines to the end; the File
+// menu's "Export .msh" downloads a file that meshio (another program's reader) reads with
+// the mesh's points and triangles.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import fs from "node:fs";
+import path from "node:path";
+import { execFileSync } from "node:child_process";
+import { useBrowser, waitState, clickWidget, settled } from "./harness.mjs";
+
+const env = useBrowser();
+const SHARED = path.resolve(import.meta.dirname, "../../../shared/real-inputs/formats");
+
+test("an SVG dropped on the app refines and exports a .msh meshio reads", async () => {
+  const context = await env.browser.newContext({ viewport: { width: 1440, height: 900 },
+    acceptDownloads: true });
+  const page = await context.newPage();
+  await page.goto(`${env.server.url}/index.html`);
+  await waitState(page, (t) => t.started && t.frames >= 2, "the app");
+  const svg = fs.readFileSync(path.join(SHARED, "svg/bootstrap_filetype-pdf.svg"), "utf8");
+  // A drop as the browser delivers one: a DataTransfer holding the file, on the canvas.
+  await page.evaluate((text) => {
+    const canvas = document.getElementById("refinery_canvas");
+    const dt = new DataTransfer();
+    dt.items.add(new File([text], "filetype-pdf.svg", { type: "image/svg+xml" }));
+    for (const type of ["dragenter", "dragover", "drop"]) {
+      canvas.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }
+  }, svg);
+  let s = await waitState(page, (t) => t.input_vertices > 0 && /Imported filetype-pdf\.svg/.test(t.message || ""),
+    "the dropped drawing");
+  // The page outline, P (one counter), D (one counter), F: the counters of P and D, and the
+  // letters cut out of the page by evenodd, are holes.
+  assert.ok(s.input_holes >= 2, `holes marked: ${s.input_holes} (${s.message})`);
+  assert.equal(s.error, null);
+  // Every hole point lies inside the drawing's box (the page, 16 x 16 user units, y up).
+  for (const h of s.drawing.holes) {
+    assert.ok(h.x > 0 && h.x < 16 && h.y > 0 && h.y < 16, JSON.stringify(h));
+  }
+  await clickWidget(page, "Run to end");
+  s = await waitState(page, (t) => t.done && !t.running, "the end of the refinement", 120000);
+  assert.ok(s.triangles > 0);
+  await clickWidget(page, "File");
+  s = await settled(page, (t) => t.widgets["Export .msh"], (t) => t.widgets["Export .msh"],
+    "the Export .msh button");
+  const [x, y, w, h] = s.widgets["Export .msh"];
+  const [download] = await Promise.all([page.waitForEvent("download"),
+    page.mouse.click(x + w / 2, y + h / 2)]);
+  assert.equal(download.suggestedFilename(), "mesh.msh");
+  const file = await download.path();
+  const read = execFileSync("python3", ["-c", `
+import sys, meshio
+m = meshio.read(sys.argv[1], file_format="gmsh")
+tri = sum(len(c.data) for c in m.cells if c.type == "triangle")
+print(len(m.points), tri)
+`, file], { encoding: "utf8" }).trim().split(" ").map(Number);
+  assert.deepEqual(read, [s.vertices, s.triangles], "meshio reads the app's mesh");
+  await context.close();
+});
