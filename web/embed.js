@@ -53,7 +53,7 @@
   }
   // The app (every widget).
   const engine = loader("pkg", "refinery_app");
-  // The engine alone (`Refinery.refine`): its own module, about a twelfth of the app's,
+  // The engine alone (`Refinery.refine`): its own module, about a sixth of the app's (with the drawing readers),
   // loaded on the first call.
   const engineOnly = loader("pkg-engine", "refinery_engine_wasm");
 
@@ -927,11 +927,16 @@
     await raf();
   }
 
-  /** The engine alone: refines a .poly text, returns typed arrays and statistics (the
-   *  engine-only module: a page that only meshes never loads the app). */
+  /** The engine alone: refines a .poly text or a drawing (format: svg, dxf, geojson), returns
+   *  typed arrays and statistics (the engine-only module: a page that only meshes never
+   *  loads the app); `size` may be a function (x, y) => the edge length wanted there. */
   async function refine(polyText, params = {}) {
     const m = await engineOnly();
-    return m.refine_poly(String(polyText), JSON.stringify(params));
+    // A size function (size: (x, y) => length) goes to the engine as a callback; a size
+    // expression (a string) in the parameters.
+    const { size, ...rest } = params || {};
+    const fn = typeof size === "function" ? size : undefined;
+    return m.refine_poly(String(polyText), JSON.stringify(fn ? rest : params || {}), fn);
   }
 
   // Elements being read by a `mountAll` (a `scan()` meanwhile leaves them to it).

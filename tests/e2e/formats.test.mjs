@@ -59,3 +59,50 @@ print(len(m.points), tri)
   assert.deepEqual(read, [s.vertices, s.triangles], "meshio reads the app's mesh");
   await context.close();
 });
+
+test("Refinery.refine meshes a GeoJSON and a DXF text, returns .msh/.vtu, follows a size callback", async () => {
+  const page = await env.browser.newPage({ viewport: { width: 800, height: 600 } });
+  await page.goto(`${env.server.url}/tests/e2e/fixtures/engine-only.html`);
+  const zaf = fs.readFileSync(path.join(SHARED, "geojson/worldgeojson_ZAF.geojson"), "utf8");
+  const dxf = fs.readFileSync(path.join(SHARED, "dxf/bjnortier_squareandcircle.dxf"), "latin1");
+  const r = await page.evaluate(async ([zaf, dxf]) => {
+    const g = await window.Refinery.refine(zaf, { angle: 30, msh: "2.2", vtu: true });
+    const d = await window.Refinery.refine(dxf, { format: "dxf", angle: 25 });
+    // A size callback: edges no longer than 0.05 + |x| / 10 around the circle's square.
+    const calls = { n: 0 };
+    const f = await window.Refinery.refine(dxf, { angle: 25, size: (x, y) => { calls.n++; return 0.05 + Math.abs(x) / 10; } });
+    let thrown = null;
+    try {
+      await window.Refinery.refine(dxf, { angle: 25, size: () => { throw new Error("no size here"); } });
+    } catch (e) { thrown = String(e && e.message ? e.message : e); }
+    let bad = null;
+    try { await window.Refinery.refine(zaf, { format: "stl" }); } catch (e) { bad = String(e.message || e); }
+    return { g: { tris: g.triangles.length / 3, verts: g.vertices.length / 2, check: g.check,
+                  msh: g.msh.slice(0, 40), vtu: g.vtu.includes("UnstructuredGrid"), holes: g.summary },
+             d: { tris: d.triangles.length / 3, check: d.check },
+             f: { v: Array.from(f.vertices), t: Array.from(f.triangles), check: f.check, calls: calls.n },
+             thrown, bad };
+  }, [zaf, dxf]);
+  assert.equal(r.g.check, "ok");
+  assert.ok(r.g.tris > 100, JSON.stringify(r.g));
+  assert.match(r.g.msh, /^\$MeshFormat\n2\.2 0 8/);
+  assert.ok(r.g.vtu);
+  assert.equal(r.d.check, "ok");
+  assert.ok(r.d.tris > 20);
+  assert.equal(r.f.check, "ok");
+  assert.ok(r.f.calls > 0, "the callback was called");
+  assert.ok(r.f.t.length / 3 > r.d.tris, "the size field refines further");
+  // Every edge within the field at its midpoint, computed here.
+  let worst = 0;
+  for (let i = 0; i < r.f.t.length; i += 3) {
+    for (let k = 0; k < 3; k++) {
+      const a = r.f.t[i + k], b = r.f.t[i + (k + 1) % 3];
+      const [ax, ay, bx, by] = [r.f.v[2 * a], r.f.v[2 * a + 1], r.f.v[2 * b], r.f.v[2 * b + 1]];
+      worst = Math.max(worst, Math.hypot(ax - bx, ay - by) / (0.05 + Math.abs((ax + bx) / 2) / 10));
+    }
+  }
+  assert.ok(worst <= 1 + 1e-9, `an edge exceeds the field: ${worst}`);
+  assert.match(r.thrown, /size\(.*\) threw: .*no size here/);
+  assert.match(r.bad, /format 'stl'/);
+  await page.close();
+});

@@ -166,6 +166,16 @@ test("Select and Delete, Polyline, Hole: each tool edits the drawing", async () 
   s = await waitState(page, (t) => t.input_holes === holes + 1, "the new hole");
   const h = s.drawing.holes[s.drawing.holes.length - 1];
   assert.ok(Math.hypot(h.x - 0.15, h.y - 0.15) <= 2 / s.view.scale, `hole at ${h.x}, ${h.y}`);
+  // A second click in the same face flips it back: its marker goes (#32).
+  {
+    const before = await state(page);
+    const clicked = await framesAfter(page, before.frames, 2);
+    await appTimePast(page, clicked.time, 0.4);
+  }
+  const [h2x, h2y] = toScreen(s, [0.2, 0.12]);
+  await page.mouse.click(h2x, h2y);
+  s = await waitState(page, (t) => t.input_holes === holes, "the face flipped back");
+  assert.ok(!s.drawing.holes.some((q) => Math.hypot(q.x - h.x, q.y - h.y) < 1e-9), "the marker is gone");
 
   // Select a vertex (the square's corner 2 at (1, 1)) and delete it.
   await clickWidget(page, "Select");

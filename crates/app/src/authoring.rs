@@ -47,6 +47,7 @@ fn shading_name(s: Shading) -> &'static str {
         Shading::Quality => "quality",
         Shading::Lfs => "lfs",
         Shading::Density => "density",
+        Shading::Size => "size",
     }
 }
 

@@ -296,9 +296,10 @@ pub fn view_command(v: &serde_json::Value) -> Result<Command, String> {
         Some("quality") => Some(crate::canvas::Shading::Quality),
         Some("lfs") => Some(crate::canvas::Shading::Lfs),
         Some("density") => Some(crate::canvas::Shading::Density),
+        Some("size") => Some(crate::canvas::Shading::Size),
         Some(x) => {
             return Err(format!(
-                "view.shading: unknown \"{x}\" (plain, quality, lfs, density)"
+                "view.shading: unknown \"{x}\" (plain, quality, lfs, density, size)"
             ))
         }
     };

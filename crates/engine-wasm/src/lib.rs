@@ -1,6 +1,6 @@
 //! The engine alone for web pages (`Refinery.refine` in `web/embed.js`): a `.poly` text or
 //! a drawing (SVG, DXF, GeoJSON: `format`) and parameters in, the mesh's typed arrays and statistics out, with none of the app's UI —
-//! its own wasm module (`web/pkg-engine`, built by `scripts/build-web.sh`), a twelfth of the
+//! its own wasm module (`web/pkg-engine`, built by `scripts/build-web.sh`), about a sixth of the
 //! app's size, so that a page that only meshes does not load egui.
 
 use refinery_engine::{Params, Pslg};
@@ -140,6 +140,7 @@ const API_MAX_STEINER: usize = 5_000_000;
 pub fn refine_poly(
     poly: &str,
     params_json: &str,
+    size: Option<js_sys::Function>,
 ) -> Result<wasm_bindgen::JsValue, wasm_bindgen::JsValue> {
     use refinery_engine::Refiner;
     use wasm_bindgen::JsValue;
@@ -154,7 +155,45 @@ pub fn refine_poly(
     );
     let t0 = web_time::Instant::now();
     let mut r = Refiner::new(&pslg, params).map_err(|e| JsValue::from_str(&e.to_string()))?;
+    // A size function of the page's (`size: (x, y) => ...`): what it throws or returns that
+    // is not a number stops the run with an error naming the point.
+    let failed: std::rc::Rc<std::cell::RefCell<Option<String>>> = Default::default();
+    if let Some(f) = size {
+        let failed = failed.clone();
+        // One thread in the browser: the callback need not be Send.
+        #[allow(clippy::arc_with_non_send_sync)]
+        let field = std::sync::Arc::new(move |x: f64, y: f64| {
+            if failed.borrow().is_some() {
+                return f64::INFINITY;
+            }
+            match f.call2(&JsValue::NULL, &JsValue::from_f64(x), &JsValue::from_f64(y)) {
+                Ok(v) => match v.as_f64() {
+                    Some(h) if !h.is_nan() => h,
+                    _ => {
+                        *failed.borrow_mut() =
+                            Some(format!("size({x}, {y}) returned {v:?}, not a number"));
+                        f64::INFINITY
+                    }
+                },
+                Err(e) => {
+                    use wasm_bindgen::JsCast;
+                    let why = e
+                        .dyn_ref::<js_sys::Error>()
+                        .map(|x| String::from(x.message()))
+                        .or_else(|| e.as_string())
+                        .or_else(|| js_sys::JSON::stringify(&e).ok().and_then(|s| s.as_string()))
+                        .unwrap_or_default();
+                    *failed.borrow_mut() = Some(format!("size({x}, {y}) threw: {why}"));
+                    f64::INFINITY
+                }
+            }
+        });
+        r.set_size_field(field, None);
+    }
     let summary = r.run();
+    if let Some(e) = failed.borrow_mut().take() {
+        return Err(JsValue::from_str(&e));
+    }
     let refine_ms = t0.elapsed().as_secs_f64() * 1e3;
     let check = match r.check() {
         Ok(()) => "ok".to_string(),

@@ -186,6 +186,27 @@ pub fn outline(pslg: &Pslg, classify: impl Fn(Point) -> Option<f64>) -> Result<P
     Ok(out)
 }
 
+/// Flips the face around `p` between meshed and hole (the app's Hole tool): the hole points
+/// in that face are removed if it has any, else `p` becomes one. Returns the new hole
+/// points. A point outside every face (beyond the outline) is added as given.
+pub fn flip(pslg: &Pslg, p: Point) -> Result<Vec<Point>, InputError> {
+    let (im, face_of, _) = analyse(pslg)?;
+    let mesh = &im.mesh;
+    let face = |q: Point| mesh.locate_point(q).map(|t| face_of[t.index()]);
+    let mut holes = pslg.holes.clone();
+    match face(p) {
+        None => holes.push(p),
+        Some(f) => {
+            let before = holes.len();
+            holes.retain(|&h| face(h) != Some(f));
+            if holes.len() == before {
+                holes.push(p);
+            }
+        }
+    }
+    Ok(holes)
+}
+
 fn twin_across_segment(mesh: &crate::mesh::Mesh, e: EdgeId) -> Option<EdgeId> {
     match mesh.twin(e) {
         Some(tw) if mesh.is_subsegment(e) => Some(tw),

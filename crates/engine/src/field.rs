@@ -297,11 +297,19 @@ impl Parser<'_> {
     }
 }
 
+/// A size function of the caller's. Natively it may cross threads (a refiner stays `Send`); in
+/// the browser (one thread) it may be a JavaScript callback, which is not.
+#[cfg(not(target_arch = "wasm32"))]
+pub type SizeFn = dyn Fn(f64, f64) -> f64 + Send + Sync;
+/// A size function of the caller's (in the browser: a JavaScript callback may be one).
+#[cfg(target_arch = "wasm32")]
+pub type SizeFn = dyn Fn(f64, f64) -> f64;
+
 /// A size field as the refiner uses it: an expression or a function of the caller's, and the
 /// floor below which it is not followed.
 #[derive(Clone)]
 pub struct SizeField {
-    f: std::sync::Arc<dyn Fn(f64, f64) -> f64 + Send + Sync>,
+    f: std::sync::Arc<SizeFn>,
     pub floor: f64,
 }
 
@@ -312,7 +320,7 @@ impl std::fmt::Debug for SizeField {
 }
 
 impl SizeField {
-    pub fn new(f: std::sync::Arc<dyn Fn(f64, f64) -> f64 + Send + Sync>, floor: f64) -> Self {
+    pub fn new(f: std::sync::Arc<SizeFn>, floor: f64) -> Self {
         SizeField { f, floor }
     }
 

@@ -45,7 +45,7 @@ impl Tool {
         (
             Tool::Hole,
             "Hole",
-            "Place a hole marker: the region around it is not meshed (5)",
+            "Click a face to flip it: a hole marker is placed (the face is not meshed), or a face's markers are removed (5)",
         ),
         (
             Tool::Inspect,
@@ -437,7 +437,11 @@ impl RefineryApp {
                 });
             }
             Tool::Hole if primary_click => {
-                self.edit(|d| d.pslg.holes.push(w));
+                // The face around the click flips: its hole points go, or one is placed.
+                self.edit(|d| match refinery_engine::faces::flip(&d.pslg, w) {
+                    Ok(holes) => d.pslg.holes = holes,
+                    Err(_) => d.pslg.holes.push(w),
+                });
             }
             Tool::Inspect if primary_click => {
                 if let Ok(t) = &self.player.timeline {

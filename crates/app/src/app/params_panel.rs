@@ -31,6 +31,8 @@ impl RefineryApp {
 #[derive(Debug, Default)]
 pub(super) struct ParamsPanel {
     angle_text: Option<String>,
+    /// The size field being typed (applied on Enter or when the field is left).
+    size_text: Option<String>,
 }
 
 impl ParamsPanel {
@@ -150,6 +152,37 @@ impl ParamsPanel {
                     .text("area"),
             );
         }
+        ui.horizontal(|ui| {
+            // A size field (Triangle's -u without recompiling): an expression in x and y.
+            let label = ui.label("size field").on_hover_text(
+                "The longest edge wanted at (x, y), e.g. 0.02 + 0.1*hypot(x-1, y); empty for none",
+            );
+            let text = self
+                .size_text
+                .get_or_insert_with(|| p.size.clone().unwrap_or_default());
+            let r = ui
+                .add(egui::TextEdit::singleline(text).desired_width(140.0))
+                .labelled_by(label.id);
+            put_rect(cx.widgets, "size field", &r);
+            if r.lost_focus() || (r.changed() && ui.input(|i| i.key_pressed(Key::Enter))) {
+                let t = text.trim().to_string();
+                if t.is_empty() {
+                    p.size = None;
+                } else {
+                    match refinery_engine::field::SizeExpr::parse(&t) {
+                        Ok(_) => p.size = Some(t),
+                        Err(e) => *cx.message = Some(e),
+                    }
+                }
+                self.size_text = None;
+            } else if !r.has_focus() && text.trim() != p.size.as_deref().unwrap_or("") {
+                self.size_text = None;
+            }
+        });
+        let holes = ui
+            .checkbox(&mut p.holes_auto, "holes by nesting (holes=auto)")
+            .on_hover_text("Find the holes from the segments: a face inside an odd number of outlines is meshed, inside an even number it is a hole");
+        put_rect(cx.widgets, "holes by nesting", &holes);
         let mut budget = p.max_steiner.unwrap_or(200_000);
         ui.add(
             egui::Slider::new(&mut budget, 10..=5_000_000)
@@ -295,6 +328,10 @@ impl ParamsPanel {
                 .on_hover_text(
                     "Density against the local feature size (§3.2, Theorem 8): dark where \
                      triangles are much smaller than the input's features need",
+                );
+            ui.radio_value(shading, Shading::Size, "size field")
+                .on_hover_text(
+                    "The size field (size=) at each triangle: dark where it asks for small edges",
                 );
         });
         ui.checkbox(&mut overlays.radii, "insertion radii");

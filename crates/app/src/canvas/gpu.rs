@@ -330,7 +330,7 @@ fn update(
     // Colours that depend on the mesh as a whole (the lfs scales), or of another document or
     // shading, are computed for every slot; the others only where the slot's triangle
     // changed (a vertex keeps its position within a document: replay is deterministic).
-    let global = matches!(shading, Shading::Lfs | Shading::Density)
+    let global = matches!(shading, Shading::Lfs | Shading::Density | Shading::Size)
         || s.colored != Some((version, shading))
         || s.colors.realloc;
     s.colored = Some((version, shading));

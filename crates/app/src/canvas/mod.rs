@@ -119,11 +119,24 @@ pub(crate) fn triangle_colors<'a>(
         let [a, b, c] = m.tri_points(t);
         refinery_engine::geometry::signed_area(a, b, c).abs().sqrt() / lfs_at(t)
     };
+    let field = r.size_field();
+    let size_at = move |t: TriId| {
+        let [a, b, c] = m.tri_points(t);
+        field.map_or(f64::INFINITY, |f| {
+            f.at((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0)
+        })
+    };
     let value = move |t: TriId| match shading {
         Shading::Density => size_over_lfs(t),
+        Shading::Size => size_at(t),
         _ => lfs_at(t),
     };
-    let (lo, hi) = if matches!(shading, Shading::Lfs | Shading::Density) && lfs.is_some() {
+    let scaled = match shading {
+        Shading::Lfs | Shading::Density => lfs.is_some(),
+        Shading::Size => field.is_some(),
+        _ => false,
+    };
+    let (lo, hi) = if scaled {
         m.triangles()
             .map(value)
             .filter(|v| v.is_finite() && *v > 0.0)
@@ -139,6 +152,8 @@ pub(crate) fn triangle_colors<'a>(
         }
         Shading::Lfs => colors::lfs(lfs_at(t), lo, hi),
         Shading::Density => colors::lfs(size_over_lfs(t), lo, hi),
+        Shading::Size if field.is_some() => colors::lfs(size_at(t), lo, hi),
+        Shading::Size => plain,
     }
 }
 
@@ -155,6 +170,9 @@ pub enum Shading {
     /// lfs at its centroid; dark where the mesh is much finer than the input needs
     /// (over-refined), light where it is as coarse as the lfs allows.
     Density,
+    /// By the size field (`size=`) at the centroid: the edge length wanted there, light where
+    /// it is large, dark where it is small (the mesh follows it).
+    Size,
 }
 
 /// Which overlays are drawn.

@@ -26,11 +26,7 @@ impl Refiner {
     /// Sets the size field to `f(x, y)` (replacing [`Params::size`]'s), never followed below
     /// `floor` (`None`: [`Params::size_floor`] or a thousandth of the domain's diagonal). Call
     /// before the first step.
-    pub fn set_size_field(
-        &mut self,
-        f: std::sync::Arc<dyn Fn(f64, f64) -> f64 + Send + Sync>,
-        floor: Option<f64>,
-    ) {
+    pub fn set_size_field(&mut self, f: std::sync::Arc<crate::field::SizeFn>, floor: Option<f64>) {
         let floor = floor.unwrap_or_else(|| self.default_size_floor());
         self.size_field = Some(SizeField::new(f, floor));
     }
