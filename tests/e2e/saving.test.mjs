@@ -139,3 +139,30 @@ test("a refused database write is shown, and the last saved drawing survives", a
   assert.deepEqual(s.drawing, saved, "the triangle, the last good save");
   await context.close();
 });
+
+test("a 100,000-vertex drawing dropped on the app survives a reload made as soon as it shows", async () => {
+  const n = 100000;
+  const context = await env.browser.newContext({ viewport: { width: 1440, height: 900 } });
+  const page = await context.newPage();
+  await page.goto(`${env.server.url}/index.html`);
+  await waitState(page, (t) => t.started && t.frames >= 2, "the app");
+  // Dropped as the browser delivers a file: a DataTransfer on the canvas.
+  await page.evaluate((text) => {
+    const canvas = document.getElementById("refinery_canvas");
+    const dt = new DataTransfer();
+    dt.items.add(new File([text], "big.poly", { type: "text/plain" }));
+    for (const type of ["dragenter", "dragover", "drop"]) {
+      canvas.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }
+  }, wavy(n));
+  // The moment the drawing shows, reload: it is kept (stored before it is shown; until then
+  // the status line says it is being saved).
+  const shown = await waitState(page, (t) => t.input_vertices === n, "the dropped drawing", 240000);
+  const first = shown.drawing.vertices[54321];
+  await page.reload();
+  const s = await waitState(page, (t) => t.started && t.input_vertices === n,
+    "the dropped drawing after the reload", 240000);
+  assert.equal(s.input_segments, n);
+  assert.deepEqual(s.drawing.vertices[54321], first);
+  await context.close();
+});

@@ -132,6 +132,9 @@ pub struct RefineryApp {
     /// The number of the last save sent to IndexedDB and not confirmed yet, and its count.
     pending_save: Option<u64>,
     save_count: u64,
+    /// A drawing opened or dropped that goes to IndexedDB: shown once it is stored (the
+    /// save's id, the document, the message to show then).
+    pending_import: Option<(u64, Document, String)>,
     version: u64,
     frames: u64,
     panic_requested: bool,
@@ -343,6 +346,7 @@ impl RefineryApp {
             restoring: false,
             pending_save: None,
             save_count: 0,
+            pending_import: None,
             version: 0,
             frames: 0,
             panic_requested: false,

@@ -29,19 +29,21 @@ impl RefineryApp {
                         max_area: None,
                         ..self.doc.params.clone()
                     };
-                    self.load(Document {
-                        pslg: imp.pslg,
-                        params,
-                    });
                     let units = imp.units.map(|u| format!(", in {u}")).unwrap_or_default();
                     let notes = if imp.notes.is_empty() {
                         String::new()
                     } else {
                         format!(" {}.", imp.notes.join("; "))
                     };
-                    self.message = Some(format!(
-                        "Imported {name}: {nv} vertices, {nh} holes found by its fill rule{units} (no area bound).{notes}"
-                    ));
+                    self.open_document(
+                        Document {
+                            pslg: imp.pslg,
+                            params,
+                        },
+                        format!(
+                            "Imported {name}: {nv} vertices, {nh} holes found by its fill rule{units} (no area bound).{notes}"
+                        ),
+                    );
                 }
                 Err(e) => self.message = Some(format!("{name}: {e} (the drawing is unchanged)")),
             }
@@ -64,13 +66,15 @@ impl RefineryApp {
                         || (points_only && f.pslg.segments.is_empty()),
                     ..self.doc.params.clone()
                 };
-                self.load(Document {
-                    pslg: f.pslg,
-                    params,
-                });
-                self.message = Some(format!(
-                    "Imported {name} (no area bound: set one in its units if you want one)."
-                ));
+                self.open_document(
+                    Document {
+                        pslg: f.pslg,
+                        params,
+                    },
+                    format!(
+                        "Imported {name} (no area bound: set one in its units if you want one)."
+                    ),
+                );
             }
             Err(e) => self.message = Some(format!("{name}: {e} (the drawing is unchanged)")),
         }

@@ -76,6 +76,31 @@ pub(super) fn too_large_for_local(len: usize) -> bool {
 }
 
 impl RefineryApp {
+    /// Opens `doc` (an imported drawing): a drawing too large for `localStorage` is stored in
+    /// IndexedDB first and shown once the write is confirmed, so a reload at any moment after
+    /// it appears finds it (until then the status line says it is being saved); a smaller one
+    /// is shown at once and saved before the refinement that follows runs (`save_now`).
+    pub(super) fn open_document(&mut self, doc: Document, message: String) {
+        if self.settings.persist && cfg!(target_arch = "wasm32") && !self.restoring {
+            if let Some(text) = encode(&doc).filter(|t| too_large_for_local(t.len())) {
+                self.save_count += 1;
+                let id = self.save_count;
+                self.pending_save = Some(id);
+                self.message = Some(format!(
+                    "Saving the drawing ({} vertices, {:.1} MB) before showing it…",
+                    doc.pslg.vertices.len(),
+                    text.len() as f64 / 1e6
+                ));
+                self.pending_import = Some((id, doc, message));
+                let shared = self.shared.clone();
+                crate::store::put(id, text, move |r| shared.store_done(r));
+                return;
+            }
+        }
+        self.load(doc);
+        self.message = Some(message);
+    }
+
     /// Saves the document now if it changed (before the refinement that follows the edit
     /// runs), so a crash or a reload never loses the drawing.
     pub(super) fn save_now(&mut self, frame: Option<&mut eframe::Frame>) {
@@ -93,9 +118,24 @@ impl RefineryApp {
                     }
                     self.pending_save = None;
                     self.save_error = None;
+                    // An opened drawing stored before it is shown: shown now, not saved again.
+                    if let Some((_, doc, message)) =
+                        self.pending_import.take().filter(|p| p.0 == id)
+                    {
+                        self.load(doc);
+                        self.message = Some(message);
+                        self.dirty = false;
+                    }
                 }
                 R::SaveFailed { id, error } if self.pending_save == Some(id) => {
                     self.pending_save = None;
+                    if let Some((_, doc, message)) =
+                        self.pending_import.take().filter(|p| p.0 == id)
+                    {
+                        self.load(doc);
+                        self.message = Some(message);
+                        self.dirty = false;
+                    }
                     self.save_error = Some(format!(
                         "Not saved: the drawing ({} vertices) could not be stored in the \
                          browser's database ({error}). The last drawing that was saved is kept \
@@ -103,7 +143,16 @@ impl RefineryApp {
                         self.doc.pslg.vertices.len()
                     ));
                 }
-                R::Saved { .. } | R::SaveFailed { .. } => {} // superseded by a later save
+                R::Saved { id, .. } | R::SaveFailed { id, .. } => {
+                    // Superseded by a later save; an opened drawing waiting on it is shown
+                    // now and saved again (the later save may hold the drawing before it).
+                    if let Some((_, doc, message)) =
+                        self.pending_import.take().filter(|p| p.0 == id)
+                    {
+                        self.load(doc);
+                        self.message = Some(message);
+                    }
+                }
                 R::Loaded(text) => {
                     self.restoring = false;
                     match text.and_then(decode) {
