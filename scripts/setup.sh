@@ -3,7 +3,7 @@
 #   scripts/setup.sh run    the wasm toolchain (for building and serving the web app)
 #   scripts/setup.sh test   that, plus Chromium, chromedriver, npm packages, rustfmt/clippy,
 #                           and Python's numpy + shapely for the independent mesh checker,
-#                           meshio, ezdxf and svgelements for the formats tests' oracles
+#                           meshio, ezdxf, svgelements and gmsh for the formats tests' oracles
 # Versions follow ../shared/TOOLCHAIN.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -70,10 +70,12 @@ setup_test() {
   fi
   # The importers' and exporters' oracles (tests/formats_oracle.py): other programs' readers
   # of SVG (svgelements), DXF (ezdxf) and .msh/.vtu (meshio), pinned.
-  if ! python3 -c "import meshio, ezdxf, svgelements" 2>/dev/null; then
-    say "installing meshio, ezdxf and svgelements (the formats tests' independent readers)"
-    python3 -m pip install --quiet meshio==5.3.5 ezdxf==1.4.5 svgelements==1.9.6 2>/dev/null \
-      || python3 -m pip install --quiet --break-system-packages meshio==5.3.5 ezdxf==1.4.5 svgelements==1.9.6
+  if ! python3 -c "import meshio, ezdxf, svgelements, gmsh" 2>/dev/null; then
+    say "installing meshio, ezdxf, svgelements and gmsh (the formats tests' independent readers)"
+    local pkgs="meshio==5.3.5 ezdxf==1.4.5 svgelements==1.9.6 gmsh==4.15.2"
+    # shellcheck disable=SC2086
+    python3 -m pip install --quiet $pkgs 2>/dev/null \
+      || python3 -m pip install --quiet --break-system-packages $pkgs
   fi
 }
 

@@ -106,3 +106,26 @@ test("Refinery.refine meshes a GeoJSON and a DXF text, returns .msh/.vtu, follow
   assert.match(r.bad, /format 'stl'/);
   await page.close();
 });
+
+test("a GeoJSON pasted on the canvas is imported with its hole", async () => {
+  const context = await env.browser.newContext({ viewport: { width: 1440, height: 900 } });
+  const page = await context.newPage();
+  await page.goto(`${env.server.url}/index.html`);
+  await waitState(page, (t) => t.started && t.frames >= 2, "the app");
+  const lake = fs.readFileSync(path.join(SHARED, "geojson/turf_lake_bled_polygon_with_hole.geojson"), "utf8");
+  // Ctrl+V as the browser delivers it: a paste event holding the text.
+  await page.evaluate((text) => {
+    const dt = new DataTransfer();
+    dt.setData("text/plain", text);
+    const ev = new ClipboardEvent("paste", { clipboardData: dt, bubbles: true, cancelable: true });
+    (document.activeElement || document.body).dispatchEvent(ev);
+  }, lake);
+  const s = await waitState(page, (t) => /Imported pasted text/.test(t.message || ""), "the pasted lake");
+  // The shore and Bled Island: 38 positions in all (two of them the rings' closing repeats).
+  assert.equal(s.input_vertices, 36);
+  assert.equal(s.input_holes, 1, "the island is a hole in the lake");
+  const h = s.drawing.holes[0];
+  // Bled Island lies near 14.0909 E, 46.3623 N.
+  assert.ok(Math.abs(h.x - 14.09) < 0.01 && Math.abs(h.y - 46.362) < 0.01, JSON.stringify(h));
+  await context.close();
+});

@@ -2,7 +2,7 @@
 //! GeoJSON files from `../shared/real-inputs/formats/` (as their programs wrote them) mesh,
 //! pass `check_mesh.py`, and have their material and holes where the file's own rule puts them
 //! (`tests/formats_oracle.py`, which reads the source again with svgelements, ezdxf or json);
-//! `.msh` and `.vtu` read back by meshio; a size field measured edge by edge; holes by
+//! `.msh` and `.vtu` read back by meshio and the `.msh` by gmsh itself; a size field measured edge by edge; holes by
 //! nesting against the hole points of `../shared/cases/`; the zero-vertex `.poly`.
 
 mod common;
@@ -162,7 +162,7 @@ fn real_drawings_mesh_valid_with_holes_where_their_rule_puts_them() {
 }
 
 #[test]
-fn msh_and_vtu_are_read_back_by_meshio_with_points_cells_and_markers() {
+fn msh_and_vtu_are_read_back_by_meshio_and_gmsh_with_points_cells_and_markers() {
     let dir = tmpdir("meshio");
     // Layers as markers (DXF), features as attributes (GeoJSON), and -o2.
     for (file, extra) in [
@@ -232,6 +232,22 @@ for ext in ("msh", "vtu"):
     got_seg = {(min(l[0], l[1]), max(l[0], l[1])): int(v) for l, v in zip(lines, mk)}
     want_seg = {e: v for e, v in seg.items() if v > 0 or ext == "vtu"}
     assert got_seg == want_seg, ext + ": lines and markers differ from the .poly's segments"
+# gmsh's own reader (the wheel from PyPI): the same nodes, triangles and lines, and a
+# physical group for each marker and attribute.
+import gmsh
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+gmsh.open(stem + ".msh")
+tags, _, _ = gmsh.model.mesh.getNodes()
+assert len(tags) == len(pts), "gmsh: nodes differ"
+_, t2, _ = gmsh.model.mesh.getElements(2)
+assert sum(len(t) for t in t2) == len(tris), "gmsh: triangles differ"
+_, t1, _ = gmsh.model.mesh.getElements(1)
+assert sum(len(t) for t in t1) == sum(1 for v in seg.values() if v > 0), "gmsh: lines differ"
+groups = gmsh.model.getPhysicalGroups()
+assert {t for d, t in groups if d == 1} == {v for v in seg.values() if v > 0}, "gmsh: line groups"
+assert len([1 for d, t in groups if d == 2]) == len(set(attrs.tolist())), "gmsh: surface groups"
+gmsh.finalize()
 print("ok", stem)
 "##;
         let mut a = vec!["-c", script, stem.to_str().expect("path")];

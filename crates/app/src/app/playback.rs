@@ -32,6 +32,26 @@ impl RefineryApp {
         } else if undo {
             self.undo();
         }
+        // Text pasted on the canvas (no text field focused): a .poly or a drawing (SVG, DXF,
+        // GeoJSON) is imported as a dropped file is.
+        let pasted = ui.input(|i| {
+            i.events.iter().find_map(|e| match e {
+                egui::Event::Paste(t) => Some(t.clone()),
+                _ => None,
+            })
+        });
+        if let Some(t) = pasted.filter(|_| ui.memory(|m| m.focused().is_none())) {
+            if refinery_formats::Format::sniff(&t).is_some()
+                || refinery_engine::poly::parse_poly(&t, None).is_ok()
+            {
+                self.import("pasted text", &t);
+            } else if !t.trim().is_empty() {
+                self.message = Some(
+                    "The pasted text is not a .poly, an SVG, a DXF or a GeoJSON drawing (nothing changed)."
+                        .into(),
+                );
+            }
+        }
         let (del, enter, esc, tool) = ui.input_mut(|i| {
             let m = Modifiers::NONE;
             let tool = [
