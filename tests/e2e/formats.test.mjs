@@ -8,7 +8,7 @@ import assert from "node:assert/strict";
 import fs from "node:fs";
 import path from "node:path";
 import { execFileSync } from "node:child_process";
-import { useBrowser, waitState, clickWidget, settled } from "./harness.mjs";
+import { useBrowser, waitState, clickWidget, settled, dropFile } from "./harness.mjs";
 
 const env = useBrowser();
 const SHARED = path.resolve(import.meta.dirname, "../../../shared/real-inputs/formats");
@@ -21,14 +21,7 @@ test("an SVG dropped on the app refines and exports a .msh meshio reads", async 
   await waitState(page, (t) => t.started && t.frames >= 2, "the app");
   const svg = fs.readFileSync(path.join(SHARED, "svg/bootstrap_filetype-pdf.svg"), "utf8");
   // A drop as the browser delivers one: a DataTransfer holding the file, on the canvas.
-  await page.evaluate((text) => {
-    const canvas = document.getElementById("refinery_canvas");
-    const dt = new DataTransfer();
-    dt.items.add(new File([text], "filetype-pdf.svg", { type: "image/svg+xml" }));
-    for (const type of ["dragenter", "dragover", "drop"]) {
-      canvas.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
-    }
-  }, svg);
+  await dropFile(page, "filetype-pdf.svg", svg, "image/svg+xml");
   let s = await waitState(page, (t) => t.input_vertices > 0 && /Imported filetype-pdf\.svg/.test(t.message || ""),
     "the dropped drawing");
   // The page outline, P (one counter), D (one counter), F: the counters of P and D, and the

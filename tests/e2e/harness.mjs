@@ -257,3 +257,16 @@ export async function installPngDecoder(page) {
     };
   });
 }
+
+/** Drops a file on the app's canvas as the browser delivers one: a DataTransfer holding it,
+ *  with dragenter, dragover and drop. */
+export async function dropFile(page, name, text, type = "text/plain") {
+  await page.evaluate(([name, text, type]) => {
+    const canvas = document.getElementById("refinery_canvas");
+    const dt = new DataTransfer();
+    dt.items.add(new File([text], name, { type }));
+    for (const kind of ["dragenter", "dragover", "drop"]) {
+      canvas.dispatchEvent(new DragEvent(kind, { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }
+  }, [name, text, type]);
+}

@@ -4,7 +4,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs";
-import { useBrowser, waitState, settled } from "./harness.mjs";
+import { useBrowser, waitState, settled, dropFile } from "./harness.mjs";
 
 const env = useBrowser();
 
@@ -147,14 +147,7 @@ test("a 100,000-vertex drawing dropped on the app survives a reload made as soon
   await page.goto(`${env.server.url}/index.html`);
   await waitState(page, (t) => t.started && t.frames >= 2, "the app");
   // Dropped as the browser delivers a file: a DataTransfer on the canvas.
-  await page.evaluate((text) => {
-    const canvas = document.getElementById("refinery_canvas");
-    const dt = new DataTransfer();
-    dt.items.add(new File([text], "big.poly", { type: "text/plain" }));
-    for (const type of ["dragenter", "dragover", "drop"]) {
-      canvas.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
-    }
-  }, wavy(n));
+  await dropFile(page, "big.poly", wavy(n));
   // The moment the drawing shows, reload: it is kept (stored before it is shown; until then
   // the status line says it is being saved).
   const shown = await waitState(page, (t) => t.input_vertices === n, "the dropped drawing", 240000);

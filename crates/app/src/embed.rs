@@ -42,10 +42,16 @@ pub struct EmbedConfig {
     pub mpw: Option<String>,
     pub local_shells: Option<String>,
     pub presplit: Option<String>,
+    pub wide_apices: Option<String>,
     /// `off`, `boundary` or `segments` (Triangle's `-Y`, `-YY`).
     pub no_steiner: Option<String>,
     pub convex_hull: Option<String>,
     pub budget: Option<String>,
+    /// A size field: an expression in `x` and `y` (`0.02 + 0.1*hypot(x-1, y)`).
+    pub size: Option<String>,
+    pub size_floor: Option<String>,
+    /// `auto` (holes by nesting) or `given`.
+    pub holes: Option<String>,
     /// The first step shown.
     pub step: Option<String>,
     pub autoplay: Option<String>,
@@ -225,11 +231,15 @@ impl EmbedConfig {
             ("mpw", &self.mpw),
             ("local-shells", &self.local_shells),
             ("presplit", &self.presplit),
+            ("wide-apices", &self.wide_apices),
             ("no-steiner", &self.no_steiner),
             ("convex-hull", &self.convex_hull),
             ("queue", &self.queue),
             ("interior", &self.interior),
             ("budget", &self.budget),
+            ("size", &self.size),
+            ("size-floor", &self.size_floor),
+            ("holes", &self.holes),
         ] {
             if let Some(v) = value {
                 params.set(name, v)?;
@@ -427,6 +437,9 @@ mod test {
         p.set("no-steiner", "segments").expect("no-steiner");
         p.set("convex-hull", "true").expect("convex-hull");
         p.set("budget", "100000").expect("a widget's budget");
+        p.set("size", "0.05 + 0.1*abs(x)").expect("size");
+        p.set("size-floor", "0.001").expect("size-floor");
+        p.set("holes", "auto").expect("holes");
         let mut map = serde_json::Map::new();
         for (k, v) in p.pairs() {
             map.insert(k.into(), v.into());
@@ -436,6 +449,9 @@ mod test {
         let s = c.settings(&Params::default()).expect("valid");
         assert!(s.params.mpw && s.params.local_shells && s.params.presplit);
         assert!(s.params.convex_hull);
+        assert_eq!(s.params.size.as_deref(), Some("0.05 + 0.1*abs(x)"));
+        assert_eq!(s.params.size_floor, Some(0.001));
+        assert!(s.params.holes_auto);
         assert_eq!(s.params.no_steiner, refinery_engine::SteinerBan::Segments);
         let e = EmbedConfig::from_json(r#"{"no-steiner": "everywhere"}"#)
             .and_then(|c| c.settings(&Params::default()))

@@ -93,6 +93,11 @@ bounds need before the triangles are refined. The switches below change that;
   --presplit   with an area bound, split every subsegment longer than an edge of a triangle
                meeting both bounds can be before refining the triangles (the default;
                --no-presplit leaves it to be encroached, as Triangle does)
+  --no-wide-apices
+               above the bound Table 1 proves (20.7 degrees with circles, 25.7 with lenses)
+               the default declines no split, and spares no triangle by Miller, Pav and
+               Walkington's rule, at an apex at least as wide as the bound; with this every
+               apex is treated as Fig. A.2 says
   --queue=Q    order of bad triangles: shortest (Triangle's), buckets (Appendix A), heap,
                fifo
   --trace=FILE write every refinement event to FILE as JSON lines
@@ -126,6 +131,8 @@ struct Options {
     paper_shells: bool,
     presplit: bool,
     no_presplit: bool,
+    /// `--no-wide-apices`: the Terminator declines at every cluster, as Fig. A.2 says.
+    no_wide_apices: bool,
     conforming: bool,
     jettison: bool,
     second_order: bool,
@@ -203,6 +210,7 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                 None if long == "paper-shells" => o.paper_shells = true,
                 None if long == "presplit" => o.presplit = true,
                 None if long == "no-presplit" => o.no_presplit = true,
+                None if long == "no-wide-apices" => o.no_wide_apices = true,
                 None if long == "shells" => o.shells = true,
                 None if long == "chew" => o.chew = true,
                 None if long == "terminator" => o.terminator = Some(Some(Default::default())),
@@ -404,6 +412,7 @@ fn best() -> Params {
         local_shells: true,
         presplit: true,
         mpw: true,
+        wide_apices: true,
         ..Params::default()
     }
 }
@@ -455,6 +464,9 @@ fn params_of(o: &Options, no_segments: bool) -> Params {
     p.presplit |= o.presplit;
     if o.no_presplit {
         p.presplit = false;
+    }
+    if o.no_wide_apices {
+        p.wide_apices = false;
     }
     if o.conforming {
         // -D: a conforming Delaunay triangulation. Every subsegment's diametral circle ends
@@ -531,15 +543,7 @@ fn run(o: &Options) -> Result<(), String> {
         }
         names.markers = imp.marker_names.clone();
         names.attributes = imp.region_names.clone();
-        PolyFile {
-            pslg: imp.pslg,
-            base: 1,
-            n_attributes: 0,
-            attributes: Vec::new(),
-            vertex_lines: Vec::new(),
-            segment_lines: Vec::new(),
-            needs_node_file: false,
-        }
+        PolyFile::of_pslg(imp.pslg)
     } else if is_poly {
         let f = parse_poly(&text, None).map_err(|e| format!("{name}: {e}"))?;
         if f.needs_node_file {

@@ -33,28 +33,15 @@ fn python(args: &[&str]) -> (bool, String) {
     )
 }
 
-/// `check_mesh.py`'s JSON report on a mesh (its exit 1, checks failed, is in the report;
-/// exit 2, unreadable files, fails the test).
-fn check_report(poly: &Path, mesh: &Path) -> serde_json::Value {
-    let report = with(mesh, "report.json");
-    let tool = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/tools/check_mesh.py");
-    let out = Command::new("python3")
-        .arg(tool)
-        .arg(poly)
-        .arg(mesh)
-        .arg("--json")
-        .arg(&report)
-        .arg("--quiet")
-        .output()
-        .expect("python3 runs");
-    assert!(
-        out.status.code().is_some_and(|c| c <= 1),
-        "check_mesh.py {}: {}{}",
-        mesh.display(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("JSON")
+/// Copies `src` into `dir`; returns its file name.
+fn copy_in(dir: &Path, src: &Path) -> String {
+    let name = src
+        .file_name()
+        .and_then(|n| n.to_str())
+        .expect("name")
+        .to_string();
+    std::fs::copy(src, dir.join(&name)).expect("copy");
+    name
 }
 
 /// The real drawings, by format folder.
@@ -115,12 +102,7 @@ fn real_drawings_mesh_valid_with_holes_where_their_rule_puts_them() {
     let mut count = 0;
     let mut judged = 0;
     for src in drawings() {
-        let name = src
-            .file_name()
-            .and_then(|n| n.to_str())
-            .expect("name")
-            .to_string();
-        std::fs::copy(&src, dir.join(&name)).expect("copy");
+        let name = copy_in(&dir, &src);
         let out = refinery(&["-Q", "-q30", &name], &dir);
         if !out.status.success() {
             failures.push(format!("{name}: {}", String::from_utf8_lossy(&out.stderr)));
@@ -129,7 +111,7 @@ fn real_drawings_mesh_valid_with_holes_where_their_rule_puts_them() {
         count += 1;
         let stem = name.rsplit_once('.').expect("ext").0;
         let mesh = dir.join(format!("{stem}.1"));
-        let report = check_report(&with(&mesh, "poly"), &mesh);
+        let (_, report) = check_mesh_report(&with(&mesh, "poly"), &mesh, &[]);
         let said = report["failures"].to_string();
         let invalid = report["failures"].as_array().is_some_and(|f| !f.is_empty());
         match KNOWN_INVALID.iter().find(|(n, _)| *n == name) {
@@ -172,13 +154,7 @@ fn msh_and_vtu_are_read_back_by_meshio_and_gmsh_with_points_cells_and_markers() 
         ("svg/bootstrap_gear-fill.svg", vec!["--msh=2.2", "-o2"]),
         ("svg/bootstrap_filetype-pdf.svg", vec!["--msh", "-o2"]),
     ] {
-        let src = formats_dir().join(file);
-        let name = src
-            .file_name()
-            .and_then(|n| n.to_str())
-            .expect("name")
-            .to_string();
-        std::fs::copy(&src, dir.join(&name)).expect("copy");
+        let name = copy_in(&dir, &formats_dir().join(file));
         let mut args = vec!["-Q", "-q30", "--vtu", "-A"];
         args.extend(extra.iter().copied());
         args.push(&name);

@@ -29,42 +29,32 @@ impl Entity {
             .find(|(c, _)| *c == code)
             .map(|(_, v)| v.as_str())
     }
+    /// The value `v` of group `code` as a finite number; the error names the entity's line.
+    fn number(&self, code: i32, v: &str) -> Result<f64, ImportError> {
+        v.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| {
+                ImportError(format!(
+                    "dxf: line {}: {} group {code} '{}' is not a number",
+                    self.line,
+                    self.kind,
+                    v.trim()
+                ))
+            })
+    }
     fn f(&self, code: i32, default: f64) -> Result<f64, ImportError> {
         match self.get(code) {
             None => Ok(default),
-            Some(v) => v
-                .trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| {
-                    ImportError(format!(
-                        "dxf: line {}: {} group {code} '{}' is not a number",
-                        self.line,
-                        self.kind,
-                        v.trim()
-                    ))
-                }),
+            Some(v) => self.number(code, v),
         }
     }
     fn all(&self, code: i32) -> Result<Vec<f64>, ImportError> {
         self.codes
             .iter()
             .filter(|(c, _)| *c == code)
-            .map(|(_, v)| {
-                v.trim()
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| {
-                        ImportError(format!(
-                            "dxf: line {}: {} group {code} '{}' is not a number",
-                            self.line,
-                            self.kind,
-                            v.trim()
-                        ))
-                    })
-            })
+            .map(|(c, v)| self.number(*c, v))
             .collect()
     }
     fn layer(&self) -> &str {
@@ -338,19 +328,7 @@ impl Reader<'_> {
                     let mut verts: Vec<(Point, f64)> = Vec::new();
                     let mut x = None;
                     for (c, v) in &e.codes {
-                        let num = || {
-                            v.trim()
-                                .parse::<f64>()
-                                .ok()
-                                .filter(|x| x.is_finite())
-                                .ok_or_else(|| {
-                                    ImportError(format!(
-                                        "dxf: line {}: LWPOLYLINE group {c} '{}' is not a number",
-                                        e.line,
-                                        v.trim()
-                                    ))
-                                })
-                        };
+                        let num = || e.number(*c, v);
                         match c {
                             10 => x = Some(num()?),
                             20 => verts.push((Point::new(x.take().unwrap_or(0.0), num()?), 0.0)),

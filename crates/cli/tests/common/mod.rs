@@ -106,6 +106,20 @@ pub fn cases_dir() -> PathBuf {
 /// Runs `shared/tools/check_mesh.py POLY MESH ARGS --json` and returns its report (the
 /// independent checker: exit 0 means every check passed).
 pub fn check_mesh(poly: &Path, mesh: &Path, args: &[&str]) -> serde_json::Value {
+    let (passed, report) = check_mesh_report(poly, mesh, args);
+    assert!(
+        passed,
+        "check_mesh.py {} {}: {}",
+        poly.display(),
+        mesh.display(),
+        report["failures"]
+    );
+    report
+}
+
+/// `check_mesh.py`'s JSON report and whether every check passed (exit 0). A failed check is
+/// in the report; files it cannot read (exit 2) fail the test here.
+pub fn check_mesh_report(poly: &Path, mesh: &Path, args: &[&str]) -> (bool, serde_json::Value) {
     let report = with(mesh, "report.json");
     let tool = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/tools/check_mesh.py");
     let out = Command::new("python3")
@@ -119,12 +133,13 @@ pub fn check_mesh(poly: &Path, mesh: &Path, args: &[&str]) -> serde_json::Value 
         .output()
         .expect("python3 runs");
     assert!(
-        out.status.success(),
+        out.status.code().is_some_and(|c| c <= 1),
         "check_mesh.py {} {}: {}{}",
         poly.display(),
         mesh.display(),
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
-    serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("JSON")
+    let r = serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("JSON");
+    (out.status.success(), r)
 }

@@ -207,14 +207,21 @@ fn read_vertices(
 }
 
 fn empty_file() -> PolyFile {
-    PolyFile {
-        pslg: Pslg::default(),
-        base: 1,
-        n_attributes: 0,
-        attributes: Vec::new(),
-        vertex_lines: Vec::new(),
-        segment_lines: Vec::new(),
-        needs_node_file: false,
+    PolyFile::of_pslg(Pslg::default())
+}
+
+impl PolyFile {
+    /// A PSLG that was not read from a Triangle file (an imported drawing), numbered from 1.
+    pub fn of_pslg(pslg: Pslg) -> PolyFile {
+        PolyFile {
+            pslg,
+            base: 1,
+            n_attributes: 0,
+            attributes: Vec::new(),
+            vertex_lines: Vec::new(),
+            segment_lines: Vec::new(),
+            needs_node_file: false,
+        }
     }
 }
 

@@ -180,7 +180,17 @@ impl Refiner {
             return false;
         };
         let pj = self.mesh.pt(j);
-        let (d1, d2) = (self.mesh.pt(p).dist2(pj), self.mesh.pt(q).dist2(pj));
-        d1 < 1.001 * d2 && d1 > 0.999 * d2
+        let (pp, pq) = (self.mesh.pt(p), self.mesh.pt(q));
+        let (d1, d2) = (pp.dist2(pj), pq.dist2(pj));
+        let on_one = d1 < 1.001 * d2 && d1 > 0.999 * d2;
+        // With wide apices (beyond the paper), an apex wider than a bound above Table 1's by
+        // a fifth is no reason to leave the triangle: one meeting the bound fits there. (A
+        // fifth, measured: at 1.0 the 45° wedge at 33° is clean but cgal_butterfly doubles
+        // its 38 triangles; at 1.2 both are right; at 1.5 the wedge keeps one at 29.5°.)
+        if on_one && self.wide_apex_exempt() {
+            let apex = crate::geometry::angles_deg(pj, pp, pq)[0];
+            return apex < 1.2 * self.params.min_angle;
+        }
+        on_one
     }
 }

@@ -64,6 +64,16 @@ pub struct Params {
     /// split later in any case, after the interior beside it had been refined, and the free
     /// vertices in its diametral circle deleted with lenses. Beyond the paper.
     pub presplit: bool,
+    /// Above the angle bound Table 1 proves at 60° (20.7° with circles, 25.7° with lenses),
+    /// an apex whose input angle is at least the bound is no reason to leave a triangle
+    /// skinny: the Terminator declines no subsegment split there, and Miller, Pav and
+    /// Walkington's rule ([`Params::mpw`]) does not spare a triangle whose shortest edge has
+    /// both ends on one shell around an apex wider than 1.2 times the bound. A triangle meeting the bound fits in such a corner;
+    /// the declines only left skinny triangles the Terminator cannot bound either (a 45° wedge
+    /// at 33° kept two at 22.5°, and then one at 29.5° spared by the rule, where Triangle
+    /// leaves none). Narrower apices are treated as Fig. A.2 says. Beyond the paper; the
+    /// mesher's default (`bench/real.py` prints its effect on `../shared/real-inputs`).
+    pub wide_apices: bool,
     /// Where no Steiner vertex may go (Triangle's `-Y` and `-YY`): nowhere banned, not on the
     /// boundary (subsegments with the domain on one side only), or not on any segment. A
     /// subsegment that may not be split is never queued; a circumcenter that encroaches upon
@@ -261,6 +271,7 @@ impl Default for Params {
             mpw: false,
             local_shells: false,
             presplit: false,
+            wide_apices: false,
             no_steiner: SteinerBan::Off,
             size: None,
             size_floor: None,
@@ -292,6 +303,7 @@ pub const PARAM_NAMES: &[&str] = &[
     "mpw",
     "local-shells",
     "presplit",
+    "wide-apices",
     "no-steiner",
     "queue",
     "interior",
@@ -513,6 +525,7 @@ impl Params {
             "mpw" => self.mpw = flag("mpw", v)?,
             "local-shells" => self.local_shells = flag("local-shells", v)?,
             "presplit" => self.presplit = flag("presplit", v)?,
+            "wide-apices" => self.wide_apices = flag("wide-apices", v)?,
             "no-steiner" => self.no_steiner = v.parse()?,
             "queue" => self.queue = v.parse()?,
             "interior" => self.interior = choose("interior", v, INTERIORS)?,
@@ -585,6 +598,7 @@ impl Params {
             ("mpw", self.mpw),
             ("local-shells", self.local_shells),
             ("presplit", self.presplit),
+            ("wide-apices", self.wide_apices),
         ] {
             if on {
                 o.push((k, "true".into()));

@@ -40,6 +40,11 @@ impl Refiner {
                 }
             }
         };
+        // Beyond the paper (`Params::wide_apices`): above the bound Table 1 proves at 60° for
+        // the encroachment rule, no split is declined at an apex at least as wide as the bound.
+        if self.wide_apex_exempt() && cluster.min_angle >= self.params.min_angle {
+            return Ok(());
+        }
         let tol = 1e-3;
         // C: the length is not a power of two (within a tolerance).
         let c_holds = !is_power_of_two(len, tol);
@@ -91,5 +96,23 @@ impl Refiner {
             cur = next;
         }
         false
+    }
+}
+
+impl Refiner {
+    /// Are wide apices exempt from declines and from Miller, Pav and Walkington's rule
+    /// ([`Params::wide_apices`], and a bound above the one Table 1 proves at 60°)?
+    pub(super) fn wide_apex_exempt(&self) -> bool {
+        self.params.wide_apices && self.params.min_angle > proven_bound(self.params.encroachment)
+    }
+}
+
+/// The largest angle bound Table 1 proves for inputs with no angle below 60° (§3.3, §6.4):
+/// 20.7° with diametral circles, 25.7° with lenses (the angle-bound lens is the §6.4 lens at
+/// 30° and narrower below it).
+fn proven_bound(e: Encroachment) -> f64 {
+    match e {
+        Encroachment::DiametralCircle => 20.7,
+        _ => 25.7,
     }
 }
