@@ -105,6 +105,11 @@ impl FuzzParams {
             local_shells: self.queue & 128 != 0,
             // Bit 2 of the queue byte.
             presplit: self.queue & 4 != 0,
+            // Bits 3 and 4: wide apices, holes by nesting.
+            wide_apices: self.queue & 8 != 0,
+            holes_auto: self.queue & 16 != 0,
+            size: None,
+            size_floor: None,
             // Bits 5 and 6 of the queue byte: -Y / -YY (never with corner-lopping).
             no_steiner: match (self.queue >> 5) & 3 {
                 _ if self.flags & 32 != 0 => SteinerBan::Off,

@@ -194,7 +194,10 @@ impl Parser<'_> {
             }
             Some(b'+') => {
                 self.i += 1;
-                self.unary()
+                self.deeper()?;
+                let a = self.unary()?;
+                self.depth -= 1;
+                Ok(a)
             }
             _ => self.power(),
         }

@@ -14,6 +14,9 @@ use crate::{diagonal, flatten, Builder, ImportError, ImportOptions, Imported};
 use refinery_engine::Point;
 use std::collections::HashMap;
 
+/// The most curves a drawing may expand to (INSERTs multiply their blocks' entities).
+const MAX_CURVES: usize = 1_000_000;
+
 /// One entity: its type, its line in the file, and its group codes in order.
 #[derive(Clone, Debug)]
 struct Entity {
@@ -234,7 +237,14 @@ pub fn import(text: &str, opts: &ImportOptions) -> Result<Imported, ImportError>
         .collect();
     let tol = opts.tolerance * diagonal(boxes.iter().map(Vec::as_slice));
     for (c, pl, mirrored, layer) in &r.curves {
-        let (pts, closed) = flatten_curve(c, tol);
+        // Curves are flattened in their block's coordinates: the tolerance scaled back.
+        let det = (pl.a[0] * pl.a[3] - pl.a[1] * pl.a[2]).abs().sqrt();
+        let local = if det.is_finite() && det > 0.0 {
+            tol / det
+        } else {
+            tol
+        };
+        let (pts, closed) = flatten_curve(c, local);
         let pts: Vec<Point> = pts
             .into_iter()
             .map(|p| pl.apply(if *mirrored { Point::new(-p.x, p.y) } else { p }))
@@ -271,8 +281,7 @@ pub fn import(text: &str, opts: &ImportOptions) -> Result<Imported, ImportError>
     }
     let mut pslg = b.pslg;
     if opts.holes && !pslg.segments.is_empty() {
-        pslg.holes = refinery_engine::faces::holes_by_nesting(&pslg)
-            .map_err(|e| ImportError(format!("finding the holes: {e}")))?;
+        pslg.holes = crate::nesting_holes(&pslg)?;
     }
     out.pslg = pslg;
     Ok(out)
@@ -309,6 +318,12 @@ impl Reader<'_> {
     fn read(&mut self, list: &[Entity], place: &Place) -> Result<(), ImportError> {
         let mut i = 0;
         while i < list.len() {
+            if self.curves.len() > MAX_CURVES {
+                return Err(ImportError(format!(
+                    "dxf: line {}: the drawing expands to more than {MAX_CURVES} entities (INSERTs of blocks with rows and columns, nested)",
+                    list[i].line
+                )));
+            }
             let e = &list[i];
             let layer = e.layer().to_string();
             let m = e.mirrored();

@@ -139,7 +139,16 @@ pub fn bspline(
     tol: f64,
 ) -> Vec<Point> {
     let n = ctrl.len();
-    if n == 0 || degree == 0 || knots.len() != n + degree + 1 {
+    // A degree beyond any CAD program's (they stop at 11 or so), knots of the wrong number or
+    // decreasing: the control polygon stands for the curve.
+    if n == 0
+        || degree == 0
+        || degree > 25
+        || knots.len() != n.saturating_add(degree).saturating_add(1)
+        || knots
+            .windows(2)
+            .any(|k| k[0].partial_cmp(&k[1]) != Some(std::cmp::Ordering::Less) && k[0] != k[1])
+    {
         return ctrl.to_vec();
     }
     let w = |i: usize| weights.get(i).copied().filter(|w| *w > 0.0).unwrap_or(1.0);

@@ -22,6 +22,10 @@ struct Poly {
 struct Reader {
     b: Builder,
     polys: Vec<Poly>,
+    /// LineStrings and Points, added again after the outline (which keeps only the segments
+    /// between faces that differ).
+    lines: Vec<Vec<Point>>,
+    points: Vec<Point>,
     skipped: Vec<String>,
 }
 
@@ -65,6 +69,15 @@ pub fn import(text: &str, opts: &ImportOptions) -> Result<Imported, ImportError>
                 })
                 .map(|poly| poly.feature as f64)
         })?;
+        // The constraint lines and points inside the material are the user's: kept.
+        let mut b = Builder::of(std::mem::take(&mut pslg));
+        for l in &r.lines {
+            b.polyline(l, false, 0);
+        }
+        for &p in &r.points {
+            b.vertex(p);
+        }
+        pslg = b.pslg;
     }
     out.region_names
         .retain(|(a, _)| pslg.regions.iter().any(|r| r.attribute == *a));
@@ -113,11 +126,13 @@ impl Reader {
             "Point" => {
                 let p = point(coords()?, &format!("{at}.coordinates"))?;
                 self.b.vertex(p);
+                self.points.push(p);
             }
             "MultiPoint" => {
                 for (i, c) in array(coords()?, at)?.iter().enumerate() {
                     let p = point(c, &format!("{at}.coordinates[{i}]"))?;
                     self.b.vertex(p);
+                    self.points.push(p);
                 }
             }
             "LineString" => self.line(coords()?, &format!("{at}.coordinates"))?,
@@ -160,6 +175,7 @@ impl Reader {
             return Ok(());
         }
         self.b.polyline(&pts, false, 0);
+        self.lines.push(pts);
         Ok(())
     }
 

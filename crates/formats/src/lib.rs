@@ -165,6 +165,17 @@ pub(crate) struct Builder {
 }
 
 impl Builder {
+    /// A builder that goes on from `pslg` (its vertices found again when repeated).
+    pub fn of(pslg: Pslg) -> Builder {
+        let mut b = Builder::default();
+        for (i, p) in pslg.vertices.iter().enumerate() {
+            b.index
+                .insert(((p.x + 0.0).to_bits(), (p.y + 0.0).to_bits()), i);
+        }
+        b.pslg = pslg;
+        b
+    }
+
     /// A builder that joins vertices within `snap` of each other (the ends of CAD pieces
     /// that meet up to rounding).
     pub fn snapping(snap: f64) -> Builder {
@@ -180,7 +191,8 @@ impl Builder {
             return i;
         }
         let n = self.pslg.vertices.len();
-        if self.snap > 0.0 {
+        // (Beyond 2^52 snap widths from the origin the grid's cells would not fit an i64.)
+        if self.snap > 0.0 && (p.x / self.snap).abs() < 4.5e15 && (p.y / self.snap).abs() < 4.5e15 {
             let cell = (
                 (p.x / self.snap).floor() as i64,
                 (p.y / self.snap).floor() as i64,
@@ -257,6 +269,17 @@ pub(crate) fn diagonal<'a>(polys: impl Iterator<Item = &'a [Point]>) -> f64 {
         d
     } else {
         1.0
+    }
+}
+
+/// Hole points by nesting; a drawing whose outlines enclose nothing (open strokes only) has
+/// none (meshing it needs `-c`, the convex hull), and too few vertices is not an error here.
+pub(crate) fn nesting_holes(pslg: &Pslg) -> Result<Vec<Point>, ImportError> {
+    use refinery_engine::InputError as E;
+    match refinery_engine::faces::holes_by_nesting(pslg) {
+        Ok(h) => Ok(h),
+        Err(E::EmptyDomain | E::TooFewVertices { .. } | E::AllCollinear { .. }) => Ok(Vec::new()),
+        Err(e) => Err(ImportError(format!("finding the holes: {e}"))),
     }
 }
 

@@ -80,8 +80,7 @@ pub fn import(text: &str, opts: &ImportOptions) -> Result<Imported, ImportError>
             out.notes.push(
                 "no path is filled: holes decided by nesting (outlines inside outlines)".into(),
             );
-            pslg.holes = refinery_engine::faces::holes_by_nesting(&pslg)
-                .map_err(|e| ImportError(format!("finding the holes: {e}")))?;
+            pslg.holes = crate::nesting_holes(&pslg)?;
         }
     }
     out.pslg = pslg;
@@ -127,16 +126,45 @@ fn user_units(text: &str, size: usvg::Size, out: &mut Imported) -> [f64; 4] {
     });
     match vb {
         Some([vx, vy, vw, vh]) => {
-            // preserveAspectRatio's default (xMidYMid meet).
-            let s = (w / vw).min(h / vh);
-            let (ox, oy) = ((w - vw * s) / 2.0 - vx * s, (h - vh * s) / 2.0 - vy * s);
+            // The viewBox's map to the viewport (SVG 1.1 §7.8, preserveAspectRatio: `none`,
+            // or an alignment with `meet` (the default) or `slice`), inverted.
+            let par = root_attr(text, "preserveAspectRatio").unwrap_or_default();
+            let mut words = par.split_whitespace().filter(|w| *w != "defer");
+            let align = words.next().unwrap_or("xMidYMid");
+            let slice = words.next() == Some("slice");
+            let (sx, sy) = if align == "none" {
+                (w / vw, h / vh)
+            } else {
+                let s = if slice {
+                    (w / vw).max(h / vh)
+                } else {
+                    (w / vw).min(h / vh)
+                };
+                (s, s)
+            };
+            let at = |key: &str, free: f64| {
+                if align.contains(&format!("{key}Min")) || align == "none" {
+                    0.0
+                } else if align.contains(&format!("{key}Max")) {
+                    free
+                } else {
+                    free / 2.0
+                }
+            };
+            let ox = at("x", w - vw * sx) - vx * sx;
+            let oy = at("Y", h - vh * sy) - vy * sy;
             out.units = match width_unit.as_deref() {
                 Some(u) if !u.is_empty() && (vw - w).abs() > 1e-9 => {
                     Some(format!("user units of the viewBox (width given in {u})"))
                 }
                 _ => Some("user units of the viewBox".into()),
             };
-            [1.0 / s, -ox / s, -1.0 / s, vy + vh + vy + oy / s]
+            if root_attr(text, "transform").is_some() {
+                out.notes.push(
+                    "the root <svg>'s own transform is kept in the coordinates (user units are the viewBox's after it)".into(),
+                );
+            }
+            [1.0 / sx, -ox / sx, -1.0 / sy, 2.0 * vy + vh + oy / sy]
         }
         None => {
             out.units = Some("px".into());
