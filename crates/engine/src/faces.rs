@@ -9,7 +9,7 @@
 //! reach it: the faces along the outer boundary have depth 1, a hole in them depth 2, an
 //! island in the hole depth 3. Nesting takes odd depths as material and even depths as holes
 //! (the even–odd rule, what the CDT library's `eraseOuterTrianglesAndHoles` does); an importer
-//! that knows the drawing's own fill rule asks [`holes_where`] with its own test instead.
+//! that knows the drawing's own fill rule classifies the faces itself through [`outline`].
 //!
 //! Either way the answer is a list of hole points, one inside each hole face, so the result is
 //! an ordinary PSLG: it can be written as a `.poly`, edited (the app flips a face by adding or
@@ -220,19 +220,6 @@ pub fn holes_by_nesting(pslg: &Pslg) -> Result<Vec<Point>, InputError> {
     Ok(faces(pslg)?
         .into_iter()
         .filter(|f| f.depth % 2 == 0)
-        .map(|f| f.at)
-        .collect())
-}
-
-/// Hole points by a test of the caller's: one point in each face whose inside point is not
-/// `material` (an importer's fill rule: SVG's `nonzero` or `evenodd`, GeoJSON's rings).
-pub fn holes_where(
-    pslg: &Pslg,
-    material: impl Fn(Point) -> bool,
-) -> Result<Vec<Point>, InputError> {
-    Ok(faces(pslg)?
-        .into_iter()
-        .filter(|f| !material(f.at))
         .map(|f| f.at)
         .collect())
 }

@@ -4,7 +4,7 @@
 //! `MultiLineString` become constraint segments; `Point` and `MultiPoint` become vertices;
 //! a `GeometryCollection` is read through. Coordinates are kept as given (longitude, latitude
 //! in degrees for RFC 7946 files). Each feature's polygons form a region whose attribute is
-//! the feature's number (1, 2, ...); its `properties` are kept for that attribute.
+//! the feature's number (1, 2, ...), named by its `name` property (or its `id`).
 //!
 //! A point is material if some polygon covers it: inside its outline and in none of its holes
 //! (the even–odd count over its rings, so holes that touch or repeat do not matter).
@@ -81,8 +81,6 @@ pub fn import(text: &str, opts: &ImportOptions) -> Result<Imported, ImportError>
     }
     out.region_names
         .retain(|(a, _)| pslg.regions.iter().any(|r| r.attribute == *a));
-    out.region_properties
-        .retain(|(a, _)| pslg.regions.iter().any(|r| r.attribute == *a));
     out.pslg = pslg;
     Ok(out)
 }
@@ -95,9 +93,9 @@ impl Reader {
         at: &str,
         out: &mut Imported,
     ) -> Result<(), ImportError> {
-        let props = f.get("properties").cloned().unwrap_or(Value::Null);
-        let name = props
-            .get("name")
+        let name = f
+            .get("properties")
+            .and_then(|p| p.get("name"))
             .and_then(Value::as_str)
             .map(str::to_string)
             .or_else(|| {
@@ -106,7 +104,6 @@ impl Reader {
             })
             .unwrap_or_else(|| format!("feature {number}"));
         out.region_names.push((number as f64, name));
-        out.region_properties.push((number as f64, props));
         match f.get("geometry") {
             Some(Value::Null) | None => Ok(()),
             Some(g) => self.geometry(g, number, &format!("{at}.geometry")),

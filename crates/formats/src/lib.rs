@@ -107,8 +107,6 @@ pub struct Imported {
     pub marker_names: Vec<(i32, String)>,
     /// Names of region attributes (attribute, name): GeoJSON features, SVG elements.
     pub region_names: Vec<(f64, String)>,
-    /// The properties of each region attribute, as JSON (GeoJSON features).
-    pub region_properties: Vec<(f64, serde_json::Value)>,
     /// The unit of the coordinates, where the file says (`mm`, `in`, `px`, degrees...).
     pub units: Option<String>,
 }

@@ -109,7 +109,20 @@ struct PathSeg {
 /// y flipped: `(sx, tx, sy, ty)` with `x' = sx·x + tx`, `y' = sy·y + ty`.
 fn user_units(text: &str, size: usvg::Size, out: &mut Imported) -> [f64; 4] {
     let (w, h) = (size.width() as f64, size.height() as f64);
-    let vb = root_attr(text, "viewBox").and_then(|v| {
+    // The root element's attributes (usvg parsed the document; its viewBox map is not public).
+    let doc = usvg::roxmltree::Document::parse_with_options(
+        text,
+        usvg::roxmltree::ParsingOptions {
+            allow_dtd: true,
+            ..Default::default()
+        },
+    );
+    let root_attr = |name: &str| -> Option<String> {
+        doc.as_ref()
+            .ok()
+            .and_then(|d| d.root_element().attribute(name).map(str::to_string))
+    };
+    let vb = root_attr("viewBox").and_then(|v| {
         let n: Vec<f64> = v
             .split(|c: char| c == ',' || c.is_whitespace())
             .filter(|t| !t.is_empty())
@@ -117,7 +130,7 @@ fn user_units(text: &str, size: usvg::Size, out: &mut Imported) -> [f64; 4] {
             .collect();
         (n.len() == 4 && n[2] > 0.0 && n[3] > 0.0).then(|| [n[0], n[1], n[2], n[3]])
     });
-    let width_unit = root_attr(text, "width").map(|w| {
+    let width_unit = root_attr("width").map(|w| {
         w.trim_start_matches(|c: char| {
             c.is_ascii_digit() || c == '.' || c == '-' || c == '+' || c == 'e'
         })
@@ -128,7 +141,7 @@ fn user_units(text: &str, size: usvg::Size, out: &mut Imported) -> [f64; 4] {
         Some([vx, vy, vw, vh]) => {
             // The viewBox's map to the viewport (SVG 1.1 §7.8, preserveAspectRatio: `none`,
             // or an alignment with `meet` (the default) or `slice`), inverted.
-            let par = root_attr(text, "preserveAspectRatio").unwrap_or_default();
+            let par = root_attr("preserveAspectRatio").unwrap_or_default();
             let mut words = par.split_whitespace().filter(|w| *w != "defer");
             let align = words.next().unwrap_or("xMidYMid");
             let slice = words.next() == Some("slice");
@@ -159,7 +172,7 @@ fn user_units(text: &str, size: usvg::Size, out: &mut Imported) -> [f64; 4] {
                 }
                 _ => Some("user units of the viewBox".into()),
             };
-            if root_attr(text, "transform").is_some() {
+            if root_attr("transform").is_some() {
                 out.notes.push(
                     "the root <svg>'s own transform is kept in the coordinates (user units are the viewBox's after it)".into(),
                 );
@@ -171,19 +184,6 @@ fn user_units(text: &str, size: usvg::Size, out: &mut Imported) -> [f64; 4] {
             [1.0, 0.0, -1.0, h]
         }
     }
-}
-
-/// The value of an attribute of the root `<svg>` element (a light scan; usvg parsed it).
-fn root_attr(text: &str, name: &str) -> Option<String> {
-    let doc = usvg::roxmltree::Document::parse_with_options(
-        text,
-        usvg::roxmltree::ParsingOptions {
-            allow_dtd: true,
-            ..Default::default()
-        },
-    )
-    .ok()?;
-    doc.root_element().attribute(name).map(str::to_string)
 }
 
 fn collect(
