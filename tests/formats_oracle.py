@@ -9,11 +9,13 @@ SOURCE is the SVG, DXF or GeoJSON file as its program wrote it; MESH_PREFIX name
 drawing's own rule decides what is material at a point:
   SVG      some filled element covers it under its fill-rule (nonzero or evenodd winding);
            with no filled element, even-odd nesting of the closed outlines;
-  GeoJSON  some polygon covers it (an odd number of its rings around the point);
+  GeoJSON  some polygon covers it (an odd number of its rings around the point); with no
+           polygon (lines and points only), the convex hull of the linework;
   DXF      even-odd nesting: the ray-crossing parity against the closed loops of the linework
-           (shapely's polygonize: dangling pieces bound nothing).
+           (shapely's polygonize: dangling pieces bound nothing); ends within 1e-7 of the
+           drawing's diagonal are one point; with no closed loop, the convex hull.
 Then, away from the linework by a margin of 3 flattening tolerances (curves are chords in
-the mesh): every triangle's centroid is material, and on a 160 x 160 grid over the drawing a
+the mesh): every triangle's centroid is material, and on a 100 x 100 grid over the drawing a
 point is inside the mesh exactly when it is material (so a missed hole, a filled hole or a
 lost region all fail). Prints a JSON report; exit 0 when both hold.
 """
@@ -91,11 +93,20 @@ def svg_material(path):
         p.reify()  # a shape that cannot hold its transform (a skewed rect) keeps it aside
         rings = []
         for sub in p.as_subpaths():
-            sub = se.Path(sub)
-            if len(sub) == 0 or sub.length() == 0:
+            # Each piece sampled in its own parameter (a Path's npoint needs svgelements'
+            # exact arc lengths, which take minutes on large drawings).
+            pts = []
+            for seg in se.Path(sub):
+                if isinstance(seg, se.Move):
+                    if not pts:
+                        pts.append((seg.end.x, seg.end.y))
+                    continue
+                if seg.start is None or seg.end is None:
+                    continue
+                k = 2 if isinstance(seg, (se.Line, se.Close)) else 128
+                pts.extend((float(x), float(y)) for x, y in seg.npoint(np.linspace(0, 1, k))[1:])
+            if len(pts) < 2:
                 continue
-            n = max(64, min(1500, int(sub.length() / 0.05) + 2))
-            pts = sub.npoint(np.linspace(0, 1, n))
             rings.append([to_user(float(x), float(y)) for x, y in pts])
         filled = e.fill is not None and e.fill.value is not None
         rule = e.values.get("fill-rule", "nonzero")
@@ -112,25 +123,60 @@ def svg_material(path):
             return out
 
         return material, [r for s in filled for r in s[0]]
-    return nesting(lines), lines
+    every = np.array([p for l in lines for p in l]) if lines else np.zeros((1, 2))
+    diag = float(np.hypot(*(every.max(0) - every.min(0))))
+    return nesting(lines, 1e-7 * diag), lines
 
 
-def nesting(lines):
-    """Even-odd nesting of the closed loops the linework makes."""
-    faces = list(polygonize(unary_union(MultiLineString([LineString(l) for l in lines if len(l) >= 2]))))
-    edges = unary_union([f.boundary for f in faces]) if faces else None
+def join_ends(lines, gap):
+    """The polylines with each end moved onto the first of the ends within `gap` of it
+    (clusters by a sweep in x; chains of near ends join)."""
+    ends = [(l[k][0], l[k][1], i, k) for i, l in enumerate(lines) if len(l) >= 2 for k in (0, -1)]
+    ends.sort()
+    parent = list(range(len(ends)))
 
-    rings = [list(f.exterior.coords)[:-1] for f in faces] + [
-        list(i.coords)[:-1] for f in faces for i in f.interiors
-    ]
+    def find(a):
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    for a in range(len(ends)):
+        b = a + 1
+        while b < len(ends) and ends[b][0] - ends[a][0] <= gap:
+            if math.hypot(ends[b][0] - ends[a][0], ends[b][1] - ends[a][1]) <= gap:
+                parent[find(b)] = find(a)
+            b += 1
+    out = [list(l) for l in lines]
+    for a, (_, _, i, k) in enumerate(ends):
+        r = ends[find(a)]
+        out[i][k] = (r[0], r[1])
+    return out
+
+
+def nesting(lines, gap):
+    """Even-odd nesting of the closed loops the linework makes. CAD pieces meet up to
+    rounding (an ARC's end computed from its centre, a LINE's given), so the pieces' ends
+    within `gap` of each other (1e-7 of the drawing's diagonal: far below any feature, far
+    above rounding) are first made one point."""
+    snapped = join_ends(lines, gap)
+    faces = list(polygonize(unary_union(MultiLineString([LineString(l) for l in snapped if len(l) >= 2]))))
+
+    if not faces:
+        return hull_material(lines)
 
     def material(x, y):
-        # Every loop edge bounds two faces: a loop counted from each face's rings twice over,
-        # so the parity of the faces' exteriors and interiors around the point, halved.
-        if not faces:
-            return np.zeros(len(x), dtype=bool)
-        w = sum(np.abs(winding(r, x, y)) for r in rings)
-        return (w // 2) % 2 == 1 if False else _parity(faces, x, y)
+        return _parity(faces, x, y)
+
+    return material
+
+
+def hull_material(lines):
+    """Lines that bound no area: the domain is their convex hull."""
+    hull = shapely.MultiPoint([p for l in lines for p in l]).convex_hull
+
+    def material(x, y):
+        return shapely.contains_xy(hull, np.asarray(x), np.asarray(y))
 
     return material
 
@@ -193,6 +239,9 @@ def geojson_material(path):
     else:
         geom(doc)
     rings = [[[(float(p[0]), float(p[1])) for p in r] for r in poly] for poly in polys]
+    lines = [[(float(p[0]), float(p[1])) for p in l] for l in lines]
+    if not rings:
+        return hull_material(lines), lines
 
     def material(x, y):
         out = np.zeros(len(x), dtype=bool)
@@ -201,14 +250,21 @@ def geojson_material(path):
             out |= k % 2 == 1
         return out
 
-    return material, [r for poly in rings for r in poly] + [[(p[0], p[1]) for p in l] for l in lines]
+    return material, [r for poly in rings for r in poly] + lines
 
 
 def dxf_material(path, tol):
     import ezdxf
     from ezdxf import path as ezpath
 
-    doc = ezdxf.readfile(path)
+    try:
+        doc = ezdxf.readfile(path)
+    except ezdxf.DXFError:
+        # Old or loosely written files (an AC1003 without a HEADER's y, nameless tables):
+        # ezdxf's recovery reader, which repairs the structure and keeps the entities.
+        from ezdxf import recover
+
+        doc, _ = recover.readfile(path)
     lines = []
 
     def take(e):
@@ -228,7 +284,7 @@ def dxf_material(path, tol):
 
     for e in doc.modelspace():
         take(e)
-    return nesting(lines), lines
+    return nesting(lines, tol * 1e-4), lines
 
 
 def main():

@@ -58,49 +58,21 @@ fn drawings() -> Vec<PathBuf> {
     out
 }
 
-/// The drawings the oracle judges here: holes by winding (`nonzero`: the 8 and the gear),
+/// Every drawing is judged by the oracle: holes by winding (`nonzero`: the 8 and the gear),
 /// by `evenodd` (the PDF's letters, the pentagram), letters with counters, clip art with
 /// overlapping fills and a text-flow rect browsers do not draw, a skewed rect in a scaled
-/// group, units in `mm`, an enclave in a GeoJSON country, a lake with its island, DXF bulges
-/// (full circles of two bulges, a 281° arc), an INSERTed block with its base point, circles,
-/// ellipses and arcs, a circle tangent to its square. The others are meshed and checked for
-/// validity only: the oracle takes minutes on the largest, ezdxf cannot read two of the old
-/// DXFs, and on six DXFs whose outlines are open, overlap or repeat across layers the two
-/// readings of "nesting" differ (see the closing notes of #32).
-const JUDGED: &[&str] = &[
-    "ocal_apartment.svg",
-    "resvg_nested-transforms-1.svg",
-    "bjnortier_circlesellipsesarcs.dxf",
-    "bjnortier_issue39_bulges_cnc.dxf",
-    "bjnortier_squareandcircle.dxf",
-    "ezdxf_forms_lwpolyline_ellipse.dxf",
-    "bootstrap_8-circle-fill.svg",
-    "bootstrap_alphabet-uppercase.svg",
-    "bootstrap_filetype-pdf.svg",
-    "bootstrap_gear-fill.svg",
-    "ocal_acid.svg",
-    "resvg_fill-rule-evenodd.svg",
-    "resvg_fill-rule-nonzero.svg",
-    "resvg_rect-mm-values.svg",
-    "worldgeojson_ZAF.geojson",
-    "turf_lake_bled_polygon_with_hole.geojson",
-];
-
-/// A defect of the engine this input found (not of the importer): its initial CDT, built by
-/// spade from 36,015 vertices at 10⁻⁵ degrees apart, keeps 2 edges that are not locally
-/// Delaunay (check_mesh.py decides them exactly), with `-p` alone too. Asserted to be still
-/// there, so that its fix shows here as a failure asking to move the file back.
-const KNOWN_INVALID: &[(&str, &str)] = &[(
-    "turf_union_2258_2_many_holes.geojson",
-    "not locally Delaunay",
-)];
-
+/// group, units in `mm`, a stroke font whose letters close up to rounding, an enclave in a
+/// GeoJSON country, a lake with its island, a union of rings that share edges up to their
+/// decimals, routes and rivers without polygons (their convex hull), DXF bulges (full
+/// circles of two bulges, a 281° arc, a closing bulge), an INSERTed block with its base
+/// point, open splines meeting up to rounding, polylines in a tilted object coordinate
+/// system, an AC1003 file and one with nameless tables (ezdxf reads those two through its
+/// recovery reader). The oracles run two at a time.
 #[test]
 fn real_drawings_mesh_valid_with_holes_where_their_rule_puts_them() {
     let dir = tmpdir("drawings");
     let mut failures = Vec::new();
-    let mut count = 0;
-    let mut judged = 0;
+    let mut meshed = Vec::new();
     for src in drawings() {
         let name = copy_in(&dir, &src);
         let out = refinery(&["-Q", "-q30", &name], &dir);
@@ -108,38 +80,48 @@ fn real_drawings_mesh_valid_with_holes_where_their_rule_puts_them() {
             failures.push(format!("{name}: {}", String::from_utf8_lossy(&out.stderr)));
             continue;
         }
-        count += 1;
         let stem = name.rsplit_once('.').expect("ext").0;
         let mesh = dir.join(format!("{stem}.1"));
         let (_, report) = check_mesh_report(&with(&mesh, "poly"), &mesh, &[]);
-        let said = report["failures"].to_string();
-        let invalid = report["failures"].as_array().is_some_and(|f| !f.is_empty());
-        match KNOWN_INVALID.iter().find(|(n, _)| *n == name) {
-            None if invalid => failures.push(format!("{name}: check_mesh.py: {said}")),
-            Some((_, what)) if !(invalid && said.contains(what)) => failures.push(format!(
-                "{name}: the known defect ({what}) is gone: take it off KNOWN_INVALID ({said})"
-            )),
-            _ => {}
+        if report["failures"].as_array().is_none_or(|f| !f.is_empty()) {
+            failures.push(format!("{name}: check_mesh.py: {}", report["failures"]));
         }
-        if JUDGED.contains(&name.as_str()) {
-            judged += 1;
-            let (agree, said) = python(&[
-                oracle().to_str().expect("path"),
-                dir.join(&name).to_str().expect("path"),
-                mesh.to_str().expect("path"),
-            ]);
-            if !agree {
-                failures.push(format!("{name}: the oracle disagrees: {}", said.trim()));
-            }
-        }
+        meshed.push((name, mesh));
     }
     assert_eq!(
-        count,
+        meshed.len(),
         drawings().len(),
         "every drawing meshes: {failures:#?}"
     );
-    assert!(count >= 41, "the 41 files of real-inputs/formats ({count})");
-    assert_eq!(judged, JUDGED.len(), "every judged drawing was found");
+    assert!(
+        meshed.len() >= 41,
+        "the 41 files of real-inputs/formats ({})",
+        meshed.len()
+    );
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let disagreements = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some((name, mesh)) = meshed.get(k) else {
+                    break;
+                };
+                let (agree, said) = python(&[
+                    oracle().to_str().expect("path"),
+                    dir.join(name).to_str().expect("path"),
+                    mesh.to_str().expect("path"),
+                ]);
+                if !agree {
+                    disagreements
+                        .lock()
+                        .expect("lock")
+                        .push(format!("{name}: the oracle disagrees: {}", said.trim()));
+                }
+            });
+        }
+    });
+    failures.extend(disagreements.into_inner().expect("lock"));
     assert!(failures.is_empty(), "{failures:#?}");
 }
 

@@ -29,6 +29,10 @@ pub struct Face {
     pub depth: u32,
     /// The face's area.
     pub area: f64,
+    /// The greatest height of its triangles (the triangle's doubled area over its longest
+    /// edge): how thick the face is. A face left by rounding between two nearly coincident
+    /// segments is as thin as the coordinates' last bits.
+    pub thickness: f64,
 }
 
 /// The faces of `pslg`'s segments (its hole and region points ignored), outermost first.
@@ -62,6 +66,7 @@ fn analyse(pslg: &Pslg) -> Result<(crate::build::InitialMesh, Vec<u32>, Vec<Face
             at: Point::new(0.0, 0.0),
             depth: 0,
             area: 0.0,
+            thickness: 0.0,
         });
         best.push(-1.0);
         outer.push(false);
@@ -75,6 +80,10 @@ fn analyse(pslg: &Pslg) -> Result<(crate::build::InitialMesh, Vec<u32>, Vec<Face
             if area > best[id as usize] {
                 best[id as usize] = area;
                 f.at = Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
+            }
+            let longest = a.dist(b).max(b.dist(c)).max(c.dist(a));
+            if longest > 0.0 {
+                f.thickness = f.thickness.max(2.0 * area / longest);
             }
             for e in crate::mesh::Mesh::half_edges(t) {
                 match mesh.twin(e) {
@@ -131,8 +140,18 @@ fn analyse(pslg: &Pslg) -> Result<(crate::build::InitialMesh, Vec<u32>, Vec<Face
 /// go, and crossings become vertices. The result has a hole point in each hole face and a
 /// region point in each face of non-zero attribute: an ordinary PSLG whose domain is the
 /// material's. Markers are the input segments'.
+///
+/// Crossings are computed points, rounded to doubles, so a crossing on a segment that runs
+/// along another (rings that share an edge up to their decimals, as a GeoJSON union writes
+/// them) lands a few ulps off it, and the outline would keep a face as thin as rounding
+/// between them: a sliver no refinement can mend (its triangles' area is 1e-20 of the
+/// drawing's), whose hole or region point would fall in a neighbour once the rounding is
+/// undone. Such faces (thinner than [`rounding_width`]) get no point, and the outline is
+/// [`heal`]ed: vertices that near each other are one, and a segment that near a vertex passes
+/// through it.
 pub fn outline(pslg: &Pslg, classify: impl Fn(Point) -> Option<f64>) -> Result<Pslg, InputError> {
     let (im, face_of, faces) = analyse(pslg)?;
+    let width = rounding_width(&pslg.vertices);
     let class: Vec<Option<f64>> = faces.iter().map(|f| classify(f.at)).collect();
     let mesh = &im.mesh;
     let mut out = Pslg::default();
@@ -172,7 +191,11 @@ pub fn outline(pslg: &Pslg, classify: impl Fn(Point) -> Option<f64>) -> Result<P
             out.segment_markers.push(marker);
         }
     }
+    heal(&mut out, width);
     for (f, c) in faces.iter().zip(&class) {
+        if f.thickness <= width {
+            continue;
+        }
         match c {
             None => out.holes.push(f.at),
             Some(a) if *a != 0.0 => out.regions.push(crate::pslg::Region {
@@ -205,6 +228,149 @@ pub fn flip(pslg: &Pslg, p: Point) -> Result<Vec<Point>, InputError> {
         }
     }
     Ok(holes)
+}
+
+/// The distance below which two features of `points` are one up to rounding: 64 ulps of the
+/// largest coordinate (computed crossings are off their segments' lines by a few).
+pub fn rounding_width(points: &[Point]) -> f64 {
+    let mag = points
+        .iter()
+        .map(|p| p.x.abs().max(p.y.abs()))
+        .filter(|m| m.is_finite())
+        .fold(0.0, f64::max);
+    64.0 * f64::EPSILON * mag
+}
+
+/// Undoes rounding in `pslg`'s segments: vertices within `width` of each other become one
+/// (the first), a segment passing within `width` of a vertex is split there, and segments
+/// repeated by that are kept once (with the first one's marker). Vertices no segment uses
+/// stay, unless merged. Returns how many vertices were merged or segments split.
+pub fn heal(pslg: &mut Pslg, width: f64) -> usize {
+    let n = pslg.vertices.len();
+    if n == 0 || width.is_nan() || width <= 0.0 {
+        return 0;
+    }
+    let mut changes = 0;
+    // Merge: the vertices sorted by x, each compared with those within `width` in x.
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&i, &j| pslg.vertices[i].x.total_cmp(&pslg.vertices[j].x));
+    let mut to: Vec<usize> = (0..n).collect();
+    for (k, &i) in order.iter().enumerate() {
+        if to[i] != i {
+            continue;
+        }
+        let p = pslg.vertices[i];
+        for &j in &order[k + 1..] {
+            let q = pslg.vertices[j];
+            if q.x - p.x > width {
+                break;
+            }
+            if to[j] == j && p.dist(q) <= width {
+                to[j] = i;
+                changes += 1;
+            }
+        }
+    }
+    let mut new_index = vec![usize::MAX; n];
+    let mut vertices = Vec::with_capacity(n);
+    let mut markers = Vec::new();
+    for i in 0..n {
+        if to[i] == i {
+            new_index[i] = vertices.len();
+            vertices.push(pslg.vertices[i]);
+            if let Some(&m) = pslg.vertex_markers.get(i) {
+                markers.push(m);
+            }
+        }
+    }
+    let at = |i: usize| new_index[to[i]];
+    // Split: candidates from a grid of cells about one mean segment long, visited along each
+    // segment in half-cell steps (each step's cell and its eight neighbours).
+    let (lo, hi) = vertices.iter().fold(
+        (
+            Point::new(f64::INFINITY, f64::INFINITY),
+            Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+        ),
+        |(lo, hi), p| {
+            (
+                Point::new(lo.x.min(p.x), lo.y.min(p.y)),
+                Point::new(hi.x.max(p.x), hi.y.max(p.y)),
+            )
+        },
+    );
+    let span = (hi.x - lo.x).max(hi.y - lo.y);
+    let cell = (span / (vertices.len() as f64).sqrt()).max(4.0 * width);
+    let key = |p: Point| {
+        (
+            ((p.x - lo.x) / cell).floor() as i64,
+            ((p.y - lo.y) / cell).floor() as i64,
+        )
+    };
+    let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    for (i, &p) in vertices.iter().enumerate() {
+        grid.entry(key(p)).or_default().push(i);
+    }
+    let old_markers = std::mem::take(&mut pslg.segment_markers);
+    let mut segments = Vec::with_capacity(pslg.segments.len());
+    let mut seg_markers = Vec::with_capacity(pslg.segments.len());
+    let mut seen = std::collections::HashSet::new();
+    let mut on: Vec<(f64, usize)> = Vec::new();
+    let mut cells = std::collections::HashSet::new();
+    for (s, &[a, b]) in pslg.segments.iter().enumerate() {
+        let (a, b) = (at(a), at(b));
+        if a == b {
+            continue;
+        }
+        let (pa, pb) = (vertices[a], vertices[b]);
+        let (dx, dy) = (pb.x - pa.x, pb.y - pa.y);
+        let len = dx.hypot(dy);
+        let steps = (2.0 * len / cell).ceil().min(1e7) as usize + 1;
+        cells.clear();
+        for k in 0..=steps {
+            let t = k as f64 / steps as f64;
+            let (cx, cy) = key(Point::new(pa.x + t * dx, pa.y + t * dy));
+            for ox in -1..=1 {
+                for oy in -1..=1 {
+                    cells.insert((cx + ox, cy + oy));
+                }
+            }
+        }
+        on.clear();
+        for c in &cells {
+            for &v in grid.get(c).into_iter().flatten() {
+                if v == a || v == b {
+                    continue;
+                }
+                let p = vertices[v];
+                let (wx, wy) = (p.x - pa.x, p.y - pa.y);
+                let t = (wx * dx + wy * dy) / (len * len);
+                if t > 0.0 && t < 1.0 && (dx * wy - dy * wx).abs() / len <= width {
+                    on.push((t, v));
+                }
+            }
+        }
+        on.sort_by(|x, y| x.0.total_cmp(&y.0));
+        changes += on.len();
+        let marker = old_markers.get(s).copied().unwrap_or(0);
+        let chain = std::iter::once(a)
+            .chain(on.iter().map(|&(_, v)| v))
+            .chain(std::iter::once(b));
+        let mut prev = usize::MAX;
+        for v in chain {
+            if prev != usize::MAX && prev != v && seen.insert((prev.min(v), prev.max(v))) {
+                segments.push([prev, v]);
+                seg_markers.push(marker);
+            }
+            prev = v;
+        }
+    }
+    pslg.vertices = vertices;
+    if !pslg.vertex_markers.is_empty() {
+        pslg.vertex_markers = markers;
+    }
+    pslg.segments = segments;
+    pslg.segment_markers = seg_markers;
+    changes
 }
 
 fn twin_across_segment(mesh: &crate::mesh::Mesh, e: EdgeId) -> Option<EdgeId> {

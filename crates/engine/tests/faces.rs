@@ -64,3 +64,46 @@ fn a_flip_places_a_hole_then_takes_the_faces_holes_away() {
     p.holes = flip(&p, Point::new(1.5, 1.5)).expect("flip");
     assert_eq!(p.holes.len(), 2);
 }
+
+#[test]
+fn the_outline_heals_rounding_a_crossing_left_between_nearly_coincident_segments() {
+    use refinery_engine::faces::{heal, rounding_width};
+    // A vertex 4 ulps off the segment (0,0)-(60,30) at its midpoint, and one a ulp from its
+    // end: the segment is split at the first, the second merged into the end.
+    let mid = Point::new(30.0, 15.0 + 32.0 * f64::EPSILON);
+    let near_end = Point::new(60.0 + 60.0 * f64::EPSILON, 30.0);
+    let mut p = Pslg {
+        vertices: vec![
+            Point::new(0.0, 0.0),
+            Point::new(60.0, 30.0),
+            mid,
+            near_end,
+            Point::new(30.0, 40.0),
+        ],
+        segments: vec![[0, 1], [2, 4], [3, 4]],
+        segment_markers: vec![7, 8, 9],
+        ..Default::default()
+    };
+    let w = rounding_width(&p.vertices);
+    assert!(w > 0.0 && w < 1e-12, "{w}");
+    assert!(heal(&mut p, w) >= 2);
+    assert_eq!(p.vertices.len(), 4, "{:?}", p.vertices);
+    let mut segs: Vec<([u64; 2], [u64; 2], i32)> = p
+        .segments
+        .iter()
+        .zip(&p.segment_markers)
+        .map(|(s, &m)| {
+            let (a, b) = (p.vertices[s[0]], p.vertices[s[1]]);
+            (
+                [a.x.to_bits(), a.y.to_bits()],
+                [b.x.to_bits(), b.y.to_bits()],
+                m,
+            )
+        })
+        .collect();
+    segs.sort();
+    // (0,0)-mid and mid-(60,30) with the segment's marker, mid-(30,40) and (60,30)-(30,40).
+    assert_eq!(segs.len(), 4, "{segs:?}");
+    assert_eq!(segs.iter().filter(|s| s.2 == 7).count(), 2, "{segs:?}");
+    assert_eq!(segs.iter().filter(|s| s.2 == 9).count(), 1, "{segs:?}");
+}

@@ -3,9 +3,12 @@
 //! position, scale, rotation and rows/columns), become segments:
 //! `LINE`; `LWPOLYLINE` and 2D `POLYLINE`/`VERTEX`/`SEQEND` with their bulges (arcs between
 //! vertices); `ARC`; `CIRCLE`; `ELLIPSE` (whole or an arc); `SPLINE` (B-spline of any degree,
-//! rational or not, by its control points, or its fit points when it has none). Entities in
-//! an object coordinate system whose extrusion is (0, 0, −1) — a mirrored drawing, common
-//! from CAD — are mapped to world coordinates (the arbitrary axis algorithm's x becomes −x).
+//! rational or not, by its control points, or its fit points when it has none). Entities
+//! drawn in an object coordinate system (`LWPOLYLINE`, `POLYLINE`, `ARC`, `CIRCLE`, `INSERT`:
+//! an extrusion direction in groups 210/220/230 and an elevation) are mapped to world
+//! coordinates by the DXF reference's arbitrary axis algorithm and seen from above (the
+//! world's x and y): an extrusion of (0, 0, −1), common from CAD, mirrors x; a tilted one
+//! foreshortens.
 //! Each layer becomes a segment marker (1, 2, ... in order of first use; the names are kept).
 //! Text, dimensions, hatches, 3D faces and meshes are not geometry to mesh and are skipped
 //! (counted in the notes). Holes are decided by nesting: a DXF has no fill.
@@ -63,10 +66,36 @@ impl Entity {
     fn layer(&self) -> &str {
         self.get(8).map(str::trim).unwrap_or("0")
     }
-    /// The extrusion direction's z (group 230), −1 for a mirrored object coordinate system.
-    fn mirrored(&self) -> bool {
-        self.f(230, 1.0).map(|z| z < 0.0).unwrap_or(false)
+    /// The extrusion direction (groups 210, 220, 230; default the world's z), unit length.
+    fn extrusion(&self) -> Result<[f64; 3], ImportError> {
+        let n = [self.f(210, 0.0)?, self.f(220, 0.0)?, self.f(230, 1.0)?];
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        if !(len > 0.0 && len.is_finite()) {
+            return Err(ImportError(format!(
+                "dxf: line {}: {} has a zero extrusion direction (groups 210, 220, 230)",
+                self.line, self.kind
+            )));
+        }
+        Ok([n[0] / len, n[1] / len, n[2] / len])
     }
+    /// The entity's object coordinate system seen from above: OCS (x, y) at `elevation` to
+    /// the world's (x, y).
+    fn ocs(&self, elevation: f64) -> Result<Place, ImportError> {
+        Ok(Place::ocs(self.extrusion()?, elevation))
+    }
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn unit(a: [f64; 3]) -> [f64; 3] {
+    let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    [a[0] / l, a[1] / l, a[2] / l]
 }
 
 /// The group-code/value pairs of the file, with the line of each code.
@@ -142,6 +171,39 @@ impl Place {
     const ID: Place = Place {
         a: [1.0, 0.0, 0.0, 1.0, 0.0, 0.0],
     };
+    /// The arbitrary axis algorithm (DXF reference, "Object Coordinate Systems"): for the
+    /// unit extrusion `n`, the OCS x axis is Wy × n when n is within 1/64 of the world's z in
+    /// both x and y, else Wz × n; its y axis is n × x. A point (x, y) at `elevation` is
+    /// x·Ax + y·Ay + elevation·n in the world; the map keeps its world x and y.
+    fn ocs(n: [f64; 3], elevation: f64) -> Place {
+        if n == [0.0, 0.0, 1.0] && elevation == 0.0 {
+            return Place::ID;
+        }
+        let w = if n[0].abs() < 1.0 / 64.0 && n[1].abs() < 1.0 / 64.0 {
+            [0.0, 1.0, 0.0]
+        } else {
+            [0.0, 0.0, 1.0]
+        };
+        let ax = unit(cross(w, n));
+        let ay = unit(cross(n, ax));
+        Place {
+            a: [
+                ax[0],
+                ay[0],
+                ax[1],
+                ay[1],
+                elevation * n[0],
+                elevation * n[1],
+            ],
+        }
+    }
+    /// The largest factor by which the map stretches a length (its largest singular value).
+    fn stretch(&self) -> f64 {
+        let [a, b, c, d, _, _] = self.a;
+        let f = a * a + b * b + c * c + d * d;
+        let det = a * d - b * c;
+        ((f + (f * f - 4.0 * det * det).max(0.0).sqrt()) / 2.0).sqrt()
+    }
     fn apply(&self, p: Point) -> Point {
         let a = &self.a;
         Point::new(
@@ -176,14 +238,16 @@ struct Piece {
 enum Curve {
     Poly(Vec<(Point, f64)>, bool),
     Arc(Point, f64, f64, f64),
-    Ellipse(Point, Point, f64, f64, f64),
+    /// Centre, major and minor axis vectors, start parameter, sweep.
+    Ellipse(Point, Point, Point, f64, f64),
     Spline(usize, Vec<f64>, Vec<Point>, Vec<f64>, bool),
 }
 
 struct Reader<'a> {
     /// Each block's entities and its base point (group 10 of `BLOCK`).
     blocks: HashMap<String, (Vec<Entity>, Point)>,
-    curves: Vec<(Curve, Place, bool, String)>,
+    /// Each curve in its own coordinates, the placement to the world's, its layer.
+    curves: Vec<(Curve, Place, String)>,
     skipped: HashMap<String, usize>,
     depth: usize,
     _p: std::marker::PhantomData<&'a ()>,
@@ -230,25 +294,19 @@ pub fn import(text: &str, opts: &ImportOptions) -> Result<Imported, ImportError>
     };
     // Flatten with a tolerance relative to the drawing's size.
     let mut pieces: Vec<Piece> = Vec::new();
-    let boxes: Vec<Vec<Point>> = r
-        .curves
-        .iter()
-        .map(|(c, pl, m, _)| bounds(c, pl, *m))
-        .collect();
+    let boxes: Vec<Vec<Point>> = r.curves.iter().map(|(c, pl, _)| bounds(c, pl)).collect();
     let tol = opts.tolerance * diagonal(boxes.iter().map(Vec::as_slice));
-    for (c, pl, mirrored, layer) in &r.curves {
-        // Curves are flattened in their block's coordinates: the tolerance scaled back.
-        let det = (pl.a[0] * pl.a[3] - pl.a[1] * pl.a[2]).abs().sqrt();
-        let local = if det.is_finite() && det > 0.0 {
-            tol / det
+    for (c, pl, layer) in &r.curves {
+        // Curves are flattened in their own coordinates: the tolerance divided by the most the
+        // placement stretches (a block's scale; an OCS seen from above only shortens).
+        let stretch = pl.stretch();
+        let local = if stretch.is_finite() && stretch > 0.0 {
+            tol / stretch
         } else {
             tol
         };
         let (pts, closed) = flatten_curve(c, local);
-        let pts: Vec<Point> = pts
-            .into_iter()
-            .map(|p| pl.apply(if *mirrored { Point::new(-p.x, p.y) } else { p }))
-            .collect();
+        let pts: Vec<Point> = pts.into_iter().map(|p| pl.apply(p)).collect();
         pieces.push(Piece {
             pts,
             closed,
@@ -281,7 +339,7 @@ pub fn import(text: &str, opts: &ImportOptions) -> Result<Imported, ImportError>
     }
     let mut pslg = b.pslg;
     if opts.holes && !pslg.segments.is_empty() {
-        pslg.holes = crate::nesting_holes(&pslg)?;
+        crate::nesting_holes(&mut pslg, &mut out.notes)?;
     }
     out.pslg = pslg;
     Ok(out)
@@ -326,17 +384,12 @@ impl Reader<'_> {
             }
             let e = &list[i];
             let layer = e.layer().to_string();
-            let m = e.mirrored();
             match e.kind.as_str() {
                 "LINE" => {
                     let a = Point::new(e.f(10, 0.0)?, e.f(20, 0.0)?);
                     let b = Point::new(e.f(11, 0.0)?, e.f(21, 0.0)?);
-                    self.curves.push((
-                        Curve::Poly(vec![(a, 0.0), (b, 0.0)], false),
-                        *place,
-                        false,
-                        layer,
-                    ));
+                    self.curves
+                        .push((Curve::Poly(vec![(a, 0.0), (b, 0.0)], false), *place, layer));
                 }
                 "LWPOLYLINE" => {
                     let closed = e.f(70, 0.0)? as i64 & 1 == 1;
@@ -355,8 +408,9 @@ impl Reader<'_> {
                             _ => {}
                         }
                     }
+                    let ocs = e.ocs(e.f(38, 0.0)?)?;
                     self.curves
-                        .push((Curve::Poly(verts, closed), *place, m, layer));
+                        .push((Curve::Poly(verts, closed), place.then(&ocs), layer));
                 }
                 "POLYLINE" => {
                     let flags = e.f(70, 0.0)? as i64;
@@ -376,9 +430,18 @@ impl Reader<'_> {
                     }
                     if flags & (16 | 64) != 0 {
                         self.skip("polygon or polyface meshes");
-                    } else {
+                    } else if flags & 8 != 0 {
+                        // A 3D polyline: its vertices are world points.
                         self.curves
-                            .push((Curve::Poly(verts, flags & 1 == 1), *place, m, layer));
+                            .push((Curve::Poly(verts, flags & 1 == 1), *place, layer));
+                    } else {
+                        // A 2D polyline: its elevation is the z of its own group 10.
+                        let ocs = e.ocs(e.f(30, 0.0)?)?;
+                        self.curves.push((
+                            Curve::Poly(verts, flags & 1 == 1),
+                            place.then(&ocs),
+                            layer,
+                        ));
                     }
                     i = j;
                     continue;
@@ -392,8 +455,7 @@ impl Reader<'_> {
                     }
                     self.curves.push((
                         Curve::Arc(c, r, a0.to_radians(), sweep.to_radians()),
-                        *place,
-                        m,
+                        place.then(&e.ocs(e.f(30, 0.0)?)?),
                         layer,
                     ));
                 }
@@ -401,29 +463,26 @@ impl Reader<'_> {
                     let c = Point::new(e.f(10, 0.0)?, e.f(20, 0.0)?);
                     self.curves.push((
                         Curve::Arc(c, e.f(40, 0.0)?, 0.0, std::f64::consts::TAU),
-                        *place,
-                        m,
+                        place.then(&e.ocs(e.f(30, 0.0)?)?),
                         layer,
                     ));
                 }
                 "ELLIPSE" => {
-                    // Centre and major axis are in world coordinates; the extrusion only
-                    // says which way the parameter turns.
+                    // Centre and major axis are world points and vectors; the minor axis is
+                    // the extrusion × the major, times the ratio (seen from above).
                     let c = Point::new(e.f(10, 0.0)?, e.f(20, 0.0)?);
-                    let u = Point::new(e.f(11, 1.0)?, e.f(21, 0.0)?);
+                    let u3 = [e.f(11, 1.0)?, e.f(21, 0.0)?, e.f(31, 0.0)?];
                     let ratio = e.f(40, 1.0)?;
+                    let v3 = cross(e.extrusion()?, u3);
+                    let u = Point::new(u3[0], u3[1]);
+                    let v = Point::new(ratio * v3[0], ratio * v3[1]);
                     let (t0, t1) = (e.f(41, 0.0)?, e.f(42, std::f64::consts::TAU)?);
                     let mut sweep = (t1 - t0).rem_euclid(std::f64::consts::TAU);
                     if sweep < 1e-12 {
                         sweep = std::f64::consts::TAU;
                     }
-                    let ratio = if m { -ratio } else { ratio };
-                    self.curves.push((
-                        Curve::Ellipse(c, u, ratio, t0, sweep),
-                        *place,
-                        false,
-                        layer,
-                    ));
+                    self.curves
+                        .push((Curve::Ellipse(c, u, v, t0, sweep), *place, layer));
                 }
                 "SPLINE" => {
                     let flags = e.f(70, 0.0)? as i64;
@@ -444,12 +503,11 @@ impl Reader<'_> {
                             .map(|(&x, &y)| (Point::new(x, y), 0.0))
                             .collect();
                         self.curves
-                            .push((Curve::Poly(fit, flags & 1 == 1), *place, false, layer));
+                            .push((Curve::Poly(fit, flags & 1 == 1), *place, layer));
                     } else {
                         self.curves.push((
                             Curve::Spline(degree, knots, ctrl, weights, flags & 1 == 1),
                             *place,
-                            false,
                             layer,
                         ));
                     }
@@ -486,7 +544,8 @@ impl Reader<'_> {
         );
         let (dc, dr) = (e.f(44, 0.0)?, e.f(45, 0.0)?);
         let (s, c) = rot.sin_cos();
-        let mirror = if e.mirrored() { -1.0 } else { 1.0 };
+        // The insertion point and the block's axes are in the INSERT's OCS.
+        let ocs = e.ocs(e.f(30, 0.0)?)?;
         for row in 0..rows.min(1000) {
             for col in 0..cols.min(1000) {
                 // The block's base point goes to the insertion point (plus the cell's offset).
@@ -501,16 +560,7 @@ impl Reader<'_> {
                         at.y + s * off.x + c * off.y,
                     ],
                 };
-                let local = Place {
-                    a: [
-                        mirror * local.a[0],
-                        mirror * local.a[1],
-                        local.a[2],
-                        local.a[3],
-                        mirror * local.a[4],
-                        local.a[5],
-                    ],
-                };
+                let local = ocs.then(&local);
                 let to_base = Place {
                     a: [1.0, 0.0, 0.0, 1.0, -base.x, -base.y],
                 };
@@ -525,19 +575,19 @@ impl Reader<'_> {
 }
 
 /// Points bounding a curve (before its placement is applied: the placement maps them).
-fn bounds(c: &Curve, pl: &Place, mirrored: bool) -> Vec<Point> {
+fn bounds(c: &Curve, pl: &Place) -> Vec<Point> {
     let pts: Vec<Point> = match c {
         Curve::Poly(v, _) => v.iter().map(|p| p.0).collect(),
         Curve::Arc(c, r, _, _) => vec![Point::new(c.x - r, c.y - r), Point::new(c.x + r, c.y + r)],
-        Curve::Ellipse(c, u, _, _, _) => {
-            let r = (u.x * u.x + u.y * u.y).sqrt();
+        Curve::Ellipse(c, u, v, _, _) => {
+            let r = (u.x * u.x + u.y * u.y)
+                .sqrt()
+                .max((v.x * v.x + v.y * v.y).sqrt());
             vec![Point::new(c.x - r, c.y - r), Point::new(c.x + r, c.y + r)]
         }
         Curve::Spline(_, _, ctrl, _, _) => ctrl.clone(),
     };
-    pts.into_iter()
-        .map(|p| pl.apply(if mirrored { Point::new(-p.x, p.y) } else { p }))
-        .collect()
+    pts.into_iter().map(|p| pl.apply(p)).collect()
 }
 
 fn flatten_curve(c: &Curve, tol: f64) -> (Vec<Point>, bool) {
@@ -571,9 +621,8 @@ fn flatten_curve(c: &Curve, tol: f64) -> (Vec<Point>, bool) {
                 (out, false)
             }
         }
-        Curve::Ellipse(c, u, ratio, t0, sweep) => {
-            // The minor axis: the major turned a quarter counterclockwise, times the ratio.
-            let v = Point::new(-u.y * ratio, u.x * ratio);
+        Curve::Ellipse(c, u, v, t0, sweep) => {
+            let v = *v;
             if (*sweep - std::f64::consts::TAU).abs() < 1e-12 {
                 (flatten::full_ellipse(*c, *u, v, tol), true)
             } else {

@@ -7,7 +7,9 @@
 //! the feature's number (1, 2, ...), named by its `name` property (or its `id`).
 //!
 //! A point is material if some polygon covers it: inside its outline and in none of its holes
-//! (the even–odd count over its rings, so holes that touch or repeat do not matter).
+//! (the even–odd count over its rings, so holes that touch or repeat do not matter). A
+//! document without polygons (a route, a river network, survey points) is meshed over its
+//! convex hull, its lines kept as constraints.
 
 use crate::{decide_faces, Builder, ImportError, ImportOptions, Imported};
 use refinery_engine::Point;
@@ -78,6 +80,10 @@ pub fn import(text: &str, opts: &ImportOptions) -> Result<Imported, ImportError>
             b.vertex(p);
         }
         pslg = b.pslg;
+    } else if opts.holes && r.polys.is_empty() {
+        // Lines and points bound no material in GeoJSON (only polygons do), even where they
+        // cross into loops.
+        crate::add_hull(&mut pslg, &mut out.notes);
     }
     out.region_names
         .retain(|(a, _)| pslg.regions.iter().any(|r| r.attribute == *a));

@@ -270,15 +270,74 @@ pub(crate) fn diagonal<'a>(polys: impl Iterator<Item = &'a [Point]>) -> f64 {
     }
 }
 
-/// Hole points by nesting; a drawing whose outlines enclose nothing (open strokes only) has
-/// none (meshing it needs `-c`, the convex hull), and too few vertices is not an error here.
-pub(crate) fn nesting_holes(pslg: &Pslg) -> Result<Vec<Point>, ImportError> {
+/// Holes by nesting (as hole points in `pslg`). A drawing whose outlines enclose nothing
+/// (open strokes only) is meshed over its convex hull instead, its lines kept as
+/// constraints ([`add_hull`]); too few vertices is not an error here.
+pub(crate) fn nesting_holes(pslg: &mut Pslg, notes: &mut Vec<String>) -> Result<(), ImportError> {
     use refinery_engine::InputError as E;
     match refinery_engine::faces::holes_by_nesting(pslg) {
-        Ok(h) => Ok(h),
-        Err(E::EmptyDomain | E::TooFewVertices { .. } | E::AllCollinear { .. }) => Ok(Vec::new()),
-        Err(e) => Err(ImportError(format!("finding the holes: {e}"))),
+        Ok(h) => pslg.holes = h,
+        Err(E::EmptyDomain) => add_hull(pslg, notes),
+        Err(E::TooFewVertices { .. } | E::AllCollinear { .. }) => {}
+        Err(e) => return Err(ImportError(format!("finding the holes: {e}"))),
     }
+    Ok(())
+}
+
+/// Makes the convex hull of `pslg`'s vertices its domain: the hull's edges become segments
+/// (marker 0, through every vertex on the hull), the drawing's own segments stay as
+/// constraints inside. For drawings of lines and points only, which bound no area.
+pub(crate) fn add_hull(pslg: &mut Pslg, notes: &mut Vec<String>) {
+    use refinery_engine::geometry::orient2d;
+    let mut idx: Vec<usize> = (0..pslg.vertices.len()).collect();
+    let v = &pslg.vertices;
+    idx.sort_by(|&i, &j| v[i].x.total_cmp(&v[j].x).then(v[i].y.total_cmp(&v[j].y)));
+    idx.dedup_by(|a, b| v[*a] == v[*b]);
+    if idx.len() < 3 {
+        return;
+    }
+    // Andrew's monotone chain, keeping the vertices on the hull's edges (exact orientation).
+    let mut hull: Vec<usize> = Vec::new();
+    for pass in 0..2 {
+        let start = hull.len();
+        let order: Vec<usize> = if pass == 0 {
+            idx.clone()
+        } else {
+            idx.iter().rev().copied().collect()
+        };
+        for &i in &order {
+            while hull.len() >= start + 2
+                && orient2d(v[hull[hull.len() - 2]], v[hull[hull.len() - 1]], v[i]) < 0.0
+            {
+                hull.pop();
+            }
+            hull.push(i);
+        }
+        hull.pop();
+    }
+    if hull.len() < 3 {
+        return; // all on one line: nothing to mesh, the engine says so
+    }
+    let n = hull.len();
+    let have: std::collections::HashSet<(usize, usize)> = pslg
+        .segments
+        .iter()
+        .map(|&[a, b]| (a.min(b), a.max(b)))
+        .collect();
+    pslg.segment_markers.resize(pslg.segments.len(), 0);
+    let before = pslg.segments.len();
+    for k in 0..n {
+        let (a, b) = (hull[k], hull[(k + 1) % n]);
+        if !have.contains(&(a.min(b), a.max(b))) {
+            pslg.segments.push([a, b]);
+            pslg.segment_markers.push(0);
+        }
+    }
+    let added = pslg.segments.len() - before;
+    notes.push(format!(
+        "the drawing encloses no area (lines and points only): its convex hull is meshed \
+         ({added} edges added as segments), the lines kept as constraints"
+    ));
 }
 
 /// The outline of the drawing's material (see [`refinery_engine::faces::outline`]):

@@ -53,7 +53,15 @@ pub fn import(text: &str, opts: &ImportOptions) -> Result<Imported, ImportError>
         })
         .collect();
     let any_filled = shapes.iter().any(|s| s.filled.is_some());
-    let mut b = Builder::default();
+    // Subpaths that end where they began, and pieces that meet, do so up to rounding: path
+    // data in relative steps of 6 decimals drifts, and usvg keeps coordinates in f32. Points
+    // within 1e-7 of the drawing's diagonal, or 8 f32 ulps of its largest coordinate, are one.
+    let mag = shapes
+        .iter()
+        .flat_map(|s| s.subpaths.iter().flat_map(|(pts, _)| pts.iter()))
+        .map(|p| p.x.abs().max(p.y.abs()))
+        .fold(0.0, f64::max);
+    let mut b = Builder::snapping((1e-7 * diag).max(8.0 * f32::EPSILON as f64 * mag));
     for s in &shapes {
         // With fills, the fills alone make the domain: outlines drawn over them are paint.
         if any_filled && s.filled.is_none() {
@@ -80,7 +88,7 @@ pub fn import(text: &str, opts: &ImportOptions) -> Result<Imported, ImportError>
             out.notes.push(
                 "no path is filled: holes decided by nesting (outlines inside outlines)".into(),
             );
-            pslg.holes = crate::nesting_holes(&pslg)?;
+            crate::nesting_holes(&mut pslg, &mut out.notes)?;
         }
     }
     out.pslg = pslg;

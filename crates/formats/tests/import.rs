@@ -1,6 +1,7 @@
 //! The importers on small files written here, with the expected geometry computed here: the
-//! viewBox's aspect rules, a scaled block's flattening, open drawings, constraint lines inside
-//! a GeoJSON polygon, and hostile numbers that must not panic.
+//! viewBox's aspect rules, a scaled block's flattening, open drawings (their convex hull),
+//! object coordinate systems, outlines closed up to rounding, constraint lines inside a
+//! GeoJSON polygon, and hostile numbers that must not panic.
 
 use refinery_formats::{import, Format, ImportOptions};
 
@@ -57,14 +58,95 @@ fn a_block_inserted_at_scale_1000_is_flattened_to_the_drawing_tolerance() {
 }
 
 #[test]
-fn an_open_drawing_imports_without_holes() {
+fn an_open_drawing_is_meshed_over_its_convex_hull() {
     let ents = "0\nLINE\n10\n0\n20\n0\n11\n3\n21\n1\n0\nLINE\n10\n3\n20\n1\n11\n5\n21\n0\n";
-    let p = import(&dxf(ents, ""), Format::Dxf, &opts())
-        .expect("an open drawing")
-        .pslg;
+    let im = import(&dxf(ents, ""), Format::Dxf, &opts()).expect("an open drawing");
+    let p = &im.pslg;
     assert_eq!(
         (p.vertices.len(), p.segments.len(), p.holes.len()),
-        (3, 2, 0)
+        (3, 3, 0)
+    );
+    // The hull's one new edge closes the two lines: (5, 0) to (0, 0).
+    let [a, b] = p.segments[2];
+    let ends = [
+        (p.vertices[a].x, p.vertices[a].y),
+        (p.vertices[b].x, p.vertices[b].y),
+    ];
+    assert!(
+        ends.contains(&(5.0, 0.0)) && ends.contains(&(0.0, 0.0)),
+        "{ends:?}"
+    );
+    assert!(
+        im.notes.iter().any(|n| n.contains("convex hull")),
+        "{:?}",
+        im.notes
+    );
+}
+
+#[test]
+fn geojson_without_polygons_is_its_convex_hull_even_where_its_lines_loop() {
+    // A route that crosses itself (a loop a polygon would make material) and a survey point.
+    let g = r#"{"type": "FeatureCollection", "features": [
+      {"type": "Feature", "properties": {}, "geometry": {"type": "LineString", "coordinates": [[0,0],[4,4],[4,0],[0,4]]}},
+      {"type": "Feature", "properties": {}, "geometry": {"type": "Point", "coordinates": [2,-3]}}]}"#;
+    let p = import(g, Format::GeoJson, &opts()).expect("geojson").pslg;
+    assert!(p.holes.is_empty(), "{:?}", p.holes);
+    let seg = |x0: f64, y0: f64, x1: f64, y1: f64| {
+        p.segments.iter().any(|s| {
+            let (a, b) = (p.vertices[s[0]], p.vertices[s[1]]);
+            (a.x, a.y, b.x, b.y) == (x0, y0, x1, y1) || (b.x, b.y, a.x, a.y) == (x0, y0, x1, y1)
+        })
+    };
+    // The route's 3 segments, and the hull (0,0) (2,-3) (4,0) (4,4) (0,4): its edge (4,0)-(4,4)
+    // is the route's own, so 4 are added.
+    assert!(seg(0.0, 0.0, 4.0, 4.0) && seg(4.0, 4.0, 4.0, 0.0) && seg(4.0, 0.0, 0.0, 4.0));
+    assert!(seg(0.0, 0.0, 2.0, -3.0) && seg(2.0, -3.0, 4.0, 0.0) && seg(0.0, 4.0, 0.0, 0.0));
+    assert!(seg(4.0, 4.0, 0.0, 4.0));
+    assert_eq!(p.segments.len(), 7, "{:?}", p.segments);
+}
+
+#[test]
+fn dxf_object_coordinate_systems_map_by_the_arbitrary_axis_algorithm() {
+    // A 10 x 10 LWPOLYLINE at elevation 5 in the OCS of extrusion (0, 0.6, 0.8). By the DXF
+    // reference: Ax = Wz x N = (-0.6, 0, 0), unit (-1, 0, 0); Ay = N x Ax = (0, -0.8, 0.6).
+    // Seen from above, (x, y) goes to (-x, -0.8 y) + 5 (0, 0.6): x in [-10, 0], y in [-5, 3].
+    let square = "90\n4\n70\n1\n10\n0\n20\n0\n10\n10\n20\n0\n10\n10\n20\n10\n10\n0\n20\n10\n";
+    let ents = format!("0\nLWPOLYLINE\n8\n0\n38\n5\n{square}210\n0\n220\n0.6\n230\n0.8\n");
+    let p = import(&dxf(&ents, ""), Format::Dxf, &opts())
+        .expect("dxf")
+        .pslg;
+    let (lo, hi) = p.bbox().expect("box");
+    for (got, want) in [(lo.x, -10.0), (hi.x, 0.0), (lo.y, -5.0), (hi.y, 3.0)] {
+        assert!((got - want).abs() < 1e-12, "{lo:?} {hi:?}");
+    }
+    // The mirrored OCS common from CAD, (0, 0, -1): Ax = Wy x N = (-1, 0, 0), Ay = (0, 1, 0).
+    let ents = format!("0\nLWPOLYLINE\n8\n0\n{square}230\n-1\n");
+    let p = import(&dxf(&ents, ""), Format::Dxf, &opts())
+        .expect("dxf")
+        .pslg;
+    let (lo, hi) = p.bbox().expect("box");
+    assert_eq!((lo.x, hi.x, lo.y, hi.y), (-10.0, 0.0, 0.0, 10.0));
+    // A CIRCLE there: its centre (3, 4) in the OCS is (-3, 4) in the world.
+    let ents = "0\nCIRCLE\n8\n0\n10\n3\n20\n4\n40\n1\n230\n-1\n";
+    let p = import(&dxf(ents, ""), Format::Dxf, &opts())
+        .expect("dxf")
+        .pslg;
+    let (lo, hi) = p.bbox().expect("box");
+    assert!(((lo.x + hi.x) / 2.0 + 3.0).abs() < 1e-9 && ((lo.y + hi.y) / 2.0 - 4.0).abs() < 1e-9);
+}
+
+#[test]
+fn an_svg_outline_that_closes_up_to_rounding_is_one_loop() {
+    // A stroked square drawn in relative steps that miss its start by 2e-5 (as the drift of
+    // Inkscape's 6-decimal relative steps adds up in stroke fonts; more than usvg's f32
+    // rounding there), no fill: one closed loop of 4 vertices, by nesting.
+    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100"><path fill="none" stroke="black" d="m 10,10 h 50 v 50.00002 h -50 l 0,-50"/></svg>"#;
+    let p = import(svg, Format::Svg, &opts()).expect("svg").pslg;
+    assert_eq!(
+        (p.vertices.len(), p.segments.len()),
+        (4, 4),
+        "{:?}",
+        p.vertices
     );
 }
 
