@@ -6,6 +6,7 @@
 //! reads `FILE.poly` (or `FILE.node`) and writes `FILE.1.node` and `FILE.1.ele`. A trailing
 //! iteration number is honoured as Triangle does: `box.1.poly` gives `box.2.*`.
 
+use refinery_engine::api::Switches;
 use refinery_engine::poly::{
     add_midside_nodes, output_mesh, parse_area, parse_ele, parse_node, parse_poly, write_edge,
     write_ele_to, write_neigh, write_node_to, write_output_poly_to, write_svg, write_voronoi,
@@ -106,16 +107,8 @@ bounds need before the triangles are refined. The switches below change that;
 
 #[derive(Debug, Default)]
 struct Options {
-    poly: bool,
-    quality: Option<f64>,
-    area: Option<Option<f64>>,
-    convex_hull: bool,
-    steiner: Option<usize>,
-    zero: bool,
-    attributes: bool,
-    check: bool,
-    verbose: bool,
-    quiet: bool,
+    /// Triangle's one-letter switches (`-pq30a0.01`).
+    sw: Switches,
     lens: bool,
     shells: bool,
     chew: bool,
@@ -133,16 +126,6 @@ struct Options {
     no_presplit: bool,
     /// `--no-wide-apices`: the Terminator declines at every cluster, as Fig. A.2 says.
     no_wide_apices: bool,
-    conforming: bool,
-    jettison: bool,
-    second_order: bool,
-    voronoi: bool,
-    /// `-r`: refine a previous mesh (`.node` + `.ele`, with `-p` its `.poly`).
-    refine: bool,
-    /// `-a` without a number: regional bounds, and with `-r` the `.area` file.
-    area_var: bool,
-    /// How many `-Y`: 1 no Steiner vertex on the boundary, 2 none on any segment.
-    no_bisect: u8,
     /// Start from plain Ruppert (circles, circumcenters, Appendix A's queue) instead of the
     /// engine's best.
     ruppert: bool,
@@ -151,9 +134,6 @@ struct Options {
     queue: Option<QueueOrder>,
     trace: Option<String>,
     svg: Option<Option<String>>,
-    edges: bool,
-    neighbors: bool,
-    no_poly: bool,
     /// `--holes=auto` (found by nesting or the drawing's fill rule) or `--holes=given`.
     holes: Option<bool>,
     /// `--msh[=4.1|2.2]`: also write gmsh's `.msh`.
@@ -166,34 +146,6 @@ struct Options {
     /// `--tolerance=T`: curve flattening for SVG and DXF, relative to the drawing's size.
     tolerance: Option<f64>,
     file: Option<String>,
-}
-
-/// Reads a number at the start of `s` (digits, '.', and an exponent when one follows: Triangle
-/// reads only digits and '.', so `-a1.5e-05` would be `-a1.5 -e`; we accept the exponent when
-/// it is followed by digits). Returns the number and the bytes used.
-fn take_number(s: &str) -> (Option<f64>, usize) {
-    let b = s.as_bytes();
-    let mut i = 0;
-    while i < b.len() && (b[i].is_ascii_digit() || b[i] == b'.') {
-        i += 1;
-    }
-    if i > 0 && i < b.len() && (b[i] == b'e' || b[i] == b'E') {
-        let mut j = i + 1;
-        if j < b.len() && (b[j] == b'-' || b[j] == b'+') {
-            j += 1;
-        }
-        if j < b.len() && b[j].is_ascii_digit() {
-            while j < b.len() && b[j].is_ascii_digit() {
-                j += 1;
-            }
-            i = j;
-        }
-    }
-    if i == 0 {
-        (None, 0)
-    } else {
-        (s[..i].parse().ok(), i)
-    }
 }
 
 fn parse_args(args: &[String]) -> Result<Options, String> {
@@ -274,59 +226,7 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                 _ => return Err(format!("unknown option --{long}")),
             }
         } else if let Some(sw) = a.strip_prefix('-') {
-            let mut rest = sw;
-            while let Some(c) = rest.chars().next() {
-                rest = &rest[c.len_utf8()..];
-                match c {
-                    'p' => o.poly = true,
-                    'q' => {
-                        let (n, used) = take_number(rest);
-                        rest = &rest[used..];
-                        o.quality = Some(n.unwrap_or(20.0));
-                    }
-                    'a' => {
-                        let (n, used) = take_number(rest);
-                        rest = &rest[used..];
-                        if n.is_some() {
-                            o.area = Some(n);
-                        } else {
-                            o.area_var = true;
-                            o.area = Some(o.area.flatten());
-                        }
-                    }
-                    'S' => {
-                        let (n, used) = take_number(rest);
-                        rest = &rest[used..];
-                        o.steiner = Some(n.map_or(0, |x| x as usize));
-                    }
-                    'c' => o.convex_hull = true,
-                    'z' => o.zero = true,
-                    'A' => o.attributes = true,
-                    'C' => o.check = true,
-                    'V' => o.verbose = true,
-                    'Q' => o.quiet = true,
-                    // Optional output parts.
-                    'e' => o.edges = true,
-                    'n' => o.neighbors = true,
-                    'P' => o.no_poly = true,
-                    'D' => o.conforming = true,
-                    'j' => o.jettison = true,
-                    'o' if rest.starts_with('2') => {
-                        rest = &rest[1..];
-                        o.second_order = true;
-                    }
-                    'v' => o.voronoi = true,
-                    'r' => o.refine = true,
-                    'Y' => o.no_bisect = (o.no_bisect + 1).min(2),
-                    'o' | 'i' | 'F' | 'l' | 's' | 'u' | 'X' | 'O' | 'L' | 'I' | 'g' | 'B' | 'E'
-                    | 'N' | 'T' => {
-                        return Err(format!(
-                            "Triangle's switch -{c} is not implemented by refinery (see --help)"
-                        ))
-                    }
-                    _ => return Err(format!("unknown switch -{c}")),
-                }
-            }
+            o.sw.add(sw)?;
         } else if o.file.is_none() {
             o.file = Some(a.clone());
         } else {
@@ -343,18 +243,6 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
             "--circles, --lens, --bound-lens and --chew are encroachment rules: choose one".into(),
         );
     }
-    if o.conforming && o.no_bisect > 0 {
-        return Err(
-            "-D (conforming Delaunay) may need vertices on segments: it cannot be combined \
-                    with -Y"
-                .into(),
-        );
-    }
-    if o.refine && o.convex_hull {
-        return Err(
-            "-r refines the mesh's own triangles: -c (the convex hull) does not apply".into(),
-        );
-    }
     for (yes, no, a, b) in [
         (
             o.terminator.is_some(),
@@ -369,7 +257,9 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
             return Err(format!("{a} and {b} contradict each other: choose one"));
         }
     }
-    if o.conforming && (o.lens || o.chew || o.bound_lens || matches!(o.terminator, Some(Some(_)))) {
+    if o.sw.conforming
+        && (o.lens || o.chew || o.bound_lens || matches!(o.terminator, Some(Some(_))))
+    {
         return Err(
             "-D (conforming Delaunay) uses diametral circles and no Terminator: drop \
                     --lens, --bound-lens, --chew and --terminator"
@@ -382,50 +272,16 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
 /// From this many triangles the `.node` and the `.ele` are written on two threads.
 const PARALLEL_OUTPUT: usize = 20_000;
 
-/// The engine's best, the default of `-q` (chosen by `bench/mesher.py` against Triangle on
-/// inputs nobody tuned for): the Terminator (§6.3; Figs. A.1–A.2's conditions A–E) with lenses
-/// tied to the angle bound (the diametral lens of §6.4 at 30°, as Triangle 1.6 tests
-/// encroachment), Üngör's off-centers, Triangle's shortest-edge-first queue, Triangle's rule
-/// for where shells apply ([`Params::local_shells`]) and Miller, Pav and Walkington's rule as
-/// Triangle applies it ([`Params::mpw`]); with an area bound, subsegments are first split to
-/// the length both bounds need ([`Params::presplit`]). On 60 inputs (Triangle's examples, 29
-/// real outlines, generated outlines and small angles), 2026-12-18: 0.949/0.958/0.969/0.952
-/// of Triangle's triangles at 20/25/30/33° (0.985/0.986/0.999/0.988 on the 48 without the
-/// small angles), and 2 of 240 runs with more triangles below the bound than Triangle's
-/// (4 with condition F), both near generated small input angles; without MPW's rule
-/// (2026-12-16, 48 inputs) 0.989/0.990/1.002/0.992.
-fn best() -> Params {
-    Params {
-        encroachment: Encroachment::BoundLens,
-        // Fig. A.2's SPLITPERMITTED (Lines 27–35: C, D, E, A) with Fig. A.1's Line 21, δ(t):
-        // B. Conditions A–E.
-        // Condition F (§6.3, optional) is off: it lets a trigger vertex into a cluster whose
-        // rejected circumcenter has no ancestor on the subsegment's segment, and on fans of
-        // spokes that split one more shell ring of skinny triangles (gen-fan-8-s8 at 20°:
-        // 29 triangles below the bound with F, 20 without, Triangle 18).
-        terminator: Some(TerminatorOptions {
-            f: false,
-            ..Default::default()
-        }),
-        offcenter: true,
-        queue: QueueOrder::Shortest,
-        local_shells: true,
-        presplit: true,
-        mpw: true,
-        wide_apices: true,
-        ..Params::default()
-    }
-}
-
 /// The parameters of a run: the engine's best (or plain Ruppert with `--ruppert`), then each
 /// algorithm switch on top.
 fn params_of(o: &Options, no_segments: bool) -> Params {
-    let mut p = if o.ruppert { Params::default() } else { best() };
-    p.min_angle = o.quality.unwrap_or(0.0);
-    p.max_area = o.area.flatten();
-    p.max_steiner = Some(o.steiner.unwrap_or(5_000_000));
     // Without segments there is no boundary: mesh the hull as Triangle does for .node.
-    p.convex_hull = o.convex_hull || no_segments;
+    let base = if o.ruppert {
+        Params::default()
+    } else {
+        Params::best()
+    };
+    let mut p = o.sw.params(base, no_segments);
     if o.circles {
         p.encroachment = Encroachment::DiametralCircle;
     }
@@ -468,22 +324,9 @@ fn params_of(o: &Options, no_segments: bool) -> Params {
     if o.no_wide_apices {
         p.wide_apices = false;
     }
-    if o.conforming {
-        // -D: a conforming Delaunay triangulation. Every subsegment's diametral circle ends
-        // empty (Ruppert's rule, §3.1), so the CDT is Delaunay; the Terminator's declines
-        // would leave some encroached, shells end the cascades at small angles (§6.2).
-        p.encroachment = Encroachment::DiametralCircle;
-        p.terminator = None;
-        p.shells = true;
-    }
     if let Some(q) = o.queue {
         p.queue = q;
     }
-    p.no_steiner = match o.no_bisect {
-        0 => refinery_engine::SteinerBan::Off,
-        1 => refinery_engine::SteinerBan::Boundary,
-        _ => refinery_engine::SteinerBan::Segments,
-    };
     p.size.clone_from(&o.size);
     p.size_floor = o.size_floor;
     p
@@ -510,12 +353,15 @@ fn run(o: &Options) -> Result<(), String> {
     let mut path = PathBuf::from(file);
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
     let drawing = refinery_formats::Format::of_name(&path.to_string_lossy())
-        .filter(|_| !o.refine && ext != "poly" && ext != "node");
-    if o.refine && (ext == "ele" || ext == "area") {
+        .filter(|_| !o.sw.refine && ext != "poly" && ext != "node");
+    if o.sw.refine && (ext == "ele" || ext == "area") {
         // `-r box.1.ele` names the mesh as well as `-r box.1`.
-        path = path.with_extension(if o.poly { "poly" } else { "node" });
+        path = path.with_extension(if o.sw.poly { "poly" } else { "node" });
     } else if drawing.is_none() && ext != "poly" && ext != "node" {
-        path = PathBuf::from(format!("{file}.{}", if o.poly { "poly" } else { "node" }));
+        path = PathBuf::from(format!(
+            "{file}.{}",
+            if o.sw.poly { "poly" } else { "node" }
+        ));
     }
     let is_poly = drawing.is_some() || path.extension().and_then(|e| e.to_str()) == Some("poly");
     let t_start = std::time::Instant::now();
@@ -536,7 +382,7 @@ fn run(o: &Options) -> Result<(), String> {
         };
         let imp =
             refinery_formats::import(&text, format, &opts).map_err(|e| format!("{name}: {e}"))?;
-        if !o.quiet {
+        if !o.sw.quiet {
             for n in &imp.notes {
                 eprintln!("refinery: {name}: note: {n}");
             }
@@ -562,7 +408,7 @@ fn run(o: &Options) -> Result<(), String> {
         );
     }
     let mut pslg = parsed.pslg.clone();
-    if !(o.poly && is_poly) && drawing.is_none() {
+    if !(o.sw.poly && is_poly) && drawing.is_none() {
         pslg.segments.clear();
         pslg.holes.clear();
         pslg.regions.clear();
@@ -573,15 +419,15 @@ fn run(o: &Options) -> Result<(), String> {
             refinery_engine::faces::holes_by_nesting(&pslg).map_err(|e| format!("{name}: {e}"))?;
         pslg.holes.extend(found);
     }
-    let params = params_of(o, pslg.segments.is_empty() && !o.refine);
-    if o.area.is_none() {
+    let params = params_of(o, pslg.segments.is_empty() && !o.sw.refine);
+    if o.sw.area.is_none() {
         for r in &mut pslg.regions {
             r.max_area = None; // regional area bounds apply only with -a (Triangle)
         }
     }
     // -r: the previous mesh's triangles (FILE.ele) and, with -a alone, its area bounds
     // (FILE.area), numbered as its .node.
-    let prior = if o.refine {
+    let prior = if o.sw.refine {
         let stem = path.with_extension("");
         let ele_path = PathBuf::from(format!("{}.ele", stem.display()));
         let ele_name = ele_path.display().to_string();
@@ -593,7 +439,7 @@ fn run(o: &Options) -> Result<(), String> {
                 ele.n_attributes
             ));
         }
-        let max_area = if o.area_var {
+        let max_area = if o.sw.area_var {
             let area_path = PathBuf::from(format!("{}.area", stem.display()));
             let area_name = area_path.display().to_string();
             parse_area(&read(&area_path)?, parsed.base, ele.triangles.len())
@@ -637,9 +483,9 @@ fn run(o: &Options) -> Result<(), String> {
             None => format!("{file}: {msg}"),
         }
     })?;
-    if !o.quiet {
+    if !o.sw.quiet {
         // A drawing's outlines cross and repeat often: its first notes, and how many more.
-        let shown = if drawing.is_some() && !o.verbose {
+        let shown = if drawing.is_some() && !o.sw.verbose {
             8
         } else {
             usize::MAX
@@ -682,7 +528,7 @@ fn run(o: &Options) -> Result<(), String> {
         }
     };
     let t_refine = t_start.elapsed();
-    if o.check {
+    if o.sw.check {
         r.check()
             .map_err(|e| format!("{name}: the mesh failed its check: {e}"))?;
     }
@@ -690,14 +536,14 @@ fn run(o: &Options) -> Result<(), String> {
         &r,
         &pslg,
         OutputParts {
-            edges: o.edges,
-            neighbors: o.neighbors,
-            jettison: o.jettison,
+            edges: o.sw.edges,
+            neighbors: o.sw.neighbors,
+            jettison: o.sw.jettison,
         },
     );
     // -r: each new triangle carries the attribute of the old triangle that holds its
     // centroid (Triangle carries the .ele's attributes through refinement).
-    let mut with_attributes = o.attributes;
+    let mut with_attributes = o.sw.attributes;
     if let Some((prior, ele, ..)) = &prior {
         if ele.n_attributes == 1 {
             let field = prior.field();
@@ -710,10 +556,10 @@ fn run(o: &Options) -> Result<(), String> {
             with_attributes = true;
         }
     }
-    if o.second_order {
+    if o.sw.second_order {
         add_midside_nodes(&mut out);
     }
-    let base = if o.zero { 0 } else { parsed.base };
+    let base = if o.sw.zero { 0 } else { parsed.base };
     let stem = output_stem(&path);
     let mut written: Vec<String> = Vec::new();
     // The two large files are formatted and written at once, one per core, when they are
@@ -725,7 +571,8 @@ fn run(o: &Options) -> Result<(), String> {
         std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
     };
     // The .poly of the output (segments and holes), when written, goes with the .node.
-    let poly_path = ((o.poly || drawing.is_some()) && is_poly && !o.no_poly).then(|| file("poly"));
+    let poly_path =
+        ((o.sw.poly || drawing.is_some()) && is_poly && !o.sw.no_poly).then(|| file("poly"));
     let node_and_poly = || {
         save_text(&node_path, |w| write_node_to(w, &out, base))?;
         match &poly_path {
@@ -756,13 +603,13 @@ fn run(o: &Options) -> Result<(), String> {
         written.push(path.display().to_string());
         Ok(())
     };
-    if o.edges {
+    if o.sw.edges {
         write("edge", write_edge(&out, base))?;
     }
-    if o.neighbors {
+    if o.sw.neighbors {
         write("neigh", write_neigh(&out, base))?;
     }
-    if o.voronoi {
+    if o.sw.voronoi {
         let (vnode, vedge) = write_voronoi(&out, base);
         write("v.node", vnode)?;
         write("v.edge", vedge)?;
@@ -782,14 +629,14 @@ fn run(o: &Options) -> Result<(), String> {
             }
         }
     }
-    if !o.quiet {
+    if !o.sw.quiet {
         println!(
             "{name}: {} vertices, {} triangles; {}",
             out.points.len(),
             out.triangles.len(),
             summary.outcome()
         );
-        if o.verbose {
+        if o.sw.verbose {
             println!(
                 "  steps {}, Steiner vertices {}, rejected circumcenters {}, deleted {}, \
                  angles {:.3}..{:.3} degrees, bad triangles left {}",
@@ -802,7 +649,7 @@ fn run(o: &Options) -> Result<(), String> {
                 summary.bad_remaining
             );
         }
-        if o.verbose {
+        if o.sw.verbose {
             print!("{}", angle_histogram(&out));
             let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
             println!(
@@ -912,15 +759,8 @@ mod test {
     #[test]
     fn switches_parse_like_triangle() {
         let o = parse_args(&["-pq30a0.01Q".into(), "box.poly".into()]).expect("valid");
-        assert!(o.poly && o.quiet);
-        assert_eq!(o.quality, Some(30.0));
-        assert_eq!(o.area, Some(Some(0.01)));
-        let o = parse_args(&["-pa1.5e-05q".into(), "x".into()]).expect("valid");
-        assert_eq!(o.area, Some(Some(1.5e-5)));
-        assert_eq!(o.quality, Some(20.0));
-        // 'e' followed by a non-digit is Triangle's -e switch.
-        let o = parse_args(&["-pq25e".into(), "x".into()]).expect("valid");
-        assert_eq!(o.quality, Some(25.0));
+        assert!(o.sw.poly && o.sw.quiet);
+        assert_eq!((o.sw.quality, o.sw.area), (Some(30.0), Some(Some(0.01))));
         assert!(parse_args(&["-pk".into()]).is_err());
     }
 

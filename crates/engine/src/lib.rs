@@ -13,6 +13,8 @@
 //! - [`debug`]: breakpoints, the flow graph, ancestry. [`diagnose`]: why a triangle is still bad.
 //! - [`queue`]: the bad-triangle queue (FIFO, heap, the 64 buckets of Appendix A).
 //! - [`trace`]: the event stream. [`timeline`]: checkpoints and replay to step back.
+//! - [`api`]: one call from arrays and Triangle's switches to a mesh (the npm package and the
+//!   Python wheel use it).
 //! - [`poly`]: Triangle's `.poly`/`.node`/`.ele` text formats (parsing and writing strings;
 //!   the engine itself does no I/O).
 //!
@@ -20,6 +22,7 @@
 //! and an unfinished refinement is a [`Summary`] that says why.
 #![forbid(unsafe_code)]
 
+pub mod api;
 pub mod build;
 pub mod cdt;
 pub mod cluster;

@@ -281,6 +281,41 @@ impl Default for Params {
 }
 
 impl Params {
+    /// The engine's best, the default of the mesher's every surface — the CLI's `-q`, the JS API, the Python package — (chosen by `bench/mesher.py` against Triangle on
+    /// inputs nobody tuned for): the Terminator (§6.3; Figs. A.1–A.2's conditions A–E) with lenses
+    /// tied to the angle bound (the diametral lens of §6.4 at 30°, as Triangle 1.6 tests
+    /// encroachment), Üngör's off-centers, Triangle's shortest-edge-first queue, Triangle's rule
+    /// for where shells apply ([`Params::local_shells`]) and Miller, Pav and Walkington's rule as
+    /// Triangle applies it ([`Params::mpw`]); with an area bound, subsegments are first split to
+    /// the length both bounds need ([`Params::presplit`]). On 60 inputs (Triangle's examples, 29
+    /// real outlines, generated outlines and small angles), 2026-12-18: 0.949/0.958/0.969/0.952
+    /// of Triangle's triangles at 20/25/30/33° (0.985/0.986/0.999/0.988 on the 48 without the
+    /// small angles), and 2 of 240 runs with more triangles below the bound than Triangle's
+    /// (4 with condition F), both near generated small input angles; without MPW's rule
+    /// (2026-12-16, 48 inputs) 0.989/0.990/1.002/0.992.
+    pub fn best() -> Params {
+        Params {
+            encroachment: Encroachment::BoundLens,
+            // Fig. A.2's SPLITPERMITTED (Lines 27–35: C, D, E, A) with Fig. A.1's Line 21, δ(t):
+            // B. Conditions A–E.
+            // Condition F (§6.3, optional) is off: it lets a trigger vertex into a cluster whose
+            // rejected circumcenter has no ancestor on the subsegment's segment, and on fans of
+            // spokes that split one more shell ring of skinny triangles (gen-fan-8-s8 at 20°:
+            // 29 triangles below the bound with F, 20 without, Triangle 18).
+            terminator: Some(TerminatorOptions {
+                f: false,
+                ..Default::default()
+            }),
+            offcenter: true,
+            queue: QueueOrder::Shortest,
+            local_shells: true,
+            presplit: true,
+            mpw: true,
+            wide_apices: true,
+            ..Params::default()
+        }
+    }
+
     /// Concentric-shell splitting is on (by itself or as part of the Terminator).
     pub fn uses_shells(&self) -> bool {
         self.shells || self.terminator.is_some()
