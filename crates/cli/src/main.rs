@@ -420,9 +420,11 @@ fn run(o: &Options) -> Result<(), String> {
         pslg.holes.extend(found);
     }
     let params = params_of(o, pslg.segments.is_empty() && !o.sw.refine);
-    if o.sw.area.is_none() {
+    if !o.sw.area_var {
         for r in &mut pslg.regions {
-            r.max_area = None; // regional area bounds apply only with -a (Triangle)
+            // Regional area bounds apply only with -a alone (Triangle's vararea): -a0.1
+            // is the global bound only.
+            r.max_area = None;
         }
     }
     // -r: the previous mesh's triangles (FILE.ele) and, with -a alone, its area bounds
@@ -500,15 +502,7 @@ fn run(o: &Options) -> Result<(), String> {
             );
         }
     }
-    // Room for the final mesh: about one vertex per area bound of the domain with -a, else
-    // the input's vertices 2.5 times over (measured: 2.4 on a 10,000-vertex polygon with 20
-    // holes at q25), within the Steiner budget. A low estimate only means growth as before.
-    let input_vertices = r.mesh().num_vertices();
-    let estimate = r
-        .estimated_vertices()
-        .unwrap_or(0)
-        .max((input_vertices * 5 / 2).min(input_vertices + r.params().max_steiner.unwrap_or(0)));
-    r.reserve(estimate);
+    refinery_engine::api::reserve(&mut r);
     let t_cdt = t_start.elapsed();
     let summary = match &o.trace {
         None => r.run(),
@@ -546,13 +540,7 @@ fn run(o: &Options) -> Result<(), String> {
     let mut with_attributes = o.sw.attributes;
     if let Some((prior, ele, ..)) = &prior {
         if ele.n_attributes == 1 {
-            let field = prior.field();
-            for (t, a) in out.triangles.iter().zip(out.attributes.iter_mut()) {
-                let [p, q, w] = t.map(|v| out.points[v]);
-                let c =
-                    refinery_engine::Point::new((p.x + q.x + w.x) / 3.0, (p.y + q.y + w.y) / 3.0);
-                *a = field.triangle_at(c).map_or(0.0, |i| ele.attributes[i]);
-            }
+            refinery_engine::api::carry_attributes(prior, &ele.attributes, &mut out);
             with_attributes = true;
         }
     }

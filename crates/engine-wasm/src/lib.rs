@@ -18,6 +18,12 @@ pub struct ApiExtras {
     pub msh: Option<refinery_formats::msh::Version>,
     /// `vtu`: `true` to return the mesh as VTK's `.vtu` text too.
     pub vtu: bool,
+    /// `switches`: Triangle's letters (`"pq30a0.01"`, for code ported from Triangle's
+    /// wrappers); unset, `pq` (a PSLG, quality at 20° unless `angle` says).
+    pub switches: Option<refinery_engine::api::Switches>,
+    /// `ruppert: true`: start from the paper's plain algorithm (the app's and the widgets'
+    /// teaching default) instead of the engine's best, as the CLI's `--ruppert`.
+    pub ruppert: bool,
 }
 
 /// The input of `Refinery.refine`: a `.poly` text or a drawing (SVG, DXF, GeoJSON), with the
@@ -63,17 +69,62 @@ pub fn api_input(
     }
 }
 
-/// Parameters from a JSON object in the one vocabulary (numbers and booleans as their text).
+/// Parameters from a JSON object in the one vocabulary (numbers and booleans as their text),
+/// on top of the engine's best with `pq` (the CLI's `refinery -pq<angle>`), for an input with
+/// segments.
 pub fn api_params(json: &str) -> Result<Params, String> {
     api_params_and_extras(json).map(|(p, _)| p)
 }
 
 /// [`api_params`] and the keys that are not parameters ([`ApiExtras`]).
 pub fn api_params_and_extras(json: &str) -> Result<(Params, ApiExtras), String> {
-    let mut params = Params::default();
+    let (pairs, extras) = api_keys(json)?;
+    let params = api_params_for(&pairs, &extras, false)?;
+    Ok((params, extras))
+}
+
+/// The parameters for an input (`no_segments`: it has none, so its convex hull is meshed, as
+/// the CLI does): the switches (`pq` unless given) on the engine's best (plain Ruppert with
+/// `ruppert`), then each key of the one vocabulary over them.
+pub fn api_params_for(
+    pairs: &[(String, String)],
+    extras: &ApiExtras,
+    no_segments: bool,
+) -> Result<Params, String> {
+    let base = if extras.ruppert {
+        Params::default()
+    } else {
+        Params::best()
+    };
+    let mut params = match &extras.switches {
+        Some(sw) => sw.params(base, no_segments),
+        None => default_switches().params(base, no_segments),
+    };
+    for (k, v) in pairs {
+        params.set(k, v)?;
+    }
+    Ok(params)
+}
+
+/// The switches of a call without `switches`: a PSLG (`p`) with quality (`q`, 20°), its
+/// regions' area bounds applied as the app applies them (Triangle's `a` alone; an `area`
+/// key adds the global bound).
+pub fn default_switches() -> refinery_engine::api::Switches {
+    refinery_engine::api::Switches {
+        poly: true,
+        quality: Some(20.0),
+        area_var: true,
+        ..Default::default()
+    }
+}
+
+/// The keys of a JSON object: the parameters of the one vocabulary (name, value as text, in
+/// order) and the others ([`ApiExtras`]).
+pub fn api_keys(json: &str) -> Result<(Vec<(String, String)>, ApiExtras), String> {
+    let mut pairs = Vec::new();
     let mut extras = ApiExtras::default();
     if json.trim().is_empty() {
-        return Ok((params, extras));
+        return Ok((pairs, extras));
     }
     let v: serde_json::Value =
         serde_json::from_str(json).map_err(|e| format!("parameters: {e}"))?;
@@ -92,6 +143,11 @@ pub fn api_params_and_extras(json: &str) -> Result<(Params, ApiExtras), String> 
             serde_json::Value::Null => continue,
             other => other.to_string(),
         };
+        let flag = |text: &str| match text {
+            "true" => Ok(true),
+            "false" => Ok(false),
+            v => Err(format!("{name}=\"{v}\": true or false")),
+        };
         match name {
             "format" => extras.format = Some(text.to_ascii_lowercase()),
             "tolerance" => {
@@ -109,131 +165,143 @@ pub fn api_params_and_extras(json: &str) -> Result<(Params, ApiExtras), String> 
                     v => Some(refinery_formats::msh::Version::parse(v)?),
                 }
             }
-            "vtu" => {
-                extras.vtu = match text.as_str() {
-                    "true" => true,
-                    "false" => false,
-                    v => return Err(format!("vtu=\"{v}\": true or false")),
-                }
+            "vtu" => extras.vtu = flag(&text)?,
+            "ruppert" => extras.ruppert = flag(&text)?,
+            "switches" => {
+                extras.switches = Some(
+                    refinery_engine::api::Switches::parse(&text)
+                        .map_err(|e| format!("switches \"{text}\": {e}"))?,
+                )
             }
-            _ => params.set(name, &text)?,
+            _ => {
+                // Checked now (the name and the value), applied once the input is known.
+                Params::default().set(name, &text)?;
+                pairs.push((name.to_string(), text));
+            }
         }
     }
-    Ok((params, extras))
+    Ok((pairs, extras))
+}
+
+/// The input of the array form (`refine({vertices, segments, ...})`), checked: lengths that do
+/// not pair up are errors naming the array.
+#[allow(clippy::too_many_arguments)]
+pub fn arrays_input(
+    vertices: &[f64],
+    segments: &[u32],
+    holes: &[f64],
+    regions: &[f64],
+    vertex_markers: &[i32],
+    segment_markers: &[i32],
+    vertex_attributes: &[f64],
+    triangles: &[u32],
+    triangle_attributes: &[f64],
+    triangle_max_area: &[f64],
+) -> Result<refinery_engine::api::Input, String> {
+    use refinery_engine::{Point, Region};
+    let even = |name: &str, len: usize, k: usize, what: &str| {
+        if !len.is_multiple_of(k) {
+            Err(format!(
+                "{name}: {len} numbers, not a multiple of {k} ({what})"
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    even("vertices", vertices.len(), 2, "x, y for each vertex")?;
+    even(
+        "segments",
+        segments.len(),
+        2,
+        "two vertex indices for each segment",
+    )?;
+    even("holes", holes.len(), 2, "x, y for each hole")?;
+    even(
+        "regions",
+        regions.len(),
+        4,
+        "x, y, attribute, maximum area for each region",
+    )?;
+    even(
+        "triangles",
+        triangles.len(),
+        3,
+        "three vertex indices for each triangle",
+    )?;
+    let n = vertices.len() / 2;
+    let pts =
+        |a: &[f64]| -> Vec<Point> { a.chunks_exact(2).map(|c| Point::new(c[0], c[1])).collect() };
+    let count = |name: &str, len: usize, want: usize, of: &str| {
+        if len != 0 && len != want {
+            Err(format!("{name}: {len} for {want} {of} (one each)"))
+        } else {
+            Ok(())
+        }
+    };
+    count("vertexMarkers", vertex_markers.len(), n, "vertices")?;
+    count(
+        "segmentMarkers",
+        segment_markers.len(),
+        segments.len() / 2,
+        "segments",
+    )?;
+    count(
+        "triangleAttributes",
+        triangle_attributes.len(),
+        triangles.len() / 3,
+        "triangles",
+    )?;
+    count(
+        "triangleMaxArea",
+        triangle_max_area.len(),
+        triangles.len() / 3,
+        "triangles",
+    )?;
+    let k = vertex_attributes.len().checked_div(n).unwrap_or(0);
+    if k * n != vertex_attributes.len() {
+        return Err(format!(
+            "vertexAttributes: {} numbers for {n} vertices (the same number for each)",
+            vertex_attributes.len()
+        ));
+    }
+    let pslg = refinery_engine::Pslg {
+        vertices: pts(vertices),
+        vertex_markers: vertex_markers.to_vec(),
+        segments: segments
+            .chunks_exact(2)
+            .map(|c| [c[0] as usize, c[1] as usize])
+            .collect(),
+        segment_markers: segment_markers.to_vec(),
+        holes: pts(holes),
+        regions: regions
+            .chunks_exact(4)
+            .map(|c| Region {
+                at: Point::new(c[0], c[1]),
+                attribute: c[2],
+                // Triangle's regions list a negative or zero area for "no bound".
+                max_area: (c[3] > 0.0).then_some(c[3]),
+            })
+            .collect(),
+    };
+    Ok(refinery_engine::api::Input {
+        pslg,
+        vertex_attributes: vertex_attributes.to_vec(),
+        n_vertex_attributes: k,
+        triangles: triangles
+            .chunks_exact(3)
+            .map(|c| [c[0] as usize, c[1] as usize, c[2] as usize])
+            .collect(),
+        triangle_attributes: triangle_attributes.to_vec(),
+        triangle_max_area: triangle_max_area.to_vec(),
+    })
 }
 
 /// Most Steiner vertices the engine-only API inserts (the input is untrusted).
 #[cfg(target_arch = "wasm32")]
 const API_MAX_STEINER: usize = 5_000_000;
 
-/// The engine without the UI: refines the PSLG of a `.poly` text with `params_json`, an
-/// object in the parameters' one vocabulary (the embed attributes' names and values, see
-/// [`refinery_engine::refine::params::PARAM_NAMES`]: `{"angle": 30, "area": 0.01,
-/// "encroachment": "lenses", "terminator": "on"}`; `min_angle`, `max_area` and
-/// `max_steiner` are accepted as the older names of `angle`, `area` and `budget`), and
-/// returns `{vertices: Float64Array (x, y, ...), triangles: Uint32Array (a, b, c, ...),
-/// segments: Uint32Array (subsegments a, b, ...), summary, check, refine_ms}`. `check` is
-/// `"ok"` or the invariant checker's complaint. Errors name the line of the `.poly`, or the
-/// parameter and its valid values.
 #[cfg(target_arch = "wasm32")]
-#[wasm_bindgen::prelude::wasm_bindgen]
-pub fn refine_poly(
-    poly: &str,
-    params_json: &str,
-    size: Option<js_sys::Function>,
-) -> Result<wasm_bindgen::JsValue, wasm_bindgen::JsValue> {
-    use refinery_engine::Refiner;
-    use wasm_bindgen::JsValue;
-    let (mut params, extras) =
-        api_params_and_extras(params_json).map_err(|e| JsValue::from_str(&e))?;
-    let (pslg, names) = api_input(poly, &extras).map_err(|e| JsValue::from_str(&e))?;
-    params.max_steiner = Some(
-        params
-            .max_steiner
-            .unwrap_or(API_MAX_STEINER)
-            .min(API_MAX_STEINER),
-    );
-    let t0 = web_time::Instant::now();
-    let mut r = Refiner::new(&pslg, params).map_err(|e| JsValue::from_str(&e.to_string()))?;
-    // A size function of the page's (`size: (x, y) => ...`): what it throws or returns that
-    // is not a number stops the run with an error naming the point.
-    let failed: std::rc::Rc<std::cell::RefCell<Option<String>>> = Default::default();
-    if let Some(f) = size {
-        let failed = failed.clone();
-        // One thread in the browser: the callback need not be Send.
-        #[allow(clippy::arc_with_non_send_sync)]
-        let field = std::sync::Arc::new(move |x: f64, y: f64| {
-            if failed.borrow().is_some() {
-                return f64::INFINITY;
-            }
-            match f.call2(&JsValue::NULL, &JsValue::from_f64(x), &JsValue::from_f64(y)) {
-                Ok(v) => match v.as_f64() {
-                    Some(h) if !h.is_nan() => h,
-                    _ => {
-                        *failed.borrow_mut() =
-                            Some(format!("size({x}, {y}) returned {v:?}, not a number"));
-                        f64::INFINITY
-                    }
-                },
-                Err(e) => {
-                    use wasm_bindgen::JsCast;
-                    let why = e
-                        .dyn_ref::<js_sys::Error>()
-                        .map(|x| String::from(x.message()))
-                        .or_else(|| e.as_string())
-                        .or_else(|| js_sys::JSON::stringify(&e).ok().and_then(|s| s.as_string()))
-                        .unwrap_or_default();
-                    *failed.borrow_mut() = Some(format!("size({x}, {y}) threw: {why}"));
-                    f64::INFINITY
-                }
-            }
-        });
-        r.set_size_field(field, None);
-    }
-    let summary = r.run();
-    if let Some(e) = failed.borrow_mut().take() {
-        return Err(JsValue::from_str(&e));
-    }
-    let refine_ms = t0.elapsed().as_secs_f64() * 1e3;
-    let check = match r.check() {
-        Ok(()) => "ok".to_string(),
-        Err(e) => e,
-    };
-    let out = refinery_engine::poly::output_mesh(
-        &r,
-        &pslg,
-        refinery_engine::poly::OutputParts::default(),
-    );
-    let verts: Vec<f64> = out.points.iter().flat_map(|p| [p.x, p.y]).collect();
-    let tris: Vec<u32> = out.triangles.iter().flatten().map(|&i| i as u32).collect();
-    let segs: Vec<u32> = out
-        .subsegments
-        .iter()
-        .flat_map(|(e, _)| [e[0] as u32, e[1] as u32])
-        .collect();
-    let obj = js_sys::Object::new();
-    let set = |k: &str, v: JsValue| js_sys::Reflect::set(&obj, &JsValue::from_str(k), &v);
-    set("vertices", js_sys::Float64Array::from(&verts[..]).into())?;
-    set("triangles", js_sys::Uint32Array::from(&tris[..]).into())?;
-    set("segments", js_sys::Uint32Array::from(&segs[..]).into())?;
-    let summary_json = serde_json::to_string(&summary).unwrap_or_else(|_| "{}".into());
-    set("summary", js_sys::JSON::parse(&summary_json)?)?;
-    set("check", JsValue::from_str(&check))?;
-    set("refine_ms", JsValue::from_f64(refine_ms))?;
-    if let Some(v) = extras.msh {
-        set(
-            "msh",
-            JsValue::from_str(&refinery_formats::msh::write(&out, &names, v)),
-        )?;
-    }
-    if extras.vtu {
-        set(
-            "vtu",
-            JsValue::from_str(&refinery_formats::vtu::write(&out)),
-        )?;
-    }
-    Ok(obj.into())
-}
+mod js;
 
 #[cfg(test)]
 mod input_test {

@@ -277,131 +277,200 @@ pub type ApiError = String;
 
 /// Meshes `input` with `params` (from [`Switches::params`]) and the output parts of `sw`, and
 /// an optional size field. Without `p`, only the vertices are triangulated (segments, holes
-/// and regions are ignored, as by Triangle).
+/// and regions are ignored, as by Triangle). [`Run`] is the same in steps.
 pub fn triangulate(
     input: &Input,
     sw: &Switches,
     params: Params,
     size: Option<std::sync::Arc<SizeFn>>,
 ) -> Result<Output, ApiError> {
-    let k = input.n_vertex_attributes;
-    let n = input.pslg.vertices.len();
-    if input.vertex_attributes.len() != n * k {
-        return Err(format!(
-            "vertex attributes: {} numbers for {n} vertices of {k} attributes each",
-            input.vertex_attributes.len()
-        ));
-    }
-    let mut pslg = input.pslg.clone();
-    if !sw.poly {
-        pslg.segments.clear();
-        pslg.segment_markers.clear();
-        pslg.holes.clear();
-        pslg.regions.clear();
-    }
-    if sw.area.is_none() {
-        for r in &mut pslg.regions {
-            r.max_area = None; // regional area bounds apply only with -a (Triangle)
-        }
-    }
-    let mut r = if sw.refine {
-        if input.triangles.is_empty() {
-            return Err("-r refines a previous mesh: give its triangles".into());
-        }
-        if !input.triangle_attributes.is_empty()
-            && input.triangle_attributes.len() != input.triangles.len()
-        {
+    let mut run = Run::start(std::borrow::Cow::Borrowed(input), sw, params, size)?;
+    while run.advance(usize::MAX).is_none() {}
+    run.finish()
+}
+
+/// [`triangulate`] a number of refinement steps at a time (for a worker that reports progress
+/// between them).
+pub struct Run<'a> {
+    input: std::borrow::Cow<'a, Input>,
+    sw: Switches,
+    pslg: Pslg,
+    refiner: Refiner,
+    prior: Option<PriorMesh>,
+    summary: Option<Summary>,
+}
+
+impl<'a> Run<'a> {
+    /// The initial triangulation of `input` (borrowed, or owned by the run), ready to refine.
+    pub fn start(
+        input: std::borrow::Cow<'a, Input>,
+        sw: &Switches,
+        params: Params,
+        size: Option<std::sync::Arc<SizeFn>>,
+    ) -> Result<Run<'a>, ApiError> {
+        let k = input.n_vertex_attributes;
+        let n = input.pslg.vertices.len();
+        if input.vertex_attributes.len() != n * k {
             return Err(format!(
-                "triangle attributes: {} for {} triangles (one each)",
-                input.triangle_attributes.len(),
-                input.triangles.len()
+                "vertex attributes: {} numbers for {n} vertices of {k} attributes each",
+                input.vertex_attributes.len()
             ));
         }
-        let max_area = if sw.area_var {
-            if !input.triangle_max_area.is_empty()
-                && input.triangle_max_area.len() != input.triangles.len()
-            {
-                return Err(format!(
-                    "triangle_max_area: {} bounds for {} triangles (one each)",
-                    input.triangle_max_area.len(),
-                    input.triangles.len()
-                ));
+        let mut pslg = input.pslg.clone();
+        if !sw.poly {
+            pslg.segments.clear();
+            pslg.segment_markers.clear();
+            pslg.holes.clear();
+            pslg.regions.clear();
+        }
+        if !sw.area_var {
+            for r in &mut pslg.regions {
+                // Regional area bounds apply only with -a alone (Triangle's vararea): -a0.1
+                // is the global bound only.
+                r.max_area = None;
             }
-            input.triangle_max_area.clone()
+        }
+        let (mut refiner, prior) = if sw.refine {
+            if input.triangles.is_empty() {
+                return Err("-r refines a previous mesh: give its triangles".into());
+            }
+            let count = |what: &str, len: usize| {
+                if len != 0 && len != input.triangles.len() {
+                    Err(format!(
+                        "{what}: {len} for {} triangles (one each)",
+                        input.triangles.len()
+                    ))
+                } else {
+                    Ok(())
+                }
+            };
+            count("triangle attributes", input.triangle_attributes.len())?;
+            count("triangle_max_area", input.triangle_max_area.len())?;
+            let prior = PriorMesh {
+                pslg: pslg.clone(),
+                triangles: input.triangles.clone(),
+                max_area: if sw.area_var {
+                    input.triangle_max_area.clone()
+                } else {
+                    Vec::new()
+                },
+            };
+            let r = Refiner::from_prior(&prior, params).map_err(|e| e.to_string())?;
+            (r, Some(prior))
+        } else {
+            (
+                Refiner::new(&pslg, params).map_err(|e| e.to_string())?,
+                None,
+            )
+        };
+        if let Some(f) = size {
+            let floor = refiner.params().size_floor;
+            refiner.set_size_field(f, floor);
+        }
+        reserve(&mut refiner);
+        Ok(Run {
+            input,
+            sw: sw.clone(),
+            pslg,
+            refiner,
+            prior,
+            summary: None,
+        })
+    }
+
+    /// Up to `steps` refinement steps; the summary once the refinement has finished.
+    pub fn advance(&mut self, steps: usize) -> Option<&Summary> {
+        if self.summary.is_none() {
+            if steps == usize::MAX {
+                self.summary = Some(self.refiner.run());
+            } else {
+                for _ in 0..steps {
+                    if let crate::Event::Finished(s) = self.refiner.step() {
+                        self.summary = Some(s);
+                        break;
+                    }
+                }
+            }
+        }
+        self.summary.as_ref()
+    }
+
+    /// The mesh as it is now.
+    pub fn refiner(&self) -> &Refiner {
+        &self.refiner
+    }
+
+    /// The output (refining to the end first if [`Run::advance`] has not).
+    pub fn finish(mut self) -> Result<Output, ApiError> {
+        let summary = loop {
+            if let Some(s) = self.advance(usize::MAX) {
+                break s.clone();
+            }
+        };
+        let (sw, input, refiner) = (&self.sw, &*self.input, &self.refiner);
+        if sw.check {
+            refiner
+                .check()
+                .map_err(|e| format!("the mesh failed its check: {e}"))?;
+        }
+        let mut out = output_mesh(refiner, &self.pslg, sw.parts());
+        let mut has_attributes = sw.attributes && !self.pslg.regions.is_empty();
+        if let Some(prior) = &self.prior {
+            if !input.triangle_attributes.is_empty() {
+                carry_attributes(prior, &input.triangle_attributes, &mut out);
+                has_attributes = true;
+            }
+        }
+        if sw.second_order {
+            add_midside_nodes(&mut out);
+        }
+        let k = input.n_vertex_attributes;
+        let vertex_attributes = if k > 0 {
+            interpolate(
+                &input.pslg.vertices,
+                &input.vertex_attributes,
+                k,
+                &out.points,
+            )?
         } else {
             Vec::new()
         };
-        let prior = PriorMesh {
-            pslg: pslg.clone(),
-            triangles: input.triangles.clone(),
-            max_area,
-        };
-        let r = Refiner::from_prior(&prior, params).map_err(|e| e.to_string())?;
-        (r, Some(prior))
-    } else {
-        (
-            Refiner::new(&pslg, params).map_err(|e| e.to_string())?,
-            None,
-        )
-    };
-    let (ref mut refiner, ref prior) = r;
-    if let Some(f) = size {
-        refiner.set_size_field(f, refiner.params().size_floor);
+        let notes = refiner.notes().iter().map(|n| n.to_string()).collect();
+        let vor = sw.voronoi.then(|| voronoi(&out));
+        Ok(Output {
+            mesh: out,
+            vertex_attributes,
+            n_vertex_attributes: k,
+            has_triangle_attributes: has_attributes,
+            voronoi: vor,
+            summary,
+            notes,
+        })
     }
-    let input_vertices = refiner.mesh().num_vertices();
-    let budget = refiner.params().max_steiner.unwrap_or(0);
-    let estimate = refiner
+}
+
+/// Room for the final mesh: about one vertex per area bound of the domain with an area bound,
+/// else the input's vertices 2.5 times over (measured: 2.4 on a 10,000-vertex polygon with 20
+/// holes at q25), within the Steiner budget. A low estimate only means growth as before.
+pub fn reserve(r: &mut Refiner) {
+    let input_vertices = r.mesh().num_vertices();
+    let budget = r.params().max_steiner.unwrap_or(0);
+    let estimate = r
         .estimated_vertices()
         .unwrap_or(0)
         .max((input_vertices * 5 / 2).min(input_vertices + budget));
-    refiner.reserve(estimate);
-    let summary = refiner.run();
-    if sw.check {
-        refiner
-            .check()
-            .map_err(|e| format!("the mesh failed its check: {e}"))?;
+    r.reserve(estimate);
+}
+
+/// `-r` with attributes: each new triangle carries the attribute of the old triangle that
+/// holds its centroid (Triangle carries the attributes through refinement).
+pub fn carry_attributes(prior: &PriorMesh, attributes: &[f64], out: &mut OutputMesh) {
+    let field = prior.field();
+    for (t, a) in out.triangles.iter().zip(out.attributes.iter_mut()) {
+        let [p, q, w] = t.map(|v| out.points[v]);
+        let c = Point::new((p.x + q.x + w.x) / 3.0, (p.y + q.y + w.y) / 3.0);
+        *a = field.triangle_at(c).map_or(0.0, |i| attributes[i]);
     }
-    let mut out = output_mesh(refiner, &pslg, sw.parts());
-    let mut has_attributes = sw.attributes && !pslg.regions.is_empty();
-    if let Some(prior) = prior {
-        if !input.triangle_attributes.is_empty() {
-            // Each new triangle carries the attribute of the old triangle that holds its
-            // centroid (Triangle carries the attributes through refinement).
-            let field = prior.field();
-            for (t, a) in out.triangles.iter().zip(out.attributes.iter_mut()) {
-                let [p, q, w] = t.map(|v| out.points[v]);
-                let c = Point::new((p.x + q.x + w.x) / 3.0, (p.y + q.y + w.y) / 3.0);
-                *a = field
-                    .triangle_at(c)
-                    .map_or(0.0, |i| input.triangle_attributes[i]);
-            }
-            has_attributes = true;
-        }
-    }
-    if sw.second_order {
-        add_midside_nodes(&mut out);
-    }
-    let vertex_attributes = if k > 0 {
-        interpolate(
-            &input.pslg.vertices,
-            &input.vertex_attributes,
-            k,
-            &out.points,
-        )?
-    } else {
-        Vec::new()
-    };
-    let notes = refiner.notes().iter().map(|n| n.to_string()).collect();
-    let vor = sw.voronoi.then(|| voronoi(&out));
-    Ok(Output {
-        mesh: out,
-        vertex_attributes,
-        n_vertex_attributes: k,
-        has_triangle_attributes: has_attributes,
-        voronoi: vor,
-        summary,
-        notes,
-    })
 }
 
 /// The attributes at `points`, interpolated linearly over the Delaunay triangulation of the

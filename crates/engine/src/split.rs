@@ -4,13 +4,18 @@
 /// The distance from an apex at which a subsegment of length `len` is split on a
 /// concentric shell: the power of two that splits it most evenly, between a third and two
 /// thirds of its length (§6.2: "in the worst case, the shorter resulting subsegment is
-/// one-third the length of the split subsegment").
+/// one-third the length of the split subsegment"). When two powers qualify (`len` exactly
+/// 3·2^k or 1.5·2^k), the nearer the apex, a third of the length, as Triangle chooses: the
+/// rest, two thirds, is the piece that is split again. (On outlines in whole units, where
+/// such lengths are common, the other choice cost 5% more triangles: dtjl_tasmania at 30°,
+/// 46,160 against Triangle's 43,919.) The comparisons are exact: `1.5·r` and `3·r` of a
+/// power of two are.
 pub fn shell_distance(len: f64) -> f64 {
     let mut r = 2f64.powi(len.log2().floor() as i32);
-    while r > len * (2.0 / 3.0) {
+    while 1.5 * r >= len {
         r /= 2.0;
     }
-    while r < len / 3.0 {
+    while 3.0 * r < len {
         r *= 2.0;
     }
     r
@@ -114,6 +119,15 @@ mod test {
                 "{len} {r}"
             );
             assert_eq!(r, 2f64.powi(r.log2().round() as i32));
+        }
+        // Ties (3·2^k, 1.5·2^k): the third nearer the apex, as Triangle.
+        for (len, r) in [
+            (3.0, 1.0),
+            (6.0, 2.0),
+            (1.5, 0.5),
+            (3.0 / 1024.0, 1.0 / 1024.0),
+        ] {
+            assert_eq!(shell_distance(len), r, "{len}");
         }
     }
 

@@ -1,0 +1,305 @@
+//! `refinery_mesh._core`: the engine's [`refinery_engine::api::triangulate`] for the Python
+//! package (`python/refinery_mesh/__init__.py` gives it the `triangle` package's dictionary
+//! keys and NumPy arrays). Arrays cross as bytes (little-endian `f64`, `i32`), both ways;
+//! the GIL is released while the engine meshes, so threads mesh at once. Every error is a
+//! Python exception (`ValueError` for the input and the switches), never a process exit.
+
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyByteArray, PyDict};
+use refinery_engine::api::{triangulate, Input, Switches};
+use refinery_engine::{Params, Point, Pslg, Region};
+
+fn f64s(b: &[u8], name: &str) -> PyResult<Vec<f64>> {
+    if !b.len().is_multiple_of(8) {
+        return Err(PyValueError::new_err(format!(
+            "{name}: not an array of float64"
+        )));
+    }
+    Ok(b.chunks_exact(8)
+        .map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
+        .collect())
+}
+
+fn i32s(b: &[u8], name: &str) -> PyResult<Vec<i32>> {
+    if !b.len().is_multiple_of(4) {
+        return Err(PyValueError::new_err(format!(
+            "{name}: not an array of int32"
+        )));
+    }
+    Ok(b.chunks_exact(4)
+        .map(|c| i32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+        .collect())
+}
+
+/// Vertex indices from int32 pairs or triples; a negative one names its row.
+fn indices<const K: usize>(b: &[u8], name: &str) -> PyResult<Vec<[usize; K]>> {
+    let v = i32s(b, name)?;
+    if !v.len().is_multiple_of(K) {
+        return Err(PyValueError::new_err(format!(
+            "{name}: {} numbers, not rows of {K}",
+            v.len()
+        )));
+    }
+    v.chunks_exact(K)
+        .enumerate()
+        .map(|(r, c)| {
+            let mut row = [0usize; K];
+            for (k, &x) in c.iter().enumerate() {
+                row[k] = usize::try_from(x).map_err(|_| {
+                    PyValueError::new_err(format!("{name}[{r}] refers to vertex {x}"))
+                })?;
+            }
+            Ok(row)
+        })
+        .collect()
+}
+
+fn bytes_f64(py: Python<'_>, v: impl IntoIterator<Item = f64>) -> Bound<'_, PyByteArray> {
+    let b: Vec<u8> = v.into_iter().flat_map(f64::to_le_bytes).collect();
+    PyByteArray::new(py, &b)
+}
+
+fn bytes_i32(py: Python<'_>, v: impl IntoIterator<Item = i32>) -> Bound<'_, PyByteArray> {
+    let b: Vec<u8> = v.into_iter().flat_map(i32::to_le_bytes).collect();
+    PyByteArray::new(py, &b)
+}
+
+/// Meshes the arrays with Triangle's switches `opts` on the engine's best (`ruppert`: the
+/// paper's plain algorithm). Returns a dict of name -> (bytes, dtype, columns).
+#[pyfunction]
+#[pyo3(signature = (opts, vertices, segments, holes, regions, vertex_markers, segment_markers,
+                    vertex_attributes, n_attributes, triangles, triangle_attributes,
+                    triangle_max_area, ruppert = false))]
+#[allow(clippy::too_many_arguments)]
+fn triangulate_arrays<'py>(
+    py: Python<'py>,
+    opts: &str,
+    vertices: &[u8],
+    segments: &[u8],
+    holes: &[u8],
+    regions: &[u8],
+    vertex_markers: &[u8],
+    segment_markers: &[u8],
+    vertex_attributes: &[u8],
+    n_attributes: usize,
+    triangles: &[u8],
+    triangle_attributes: &[u8],
+    triangle_max_area: &[u8],
+    ruppert: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let sw = Switches::parse(opts).map_err(PyValueError::new_err)?;
+    let xy = f64s(vertices, "vertices")?;
+    let pts =
+        |v: &[f64]| -> Vec<Point> { v.chunks_exact(2).map(|c| Point::new(c[0], c[1])).collect() };
+    let regions = f64s(regions, "regions")?;
+    if !regions.len().is_multiple_of(4) {
+        return Err(PyValueError::new_err(
+            "regions: rows of 4 (x, y, attribute, maximum area)",
+        ));
+    }
+    let pslg = Pslg {
+        vertices: pts(&xy),
+        vertex_markers: i32s(vertex_markers, "vertex_markers")?,
+        segments: indices::<2>(segments, "segments")?,
+        segment_markers: i32s(segment_markers, "segment_markers")?,
+        holes: pts(&f64s(holes, "holes")?),
+        regions: regions
+            .chunks_exact(4)
+            .map(|c| Region {
+                at: Point::new(c[0], c[1]),
+                attribute: c[2],
+                max_area: (c[3] > 0.0).then_some(c[3]),
+            })
+            .collect(),
+    };
+    let n = pslg.vertices.len();
+    if !pslg.vertex_markers.is_empty() && pslg.vertex_markers.len() != n {
+        return Err(PyValueError::new_err(format!(
+            "vertex_markers: {} for {n} vertices",
+            pslg.vertex_markers.len()
+        )));
+    }
+    if !pslg.segment_markers.is_empty() && pslg.segment_markers.len() != pslg.segments.len() {
+        return Err(PyValueError::new_err(format!(
+            "segment_markers: {} for {} segments",
+            pslg.segment_markers.len(),
+            pslg.segments.len()
+        )));
+    }
+    let input = Input {
+        pslg,
+        vertex_attributes: f64s(vertex_attributes, "vertex_attributes")?,
+        n_vertex_attributes: n_attributes,
+        triangles: indices::<3>(triangles, "triangles")?,
+        triangle_attributes: f64s(triangle_attributes, "triangle_attributes")?,
+        triangle_max_area: f64s(triangle_max_area, "triangle_max_area")?,
+    };
+    let no_segments = (input.pslg.segments.is_empty() || !sw.poly) && !sw.refine;
+    let base = if ruppert {
+        Params::default()
+    } else {
+        Params::best()
+    };
+    let params = sw.params(base, no_segments);
+    // The engine needs no Python: other threads run meanwhile.
+    let out = py
+        .detach(|| {
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                triangulate(&input, &sw, params, None)
+            }))
+        })
+        .map_err(|_| {
+            PyRuntimeError::new_err(
+                "refinery_mesh: the engine stopped on an internal error; please report the input",
+            )
+        })?
+        .map_err(PyValueError::new_err)?;
+    let m = &out.mesh;
+    let d = PyDict::new(py);
+    let put = |k: &str, b: Bound<'py, PyByteArray>, dtype: &str, cols: usize| {
+        d.set_item(k, (b, dtype, cols))
+    };
+    put(
+        "vertices",
+        bytes_f64(py, m.points.iter().flat_map(|p| [p.x, p.y])),
+        "f8",
+        2,
+    )?;
+    put(
+        "vertex_markers",
+        bytes_i32(py, m.markers.iter().copied()),
+        "i4",
+        1,
+    )?;
+    if m.midside.is_empty() {
+        put(
+            "triangles",
+            bytes_i32(py, m.triangles.iter().flatten().map(|&v| v as i32)),
+            "i4",
+            3,
+        )?;
+    } else {
+        put(
+            "triangles",
+            bytes_i32(
+                py,
+                m.triangles.iter().zip(&m.midside).flat_map(|(t, s)| {
+                    t.iter()
+                        .chain(s.iter())
+                        .map(|&v| v as i32)
+                        .collect::<Vec<_>>()
+                }),
+            ),
+            "i4",
+            6,
+        )?;
+    }
+    if out.has_triangle_attributes {
+        put(
+            "triangle_attributes",
+            bytes_f64(py, m.attributes.iter().copied()),
+            "f8",
+            1,
+        )?;
+    }
+    if sw.poly || sw.convex_hull || sw.refine {
+        put(
+            "segments",
+            bytes_i32(
+                py,
+                m.subsegments
+                    .iter()
+                    .flat_map(|(e, _)| [e[0] as i32, e[1] as i32]),
+            ),
+            "i4",
+            2,
+        )?;
+        put(
+            "segment_markers",
+            bytes_i32(py, m.subsegments.iter().map(|&(_, k)| k)),
+            "i4",
+            1,
+        )?;
+    }
+    if sw.neighbors {
+        put(
+            "neighbors",
+            bytes_i32(
+                py,
+                m.neighbors
+                    .iter()
+                    .flatten()
+                    .map(|t| t.map_or(-1, |t| t as i32)),
+            ),
+            "i4",
+            3,
+        )?;
+    }
+    if sw.edges {
+        put(
+            "edges",
+            bytes_i32(
+                py,
+                m.edges.iter().flat_map(|(e, _)| [e[0] as i32, e[1] as i32]),
+            ),
+            "i4",
+            2,
+        )?;
+        put(
+            "edge_markers",
+            bytes_i32(py, m.edges.iter().map(|&(_, k)| k)),
+            "i4",
+            1,
+        )?;
+    }
+    if out.n_vertex_attributes > 0 {
+        put(
+            "vertex_attributes",
+            bytes_f64(py, out.vertex_attributes.iter().copied()),
+            "f8",
+            out.n_vertex_attributes,
+        )?;
+    }
+    if let Some(v) = &out.voronoi {
+        put(
+            "voronoi_vertices",
+            bytes_f64(py, v.points.iter().flat_map(|p| [p.x, p.y])),
+            "f8",
+            2,
+        )?;
+        put(
+            "voronoi_edges",
+            bytes_i32(
+                py,
+                v.edges
+                    .iter()
+                    .flat_map(|&(a, b)| [a as i32, b.map_or(-1, |b| b as i32)]),
+            ),
+            "i4",
+            2,
+        )?;
+        put(
+            "voronoi_directions",
+            bytes_f64(py, v.directions.iter().flat_map(|p| [p.x, p.y])),
+            "f8",
+            2,
+        )?;
+    }
+    let s = &out.summary;
+    let summary = PyDict::new(py);
+    summary.set_item("steiner", s.steiner)?;
+    summary.set_item("min_angle", s.min_angle)?;
+    summary.set_item("max_angle", s.max_angle)?;
+    summary.set_item("bad_remaining", s.bad_remaining)?;
+    summary.set_item("outcome", s.outcome())?;
+    d.set_item("summary", summary)?;
+    d.set_item("notes", out.notes.clone())?;
+    Ok(d)
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(triangulate_arrays, m)?)?;
+    Ok(())
+}
