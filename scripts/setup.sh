@@ -57,8 +57,9 @@ setup_test() {
     $SUDO apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq chromium chromium-driver
   fi
-  if [ ! -d node_modules/playwright-core ]; then
-    say "installing npm packages (playwright-core, no browser download)"
+  if [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/typescript ] \
+     || [ ! -d node_modules/triangle-wasm ]; then
+    say "installing npm packages (playwright-core, no browser download; typescript and triangle-wasm for the npm package's tests and bench)"
     PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund
   fi
   if ! python3 -c "import numpy, shapely" 2>/dev/null; then
@@ -76,6 +77,15 @@ setup_test() {
     # shellcheck disable=SC2086
     python3 -m pip install --quiet $pkgs 2>/dev/null \
       || python3 -m pip install --quiet --break-system-packages $pkgs
+  fi
+  # The packages' tests and benches (tests/packages/, bench/packages.py): maturin builds the
+  # wheel; the triangle package is the reference the wheel is compared with; pytest runs it.
+  if ! python3 -c "import maturin, triangle, pytest" 2>/dev/null; then
+    say "installing maturin, triangle and pytest (the Python wheel's build, reference and runner)"
+    local pk="maturin==1.16.0 triangle==20250106 pytest==9.2.0"
+    # shellcheck disable=SC2086
+    python3 -m pip install --quiet $pk 2>/dev/null \
+      || python3 -m pip install --quiet --break-system-packages $pk
   fi
 }
 

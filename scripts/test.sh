@@ -21,6 +21,9 @@ count() {
     /^test result:/ { for (i = 1; i <= NF; i++) { if ($(i+1) ~ /^passed/) p += $i; if ($(i+1) ~ /^failed/) f += $i } }
     /^# pass / { p += $3 }
     /^# fail / { f += $3 }
+    / (passed|failed)[ ,].* in [0-9.]+s/ || / passed in [0-9.]+s/ {
+      for (i = 1; i < NF; i++) { if ($(i+1) ~ /^passed/) p += $i; if ($(i+1) ~ /^failed/) f += $i }
+    }
     END { print p + 0, f + 0 }' "$1"
 }
 
@@ -73,6 +76,9 @@ suite fuzz lint 0 scripts/fuzz.sh 20
 suite web-bundle lint 0 scripts/build-web.sh
 suite wasm tests 3 wasm-pack --log-level warn test --headless --chrome crates/app
 suite browser tests 76 node --test tests/e2e/
+# The npm tarball and the wheel, installed into a fresh project and virtualenv (the npm
+# package from the web bundle's engine module, built above).
+suite packages tests 20 tests/packages/run.sh --prebuilt
 
 echo
 if [ ${#failed_suites[@]} -gt 0 ]; then

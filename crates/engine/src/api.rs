@@ -201,10 +201,11 @@ impl Switches {
         p.max_steiner = Some(self.steiner.unwrap_or(5_000_000));
         p.convex_hull = self.convex_hull || no_segments;
         if self.conforming {
-            // -D: a conforming Delaunay triangulation. Every subsegment's diametral circle ends
-            // empty (Ruppert's rule, §3.1), so the CDT is Delaunay; the Terminator's declines
-            // would leave some encroached, shells end the cascades at small angles (§6.2).
-            p.encroachment = crate::Encroachment::DiametralCircle;
+            // -D: a conforming Delaunay triangulation. No vertex ends strictly inside a
+            // subsegment's diametral circle (Ruppert's rule, §3.1, without the circle itself,
+            // as Triangle's -D), so the CDT is Delaunay; the Terminator's declines would leave
+            // some encroached, shells end the cascades at small angles (§6.2).
+            p.encroachment = crate::Encroachment::OpenCircle;
             p.terminator = None;
             p.shells = true;
         }

@@ -134,7 +134,7 @@ pub fn paper_multiplier(parent: usize, child: usize, r: &Refiner) -> Option<Stri
     match (parent, child) {
         (2, 2) | (1, 2) | (0, 2) => Some(format!("×B = {:.3}", r.ratio_bound())),
         (2, 1) => Some(match r.params().encroachment {
-            Encroachment::DiametralCircle => "×1/√2".to_string(),
+            Encroachment::DiametralCircle | Encroachment::OpenCircle => "×1/√2".to_string(),
             Encroachment::DiametralLens => "×√3/2".to_string(),
             // The lens of 180° − 2θ': a midpoint's radius is at least cos θ' of its free
             // parent's (θ' = θ up to 45°, where the lens is the diametral circle: ×1/√2).

@@ -198,6 +198,11 @@ pub enum Encroachment {
     /// more (Appendix A: `(x - w)·(y - w) ≤ 0`).
     #[default]
     DiametralCircle,
+    /// The diametral circle without its boundary: a vertex encroaches only strictly inside
+    /// (`(x - w)·(y - w) < 0`). What a conforming Delaunay triangulation needs — a vertex on
+    /// the circle leaves the subsegment Delaunay — and what Triangle's `-D` tests (a square
+    /// with a square hole: 12 triangles, where the closed circle splits on to 24).
+    OpenCircle,
     /// The diametral lens of §6.4, Fig. 32: encroached at 120° or more
     /// (`(x - w)·(y - w) ≤ -|xw||yw|/2`). Free vertices in the diametral circle are deleted
     /// before the split.
@@ -217,7 +222,10 @@ pub enum Encroachment {
 impl Encroachment {
     /// Free vertices in the diametral circle are deleted before a split (§4.1, §6.4).
     pub fn deletes(self) -> bool {
-        self != Encroachment::DiametralCircle
+        !matches!(
+            self,
+            Encroachment::DiametralCircle | Encroachment::OpenCircle
+        )
     }
 }
 
@@ -245,6 +253,7 @@ pub fn encroaches_at(rule: Encroachment, lens_cos2: f64, x: Point, y: Point, w: 
             d * d >= lens_cos2 * u.norm2() * v.norm2()
         }
         Encroachment::DiametralCircle => d <= 0.0,
+        Encroachment::OpenCircle => d < 0.0,
         Encroachment::DiametralLens => {
             if d > 0.0 {
                 return false;

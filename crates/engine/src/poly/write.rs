@@ -139,37 +139,59 @@ pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh 
     let mut map = vec![usize::MAX; n];
     let mut points = Vec::new();
     let mut markers = Vec::new();
-    // Boundary markers of segments, by segment.
-    let seg_marker = |s: u32| -> i32 {
+    // Boundary markers of subsegments, as Triangle gives them: the input segment's marker;
+    // where that is 0 (or the segment is the convex hull's, -c), 1 on the mesh's boundary
+    // (a triangle on one side only) and 0 inside.
+    let seg_marker = |s: u32, e: EdgeId| -> i32 {
         let seg = r.segments()[s as usize];
-        if seg.input == NONE {
-            1
+        let mk = if seg.input == NONE {
+            0
         } else {
-            let mk = input
+            input
                 .segment_markers
                 .get(seg.input as usize)
                 .copied()
-                .unwrap_or(0);
-            if mk == 0 {
-                1
-            } else {
-                mk
-            }
+                .unwrap_or(0)
+        };
+        if mk == 0 && m.twin[e] == EdgeId::NONE {
+            1
+        } else {
+            mk
         }
     };
+    // A vertex's marker, where the input gives it none: a nonzero marker of a segment through
+    // it, else 1 on the mesh's boundary (Triangle marks vertices as segments are inserted, then
+    // the boundary's unmarked ones 1 as the holes are carved).
     let mut on_seg = vec![0i32; n];
+    let mut on_boundary = vec![false; n];
     for t in m.triangles() {
         for k in 0..3 {
             let e = t.edge(k);
             let s = m.seg[e];
             if s != NONE {
-                let mk = seg_marker(s);
+                let seg = r.segments()[s as usize];
+                let given = if seg.input == NONE {
+                    0
+                } else {
+                    input
+                        .segment_markers
+                        .get(seg.input as usize)
+                        .copied()
+                        .unwrap_or(0)
+                };
+                let boundary = m.twin[e] == EdgeId::NONE;
                 for v in [m.org(e), m.dest(e)] {
                     if on_seg[v] == 0 {
-                        on_seg[v] = mk;
+                        on_seg[v] = given;
                     }
+                    on_boundary[v] |= boundary;
                 }
             }
+        }
+    }
+    for v in 0..n {
+        if on_seg[v] == 0 && on_boundary[v] {
+            on_seg[v] = 1;
         }
     }
     for v in 0..n {
@@ -230,7 +252,7 @@ pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh 
                     continue;
                 }
                 let ends = [map[m.org(e)], map[m.dest(e)]];
-                let marker = if s != NONE { seg_marker(s) } else { 0 };
+                let marker = if s != NONE { seg_marker(s, e) } else { 0 };
                 if parts.edges {
                     edges.push((ends.map(|x| x as u32), marker));
                 }

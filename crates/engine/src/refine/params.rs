@@ -368,6 +368,7 @@ const ENCROACHMENTS: &[(&str, Encroachment)] = &[
     ("lenses", Encroachment::DiametralLens),
     ("chew", Encroachment::Chew),
     ("bound-lenses", Encroachment::BoundLens),
+    ("open-circles", Encroachment::OpenCircle),
     ("circle", Encroachment::DiametralCircle),
     ("lens", Encroachment::DiametralLens),
 ];
@@ -398,6 +399,7 @@ impl std::fmt::Display for Encroachment {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {
             Encroachment::DiametralCircle => "circles",
+            Encroachment::OpenCircle => "open-circles",
             Encroachment::DiametralLens => "lenses",
             Encroachment::BoundLens => "bound-lenses",
             Encroachment::Chew => "chew",

@@ -60,7 +60,10 @@ impl Refiner {
             }
         }
         if self.params.range_restricted {
-            let range = if self.params.encroachment == Encroachment::DiametralCircle {
+            let range = if matches!(
+                self.params.encroachment,
+                Encroachment::DiametralCircle | Encroachment::OpenCircle
+            ) {
                 crate::split::LegalRange::Sqrt2
             } else {
                 crate::split::LegalRange::Sqrt3

@@ -112,7 +112,7 @@ impl Refiner {
 /// 30° and narrower below it).
 fn proven_bound(e: Encroachment) -> f64 {
     match e {
-        Encroachment::DiametralCircle => 20.7,
+        Encroachment::DiametralCircle | Encroachment::OpenCircle => 20.7,
         _ => 25.7,
     }
 }
