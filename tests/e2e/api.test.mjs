@@ -106,9 +106,10 @@ test("data-src: a same-origin outline in the hundreds meshes in its own units", 
   await call("src", "run");
   s = await until("src", (t) => t.done, "the run to the end");
   // No absolute area bound: the mesh is what the outline's geometry needs at 25 degrees,
-  // the same as the engine alone with no area bound, and small.
+  // the same as the engine alone with the widget's algorithm (plain Ruppert) and no area
+  // bound, and small.
   const alone = await page.evaluate(async (text) => {
-    const m = await window.Refinery.refine(text, { angle: 25 });
+    const m = await window.Refinery.refine(text, { angle: 25, ruppert: true });
     return m.triangles.length / 3;
   }, text);
   assert.equal(s.triangles, alone);
@@ -183,5 +184,26 @@ test("Refinery.refine reports a failed load of its module and loads it again on 
     assert.equal(failed, 2, "the wasm was requested again");
   } finally {
     await p.close();
+  }
+});
+
+test("Refinery.refine given only an angle returns the CLI's default mesh, vertex for vertex", async () => {
+  // The mesher's default on every surface (the widgets keep the paper's plain algorithm):
+  // real inputs nobody here wrote, refinery -pq30 against Refinery.refine(text, {angle: 30}).
+  const { execFileSync } = await import("node:child_process");
+  const os = await import("node:os");
+  const cli = process.env.REFINERY_CLI || path.join(ROOT, "target", "debug", "refinery");
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), "refinery-api-cli-"));
+  for (const name of ["cdt_capital_A", "tnet_superior", "geo_nl_zones"]) {
+    const text = fs.readFileSync(path.join(ROOT, "..", "shared", "real-inputs", `${name}.poly`), "utf8");
+    fs.writeFileSync(path.join(dir, `${name}.poly`), text);
+    execFileSync(cli, ["-Q", "-pq30", path.join(dir, `${name}.poly`)]);
+    const rows = fs.readFileSync(path.join(dir, `${name}.1.node`), "utf8").split("\n")
+      .map((l) => l.split("#")[0].trim()).filter(Boolean);
+    const n = Number(rows[0].split(/\s+/)[0]);
+    const want = rows.slice(1, 1 + n).flatMap((l) => l.split(/\s+/).slice(1, 3).map(Number));
+    const got = await page.evaluate(async (t) => Array.from((await window.Refinery.refine(t, { angle: 30 })).vertices), text);
+    assert.equal(got.length, want.length, `${name}: ${got.length / 2} vertices against the CLI's ${n}`);
+    assert.deepEqual(got, want, `${name}: the vertices differ`);
   }
 });

@@ -24,7 +24,8 @@ before(async () => {
   await page.goto(`${env.server.url}/web/course.html`);
   await page.evaluate(() => window.Refinery.ready);
   engine = await page.evaluate(async ([poly, area]) => {
-    const m = await window.Refinery.refine(poly, { angle: 30, area, budget: 2000000 });
+    // The widget's own algorithm (the paper's plain one, the widgets' default), by name.
+    const m = await window.Refinery.refine(poly, { angle: 30, area, budget: 2000000, ruppert: true });
     return { triangles: m.triangles.length / 3, steps: m.summary.steps, check: m.check };
   }, [POLY, AREA]);
   assert.equal(engine.check, "ok");

@@ -35,7 +35,7 @@ test("the browser entry meshes, meshes in a worker, and cancels a worker run mid
   const r = await page.evaluate(async () => {
     const sq = { vertices: [[0, 0], [1, 0], [1, 1], [0, 1]], segments: [[0, 1], [1, 2], [2, 3], [3, 0]] };
     const here = window.pkg.refine(sq, { angle: 30, area: 1e-3 });
-    const there = await window.pkg.refineInWorker(sq, { angle: 30, area: 1e-3 });
+    const there = await window.pkg.refineInWorker(sq, { angle: 30, area: 1e-3, check: true });
     // A long run, cancelled after its progress passes 30,000 steps; meanwhile the page's own
     // timer keeps ticking (the main thread is free).
     let ticks = 0, stop = false;

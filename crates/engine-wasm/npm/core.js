@@ -78,10 +78,15 @@ export function arraysOf(input) {
 /** Parameters: an object in the one vocabulary (with `switches`, `ruppert`, `format`, ...),
  *  or a string of Triangle's switches. Returns [json, size function or undefined]. */
 export function paramsOf(params) {
-  if (params === undefined || params === null) return ["{}", undefined];
-  if (typeof params === "string") return [JSON.stringify({ switches: params }), undefined];
+  // The mesh's own invariant check (a pass over the whole mesh) only when asked: `check:
+  // true`, or Triangle's C.
+  if (params === undefined || params === null) return [JSON.stringify({ check: false }), undefined];
+  if (typeof params === "string") {
+    return [JSON.stringify({ switches: params, check: /C/.test(params) }), undefined];
+  }
   if (typeof params !== "object") throw new Error("params: an object or a string of Triangle's switches");
   const { size, signal, onProgress, ...rest } = params;
+  if (rest.check === undefined) rest.check = typeof rest.switches === "string" && /C/.test(rest.switches);
   if (typeof size === "function") return [JSON.stringify(rest), size];
   return [JSON.stringify(size === undefined ? rest : { ...rest, size }), undefined];
 }

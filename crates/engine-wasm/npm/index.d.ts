@@ -52,6 +52,8 @@ export interface MeshParams {
   msh?: "4.1" | "2.2" | boolean;
   /** Also return VTK's `.vtu` text. */
   vtu?: boolean;
+  /** Run the mesh's own invariant check (a pass over the mesh) and report it as `check`. */
+  check?: boolean;
   /** Any other parameter of the vocabulary (an unknown name is an error listing the valid ones). */
   [name: string]: unknown;
 }
@@ -92,7 +94,8 @@ export interface MeshResult {
   summary: Summary;
   /** Repairs of the input (merged duplicates, split crossings). */
   notes: string[];
-  /** "ok", or what the mesh's own invariant check found. */
+  /** With `check: true` (or Triangle's `C`): "ok", or what the mesh's own invariant check
+   *  found; otherwise "not checked". */
   check: string;
   refine_ms: number;
   msh?: string;

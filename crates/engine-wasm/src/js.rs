@@ -223,9 +223,15 @@ fn run_all(input: Input, p: Prepared, size: Option<js_sys::Function>) -> Result<
 
 fn finish(mut run: Run<'_>, p: &Prepared, ms: f64) -> Result<JsValue, JsValue> {
     while run.advance(usize::MAX).is_none() {}
-    let check = match run.refiner().check() {
-        Ok(()) => "ok".to_string(),
-        Err(e) => e,
+    // The mesh's own invariant check (a pass over the whole mesh): by default for
+    // `Refinery.refine`, on request (`check: true`) for the npm package.
+    let check = if p.extras.check {
+        match run.refiner().check() {
+            Ok(()) => "ok".to_string(),
+            Err(e) => e,
+        }
+    } else {
+        "not checked".to_string()
     };
     let out = run.finish().map_err(err)?;
     result(&out, check, p, ms)

@@ -7,7 +7,7 @@ use refinery_engine::{Params, Pslg};
 
 /// What `Refinery.refine` takes besides the parameters: the input's format and, for the
 /// outputs, `.msh` and `.vtu` texts.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct ApiExtras {
     /// `format`: `poly` (the default for text that is not a drawing), `svg`, `dxf`,
     /// `geojson`; unset, the text's first characters decide.
@@ -24,6 +24,23 @@ pub struct ApiExtras {
     /// `ruppert: true`: start from the paper's plain algorithm (the app's and the widgets'
     /// teaching default) instead of the engine's best, as the CLI's `--ruppert`.
     pub ruppert: bool,
+    /// `check`: run the mesh's invariant check and report it as the result's `check` (default
+    /// `true`; the npm package passes `false` unless asked: it is a pass over the whole mesh).
+    pub check: bool,
+}
+
+impl Default for ApiExtras {
+    fn default() -> Self {
+        ApiExtras {
+            format: None,
+            tolerance: None,
+            msh: None,
+            vtu: false,
+            switches: None,
+            ruppert: false,
+            check: true,
+        }
+    }
 }
 
 /// The input of `Refinery.refine`: a `.poly` text or a drawing (SVG, DXF, GeoJSON), with the
@@ -167,6 +184,7 @@ pub fn api_keys(json: &str) -> Result<(Vec<(String, String)>, ApiExtras), String
             }
             "vtu" => extras.vtu = flag(&text)?,
             "ruppert" => extras.ruppert = flag(&text)?,
+            "check" => extras.check = flag(&text)?,
             "switches" => {
                 extras.switches = Some(
                     refinery_engine::api::Switches::parse(&text)

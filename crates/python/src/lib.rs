@@ -55,14 +55,38 @@ fn indices<const K: usize>(b: &[u8], name: &str) -> PyResult<Vec<[usize; K]>> {
         .collect()
 }
 
-fn bytes_f64(py: Python<'_>, v: impl IntoIterator<Item = f64>) -> Bound<'_, PyByteArray> {
-    let b: Vec<u8> = v.into_iter().flat_map(f64::to_le_bytes).collect();
-    PyByteArray::new(py, &b)
+/// A bytearray of `n` little-endian values written straight into it (no copy in between:
+/// a mesh of 1e6 triangles is tens of MB).
+fn bytes_of<const W: usize, T>(
+    py: Python<'_>,
+    n: usize,
+    v: impl IntoIterator<Item = T>,
+    le: impl Fn(T) -> [u8; W],
+) -> PyResult<Bound<'_, PyByteArray>> {
+    PyByteArray::new_with(py, n * W, |buf| {
+        for (chunk, x) in buf.chunks_exact_mut(W).zip(v) {
+            chunk.copy_from_slice(&le(x));
+        }
+        Ok(())
+    })
 }
 
-fn bytes_i32(py: Python<'_>, v: impl IntoIterator<Item = i32>) -> Bound<'_, PyByteArray> {
-    let b: Vec<u8> = v.into_iter().flat_map(i32::to_le_bytes).collect();
-    PyByteArray::new(py, &b)
+/// `n` float64s.
+fn bytes_f64(
+    py: Python<'_>,
+    n: usize,
+    v: impl IntoIterator<Item = f64>,
+) -> PyResult<Bound<'_, PyByteArray>> {
+    bytes_of(py, n, v, f64::to_le_bytes)
+}
+
+/// `n` int32s.
+fn bytes_i32(
+    py: Python<'_>,
+    n: usize,
+    v: impl IntoIterator<Item = i32>,
+) -> PyResult<Bound<'_, PyByteArray>> {
+    bytes_of(py, n, v, i32::to_le_bytes)
 }
 
 /// Meshes the arrays with Triangle's switches `opts` on the engine's best (`ruppert`: the
@@ -162,20 +186,28 @@ fn triangulate_arrays<'py>(
     };
     put(
         "vertices",
-        bytes_f64(py, m.points.iter().flat_map(|p| [p.x, p.y])),
+        bytes_f64(
+            py,
+            2 * m.points.len(),
+            m.points.iter().flat_map(|p| [p.x, p.y]),
+        )?,
         "f8",
         2,
     )?;
     put(
         "vertex_markers",
-        bytes_i32(py, m.markers.iter().copied()),
+        bytes_i32(py, m.markers.len(), m.markers.iter().copied())?,
         "i4",
         1,
     )?;
     if m.midside.is_empty() {
         put(
             "triangles",
-            bytes_i32(py, m.triangles.iter().flatten().map(|&v| v as i32)),
+            bytes_i32(
+                py,
+                3 * m.triangles.len(),
+                m.triangles.iter().flatten().map(|&v| v as i32),
+            )?,
             "i4",
             3,
         )?;
@@ -184,13 +216,14 @@ fn triangulate_arrays<'py>(
             "triangles",
             bytes_i32(
                 py,
+                6 * m.triangles.len(),
                 m.triangles.iter().zip(&m.midside).flat_map(|(t, s)| {
                     t.iter()
                         .chain(s.iter())
                         .map(|&v| v as i32)
                         .collect::<Vec<_>>()
                 }),
-            ),
+            )?,
             "i4",
             6,
         )?;
@@ -198,7 +231,7 @@ fn triangulate_arrays<'py>(
     if out.has_triangle_attributes {
         put(
             "triangle_attributes",
-            bytes_f64(py, m.attributes.iter().copied()),
+            bytes_f64(py, m.attributes.len(), m.attributes.iter().copied())?,
             "f8",
             1,
         )?;
@@ -208,16 +241,21 @@ fn triangulate_arrays<'py>(
             "segments",
             bytes_i32(
                 py,
+                2 * m.subsegments.len(),
                 m.subsegments
                     .iter()
                     .flat_map(|(e, _)| [e[0] as i32, e[1] as i32]),
-            ),
+            )?,
             "i4",
             2,
         )?;
         put(
             "segment_markers",
-            bytes_i32(py, m.subsegments.iter().map(|&(_, k)| k)),
+            bytes_i32(
+                py,
+                m.subsegments.len(),
+                m.subsegments.iter().map(|&(_, k)| k),
+            )?,
             "i4",
             1,
         )?;
@@ -227,11 +265,12 @@ fn triangulate_arrays<'py>(
             "neighbors",
             bytes_i32(
                 py,
+                3 * m.neighbors.len(),
                 m.neighbors
                     .iter()
                     .flatten()
                     .map(|t| t.map_or(-1, |t| t as i32)),
-            ),
+            )?,
             "i4",
             3,
         )?;
@@ -241,14 +280,15 @@ fn triangulate_arrays<'py>(
             "edges",
             bytes_i32(
                 py,
+                2 * m.edges.len(),
                 m.edges.iter().flat_map(|(e, _)| [e[0] as i32, e[1] as i32]),
-            ),
+            )?,
             "i4",
             2,
         )?;
         put(
             "edge_markers",
-            bytes_i32(py, m.edges.iter().map(|&(_, k)| k)),
+            bytes_i32(py, m.edges.len(), m.edges.iter().map(|&(_, k)| k))?,
             "i4",
             1,
         )?;
@@ -256,7 +296,11 @@ fn triangulate_arrays<'py>(
     if out.n_vertex_attributes > 0 {
         put(
             "vertex_attributes",
-            bytes_f64(py, out.vertex_attributes.iter().copied()),
+            bytes_f64(
+                py,
+                out.vertex_attributes.len(),
+                out.vertex_attributes.iter().copied(),
+            )?,
             "f8",
             out.n_vertex_attributes,
         )?;
@@ -264,7 +308,11 @@ fn triangulate_arrays<'py>(
     if let Some(v) = &out.voronoi {
         put(
             "voronoi_vertices",
-            bytes_f64(py, v.points.iter().flat_map(|p| [p.x, p.y])),
+            bytes_f64(
+                py,
+                2 * v.points.len(),
+                v.points.iter().flat_map(|p| [p.x, p.y]),
+            )?,
             "f8",
             2,
         )?;
@@ -272,16 +320,21 @@ fn triangulate_arrays<'py>(
             "voronoi_edges",
             bytes_i32(
                 py,
+                2 * v.edges.len(),
                 v.edges
                     .iter()
                     .flat_map(|&(a, b)| [a as i32, b.map_or(-1, |b| b as i32)]),
-            ),
+            )?,
             "i4",
             2,
         )?;
         put(
             "voronoi_directions",
-            bytes_f64(py, v.directions.iter().flat_map(|p| [p.x, p.y])),
+            bytes_f64(
+                py,
+                2 * v.directions.len(),
+                v.directions.iter().flat_map(|p| [p.x, p.y]),
+            )?,
             "f8",
             2,
         )?;

@@ -48,7 +48,7 @@ test("a .poly text meshes to the bound, its area kept", () => {
   // An L of area 3 (Triangle's format, numbered from 1).
   const poly = "6 2 0 0\n1 0 0\n2 2 0\n3 2 1\n4 1 1\n5 1 2\n6 0 2\n6 0\n" +
     "1 1 2\n2 2 3\n3 3 4\n4 4 5\n5 5 6\n6 6 1\n0\n";
-  const m = refine(poly, { angle: 30, area: 0.01 });
+  const m = refine(poly, { angle: 30, area: 0.01, check: true });
   const g = geometry(m);
   assert.equal(m.check, "ok");
   assert.ok(g.minAngle >= 30 - 1e-9, `smallest angle ${g.minAngle}`);
@@ -133,7 +133,8 @@ test("errors are Errors that name the culprit, and the module goes on", () => {
   assert.throws(() => refine({ vertices: [[0, 0]], segmentz: [] }), /unknown key 'segmentz'/);
   assert.throws(() => refine({ vertices: [[0, 0], [1, 0], [0, 1]], segments: [[0, -1]] }), /segments\[0\]/);
   assert.throws(() => refine(42), /input/);
-  assert.equal(refine(SQUARE, { angle: 20 }).check, "ok");
+  assert.equal(refine(SQUARE, "pq20C").check, "ok");
+  assert.equal(refine(SQUARE, { angle: 20 }).check, "not checked");
 });
 
 test("a million triangles, memory growing as needed", () => {

@@ -90,7 +90,12 @@ def _run(tri, opts, ruppert=False):
     for k, val in out.items():
         if isinstance(val, tuple):
             b, dtype, cols = val
-            arrays[k] = _np.frombuffer(b, dtype=_np.dtype(dtype).newbyteorder("<")).astype(dtype).reshape(-1, cols)
+            # The bytearray is the array's own memory (writable, no copy); little-endian,
+            # as the machine's (the wheel is for x86-64).
+            a = _np.frombuffer(b, dtype=_np.dtype(dtype).newbyteorder("<"))
+            if a.dtype != _np.dtype(dtype):
+                a = a.astype(dtype)
+            arrays[k] = a.reshape(-1, cols)
     return arrays, out["summary"], out["notes"]
 
 
