@@ -72,6 +72,7 @@ suite fmt lint 0 cargo fmt --all -- --check
 suite clippy-native lint 0 cargo clippy --workspace --all-targets -- -D warnings
 suite clippy-wasm lint 0 cargo clippy --target wasm32-unknown-unknown -p refinery-engine -p refinery-formats -p refinery-engine-wasm -p refinery-app -- -D warnings
 suite native tests 100 cargo test --workspace --no-fail-fast
+suite crate lint 0 scripts/crate-check.sh
 suite fuzz lint 0 scripts/fuzz.sh 20
 suite web-bundle lint 0 scripts/build-web.sh
 suite wasm tests 3 wasm-pack --log-level warn test --headless --chrome crates/app

@@ -1,7 +1,7 @@
 //! One diagnosis of a mesh as it stands, for the Inspect tool, the statistics and the tests:
 //! why a triangle is still below the angle bound (an input angle, a declined split, the
 //! precision floor, the budget, or not reached yet), and the counts of each over the mesh.
-//! The engine's [`crate::Summary`] counts the triangles [`Refiner::assess`] still calls bad.
+//! The engine's [`crate::Summary`] counts the triangles `Refiner::assess` still calls bad.
 
 use crate::mesh::{TriId, VertexId};
 use crate::refine::Refiner;

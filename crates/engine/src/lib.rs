@@ -20,6 +20,36 @@
 //!
 //! The engine never panics on user input: bad input is an [`InputError`] naming its culprit,
 //! and an unfinished refinement is a [`Summary`] that says why.
+//!
+//! ```
+//! use refinery_engine::{Event, Params, Point, Pslg, Refiner};
+//!
+//! // An L-shaped domain, refined until no angle is below 30° and no triangle above 0.01.
+//! let pslg = Pslg::polygon(&[
+//!     Point::new(0.0, 0.0),
+//!     Point::new(2.0, 0.0),
+//!     Point::new(2.0, 1.0),
+//!     Point::new(1.0, 1.0),
+//!     Point::new(1.0, 2.0),
+//!     Point::new(0.0, 2.0),
+//! ]);
+//! let params = Params {
+//!     min_angle: 30.0,
+//!     max_area: Some(0.01),
+//!     ..Params::best()
+//! };
+//! let mut r = Refiner::new(&pslg, params).expect("a valid PSLG");
+//! // One insertion at a time, each step an event (what the app shows and explains)...
+//! let first = r.step();
+//! assert!(!matches!(first, Event::Finished(_)));
+//! // ...or all the way.
+//! let summary = r.run();
+//! assert!(summary.min_angle >= 30.0);
+//! assert!(r.mesh().num_triangles() > 300);
+//! r.check().expect("a valid constrained Delaunay triangulation");
+//! ```
+//!
+//! [`api::triangulate`] does the same from arrays with Triangle's switches (`"pq30a0.01"`).
 #![forbid(unsafe_code)]
 
 pub mod api;

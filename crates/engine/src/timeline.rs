@@ -16,7 +16,7 @@ use crate::trace::{Event, Summary};
 /// trails the run: taken every [`TRAIL`] steps, it replaces the previous one, so a step back
 /// from wherever the run ends replays at most that many steps (one clone of the mesh every
 /// `TRAIL` steps; at 1e6 triangles eight full copies in all), and at the end of a long run it
-/// is replayed up to the last step (see [`Timeline::settle_trail`]). A step back replays from the
+/// is replayed up to the last step (see `Timeline::settle_trail`). A step back replays from the
 /// nearest checkpoint before the target and leaves one within 256 steps of it, so the steps
 /// back that follow are short. Replay is exact because refinement is
 /// deterministic (no hashing, no clocks).

@@ -6,8 +6,8 @@
 //! vertex); the result is copied into the engine's own [`Mesh`], where every later change
 //! happens. Each constraint edge of that CDT is a *segment* of the closed PSLG (§1: the input
 //! is split where segments cross or meet vertices); `segment_input` maps it back to the input.//!
-//! Phases, each in its own part: [`cdt_of`] (spade's CDT, vertices in BRIO order),
-//! [`domain`] (the copy into the engine's mesh, the segments marked and mapped back to the
+//! Phases, each in its own part: `cdt_of` (spade's CDT, vertices in BRIO order),
+//! `domain` (the copy into the engine's mesh, the segments marked and mapped back to the
 //! input, the exterior and the holes carved, §7.1), and here the input cleaned (duplicates
 //! merged, segments checked) and the phases run in order.
 
