@@ -68,7 +68,8 @@ impl FuzzParams {
                 Encroachment::DiametralLens,
                 Encroachment::Chew,
                 Encroachment::BoundLens,
-            ][self.rule as usize % 4],
+                Encroachment::OpenCircle,
+            ][self.rule as usize % 5],
             queue: [
                 QueueOrder::Fifo,
                 QueueOrder::Heap,
