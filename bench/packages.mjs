@@ -61,7 +61,8 @@ const median = (xs) => [...xs].sort((x, y) => x - y)[Math.floor(xs.length / 2)];
 const lines = [];
 const say = (s) => { console.log(s); lines.push(s); };
 say("size    switches                refinery-mesh         triangle-wasm         time ratio");
-for (const [a, reps] of [[1.15e-3, 31], [1.15e-4, 11]]) {
+// The unit square at q30 makes about 1.58 / a triangles.
+for (const [a, reps] of [[1.58e-3, 31], [1.58e-4, 11]]) {
   for (let i = 0; i < 3; i++) { ours(a); tw(a); } // warm-up (JIT, wasm tiers)
   const o = [], t = [];
   let no = 0, nt = 0;
@@ -69,7 +70,7 @@ for (const [a, reps] of [[1.15e-3, 31], [1.15e-4, 11]]) {
     const x = ours(a); o.push(x.ms); no = x.triangles;
     const y = tw(a); t.push(y.ms); nt = y.triangles;
   }
-  say(`${String(Math.round(1 / a / 0.87)).padEnd(7)} ${sw(a).padEnd(23)} ${String(no).padStart(7)} in ${median(o).toFixed(2).padStart(7)} ms  ${String(nt).padStart(7)} in ${median(t).toFixed(2).padStart(7)} ms  ${(median(o) / median(t)).toFixed(2)}`);
+  say(`${String(Math.round(1.58 / a)).padEnd(7)} ${sw(a).padEnd(23)} ${String(no).padStart(7)} in ${median(o).toFixed(2).padStart(7)} ms  ${String(nt).padStart(7)} in ${median(t).toFixed(2).padStart(7)} ms  ${(median(o) / median(t)).toFixed(2)}`);
 }
 // The largest each makes: the area bound halved until a run fails (or 4e6 triangles).
 let largestTw = 0, failTw = null;

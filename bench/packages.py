@@ -23,7 +23,7 @@ sq = {"vertices": np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float),
       "segments": np.array([[0, 1], [1, 2], [2, 3], [3, 0]])}
 print("size      switches            refinery_mesh                 triangle                time ratio")
 for target, reps in ((1e4, 9), (1e5, 5), (1e6, 3)):
-    a = 0.87 / target
+    a = 1.58 / target  # the unit square at q30 makes about 1.58 / a triangles
     opts = "pq30a" + np.format_float_positional(a, precision=4, unique=False, fractional=False, trim="-")
     refinery_mesh.triangulate(sq, opts); triangle.triangulate(sq, opts)  # warm-up
     ours, theirs = [], []

@@ -66,7 +66,9 @@ test("the browser entry meshes, meshes in a worker, and cancels a worker run mid
   assert.ok(r.same, "the worker's mesh is the main thread's");
   assert.ok(r.triangles > 1000, `${r.triangles} triangles`);
   assert.equal(r.outcome, "AbortError");
-  assert.ok(r.reports >= 6 && r.last.steps >= 30000 && r.last.triangles < 2e8, JSON.stringify(r));
+  // Cancelled midway: aborted at the first report past 30,000 steps (chunks of 5,000), long
+  // before the run's end (1e-8 of the square: about 1.6e8 triangles).
+  assert.ok(r.last.steps >= 30000 && r.last.steps < 40000 && r.last.triangles < 1e6, JSON.stringify(r));
   assert.ok(r.ticksAtAbort >= 3, `the page's timer ticked ${r.ticksAtAbort} times during the run`);
   await page.close();
 });

@@ -10,7 +10,8 @@ ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
 cd "$ROOT"
 export REFINERY_ROOT="$ROOT" REFINERY_SHARED="$ROOT/../shared"
 export REFINERY_CLI="${REFINERY_CLI:-$ROOT/target/debug/refinery}"
-[ -x "$REFINERY_CLI" ] || cargo build -q -p refinery-cli
+# The CLI the packages are compared with, as the tree is now (cargo skips it when up to date).
+[ -n "${REFINERY_CLI_GIVEN:-}" ] || cargo build -q -p refinery-cli
 status=0
 scripts/pack.sh npm ${1:-} || { echo "# fail 1 (npm pack)"; exit 1; }
 scripts/pack.sh wheel || { echo "# fail 1 (the wheel)"; exit 1; }

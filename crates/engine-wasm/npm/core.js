@@ -11,7 +11,18 @@ function flat(value, name, k, Kind, check) {
   if (value === undefined || value === null) return new Kind(0);
   let out;
   if (ArrayBuffer.isView(value)) {
-    out = value instanceof Kind ? value : Kind.from(value);
+    if (value instanceof Kind) {
+      // The engine's own kind, as it is (no copy); doubles only scanned for NaN and infinity.
+      if (Kind === Float64Array) {
+        for (let i = 0; i < value.length; i++) {
+          if (!Number.isFinite(value[i])) throw new Error(`${name}[${i}]: ${value[i]} is not a finite number`);
+        }
+      }
+      return value;
+    }
+    // Another kind of typed array: each value checked, as a plain array's are.
+    out = new Kind(value.length);
+    for (let i = 0; i < value.length; i++) out[i] = check(Number(value[i]), `${name}[${i}]`);
   } else if (Array.isArray(value)) {
     const rows = value.length > 0 && Array.isArray(value[0]);
     const n = rows ? value.length * k : value.length;
@@ -35,7 +46,9 @@ function flat(value, name, k, Kind, check) {
 }
 
 const number = (x, at) => {
-  if (typeof x !== "number") throw new Error(`${at}: ${JSON.stringify(x)} is not a number`);
+  if (typeof x !== "number" || !Number.isFinite(x)) {
+    throw new Error(`${at}: ${String(x)} is not a finite number`);
+  }
   return x;
 };
 const index = (x, at) => {
@@ -53,6 +66,9 @@ const integer = (x, at) => {
 
 /** The arrays of an object input, flat and typed, in the engine's order. */
 export function arraysOf(input) {
+  if (input === null || typeof input !== "object" || Array.isArray(input)) {
+    throw new Error("input: a .poly text (or SVG, DXF, GeoJSON) or {vertices, segments, ...}");
+  }
   for (const k of Object.keys(input)) {
     if (!ARRAY_KEYS.includes(k)) {
       throw new Error(`input: unknown key '${k}' (the keys: ${ARRAY_KEYS.join(", ")})`);
@@ -85,7 +101,10 @@ export function paramsOf(params) {
     return [JSON.stringify({ switches: params, check: /C/.test(params) }), undefined];
   }
   if (typeof params !== "object") throw new Error("params: an object or a string of Triangle's switches");
-  const { size, signal, onProgress, ...rest } = params;
+  const { size, signal, onProgress, chunk, ...rest } = params;
+  for (const [k, v] of Object.entries(rest)) {
+    if (typeof v === "number" && !Number.isFinite(v)) throw new Error(`params: ${k} is ${v}, not a finite number`);
+  }
   if (rest.check === undefined) rest.check = typeof rest.switches === "string" && /C/.test(rest.switches);
   if (typeof size === "function") return [JSON.stringify(rest), size];
   return [JSON.stringify(size === undefined ? rest : { ...rest, size }), undefined];
@@ -157,6 +176,7 @@ export function makeRefineInWorker(spawn) {
         }
         [json] = paramsOf(params);
         if (typeof input !== "string") arraysOf(input); // checked here, named here
+        else if (input.length === 0) throw new Error("input: an empty text");
       } catch (e) {
         reject(e);
         return;

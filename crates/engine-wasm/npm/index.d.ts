@@ -1,45 +1,66 @@
 // Types of refinery-mesh (written with the package, not generated).
 
-/** A PSLG as arrays. Coordinates flat (`[x0, y0, x1, y1, ...]`) or as rows (`[[x0, y0], ...]`). */
+/** Numbers: flat, plain or a typed array. */
+type Flat = number[] | Float64Array | Float32Array | Int32Array | Uint32Array;
+/** Rows of `k` numbers, or the same flat. */
+type Rows = Flat | number[][];
+
+/** A PSLG as arrays. Coordinates flat (`[x0, y0, x1, y1, ...]`) or as rows (`[[x0, y0], ...]`).
+ *  The keys are camelCase (the Python package's are snake_case). */
 export interface MeshInput {
-  vertices: Float64Array | ArrayLike<number> | ArrayLike<[number, number]> | number[][];
+  vertices: Rows;
   /** Pairs of vertex indices (from 0). */
-  segments?: Uint32Array | ArrayLike<number> | number[][];
+  segments?: Rows;
   /** A point inside each hole. */
-  holes?: Float64Array | ArrayLike<number> | number[][];
+  holes?: Rows;
   /** Rows of `[x, y, attribute, maxArea]` (maxArea ≤ 0: none). */
-  regions?: Float64Array | ArrayLike<number> | number[][];
-  vertexMarkers?: Int32Array | ArrayLike<number>;
-  segmentMarkers?: Int32Array | ArrayLike<number>;
-  /** The same number of attributes per vertex: flat (then one per vertex) or rows. */
-  vertexAttributes?: Float64Array | ArrayLike<number> | number[][];
+  regions?: Rows;
+  vertexMarkers?: Flat;
+  segmentMarkers?: Flat;
+  /** The same number of attributes per vertex, as rows. */
+  vertexAttributes?: Rows;
   /** With `switches: "r..."`: a previous mesh's triangles (triples of vertex indices). */
-  triangles?: Uint32Array | ArrayLike<number> | number[][];
-  triangleAttributes?: Float64Array | ArrayLike<number>;
-  triangleMaxArea?: Float64Array | ArrayLike<number>;
+  triangles?: Rows;
+  triangleAttributes?: Flat;
+  triangleMaxArea?: Flat;
 }
+
+type OnOff = boolean | "true" | "false";
 
 /** Parameters in the project's one vocabulary (the CLI's long options and the widgets'
  *  attributes), plus Triangle's switch string. Unset, the engine's best at 20°: the mesh
- *  `refinery -pq` makes. */
+ *  `refinery -pq` makes. An unknown name is an error listing the valid ones. */
 export interface MeshParams {
   /** Triangle's switches, as its command line (`"pq30a0.01"`): what to mesh and output. */
   switches?: string;
   /** Minimum angle in degrees (Triangle's `q`). */
   angle?: number;
-  /** Maximum triangle area (Triangle's `a`). */
-  area?: number;
+  /** Maximum triangle area (Triangle's `a`), or `"none"`. */
+  area?: number | "none";
   /** Most Steiner vertices (Triangle's `S`). */
   budget?: number;
-  /** `circles`, `lenses`, `bound-lens` or `chew`. */
-  encroachment?: string;
-  /** `on`, `off` or letters A–F (the Terminator, Shewchuk 2002 §6.3). */
+  /** `circles`, `lenses`, `bound-lenses`, `open-circles` or `chew`. */
+  encroachment?: "circles" | "lenses" | "bound-lenses" | "open-circles" | "chew";
+  /** `on`, `off`, `none` or letters A–F with an optional `+edge` (the Terminator, §6.3). */
   terminator?: string;
+  shells?: OnOff;
+  "range-restricted"?: OnOff;
+  offcenter?: OnOff;
+  "corner-lop"?: OnOff;
+  mpw?: OnOff;
+  "local-shells"?: OnOff;
+  presplit?: OnOff;
+  "wide-apices"?: OnOff;
+  /** Triangle's `Y`/`YY`. */
+  "no-steiner"?: "off" | "boundary" | "segments";
+  queue?: "buckets" | "heap" | "fifo" | "shortest";
+  interior?: "off" | "segfree" | "radius";
+  "convex-hull"?: OnOff;
   /** An edge-length field: an expression in x and y (`"0.02 + 0.1*hypot(x-1, y)"`) or, with
    *  `refine` (not in a worker), a function. */
   size?: string | ((x: number, y: number) => number);
-  /** The smallest length the size field asks for (default 1e-3 of the diagonal). */
-  "size-floor"?: number;
+  /** The smallest length the size field asks for (default 1e-3 of the diagonal), or `"auto"`. */
+  "size-floor"?: number | "auto";
   /** `auto`: holes found from the segments (nesting); `given`: the hole points as given. */
   holes?: "auto" | "given";
   /** The paper's plain algorithm instead of the engine's best (the CLI's `--ruppert`). */
@@ -54,8 +75,10 @@ export interface MeshParams {
   vtu?: boolean;
   /** Run the mesh's own invariant check (a pass over the mesh) and report it as `check`. */
   check?: boolean;
-  /** Any other parameter of the vocabulary (an unknown name is an error listing the valid ones). */
-  [name: string]: unknown;
+  /** The older names of `angle`, `area`, `budget`. */
+  min_angle?: number;
+  max_area?: number;
+  max_steiner?: number;
 }
 
 export interface Summary {

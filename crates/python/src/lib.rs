@@ -236,7 +236,8 @@ fn triangulate_arrays<'py>(
             1,
         )?;
     }
-    if sw.poly || sw.convex_hull || sw.refine {
+    // As Triangle's library: segments out with p or c (with r alone, none).
+    if sw.poly || sw.convex_hull {
         put(
             "segments",
             bytes_i32(

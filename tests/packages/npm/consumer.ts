@@ -21,6 +21,10 @@ async function later(signal: AbortSignal): Promise<number> {
 void later;
 // @ts-expect-error: vertices are required
 refine({ segments: [[0, 1]] });
+// @ts-expect-error: a misspelt parameter is caught
+refine(input, { angel: 30 });
+// @ts-expect-error: an encroachment rule that does not exist
+refine(input, { encroachment: "ellipses" });
 // @ts-expect-error: the result's triangles are not a number[]
 const wrong: number[] = m.triangles;
 void wrong;

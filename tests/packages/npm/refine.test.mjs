@@ -127,7 +127,9 @@ test("errors are Errors that name the culprit, and the module goes on", () => {
   assert.throws(() => refine({ vertices: [[0, 0], [1, 0], [0, 1]], segments: [[0, 9]] }),
     (e) => e instanceof Error && /segment 0 refers to vertex 9/.test(e.message));
   assert.throws(() => refine({ vertices: [[0, 0], [1, 0], [0, NaN]] }),
-    (e) => e instanceof Error && /vertex 2/.test(e.message));
+    (e) => e instanceof Error && /vertices\[2\]: NaN/.test(e.message));
+  assert.throws(() => refine("3 2 0 0\n1 0 0\n2 1 0\n3 0 nan\n0 0\n0\n"),
+    (e) => e instanceof Error && /vertex 2|line 4/.test(e.message));
   assert.throws(() => refine(SQUARE, { angel: 30 }), /angle, area/);
   assert.throws(() => refine(SQUARE, { angle: 75 }), /angle/);
   assert.throws(() => refine({ vertices: [[0, 0]], segmentz: [] }), /unknown key 'segmentz'/);
@@ -135,6 +137,24 @@ test("errors are Errors that name the culprit, and the module goes on", () => {
   assert.throws(() => refine(42), /input/);
   assert.equal(refine(SQUARE, "pq20C").check, "ok");
   assert.equal(refine(SQUARE, { angle: 20 }).check, "not checked");
+});
+
+test("typed arrays are checked as plain ones; duplicates keep their indices", () => {
+  const sq = new Float64Array([0, 0, 1, 0, 1, 1, 0, 1]);
+  assert.throws(() => refine({ vertices: sq, segments: new Float64Array([0, 1, 1, 2, 2, 3, 3, NaN]) }),
+    /segments\[7\]/);
+  assert.throws(() => refine({ vertices: sq, segments: new Float64Array([0, 1, 1, 2, 2, 3, 3, 0.5]) }),
+    /segments\[7\]/);
+  assert.throws(() => refine({ vertices: sq, segments: new Int32Array([0, 1, 1, 2, 2, 3, 3, -1]) }),
+    /segments\[7\]: -1 is not a vertex index/);
+  assert.throws(() => refine({ vertices: sq, segmentMarkers: new Float64Array([1.5]) }), /segmentMarkers\[0\]/);
+  assert.throws(() => refine({ vertices: new Float64Array([0, 0, 1, NaN, 0, 1]) }), /vertices\[3\]/);
+  assert.throws(() => refine(SQUARE, { area: NaN }), /area is NaN/);
+  // Vertex 4 repeats vertex 0: vertex 5 stays vertex 5, the duplicate in no triangle.
+  const m = refine({ vertices: [[0, 0], [1, 0], [1, 1], [0, 1], [0, 0], [0.5, 0.5]], vertexMarkers: [0, 0, 0, 0, 0, 7] }, "");
+  assert.deepEqual(Array.from(m.vertices.slice(0, 12)), [0, 0, 1, 0, 1, 1, 0, 1, 0, 0, 0.5, 0.5]);
+  assert.equal(m.vertexMarkers[5], 7);
+  assert.ok(!Array.from(m.triangles).includes(4));
 });
 
 test("a million triangles, memory growing as needed", () => {
@@ -158,7 +178,11 @@ test("in a worker: progress, the same mesh, and a cancelled run", async () => {
     onProgress: (p) => { last = p; if (p.steps >= 20000) ac.abort(); },
   });
   await assert.rejects(run, (e) => e.name === "AbortError");
-  assert.ok(last && last.steps >= 20000 && last.triangles < 1e6, JSON.stringify(last));
+  // Stopped midway: the full run makes about 2.2e7 triangles' worth of steps.
+  assert.ok(last && last.steps >= 20000 && last.steps < 40000, JSON.stringify(last));
+  await assert.rejects(refineInWorker(null), /input: a \.poly text/);
+  assert.deepEqual(Array.from((await refineInWorker(SQUARE, { angle: 30, chunk: 100 })).vertices),
+    Array.from(refine(SQUARE, { angle: 30 }).vertices));
 });
 
 const REAL = ["cdt_capital_A", "tnet_superior", "geo_nl_zones", "oscad_ex009_plate"];
@@ -180,5 +204,10 @@ test("given only an angle: the CLI's default mesh, vertex for vertex", () => {
     const m = refine(text, { angle: 30 });
     assert.equal(m.vertices.length, want.length, name);
     assert.deepEqual(Array.from(m.vertices), want, `${name}: the vertices differ`);
+    const ele = fs.readFileSync(path.join(dir, `${name}.1.ele`), "utf8").split("\n")
+      .map((l) => l.split("#")[0].trim()).filter(Boolean);
+    const base = Number(node[1].split(/\s+/)[0]);
+    const tris = ele.slice(1).flatMap((l) => l.split(/\s+/).slice(1, 4).map((x) => Number(x) - base));
+    assert.deepEqual(Array.from(m.triangles), tris, `${name}: the triangles differ`);
   }
 });

@@ -233,8 +233,6 @@ KNOWN_LARGER = {
     ("cases/nested_island", "pq30a0.045"): (273, 245),
     ("cases/wedge_5", "pq30a0.000435779"): (169, 159),
     ("triangle/double_hex3", "pqY"): (26, 24),
-    ("cases/comb_segments_40_gap1e-3", "rpq25"): (44622, 41779),
-    ("cases/convex_random_hull_30", "pqv"): (17, 16),
 }
 
 
@@ -289,8 +287,10 @@ def _parity_case(case):
                         failures.append("%s %s: %s is %s%s, triangle's %s%s" % (
                             name, opts, key, o.dtype, o.shape, r.dtype, r.shape))
                 n_in = len(tri["vertices"])
-                if not np.array_equal(ours["vertex_markers"][:n_in], ref["vertex_markers"][:n_in]) \
-                        and "j" not in opts:
+                # Every input vertex at its own index, as given (duplicates too).
+                if not np.array_equal(ours["vertices"][:n_in], tri["vertices"].astype(float)):
+                    failures.append("%s %s: the input vertices are not the first, in order" % (name, opts))
+                if not np.array_equal(ours["vertex_markers"][:n_in], ref["vertex_markers"][:n_in]):
                     failures.append("%s %s: the input vertices' markers differ" % (name, opts))
                 if boundary_markers(tri, ours) != boundary_markers(tri, ref):
                     failures.append("%s %s: markers on the boundary differ" % (name, opts))
@@ -313,13 +313,26 @@ def _parity_case(case):
                 prior["segment_markers"] = theirs["p"]["segment_markers"]
             prior.pop("holes", None)
             prior.pop("regions", None)
-            ref = run_triangle([("r", prior, "rpq25")])
-            ours = refinery_mesh.triangulate(prior, "rpq25")
-            if ref and isinstance(ref.get("r"), dict):
-                r = ref["r"]
-                if set(ours) != set(r):
-                    failures.append("%s rpq25: keys %s vs %s" % (name, sorted(ours), sorted(r)))
-                size_check(failures, name, "rpq25", len(ours["triangles"]), len(r["triangles"]))
+            for opts in ("rpq25", "rq25"):
+                ref = run_triangle([("r", prior, opts)])
+                ours = refinery_mesh.triangulate(prior, opts)
+                if ref and isinstance(ref.get("r"), dict) and "triangles" in ref["r"]:
+                    r = ref["r"]
+                    if set(ours) != set(r):
+                        failures.append("%s %s: keys %s vs %s" % (name, opts, sorted(ours), sorted(r)))
+                    for key in set(ours) & set(r):
+                        if ours[key].dtype != r[key].dtype or ours[key].shape[1:] != r[key].shape[1:]:
+                            failures.append("%s %s: %s is %s%s, triangle's %s%s" % (
+                                name, opts, key, ours[key].dtype, ours[key].shape, r[key].dtype, r[key].shape))
+                    if opts == "rpq25":
+                        size_check(failures, name, opts, len(ours["triangles"]), len(r["triangles"]))
+                # The refined mesh is valid over the prior mesh's domain (its PSLG: the
+                # input's segments; the convex hull where it has none).
+                stemr = "r" + opts
+                write_mesh(d, stemr, tri, ours)
+                rep = check_mesh(d, stemr, 25, convex_hull=False)
+                if "p" in opts and not rep.get("pass"):
+                    failures.append("%s %s: check_mesh.py: %s" % (name, opts, rep.get("failures") or rep.get("error")))
     return failures, notes, theirs is None
 
 
@@ -457,10 +470,35 @@ def test_errors_name_their_culprit_and_never_exit():
         refinery_mesh.triangulate({"vertex": [[0, 0]]}, "")
     with pytest.raises(ValueError, match=r"segments\[0\] refers to vertex -1"):
         refinery_mesh.triangulate({"vertices": [[0, 0], [1, 0], [0, 1]], "segments": [[-1, 0]]}, "p")
-    with pytest.raises(ValueError, match=r"vertices"):
+    with pytest.raises(ValueError, match=r"vertices: expected an array of shape \(n, 2\)"):
         refinery_mesh.triangulate({"vertices": [[0, 0, 0]]}, "")
+    with pytest.raises(ValueError, match=r"vertex_attributes\[1\] is not finite"):
+        refinery_mesh.triangulate({"vertices": [[0, 0], [1, 0], [0, 1]],
+                                   "vertex_attributes": [[1.0], [float("nan")], [2.0]]}, "")
     # Still alive, and meshing.
     assert len(refinery_mesh.triangulate({"vertices": [[0, 0], [1, 0], [0, 1]]}, "")["triangles"]) == 1
+
+
+def test_duplicate_vertices_keep_their_indices_as_in_triangle():
+    # Vertex 4 repeats vertex 0; vertex 5 (marker 7) must stay vertex 5.
+    tri = {"vertices": np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0], [0.5, 0.5]], float),
+           "vertex_markers": np.array([0, 0, 0, 0, 0, 7])}
+    m = refinery_mesh.triangulate(tri, "")
+    assert np.array_equal(m["vertices"][:6], tri["vertices"])
+    assert m["vertex_markers"][5, 0] == 7
+    assert 4 not in set(m["triangles"].ravel().tolist()), "the duplicate is used by no triangle"
+    assert len(m["triangles"]) == 4
+
+
+def test_an_unmeetable_bound_warns():
+    sq = {"vertices": np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float),
+          "segments": np.array([[0, 1], [1, 2], [2, 3], [3, 0]])}
+    with pytest.warns(RuntimeWarning, match="Steiner-vertex budget"):
+        refinery_mesh.triangulate(sq, "pq50S2000")
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        refinery_mesh.triangulate(sq, "pq30a0.01")
 
 
 def test_a_million_triangles():

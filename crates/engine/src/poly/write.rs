@@ -194,7 +194,8 @@ pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh 
             on_seg[v] = 1;
         }
     }
-    for v in 0..n {
+    let given = |i: usize| input.vertex_markers.get(i).copied().unwrap_or(0);
+    let mut emit = |v: usize, points: &mut Vec<Point>, markers: &mut Vec<i32>| {
         let info = r.vertex_info(VertexId(v as u32));
         let alive = m.vert_edge[v] != EdgeId::NONE;
         let keep = match info.kind {
@@ -202,22 +203,34 @@ pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh 
             _ => alive && info.deleted.is_none(),
         };
         if !keep {
-            continue;
+            return;
         }
         map[v] = points.len();
         points.push(m.points[v]);
         let inp = r.vertex_input(VertexId(v as u32));
-        let mk = if inp != NONE {
-            let given = input.vertex_markers.get(inp as usize).copied().unwrap_or(0);
-            if given != 0 {
-                given
-            } else {
-                on_seg[v]
-            }
+        let mk = if inp != NONE && given(inp as usize) != 0 {
+            given(inp as usize)
         } else {
             on_seg[v]
         };
         markers.push(mk);
+    };
+    // The input's vertices first, each at its own index (as Triangle numbers them): a
+    // duplicate, merged into the first at its place, is listed as well, used by no triangle
+    // (with -j, left out). Then the vertices refinement added, in the order they came.
+    let mut done = vec![false; n];
+    for (i, &v) in r.input_map().iter().enumerate() {
+        let vi = v.index();
+        if r.vertex_input(v) as usize == i {
+            emit(vi, &mut points, &mut markers);
+            done[vi] = true;
+        } else if !parts.jettison {
+            points.push(input.vertices.get(i).copied().unwrap_or(m.points[vi]));
+            markers.push(given(i));
+        }
+    }
+    for (v, _) in done.iter().enumerate().filter(|(_, &d)| !d) {
+        emit(v, &mut points, &mut markers);
     }
     let mut triangles = Vec::with_capacity(m.num_triangles());
     let mut attributes = Vec::with_capacity(m.num_triangles());

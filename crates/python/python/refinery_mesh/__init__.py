@@ -59,7 +59,10 @@ def _run(tri, opts, ruppert=False):
         raise ValueError("'vertices' is missing")
     if not isinstance(opts, str):
         raise TypeError("opts must be a string of Triangle's switches")
-    v = _rows(tri, "vertices", 2, "f8")
+    try:
+        v = _rows(tri, "vertices", 2, "f8")
+    except (TypeError, ValueError) as e:
+        raise ValueError("vertices: %s" % e) from None
     att = tri.get("vertex_attributes")
     natt = 0
     if att is not None and _np.asarray(att).size:
@@ -69,6 +72,7 @@ def _run(tri, opts, ruppert=False):
         if att.shape[0] != len(v):
             raise ValueError("vertex_attributes: %d rows for %d vertices" % (att.shape[0], len(v)))
         natt = att.shape[1]
+        _finite(att, "vertex_attributes")
     else:
         att = _np.zeros((0, 0))
     out = _core.triangulate_arrays(
@@ -83,7 +87,7 @@ def _run(tri, opts, ruppert=False):
         natt,
         _bytes(_rows(tri, "triangles", 3, "i4"), "i4"),
         _bytes(_rows(tri, "triangle_attributes", 1, "f8"), "f8"),
-        _bytes(_rows(tri, "triangle_max_area", 1, "f8"), "f8"),
+        _bytes(_finite(_rows(tri, "triangle_max_area", 1, "f8"), "triangle_max_area"), "f8"),
         ruppert,
     )
     arrays = {}
@@ -99,6 +103,21 @@ def _run(tri, opts, ruppert=False):
     return arrays, out["summary"], out["notes"]
 
 
+def _finite(a, key):
+    if a.size and not _np.all(_np.isfinite(a)):
+        i = int(_np.argwhere(~_np.isfinite(a))[0][0])
+        raise ValueError("%s[%d] is not finite" % (key, i))
+    return a
+
+
+def _warn_unmet(summary):
+    # A bound the engine could not meet (an angle no mesh of the input has, a Steiner budget
+    # spent): the mesh is returned, and the caller told, as the CLI's summary line tells.
+    if not summary.get("outcome", "").startswith("refinement completed"):
+        import warnings
+        warnings.warn("refinery_mesh: %s" % summary["outcome"], RuntimeWarning, stacklevel=3)
+
+
 def triangulate(tri, opts="", ruppert=False):
     """Meshes ``tri`` with Triangle's switches ``opts`` (``"pq30a0.01"``), as the ``triangle``
     package does: returns a dict with ``vertices`` (n, 2) float64, ``vertex_markers`` (n, 1)
@@ -106,7 +125,8 @@ def triangulate(tri, opts="", ruppert=False):
     ``segments``/``segment_markers`` (``p``, ``c``), ``triangle_attributes`` (``A``),
     ``neighbors`` (``n``), ``edges``/``edge_markers`` (``e``), ``vertex_attributes``, and the
     input's ``holes`` and ``regions`` (``p``). Numbering is from zero (the package's ``z``)."""
-    arrays, _, _ = _run(tri, opts, ruppert)
+    arrays, s, _ = _run(tri, opts, ruppert)
+    _warn_unmet(s)
     out = {k: arrays[k] for k in ("vertices", "vertex_markers", "triangles") if k in arrays}
     for k in ("triangle_attributes", "neighbors", "segments", "segment_markers", "edges",
               "edge_markers", "vertex_attributes"):
