@@ -216,7 +216,7 @@ pub fn arrays_input(
     triangle_attributes: &[f64],
     triangle_max_area: &[f64],
 ) -> Result<refinery_engine::api::Input, String> {
-    use refinery_engine::{Point, Region};
+    use refinery_engine::Point;
     let even = |name: &str, len: usize, k: usize, what: &str| {
         if !len.is_multiple_of(k) {
             Err(format!(
@@ -291,15 +291,7 @@ pub fn arrays_input(
             .collect(),
         segment_markers: segment_markers.to_vec(),
         holes: pts(holes),
-        regions: regions
-            .chunks_exact(4)
-            .map(|c| Region {
-                at: Point::new(c[0], c[1]),
-                attribute: c[2],
-                // Triangle's regions list a negative or zero area for "no bound".
-                max_area: (c[3] > 0.0).then_some(c[3]),
-            })
-            .collect(),
+        regions: refinery_engine::api::regions_of(regions),
     };
     Ok(refinery_engine::api::Input {
         pslg,

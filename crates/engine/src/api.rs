@@ -253,6 +253,18 @@ impl Input {
     }
 }
 
+/// Regions from rows of `x, y, attribute, maximum area` (Triangle's region list, where a
+/// maximum area of zero or less is no bound); a last row short of four numbers is left out.
+pub fn regions_of(rows: &[f64]) -> Vec<crate::Region> {
+    rows.chunks_exact(4)
+        .map(|c| crate::Region {
+            at: Point::new(c[0], c[1]),
+            attribute: c[2],
+            max_area: (c[3] > 0.0).then_some(c[3]),
+        })
+        .collect()
+}
+
 /// What [`triangulate`] returns.
 #[derive(Clone, Debug)]
 pub struct Output {

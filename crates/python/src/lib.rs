@@ -8,7 +8,7 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyDict};
 use refinery_engine::api::{triangulate, Input, Switches};
-use refinery_engine::{Params, Point, Pslg, Region};
+use refinery_engine::{Params, Point, Pslg};
 
 fn f64s(b: &[u8], name: &str) -> PyResult<Vec<f64>> {
     if !b.len().is_multiple_of(8) {
@@ -128,14 +128,7 @@ fn triangulate_arrays<'py>(
         segments: indices::<2>(segments, "segments")?,
         segment_markers: i32s(segment_markers, "segment_markers")?,
         holes: pts(&f64s(holes, "holes")?),
-        regions: regions
-            .chunks_exact(4)
-            .map(|c| Region {
-                at: Point::new(c[0], c[1]),
-                attribute: c[2],
-                max_area: (c[3] > 0.0).then_some(c[3]),
-            })
-            .collect(),
+        regions: refinery_engine::api::regions_of(&regions),
     };
     let n = pslg.vertices.len();
     if !pslg.vertex_markers.is_empty() && pslg.vertex_markers.len() != n {

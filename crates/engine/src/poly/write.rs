@@ -142,9 +142,10 @@ pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh 
     // Boundary markers of subsegments, as Triangle gives them: the input segment's marker;
     // where that is 0 (or the segment is the convex hull's, -c), 1 on the mesh's boundary
     // (a triangle on one side only) and 0 inside.
-    let seg_marker = |s: u32, e: EdgeId| -> i32 {
+    // The marker the input gives segment `s` (0 for none, and for the convex hull's).
+    let input_marker = |s: u32| -> i32 {
         let seg = r.segments()[s as usize];
-        let mk = if seg.input == NONE {
+        if seg.input == NONE {
             0
         } else {
             input
@@ -152,7 +153,10 @@ pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh 
                 .get(seg.input as usize)
                 .copied()
                 .unwrap_or(0)
-        };
+        }
+    };
+    let seg_marker = |s: u32, e: EdgeId| -> i32 {
+        let mk = input_marker(s);
         if mk == 0 && m.twin[e] == EdgeId::NONE {
             1
         } else {
@@ -169,16 +173,7 @@ pub fn output_mesh(r: &Refiner, input: &Pslg, parts: OutputParts) -> OutputMesh 
             let e = t.edge(k);
             let s = m.seg[e];
             if s != NONE {
-                let seg = r.segments()[s as usize];
-                let given = if seg.input == NONE {
-                    0
-                } else {
-                    input
-                        .segment_markers
-                        .get(seg.input as usize)
-                        .copied()
-                        .unwrap_or(0)
-                };
+                let given = input_marker(s);
                 let boundary = m.twin[e] == EdgeId::NONE;
                 for v in [m.org(e), m.dest(e)] {
                     if on_seg[v] == 0 {
