@@ -420,13 +420,7 @@ fn run(o: &Options) -> Result<(), String> {
         pslg.holes.extend(found);
     }
     let params = params_of(o, pslg.segments.is_empty() && !o.sw.refine);
-    if !o.sw.area_var {
-        for r in &mut pslg.regions {
-            // Regional area bounds apply only with -a alone (Triangle's vararea): -a0.1
-            // is the global bound only.
-            r.max_area = None;
-        }
-    }
+    o.sw.apply_region_areas(&mut pslg);
     // -r: the previous mesh's triangles (FILE.ele) and, with -a alone, its area bounds
     // (FILE.area), numbered as its .node.
     let prior = if o.sw.refine {

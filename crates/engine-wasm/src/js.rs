@@ -84,14 +84,15 @@ pub fn result(
     let m = &out.mesh;
     let obj = js_sys::Object::new();
     let set = |k: &str, v: JsValue| js_sys::Reflect::set(&obj, &JsValue::from_str(k), &v);
-    let f64s = |v: Vec<f64>| -> JsValue { js_sys::Float64Array::from(&v[..]).into() };
-    let u32s = |v: Vec<u32>| -> JsValue { js_sys::Uint32Array::from(&v[..]).into() };
-    let i32s = |v: Vec<i32>| -> JsValue { js_sys::Int32Array::from(&v[..]).into() };
+    // Typed arrays copied from slices (the mesh's own where it has them, else one gathered).
+    let f64s = |v: &[f64]| -> JsValue { js_sys::Float64Array::from(v).into() };
+    let u32s = |v: &[u32]| -> JsValue { js_sys::Uint32Array::from(v).into() };
+    let i32s = |v: &[i32]| -> JsValue { js_sys::Int32Array::from(v).into() };
     set(
         "vertices",
-        f64s(m.points.iter().flat_map(|q| [q.x, q.y]).collect()),
+        f64s(&m.points.iter().flat_map(|q| [q.x, q.y]).collect::<Vec<_>>()),
     )?;
-    set("vertexMarkers", i32s(m.markers.clone()))?;
+    set("vertexMarkers", i32s(&m.markers))?;
     let per = if m.midside.is_empty() { 3 } else { 6 };
     let tris: Vec<u32> = if per == 3 {
         m.triangles.iter().flatten().map(|&i| i as u32).collect()
@@ -107,48 +108,48 @@ pub fn result(
             })
             .collect()
     };
-    set("triangles", u32s(tris))?;
+    set("triangles", u32s(&tris))?;
     set("nodesPerTriangle", JsValue::from_f64(per as f64))?;
     if out.has_triangle_attributes {
-        set("triangleAttributes", f64s(m.attributes.clone()))?;
+        set("triangleAttributes", f64s(&m.attributes))?;
     }
     set(
         "segments",
         u32s(
-            m.subsegments
+            &m.subsegments
                 .iter()
                 .flat_map(|(e, _)| [e[0] as u32, e[1] as u32])
-                .collect(),
+                .collect::<Vec<_>>(),
         ),
     )?;
     set(
         "segmentMarkers",
-        i32s(m.subsegments.iter().map(|&(_, k)| k).collect()),
+        i32s(&m.subsegments.iter().map(|&(_, k)| k).collect::<Vec<_>>()),
     )?;
     if p.sw.edges {
         set(
             "edges",
-            u32s(m.edges.iter().flat_map(|(e, _)| *e).collect()),
+            u32s(&m.edges.iter().flat_map(|(e, _)| *e).collect::<Vec<_>>()),
         )?;
         set(
             "edgeMarkers",
-            i32s(m.edges.iter().map(|&(_, k)| k).collect()),
+            i32s(&m.edges.iter().map(|&(_, k)| k).collect::<Vec<_>>()),
         )?;
     }
     if p.sw.neighbors {
         set(
             "neighbors",
             i32s(
-                m.neighbors
+                &m.neighbors
                     .iter()
                     .flatten()
                     .map(|n| n.map_or(-1, |t| t as i32))
-                    .collect(),
+                    .collect::<Vec<_>>(),
             ),
         )?;
     }
     if out.n_vertex_attributes > 0 {
-        set("vertexAttributes", f64s(out.vertex_attributes.clone()))?;
+        set("vertexAttributes", f64s(&out.vertex_attributes))?;
         set(
             "vertexAttributeCount",
             JsValue::from_f64(out.n_vertex_attributes as f64),
@@ -159,20 +160,25 @@ pub fn result(
         let put = |k: &str, x: JsValue| js_sys::Reflect::set(&o, &JsValue::from_str(k), &x);
         put(
             "vertices",
-            f64s(v.points.iter().flat_map(|q| [q.x, q.y]).collect()),
+            f64s(&v.points.iter().flat_map(|q| [q.x, q.y]).collect::<Vec<_>>()),
         )?;
         put(
             "edges",
             i32s(
-                v.edges
+                &v.edges
                     .iter()
                     .flat_map(|&(a, b)| [a as i32, b.map_or(-1, |b| b as i32)])
-                    .collect(),
+                    .collect::<Vec<_>>(),
             ),
         )?;
         put(
             "directions",
-            f64s(v.directions.iter().flat_map(|q| [q.x, q.y]).collect()),
+            f64s(
+                &v.directions
+                    .iter()
+                    .flat_map(|q| [q.x, q.y])
+                    .collect::<Vec<_>>(),
+            ),
         )?;
         set("voronoi", o.into())?;
     }

@@ -217,6 +217,16 @@ impl Switches {
         p
     }
 
+    /// Triangle's rule for regional area bounds: they apply only with `a` alone (its
+    /// `vararea`); `a0.1` is the global bound only. Clears them from `pslg` otherwise.
+    pub fn apply_region_areas(&self, pslg: &mut Pslg) {
+        if !self.area_var {
+            for r in &mut pslg.regions {
+                r.max_area = None;
+            }
+        }
+    }
+
     /// The optional parts of the output these switches ask for.
     pub fn parts(&self) -> OutputParts {
         OutputParts {
@@ -297,9 +307,7 @@ pub fn triangulate(
     params: Params,
     size: Option<std::sync::Arc<SizeFn>>,
 ) -> Result<Output, ApiError> {
-    let mut run = Run::start(std::borrow::Cow::Borrowed(input), sw, params, size)?;
-    while run.advance(usize::MAX).is_none() {}
-    run.finish()
+    Run::start(std::borrow::Cow::Borrowed(input), sw, params, size)?.finish()
 }
 
 /// [`triangulate`] a number of refinement steps at a time (for a worker that reports progress
@@ -336,13 +344,7 @@ impl<'a> Run<'a> {
             pslg.holes.clear();
             pslg.regions.clear();
         }
-        if !sw.area_var {
-            for r in &mut pslg.regions {
-                // Regional area bounds apply only with -a alone (Triangle's vararea): -a0.1
-                // is the global bound only.
-                r.max_area = None;
-            }
-        }
+        sw.apply_region_areas(&mut pslg);
         let (mut refiner, prior) = if sw.refine {
             if input.triangles.is_empty() {
                 return Err("-r refines a previous mesh: give its triangles".into());
