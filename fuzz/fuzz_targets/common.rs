@@ -121,3 +121,14 @@ impl FuzzParams {
         }
     }
 }
+
+/// libfuzzer-sys's panic hook aborts on every panic, even one the engine catches: spade's
+/// internal assertions on near-degenerate input are caught in `build::cdt_of` and become an
+/// `InputError`. The default hook lets those be; a panic that escapes the engine still
+/// aborts the run (libfuzzer-sys catches the unwinding out of the target and aborts).
+pub fn let_caught_panics_be() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = std::panic::take_hook();
+    });
+}

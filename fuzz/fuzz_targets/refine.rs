@@ -6,6 +6,7 @@ use libfuzzer_sys::fuzz_target;
 use refinery_engine::Refiner;
 
 fuzz_target!(|input: (common::FuzzPslg, common::FuzzParams)| {
+    common::let_caught_panics_be();
     let p = input.0.pslg();
     if let Ok(mut r) = Refiner::new(&p, input.1.params(2000)) {
         let s = r.run();

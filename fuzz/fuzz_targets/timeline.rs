@@ -6,6 +6,7 @@ use libfuzzer_sys::fuzz_target;
 use refinery_engine::{Refiner, Timeline};
 
 fuzz_target!(|input: (common::FuzzPslg, common::FuzzParams, Vec<u8>)| {
+    common::let_caught_panics_be();
     let p = input.0.pslg();
     let params = input.1.params(500);
     let Ok(r) = Refiner::new(&p, params.clone()) else { return };

@@ -39,11 +39,27 @@ pub(super) fn spade_cdt(
     let n = points.len();
     let mut cdt: Cdt = Cdt::with_capacity(n, 3 * n, 2 * n);
     let mut handle = vec![FixedVertexHandle::from_index(0); points.len()];
-    for &i in &order {
-        handle[i] = cdt
-            .insert(verts[i])
-            .map_err(|e| InputError::Triangulation(format!("{e:?}")))?;
-    }
+    // spade's insertion can fail an internal assertion on vertices a hair apart at extreme
+    // magnitudes (found by the fuzzer: triangulation_ext.rs:425): caught here, as the
+    // splitting below, so that the input is refused with a message instead of a crash.
+    let inserted = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        for &i in &order {
+            handle[i] = cdt
+                .insert(verts[i])
+                .map_err(|e| InputError::Triangulation(format!("{e:?}")))?;
+        }
+        Ok::<_, InputError>(cdt)
+    }));
+    let mut cdt = match inserted {
+        Ok(r) => r?,
+        Err(_) => {
+            return Err(InputError::Triangulation(
+                "the vertices could not be triangulated in double precision (some lie too \
+                 close together for the coordinates' magnitude)"
+                    .into(),
+            ))
+        }
+    };
     if cdt.num_vertices() != points.len() {
         return Err(InputError::Triangulation(format!(
             "spade merged vertices ({} of {})",
