@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The web bundle's sizes, raw and gzip (level 9): each file of web/pkg and web/pkg-engine
 (or the files given), each wasm's sections, and, when a wasm keeps its name section
-(`KEEP_NAMES=1 scripts/build-web.sh`), its code bytes by crate. The README's sizes come from
+(`KEEP_NAMES=1 scripts/build-web.sh`), its code bytes by crate. The sizes in bench/results.md come from
 it. usage: scripts/wasm-sizes.py [FILE ...] [--top N]"""
 import collections
 import glob
