@@ -17,7 +17,7 @@
   const MAX_ATTR = 4096;             // any other attribute
   const OPTIONS = ["poly", "src", "example", "lesson", "angle", "area", "encroachment", "terminator",
     "shells", "queue", "interior", "range-restricted", "offcenter", "corner-lop", "mpw",
-    "local-shells", "presplit", "wide-apices", "no-steiner", "convex-hull", "budget", "size", "size-floor", "holes",
+    "local-shells", "presplit", "wide-apices", "coarsen", "no-steiner", "convex-hull", "budget", "size", "size-floor", "holes",
     "step", "autoplay", "speed", "mode", "exercise", "questions", "panels", "editable", "height",
     "gpu", "lesson-json", "lesson-src"];
   // A lesson of one's own (data-lesson-json, or data-lesson-src: a .json on this site): steps

@@ -109,6 +109,8 @@ impl FuzzParams {
             // Bits 3 and 4: wide apices, holes by nesting.
             wide_apices: self.queue & 8 != 0,
             holes_auto: self.queue & 16 != 0,
+            // The angle byte's low bit (a 0.16° step of the bound).
+            coarsen: self.angle & 1 != 0,
             size: None,
             size_floor: None,
             // Bits 5 and 6 of the queue byte: -Y / -YY (never with corner-lopping).

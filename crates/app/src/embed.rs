@@ -43,6 +43,7 @@ pub struct EmbedConfig {
     pub local_shells: Option<String>,
     pub presplit: Option<String>,
     pub wide_apices: Option<String>,
+    pub coarsen: Option<String>,
     /// `off`, `boundary` or `segments` (Triangle's `-Y`, `-YY`).
     pub no_steiner: Option<String>,
     pub convex_hull: Option<String>,
@@ -232,6 +233,7 @@ impl EmbedConfig {
             ("local-shells", &self.local_shells),
             ("presplit", &self.presplit),
             ("wide-apices", &self.wide_apices),
+            ("coarsen", &self.coarsen),
             ("no-steiner", &self.no_steiner),
             ("convex-hull", &self.convex_hull),
             ("queue", &self.queue),

@@ -94,6 +94,9 @@ bounds need before the triangles are refined. The switches below change that;
   --presplit   with an area bound, split every subsegment longer than an edge of a triangle
                meeting both bounds can be before refining the triangles (the default;
                --no-presplit leaves it to be encroached, as Triangle does)
+  --no-coarsen once refinement is done, keep every free vertex (the default removes each
+               whose deletion leaves only triangles within the bounds and no subsegment
+               encroached; --coarsen turns it on with --ruppert)
   --no-wide-apices
                above the bound Table 1 proves (20.7 degrees with circles, 25.7 with lenses)
                the default declines no split, and spares no triangle by Miller, Pav and
@@ -124,6 +127,8 @@ struct Options {
     paper_shells: bool,
     presplit: bool,
     no_presplit: bool,
+    coarsen: bool,
+    no_coarsen: bool,
     /// `--no-wide-apices`: the Terminator declines at every cluster, as Fig. A.2 says.
     no_wide_apices: bool,
     /// Start from plain Ruppert (circles, circumcenters, Appendix A's queue) instead of the
@@ -162,6 +167,8 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
                 None if long == "paper-shells" => o.paper_shells = true,
                 None if long == "presplit" => o.presplit = true,
                 None if long == "no-presplit" => o.no_presplit = true,
+                None if long == "coarsen" => o.coarsen = true,
+                None if long == "no-coarsen" => o.no_coarsen = true,
                 None if long == "no-wide-apices" => o.no_wide_apices = true,
                 None if long == "shells" => o.shells = true,
                 None if long == "chew" => o.chew = true,
@@ -252,6 +259,7 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
         ),
         (o.mpw, o.no_mpw, "--mpw", "--no-mpw"),
         (o.presplit, o.no_presplit, "--presplit", "--no-presplit"),
+        (o.coarsen, o.no_coarsen, "--coarsen", "--no-coarsen"),
     ] {
         if yes && no {
             return Err(format!("{a} and {b} contradict each other: choose one"));
@@ -320,6 +328,10 @@ fn params_of(o: &Options, no_segments: bool) -> Params {
     p.presplit |= o.presplit;
     if o.no_presplit {
         p.presplit = false;
+    }
+    p.coarsen |= o.coarsen;
+    if o.no_coarsen {
+        p.coarsen = false;
     }
     if o.no_wide_apices {
         p.wide_apices = false;
@@ -621,11 +633,12 @@ fn run(o: &Options) -> Result<(), String> {
         if o.sw.verbose {
             println!(
                 "  steps {}, Steiner vertices {}, rejected circumcenters {}, deleted {}, \
-                 angles {:.3}..{:.3} degrees, bad triangles left {}",
+                 removed by coarsening {}, angles {:.3}..{:.3} degrees, bad triangles left {}",
                 summary.steps,
                 summary.steiner,
                 summary.rejected,
                 summary.deleted,
+                summary.coarsened,
                 summary.min_angle,
                 summary.max_angle,
                 summary.bad_remaining

@@ -522,10 +522,12 @@ fn the_default_is_the_engines_best_and_ruppert_is_one_switch_away() {
         "--bound-lens",
         "--offcenter",
         "--queue=shortest",
+        "--coarsen",
     ]);
     assert_eq!(
         best, explicit,
-        "the default is the Terminator (Fig. A.2's A–E), bound lenses, off-centers, shortest first"
+        "the default is the Terminator (Fig. A.2's A–E), bound lenses, off-centers, shortest \
+         first, coarsening"
     );
     assert!(
         (best as f64) < 0.8 * ruppert as f64,

@@ -51,6 +51,8 @@ export interface MeshParams {
   "local-shells"?: OnOff;
   presplit?: OnOff;
   "wide-apices"?: OnOff;
+  /** Remove free vertices whose deletion leaves every triangle within the bounds (on by default). */
+  coarsen?: OnOff;
   /** Triangle's `Y`/`YY`. */
   "no-steiner"?: "off" | "boundary" | "segments";
   queue?: "buckets" | "heap" | "fifo" | "shortest";

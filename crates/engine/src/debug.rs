@@ -40,7 +40,7 @@ impl Breakpoint {
                 }
                 _ => false,
             },
-            Breakpoint::Deleted => matches!(ev, Event::DeleteVertex { .. }),
+            Breakpoint::Deleted => matches!(ev, Event::DeleteVertex { .. } | Event::Coarsen { .. }),
             Breakpoint::Declined => match ev {
                 Event::DeclineSplit { .. } => true,
                 Event::RejectCircumcenter { declined, .. } => !declined.is_empty(),
@@ -60,6 +60,7 @@ impl Breakpoint {
                     | Event::DeclineSplit { at, .. }
                     | Event::DeleteVertex { at, .. }
                     | Event::FillCorner { at, .. } => (Some(*at), &[]),
+                    Event::Coarsen { at, cavity, .. } => (Some(*at), cavity),
                     _ => (None, &[]),
                 };
                 at.is_some_and(inside)

@@ -25,6 +25,35 @@ struct Planned {
     parent: Option<(usize, u32)>,
 }
 
+/// The triangles a vertex's deletion would make ([`Mesh::plan_deletion`]).
+pub(crate) struct PlannedDeletion {
+    /// The region of the star (every triangle of a free vertex's star has it).
+    pub region: u32,
+    /// The new triangles, counterclockwise.
+    pub triangles: Vec<[VertexId; 3]>,
+    /// Each subsegment on the star's boundary (its ends, as the polygon runs) and the corner
+    /// of its new triangle opposite it: the vertex that would then face it.
+    pub walls: Vec<([VertexId; 2], VertexId)>,
+    /// The star polygon, counterclockwise.
+    pub polygon: Vec<VertexId>,
+}
+
+impl PlannedDeletion {
+    /// Is every planned triangle's circumcircle free of the polygon's other vertices (none on
+    /// it either)? Then the plan is the unique constrained Delaunay triangulation of the
+    /// hole, what [`Mesh::delete_vertex`] makes (its Lawson pass flips nothing); otherwise
+    /// cocircular vertices leave a choice, and a caller that judged the plan leaves the
+    /// vertex where it is.
+    pub fn strictly_delaunay(&self, m: &Mesh) -> bool {
+        self.triangles.iter().all(|t| {
+            let (a, b, c) = (m.pt(t[0]), m.pt(t[1]), m.pt(t[2]));
+            self.polygon
+                .iter()
+                .all(|&w| t.contains(&w) || incircle(a, b, c, m.pt(w)) < 0.0)
+        })
+    }
+}
+
 impl Mesh {
     /// Deletes the interior vertex `v`, re-triangulating its star polygon constrained
     /// Delaunay (see the module documentation). Returns the new triangles (after flips, if
@@ -92,6 +121,52 @@ impl Mesh {
         changed.dedup();
         changed.retain(|&t| self.is_alive(t));
         true
+    }
+
+    /// What [`Mesh::delete_vertex`] would make of `v`'s star, without touching the mesh: the
+    /// star polygon's new triangles (counterclockwise) and, for each polygon edge that is a
+    /// subsegment, the edge and the new triangle's corner opposite it. `None` if `v` is not
+    /// an interior vertex, an edge of its star is a subsegment, or a planned triangle is not
+    /// strictly counterclockwise (the deletion would need the ear-clipping fallback).
+    /// [`PlannedDeletion::strictly_delaunay`] tells whether the plan is what the deletion
+    /// will make.
+    pub(crate) fn plan_deletion(&self, v: VertexId) -> Option<PlannedDeletion> {
+        let star = self.closed_star(v)?;
+        if star.iter().any(|&e| self.is_subsegment(e)) {
+            return None;
+        }
+        let poly: Vec<VertexId> = star.iter().map(|&e| self.org(next(e))).collect();
+        let plan = self.plan_polygon(&poly)?;
+        let n = poly.len();
+        let mut tris = Vec::with_capacity(plan.len());
+        let mut walls = Vec::new();
+        for p in &plan {
+            let [lo, k, hi] = p.corners;
+            let t = [poly[lo], poly[k], poly[hi]];
+            // Polygon edges of this triangle: lo -> k and k -> hi when adjacent, and
+            // hi -> lo (the closing edge p[n-1] -> p[0]) for the first triangle.
+            for (x, y, opp) in [(lo, k, hi), (k, hi, lo)] {
+                if y == x + 1 {
+                    let o = next(star[x]);
+                    if self.is_subsegment(o) {
+                        walls.push(([poly[x], poly[y]], poly[opp]));
+                    }
+                }
+            }
+            if p.parent.is_none() {
+                let o = next(star[n - 1]);
+                if self.is_subsegment(o) {
+                    walls.push(([poly[n - 1], poly[0]], poly[k]));
+                }
+            }
+            tris.push(t);
+        }
+        Some(PlannedDeletion {
+            region: self.region[star[0].tri()],
+            triangles: tris,
+            walls,
+            polygon: poly,
+        })
     }
 
     /// Triangle's `triangulatepolygon` on the polygon `poly` (ccw), as a plan: parents come

@@ -123,6 +123,9 @@ pub struct Summary {
     pub steiner: usize,
     pub rejected: usize,
     pub deleted: usize,
+    /// Free vertices removed by coarsening ([`crate::Params::coarsen`]).
+    #[serde(default)]
+    pub coarsened: usize,
     pub unsplittable: usize,
     /// Subsegment splits declined by the Terminator or the interior bound (§6.3, §7.2).
     #[serde(default)]
@@ -224,6 +227,14 @@ pub enum Event {
         at: Point,
         subsegment: SubsegRef,
     },
+    /// Coarsening ([`crate::Params::coarsen`], beyond the paper): with both queues empty, a free
+    /// vertex was removed because every triangle of its re-triangulated star meets the
+    /// bounds and no subsegment there becomes encroached. `cavity`: the triangles it had.
+    Coarsen {
+        vertex: VertexId,
+        at: Point,
+        cavity: Vec<[VertexId; 3]>,
+    },
     /// An element could not be split in double precision; it stays as it is.
     Unsplittable { what: Unsplittable, why: String },
     /// Refinement ended (Fig. A.1, Line 26).
@@ -250,6 +261,7 @@ impl Event {
                 "Fig. A.1, lines 19–22 (SPLITPERMITTED, Fig. A.2 lines 27–35)"
             }
             Event::FillCorner { .. } => "§6.1 (corner-lopping; not in the pseudocode)",
+            Event::Coarsen { .. } => "(coarsening, after Fig. A.1's loop; not in the pseudocode)",
             Event::Unsplittable { .. } => "(precision limit; not in the pseudocode)",
             Event::Finished(_) => "Fig. A.1, line 26",
         }
@@ -264,6 +276,7 @@ impl Event {
             Event::DeleteVertex { .. } => "delete",
             Event::DeclineSplit { .. } => "decline",
             Event::FillCorner { .. } => "fill",
+            Event::Coarsen { .. } => "coarsen",
             Event::Unsplittable { .. } => "unsplittable",
             Event::Finished(_) => "finished",
         }
@@ -370,6 +383,12 @@ impl Event {
                 "Free vertex {vertex} deleted: it lies in the diametral circle of subsegment {}, \
                  which is about to be split.",
                 seg_name(subsegment)
+            ),
+            Event::Coarsen { vertex, cavity, .. } => format!(
+                "Free vertex {vertex} removed (coarsening): its star of {} triangles, \
+                 re-triangulated without it, has {} that all meet the bounds.",
+                cavity.len(),
+                cavity.len().saturating_sub(2)
             ),
             Event::Unsplittable { what, why } => match what {
                 Unsplittable::Subsegment(s) => {

@@ -172,6 +172,7 @@ pub fn random_params(rng: &mut Rng, budget: usize) -> Params {
         local_shells: rng.below(2) == 0,
         presplit: rng.below(2) == 0,
         wide_apices: rng.below(2) == 0,
+        coarsen: rng.below(2) == 0,
         no_steiner,
         // A size field now and then (its floor ends refinement wherever it goes to zero).
         size: (rng.below(6) == 0).then(|| "abs(sin(3*x) * cos(2*y)) * 0.2".to_string()),

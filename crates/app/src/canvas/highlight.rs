@@ -237,6 +237,19 @@ pub fn event_shapes(r: &Refiner, ev: &Event, rect: Rect, view: &View) -> (Vec<Sh
             out.push(Shape::circle_filled(s(*at), 4.0, colors::NEW_VERTEX));
             hl.new_vertex = Some(xy(*at));
         }
+        Event::Coarsen { at, cavity, .. } => {
+            // The star the vertex had, and the vertex itself, marked as deleted.
+            for c in cavity {
+                out.extend(tri_shape(c, colors::CAVITY));
+            }
+            hl.cavity = cavity.len();
+            out.push(Shape::circle_stroke(
+                s(*at),
+                5.0,
+                Stroke::new(2.0, colors::DELETED),
+            ));
+            hl.deleted = Some(xy(*at));
+        }
         Event::Unsplittable { .. } | Event::Finished(_) => {}
     }
     (out, hl)

@@ -94,6 +94,7 @@ impl Refiner {
             self.seg_queue.push_back(SegEntry {
                 ends: [self.mesh.org(e), self.mesh.dest(e)],
                 by: Some(Parent::Vertex(w)),
+                sides: None,
             });
             true
         } else {
@@ -109,29 +110,28 @@ impl Refiner {
     /// deletions are Triangle 1.6's instead ([`Refiner::free_apexes_to_delete`]).
     pub(crate) fn free_vertices_to_delete(&self, e: EdgeId, from: Point) -> Vec<VertexId> {
         if self.params.encroachment == Encroachment::BoundLens {
-            return self.free_apexes_to_delete(e);
+            return self.free_apexes_to_delete(e, self.side_spans(e));
         }
         self.in_diametral_circle_visible(e, from, |k| k == VertexKind::Free)
     }
 
     /// Triangle 1.6's deletions before a subsegment split (`splitencsegs`): on each side of
     /// `e`, the apex of the triangle there, if it is a free vertex inside the diametral
-    /// circle and that triangle has no other subsegment (it spans no input angle at an end of
-    /// `e`); one per step, so the next apex is looked at after each deletion. The paper's rule
+    /// circle and that side's triangle had no other subsegment when the subsegment came to be
+    /// split (it spanned no input angle at an end of `e`: `sides`, as
+    /// [`Refiner::side_spans`] gives it, taken before the first deletion); one per step, so
+    /// the next apex is looked at after each deletion. The paper's rule
     /// (every visible free vertex in the circle) deletes, when the interior was refined before
     /// a long boundary subsegment became encroached (as with the shortest-edge-first queue and
     /// an area bound), most of the interior again: quadratic work for nothing.
-    pub(super) fn free_apexes_to_delete(&self, e: EdgeId) -> Vec<VertexId> {
+    pub(super) fn free_apexes_to_delete(&self, e: EdgeId, sides: [[bool; 2]; 2]) -> Vec<VertexId> {
         let (x, y) = (
             self.mesh.pt(self.mesh.org(e)),
             self.mesh.pt(self.mesh.dest(e)),
         );
         let mut out = Vec::new();
-        for h in [e, self.mesh.twin[e]] {
-            if h == EdgeId::NONE
-                || self.mesh.is_subsegment(crate::mesh::next(h))
-                || self.mesh.is_subsegment(crate::mesh::prev(h))
-            {
+        for (h, side) in [(e, sides[0]), (self.mesh.twin[e], sides[1])] {
+            if h == EdgeId::NONE || side[0] || side[1] {
                 continue;
             }
             let w = self.mesh.apex(h);

@@ -147,6 +147,8 @@ impl Refiner {
             lens_cos2,
             area_field: None,
             size_field: None,
+            coarsen_todo: Vec::new(),
+            coarsened: 0,
             unrecorded: false,
         };
         if let Some(e) = &r.params.size {
@@ -191,6 +193,7 @@ impl Refiner {
                 self.seg_queue.push_back(SegEntry {
                     ends: [self.mesh.org(e), self.mesh.dest(e)],
                     by: Some(Parent::Vertex(v)),
+                    sides: None,
                 });
             } else if self.phase == Phase::Refining {
                 self.enqueue_if_bad(t);
@@ -383,6 +386,14 @@ impl Refiner {
                 if let Some(c) = self.lops.pop_front() {
                     return self.fill_corner(c);
                 }
+                if self.params.coarsen && self.phase == Phase::Refining && !self.sizes_bounded() {
+                    self.begin_coarsening();
+                }
+                if self.phase == Phase::Coarsening {
+                    if let Some(ev) = self.coarsen_next() {
+                        return ev;
+                    }
+                }
                 let stop = if self.unsplittable > 0 {
                     Stop::PrecisionLimit
                 } else {
@@ -431,6 +442,7 @@ impl Refiner {
             self.seg_queue.push_back(SegEntry {
                 ends: [x, y],
                 by: None,
+                sides: None,
             });
             any = true;
         }

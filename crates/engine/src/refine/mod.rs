@@ -19,12 +19,15 @@
 //! - `encroach`: circles, lenses, Chew's rule, the deletions before a split (Line 40);
 //! - `segment_split` (Lines 36–49) and `triangle_split` (Lines 11–25);
 //! - `terminator`: clusters and SPLITPERMITTED A–F (§6.3);
+//! - `coarsen`: free vertices removed again where their deletion leaves every triangle good
+//!   (beyond the paper);
 //! - `summary` and `check`: the statistics and the invariant checker.
 //!
 //! Corner-lopping's composition and fans live in [`crate::lop`].
 
 mod assess;
 mod check;
+mod coarsen;
 mod encroach;
 mod machine;
 pub mod params;
@@ -114,6 +117,14 @@ pub struct SegEntry {
     /// The encroaching vertex or rejected circumcenter; `None` for a subsegment split
     /// because it is longer than the area bound allows ([`Params::presplit`]).
     pub by: Option<Parent>,
+    /// Triangle 1.6's "acute" test (`splitencsegs`), taken when the subsegment first reaches
+    /// the head of `Q_s`, before the free vertices in its diametral circle are deleted (Line
+    /// 40): for the triangle on each side (left of `ends[0] → ends[1]`, then right), whether
+    /// it has another subsegment at `ends[0]` and at `ends[1]`. The deletions on a side
+    /// happen only if its triangle had none, and the split after them uses shells at an end
+    /// where either had one ([`Params::local_shells`]).
+    #[serde(default)]
+    pub sides: Option<[[bool; 2]; 2]>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -122,6 +133,9 @@ enum Phase {
     Initial,
     /// Lines 10–25.
     Refining,
+    /// Both queues are empty; free vertices are removed where that leaves every triangle
+    /// good ([`Params::coarsen`]).
+    Coarsening,
     Done,
 }
 
@@ -173,6 +187,10 @@ pub struct Refiner {
     area_field: Option<std::sync::Arc<AreaField>>,
     /// The size field ([`Params::size`] or a function set by [`Refiner::set_size_field`]).
     size_field: Option<crate::field::SizeField>,
+    /// The free vertices still to be tried by coarsening (the next one last).
+    coarsen_todo: Vec<VertexId>,
+    /// Free vertices removed by coarsening.
+    coarsened: usize,
     /// Inside [`Refiner::run`], which drops the events: they are built without their
     /// cavities (a copy and an allocation a step that no one reads).
     unrecorded: bool,
@@ -221,6 +239,8 @@ impl Refiner {
             input_angle,
             area_field,
             size_field,
+            coarsen_todo,
+            coarsened,
             unrecorded,
         } = self;
         params.clone_from(&o.params);
@@ -258,6 +278,8 @@ impl Refiner {
         *input_angle = o.input_angle;
         area_field.clone_from(&o.area_field);
         size_field.clone_from(&o.size_field);
+        coarsen_todo.clone_from(&o.coarsen_todo);
+        *coarsened = o.coarsened;
         *unrecorded = o.unrecorded;
     }
 

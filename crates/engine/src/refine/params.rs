@@ -74,6 +74,16 @@ pub struct Params {
     /// leaves none). Narrower apices are treated as Fig. A.2 says. Beyond the paper; the
     /// mesher's default (`bench/real.py` prints its effect on `../shared/real-inputs`).
     pub wide_apices: bool,
+    /// Once both queues are empty, remove each free vertex whose deletion leaves only
+    /// triangles within the angle bound, the area bounds and the size field, and no
+    /// subsegment encroached (`coarsen` in the text form; [`Event::Coarsen`]). Refinement
+    /// keeps vertices a later insertion made unnecessary, most of all in gradings from tiny
+    /// features; the mesh stays constrained Delaunay and no triangle below the bound is made.
+    /// Not where an area bound or a size field bounds the triangles' size: the bound places
+    /// most vertices there, and few could go. Beyond the paper; the mesher's default.
+    ///
+    /// [`Event::Coarsen`]: crate::trace::Event::Coarsen
+    pub coarsen: bool,
     /// Where no Steiner vertex may go (Triangle's `-Y` and `-YY`): nowhere banned, not on the
     /// boundary (subsegments with the domain on one side only), or not on any segment. A
     /// subsegment that may not be split is never queued; a circumcenter that encroaches upon
@@ -272,6 +282,7 @@ impl Default for Params {
             local_shells: false,
             presplit: false,
             wide_apices: false,
+            coarsen: false,
             no_steiner: SteinerBan::Off,
             size: None,
             size_floor: None,
@@ -292,7 +303,10 @@ impl Params {
     /// of Triangle's triangles at 20/25/30/33° (0.985/0.986/0.999/0.988 on the 48 without the
     /// small angles), and 2 of 240 runs with more triangles below the bound than Triangle's
     /// (4 with condition F), both near generated small input angles; without MPW's rule
-    /// (2026-12-16, 48 inputs) 0.989/0.990/1.002/0.992.
+    /// (2026-12-16, 48 inputs) 0.989/0.990/1.002/0.992. Then coarsening ([`Params::coarsen`]):
+    /// on `../shared/real-inputs` at 20° and 30° (`bench/real.py`, 2026-12-25) the geometric
+    /// mean went from 0.986 (20°) and 0.969 (30°) of Triangle's triangles to 0.959 over both,
+    /// with no run at 1.05× or more (four before).
     pub fn best() -> Params {
         Params {
             encroachment: Encroachment::BoundLens,
@@ -312,6 +326,7 @@ impl Params {
             presplit: true,
             mpw: true,
             wide_apices: true,
+            coarsen: true,
             ..Params::default()
         }
     }
@@ -339,6 +354,7 @@ pub const PARAM_NAMES: &[&str] = &[
     "local-shells",
     "presplit",
     "wide-apices",
+    "coarsen",
     "no-steiner",
     "queue",
     "interior",
@@ -563,6 +579,7 @@ impl Params {
             "local-shells" => self.local_shells = flag("local-shells", v)?,
             "presplit" => self.presplit = flag("presplit", v)?,
             "wide-apices" => self.wide_apices = flag("wide-apices", v)?,
+            "coarsen" => self.coarsen = flag("coarsen", v)?,
             "no-steiner" => self.no_steiner = v.parse()?,
             "queue" => self.queue = v.parse()?,
             "interior" => self.interior = choose("interior", v, INTERIORS)?,
@@ -636,6 +653,7 @@ impl Params {
             ("local-shells", self.local_shells),
             ("presplit", self.presplit),
             ("wide-apices", self.wide_apices),
+            ("coarsen", self.coarsen),
         ] {
             if on {
                 o.push((k, "true".into()));

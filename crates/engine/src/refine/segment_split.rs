@@ -17,6 +17,37 @@ impl Refiner {
                 why: "it is too short to split in double precision".into(),
             });
         }
+        // Triangle 1.6 takes its "acute" test from the triangles beside the subsegment before
+        // it deletes the free vertices in its diametral circle, and does not take it again
+        // between deletions: a side whose triangle spanned no angle at either end has its
+        // apices deleted while they are free and inside the circle, and the split uses shells
+        // at an end where either triangle spanned the angle (after the deletions the new
+        // triangles often reach the neighbouring segment: convex_random_hull_30 at q20 gave 17
+        // triangles, Triangle 16; long_tiny_tip_90deg_1e-3, 96 and 82). Taken once, at the
+        // head of the queue, and kept in the entry (in its ends' order).
+        let sides = match entry.sides {
+            Some(s) => s,
+            None => {
+                let s = self.side_spans(e);
+                let s = if sub.ends == entry.ends {
+                    s
+                } else {
+                    [[s[1][1], s[1][0]], [s[0][1], s[0][0]]]
+                };
+                if let Some(front) = self.seg_queue.front_mut() {
+                    front.sides = Some(s);
+                }
+                s
+            }
+        };
+        // In e's order (sub.ends).
+        let sides = if sub.ends == entry.ends {
+            sides
+        } else {
+            [[sides[1][1], sides[1][0]], [sides[0][1], sides[0][0]]]
+        };
+        let spans = (self.params.local_shells && self.params.uses_shells())
+            .then(|| [sides[0][0] || sides[1][0], sides[0][1] || sides[1][1]]);
         // Line 40 (lenses, Chew): delete the free vertices in the diametral circle that are
         // visible from the split point, one per step (§4.1, §6.4).
         // The bound lens's deletions (Triangle's) do not depend on the split point, which
@@ -25,9 +56,9 @@ impl Refiner {
         let mut split = None;
         if self.params.encroachment.deletes() {
             let doomed = if self.params.encroachment == Encroachment::BoundLens {
-                self.free_apexes_to_delete(e)
+                self.free_apexes_to_delete(e, sides)
             } else {
-                let (m, how) = self.split_point(&sub);
+                let (m, how) = self.split_point_for(&sub, &entry, spans);
                 split = Some((m, how));
                 self.free_vertices_to_delete(e, m)
             };
@@ -66,7 +97,7 @@ impl Refiner {
         if !self.budget_left() {
             return Some(self.finish(Stop::SteinerBudget));
         }
-        let (m, how) = split.unwrap_or_else(|| self.split_point(&sub));
+        let (m, how) = split.unwrap_or_else(|| self.split_point_for(&sub, &entry, spans));
         let tw = self.mesh.twin[e];
         let both = [e.tri(), tw.tri()];
         let seeds = if tw == EdgeId::NONE {
@@ -128,5 +159,26 @@ impl Refiner {
             radius,
             cavity,
         })
+    }
+
+    /// Where the subsegment of `entry` is split: at its midpoint when it is split only for
+    /// being longer than the area bound allows ([`Params::presplit`]), else at
+    /// [`Refiner::split_point_spanned`]. The presplit runs on the initial triangulation, whose
+    /// large triangles often span the angle at a corner: there Triangle's rule for shells
+    /// would cut the subsegment a third from the corner, and the longer piece, often still
+    /// too long, is cut again (long_tiny_tip_90deg_1e-3 at `-pq30a0.03`: 507 triangles with
+    /// shells there, Triangle 467). Clusters (below 60°), where shells matter, are not
+    /// presplit.
+    fn split_point_for(
+        &self,
+        sub: &SubsegRef,
+        entry: &SegEntry,
+        spans: Option<[bool; 2]>,
+    ) -> (Point, SplitKind) {
+        if entry.by.is_none() {
+            let (x, y) = (self.mesh.pt(sub.ends[0]), self.mesh.pt(sub.ends[1]));
+            return (x.midpoint(y), SplitKind::Midpoint);
+        }
+        self.split_point_spanned(sub, spans)
     }
 }

@@ -18,6 +18,16 @@ impl Refiner {
     ///   so that both pieces are legal;
     /// - else at its midpoint.
     pub(crate) fn split_point(&self, s: &SubsegRef) -> (Point, SplitKind) {
+        self.split_point_spanned(s, None)
+    }
+
+    /// [`Refiner::split_point`] with Triangle's acute test for each of `s.ends` already taken
+    /// (`spans`, in the order of `s.ends`; see [`SegEntry::spans`]) instead of taken now.
+    pub(crate) fn split_point_spanned(
+        &self,
+        s: &SubsegRef,
+        spans: Option<[bool; 2]>,
+    ) -> (Point, SplitKind) {
         let (x, y) = (self.mesh.pt(s.ends[0]), self.mesh.pt(s.ends[1]));
         let m = x.midpoint(y);
         let other = |v: VertexId| if v == s.ends[0] { s.ends[1] } else { s.ends[0] };
@@ -33,7 +43,10 @@ impl Refiner {
         if self.params.uses_shells() {
             let (mut ax, mut ay) = (is_apex(s.ends[0]), is_apex(s.ends[1]));
             if self.params.local_shells {
-                let (lx, ly) = self.spanned_ends(s);
+                let (lx, ly) = match spans {
+                    Some([a, b]) => (a, b),
+                    None => self.spanned_ends(s),
+                };
                 ax = ax && (lx || in_cluster(s.ends[0]));
                 ay = ay && (ly || in_cluster(s.ends[1]));
             }
@@ -80,10 +93,31 @@ impl Refiner {
         (m, SplitKind::Midpoint)
     }
 
+    /// Triangle 1.6's "acute" test (`splitencsegs`) side by side: for the triangle left of
+    /// the half-edge `e` and the one right of it, does it have another subsegment at `e`'s
+    /// origin, and at its destination?
+    pub(super) fn side_spans(&self, e: EdgeId) -> [[bool; 2]; 2] {
+        let mut out = [[false; 2]; 2];
+        // In h's triangle, prev(h) meets h at its origin, next(h) at its destination.
+        out[0] = [
+            self.mesh.is_subsegment(crate::mesh::prev(e)),
+            self.mesh.is_subsegment(crate::mesh::next(e)),
+        ];
+        let tw = self.mesh.twin[e];
+        if tw != EdgeId::NONE {
+            // The twin runs the other way: its origin is e's destination.
+            out[1] = [
+                self.mesh.is_subsegment(crate::mesh::next(tw)),
+                self.mesh.is_subsegment(crate::mesh::prev(tw)),
+            ];
+        }
+        out
+    }
+
     /// Triangle 1.6's "acute" test (`splitencsegs`): for each end of subsegment `s`, does a
     /// triangle beside `s` have another subsegment at that end (one triangle spans the angle
     /// between the two segments there)?
-    fn spanned_ends(&self, s: &SubsegRef) -> (bool, bool) {
+    pub(super) fn spanned_ends(&self, s: &SubsegRef) -> (bool, bool) {
         let (mut at0, mut at1) = (false, false);
         let Some(e) = self.mesh.find_undirected(s.ends[0], s.ends[1]) else {
             return (false, false);
@@ -120,8 +154,14 @@ impl Refiner {
         if !self.params.offcenter || self.params.min_angle <= 0.0 {
             return Some((cc, false));
         }
-        let s = tri_shape(pts[0], pts[1], pts[2]);
-        let k = s.shortest_edge;
+        // The shortest edge, ties broken as Triangle 1.6's `findcircumcenter` breaks them
+        // (the triangle's corners in its order, a new vertex's fan triangles (a, b, v) as
+        // Triangle tests them: org, dest, apex): org–dest if strictly the shortest, else
+        // apex–org if shorter than dest–apex, else dest–apex. With the first shortest
+        // (`tri_shape`'s) instead, a symmetric grading put its off-centers on the other
+        // side of isosceles triangles (long_tiny_tip_90deg_1e-3 at q20: 96 triangles,
+        // Triangle 82).
+        let k = offcenter_edge(crate::geometry::edge_lengths2(pts[0], pts[1], pts[2]));
         let (p, q) = (pts[k], pts[(k + 1) % 3]);
         // Triangle 1.6: offconstant = 0.475·sqrt((1 + cos θ)/(1 − cos θ)) = 0.475·cot(θ/2),
         // with cos θ itself (Triangle squares its `goodangle` only afterwards).
@@ -148,5 +188,38 @@ impl Refiner {
             .map(|&e| self.mesh.pt(self.mesh.org(e)).dist2(p))
             .fold(f64::INFINITY, f64::min)
             .sqrt()
+    }
+}
+
+/// The edge an off-center is placed on, given the squared lengths `l` of the edges of a
+/// triangle `(p0, p1, p2)` (edge k from corner k to corner k+1): the shortest, ties broken as
+/// Triangle 1.6's `findcircumcenter` breaks them (org = p0, dest = p1, apex = p2): org–dest
+/// if strictly the shortest, else apex–org if shorter than dest–apex, else dest–apex.
+pub(crate) fn offcenter_edge(l: [f64; 3]) -> usize {
+    if l[0] < l[2] && l[0] < l[1] {
+        0
+    } else if l[2] < l[1] {
+        2
+    } else {
+        1
+    }
+}
+
+#[cfg(test)]
+mod test {
+    use super::offcenter_edge;
+
+    #[test]
+    fn off_center_edges_break_ties_as_triangle_does() {
+        // A unique shortest edge.
+        assert_eq!(offcenter_edge([1.0, 2.0, 3.0]), 0);
+        assert_eq!(offcenter_edge([2.0, 1.0, 3.0]), 1);
+        assert_eq!(offcenter_edge([3.0, 2.0, 1.0]), 2);
+        // Ties: org–dest ties with dest–apex -> dest–apex; with apex–org -> apex–org;
+        // dest–apex ties with apex–org -> dest–apex; all equal -> dest–apex.
+        assert_eq!(offcenter_edge([1.0, 1.0, 2.0]), 1);
+        assert_eq!(offcenter_edge([1.0, 2.0, 1.0]), 2);
+        assert_eq!(offcenter_edge([2.0, 1.0, 1.0]), 1);
+        assert_eq!(offcenter_edge([1.0, 1.0, 1.0]), 1);
     }
 }

@@ -68,6 +68,7 @@ impl Refiner {
             steiner: self.steiner,
             rejected: self.rejected.len(),
             deleted: self.deleted,
+            coarsened: self.coarsened,
             unsplittable: self.unsplittable,
             declined: self.declined_splits,
             bad_remaining: bad,

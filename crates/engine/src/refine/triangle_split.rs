@@ -180,6 +180,7 @@ impl Refiner {
             self.seg_queue.push_back(SegEntry {
                 ends: s.ends,
                 by: Some(Parent::Rejected(rid)),
+                sides: None,
             });
             queued += 1;
         }

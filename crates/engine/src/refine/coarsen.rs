@@ -1,0 +1,143 @@
+//! Coarsening ([`Params::coarsen`]; beyond the paper, the mesher's default): once both queues
+//! are empty, each free vertex is removed again if every triangle its deletion would leave
+//! meets the bounds. Only where no area bound or size field bounds the triangles' size
+//! ([`Refiner::sizes_bounded`]).
+//!
+//! Delaunay refinement inserts a vertex to mend one triangle at a time, and the order of the
+//! queue decides which vertices a region ends with; later insertions nearby can make an
+//! earlier one unnecessary (a grading from a tiny feature out to a large box keeps a few
+//! rings more than it needs). A free vertex whose star polygon, re-triangulated Delaunay as
+//! Line 40's deletions do ([`crate::mesh::Mesh::plan_deletion`]), has only triangles within
+//! the angle bound, the area bounds and the size field, and leaves no subsegment on its
+//! boundary encroached, is deleted. Nothing else changes: the mesh stays constrained Delaunay
+//! (deleting a vertex from a Delaunay triangulation leaves the Delaunay triangulation of the
+//! others), no triangle below the bound is made (the test is the plain angle, without the
+//! Terminator's or Miller, Pav and Walkington's exemptions), and the run ends, since nothing
+//! is inserted: each vertex is tried once, and again only when a neighbour goes.
+
+use super::*;
+
+impl Refiner {
+    /// Is the size of the triangles bounded (an area bound, global, regional or by an `.area`
+    /// file, or a size field)? Then coarsening does not run: the bound, not the grading,
+    /// places most vertices, and few can go (on the unit square at q30 and 1e6 triangles,
+    /// 5,284 of 501,324, 1%, for a third more refinement time), where without a bound the
+    /// grading's vertices often can (`../shared/real-inputs`' largest at q25: 1.3–5.4% fewer
+    /// triangles for 5–10% more of the process's time).
+    pub(super) fn sizes_bounded(&self) -> bool {
+        self.params.max_area.is_some()
+            || self.region_area.iter().any(Option::is_some)
+            || self.area_field.is_some()
+            || self.size_field.is_some()
+    }
+
+    /// Begins coarsening: every free vertex is a candidate, the oldest first.
+    pub(super) fn begin_coarsening(&mut self) {
+        self.phase = Phase::Coarsening;
+        let mut todo: Vec<VertexId> = (0..self.info.len())
+            .map(VertexId::from_index)
+            .filter(|&v| self.info[v].kind == VertexKind::Free && self.info[v].deleted.is_none())
+            .collect();
+        todo.reverse();
+        self.coarsen_todo = todo;
+    }
+
+    /// The next deletion, or `None` when no candidate is left.
+    pub(super) fn coarsen_next(&mut self) -> Option<Event> {
+        while let Some(v) = self.coarsen_todo.pop() {
+            if let Some(ev) = self.try_coarsen(v) {
+                return Some(ev);
+            }
+        }
+        None
+    }
+
+    /// Deletes `v` if every triangle its deletion leaves meets the bounds.
+    fn try_coarsen(&mut self, v: VertexId) -> Option<Event> {
+        if self.info[v].kind != VertexKind::Free || self.info[v].deleted.is_some() {
+            return None;
+        }
+        let plan = self.mesh.plan_deletion(v)?;
+        for t in &plan.triangles {
+            if !self.good_planned(*t, plan.region) {
+                return None;
+            }
+        }
+        for &([x, y], w) in &plan.walls {
+            let (px, py) = (self.mesh.pt(x), self.mesh.pt(y));
+            if self.encroaches(px, py, self.mesh.pt(w)) {
+                return None;
+            }
+        }
+        if !plan.strictly_delaunay(&self.mesh) {
+            return None;
+        }
+        let at = self.mesh.pt(v);
+        let cavity = if self.unrecorded {
+            Vec::new()
+        } else {
+            self.mesh
+                .closed_star(v)
+                .map(|s| s.iter().map(|e| self.mesh.tri[e.tri()]).collect())
+                .unwrap_or_default()
+        };
+        let neighbours: Vec<VertexId> = plan
+            .triangles
+            .iter()
+            .flatten()
+            .copied()
+            .filter(|&w| self.info[w].kind == VertexKind::Free)
+            .collect();
+        let mut changed = std::mem::take(&mut self.new_tris);
+        let ok = self.mesh.delete_vertex(v, &mut changed);
+        self.new_tris = changed;
+        if !ok {
+            return None;
+        }
+        self.coarsened += 1;
+        self.info[v].deleted = Some(self.steps + 1);
+        // Its neighbours may go now: each is tried again, next.
+        self.coarsen_todo.extend(neighbours);
+        Some(Event::Coarsen {
+            vertex: v,
+            at,
+            cavity,
+        })
+    }
+
+    /// Does the planned triangle `t` (counterclockwise, in `region`) meet the angle bound, the
+    /// area bounds and the size field, as [`Refiner::assess`] would find it, without any
+    /// exemption?
+    fn good_planned(&self, t: [VertexId; 3], region: u32) -> bool {
+        let [a, b, c] = t.map(|v| self.mesh.pt(v));
+        let s = tri_shape(a, b, c);
+        let touches_segment = t.iter().any(|&v| self.info[v].kind == VertexKind::Segment);
+        let bound = match self.params.interior {
+            Some(InteriorBound::SegmentFree) if !touches_segment => self.ratio_bound.min(1.0),
+            Some(InteriorBound::RadiusGuarded) => self.ratio_bound.min(1.0),
+            _ => self.ratio_bound,
+        };
+        // A NaN ratio (a degenerate triangle) is not good either.
+        if s.ratio.is_nan() || s.ratio > bound {
+            return false;
+        }
+        let centroid = Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
+        if self
+            .area_limit_at(region, centroid)
+            .is_some_and(|m| s.area > m)
+        {
+            return false;
+        }
+        if let Some(f) = &self.size_field {
+            let p = [a, b, c];
+            for k in 0..3 {
+                let (u, w) = (p[k], p[(k + 1) % 3]);
+                let h = f.at((u.x + w.x) / 2.0, (u.y + w.y) / 2.0);
+                if u.dist2(w) > h * h {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+}

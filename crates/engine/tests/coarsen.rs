@@ -1,0 +1,199 @@
+//! `Params::coarsen` (the mesher's default): once both queues are empty, free vertices are
+//! removed where every triangle their deletion leaves is within the bounds. The angles and
+//! areas are computed here from the mesh's points; the constrained Delaunay property and
+//! the domain are checked by `Refiner::check` after every step (`run_checked`).
+
+mod common;
+
+use common::{angle_at, case, run_checked};
+use refinery_engine::trace::Event;
+use refinery_engine::{Params, Point, Refiner, VertexKind};
+
+/// Every event of a run and the refiner at its end (checked after every step).
+fn run_with_events(name: &str, params: Params) -> (Refiner, Vec<Event>) {
+    let p = case(name);
+    let mut r = Refiner::new(&p, params).expect("valid input");
+    let mut evs = Vec::new();
+    loop {
+        let ev = r.step();
+        if let Err(e) = r.check() {
+            panic!("{name}: after step {} ({}): {e}", r.steps(), ev.describe());
+        }
+        let done = matches!(ev, Event::Finished(_));
+        evs.push(ev);
+        if done {
+            return (r, evs);
+        }
+    }
+}
+
+/// The smallest angle of each triangle (degrees) and its area, from the points.
+fn shapes(r: &Refiner) -> Vec<(f64, f64)> {
+    let m = r.mesh();
+    m.triangles()
+        .map(|t| {
+            let [a, b, c] = m.tri_points(t);
+            let ang = angle_at(a, b, c)
+                .min(angle_at(b, c, a))
+                .min(angle_at(c, a, b));
+            let area = ((b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y)) / 2.0;
+            (ang, area)
+        })
+        .collect()
+}
+
+fn best(angle: f64, area: Option<f64>, coarsen: bool) -> Params {
+    Params {
+        min_angle: angle,
+        max_area: area,
+        coarsen,
+        ..Params::best()
+    }
+}
+
+/// Gradings from tiny features with no small input angle (every corner 90° or more):
+/// coarsening removes vertices, and every triangle it leaves is within the angle bound.
+#[test]
+fn coarsening_removes_vertices_and_keeps_every_bound() {
+    for (name, angle, area) in [
+        ("long_tiny_tip_90deg_1e-6", 20.0, None),
+        ("long_tiny_tip_90deg_1e-3", 25.0, None),
+        ("huge_box_tiny_feature", 20.0, None),
+        ("long_tiny_tip_90deg_1e-4", 30.0, None),
+        ("random_smooth_1000", 33.0, None),
+    ] {
+        let (without, s0) = run_checked(&case(name), best(angle, area, false));
+        let (with, evs) = run_with_events(name, best(angle, area, true));
+        let Some(Event::Finished(s1)) = evs.last() else {
+            panic!("{name}: no summary");
+        };
+        assert!(s0.complete && s1.complete, "{name}: both complete");
+        assert_eq!(s0.coarsened, 0, "{name}: coarsening off removes nothing");
+        assert!(
+            s1.triangles < s0.triangles,
+            "{name} at {angle}°: {} triangles with coarsening, {} without",
+            s1.triangles,
+            s0.triangles
+        );
+        for (ang, a) in shapes(&with) {
+            assert!(
+                ang >= angle - 1e-9,
+                "{name}: a triangle of {ang:.4}° below {angle}°"
+            );
+            if let Some(m) = area {
+                assert!(
+                    a <= m * (1.0 + 1e-12),
+                    "{name}: a triangle of area {a} above {m}"
+                );
+            }
+        }
+        let removed = evs
+            .iter()
+            .filter(|e| matches!(e, Event::Coarsen { .. }))
+            .count();
+        assert_eq!(removed, s1.coarsened, "{name}: one event per removal");
+        assert!(removed > 0, "{name}: nothing removed");
+        // Refinement is the same up to the removals (coarsening starts when it ends), and
+        // each removal of an interior vertex takes it and two triangles away (Euler).
+        assert_eq!(s0.vertices - s1.vertices, removed, "{name}: vertices");
+        assert_eq!(
+            s0.triangles - s1.triangles,
+            2 * removed,
+            "{name}: triangles"
+        );
+        assert_eq!(without.mesh().num_triangles(), s0.triangles);
+    }
+}
+
+/// Each removal names a free vertex that is not in the final mesh, at its point; removals
+/// come after every insertion (the last phase); the mesh is checked after each.
+#[test]
+fn removals_are_free_vertices_after_refinement() {
+    let (r, evs) = run_with_events("long_tiny_tip_90deg_1e-6", best(20.0, None, true));
+    let first = evs
+        .iter()
+        .position(|e| matches!(e, Event::Coarsen { .. }))
+        .expect("a removal");
+    for (i, e) in evs.iter().enumerate() {
+        match e {
+            Event::Coarsen { vertex, at, cavity } => {
+                assert!(i >= first);
+                assert_eq!(r.vertex_info(*vertex).kind, VertexKind::Free);
+                assert!(
+                    r.vertex_info(*vertex).deleted.is_some(),
+                    "{vertex:?} is gone"
+                );
+                assert!(cavity.iter().all(|t| t.contains(vertex)), "its star");
+                assert!(cavity.len() >= 3);
+                let p: Point = r.mesh().pt(*vertex);
+                assert_eq!((p.x, p.y), (at.x, at.y));
+            }
+            Event::InsertCircumcenter { .. }
+            | Event::SplitSubsegment { .. }
+            | Event::RejectCircumcenter { .. }
+            | Event::DeleteVertex { .. } => {
+                assert!(i < first, "step {i}: {} after a removal", e.describe())
+            }
+            _ => {}
+        }
+    }
+    for t in r.mesh().triangles() {
+        for v in r.mesh().triangle(t) {
+            assert!(
+                r.vertex_info(v).deleted.is_none(),
+                "a deleted vertex in the mesh"
+            );
+        }
+    }
+}
+
+/// With an area bound (or a size field) the bound places the vertices: nothing is removed.
+#[test]
+fn bounded_sizes_are_not_coarsened() {
+    for (name, angle, area) in [
+        ("long_tiny_tip_90deg_1e-3", 30.0, 0.03),
+        ("square_with_square_hole", 33.0, 1e-3),
+    ] {
+        let (_, evs) = run_with_events(name, best(angle, Some(area), true));
+        assert!(
+            !evs.iter().any(|e| matches!(e, Event::Coarsen { .. })),
+            "{name}"
+        );
+    }
+    let sized = Params {
+        size: Some("0.05 + 0.2*hypot(x-1, y)".into()),
+        ..best(20.0, None, true)
+    };
+    let (_, evs) = run_with_events("long_tiny_tip_90deg_1e-3", sized);
+    assert!(!evs.iter().any(|e| matches!(e, Event::Coarsen { .. })));
+}
+
+/// The app's and the widgets' teaching default (plain Ruppert) never coarsens.
+#[test]
+fn plain_ruppert_never_coarsens() {
+    let (_, evs) = run_with_events("long_tiny_tip_90deg_1e-3", Params::default());
+    assert!(!evs.iter().any(|e| matches!(e, Event::Coarsen { .. })));
+}
+
+/// Coarsening never leaves more triangles below the bound than refinement alone did, where
+/// small input angles keep some (the Terminator's declines): it makes none.
+#[test]
+fn coarsening_makes_no_triangle_below_the_bound() {
+    for (name, angle) in [
+        ("wedge_5", 30.0),
+        ("fan_36", 25.0),
+        ("three_seg_phi1_next179", 33.0),
+        ("interior_angle_10", 30.0),
+    ] {
+        let below = |r: &Refiner| shapes(r).iter().filter(|s| s.0 < angle).count();
+        let (without, _) = run_checked(&case(name), best(angle, None, false));
+        let (with, s) = run_checked(&case(name), best(angle, None, true));
+        assert!(
+            below(&with) <= below(&without),
+            "{name} at {angle}°: {} below with coarsening, {} without",
+            below(&with),
+            below(&without)
+        );
+        assert!(s.triangles <= without.mesh().num_triangles(), "{name}");
+    }
+}
