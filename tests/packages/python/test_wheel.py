@@ -181,57 +181,35 @@ def boundary_markers(tri, mesh):
     return out
 
 
-# Where refinery makes more than 1.05x Triangle's triangles (measured 2026-12-24, refinery
-# against the triangle package 20250106): generated inputs with tiny features (tips of 1e-3
-# to 1e-6, a box 1e6 times its feature), a 30-vertex hull (17 against 16), and r on a comb of
-# 40 teeth 1e-3 apart. Every switch that outputs more of the same mesh (o2, e, n, v, A) is
-# listed with pq. Not a pass: the test asserts each count exactly, so that a change shows,
-# and #33 stays open while the list is not empty. (On the 63 real inputs, bench/real.py:
-# 0.969 of Triangle's triangles.)
+# Where refinery makes more than 1.05x Triangle's triangles (measured 2026-12-25, refinery
+# against the triangle package 20250106): four generated inputs with a tiny segment at the tip
+# of a long one (1e-3 to 1e-6, dangling, in a box), where the grading toward the tip keeps a
+# ring of vertices more than Triangle's (1.06-1.17; neither coarsening nor Triangle's rules
+# copied more closely removed it: the order the queue serves equal-length triangles in decides
+# it), and double_hex3 with Y (26 against 24). Every switch that outputs more of the same mesh
+# (o2, e, n, v, A) is listed with pq. Not a pass: the test asserts each count exactly, so that
+# a change shows, and #33 stays open while the list is not empty. (44 entries on 2026-12-24;
+# on the real inputs, bench/real.py at 30/33: 0.958 of Triangle's triangles.)
 KNOWN_LARGER = {
-    ("cases/comb_segments_40_gap1e-3", "rpq25"): (44622, 41779),
-    ("cases/convex_random_hull_30", "pq"): (17, 16),
-    ("cases/convex_random_hull_30", "pqo2"): (17, 16),
-    ("cases/convex_random_hull_30", "pqe"): (17, 16),
-    ("cases/convex_random_hull_30", "pqn"): (17, 16),
-    ("cases/convex_random_hull_30", "pqv"): (17, 16),
-    ("cases/convex_random_hull_30", "pqA"): (17, 16),
-    ("cases/huge_box_tiny_feature", "pq"): (188, 177),
-    ("cases/huge_box_tiny_feature", "pqo2"): (188, 177),
-    ("cases/huge_box_tiny_feature", "pqe"): (188, 177),
-    ("cases/huge_box_tiny_feature", "pqn"): (188, 177),
-    ("cases/huge_box_tiny_feature", "pqv"): (188, 177),
-    ("cases/huge_box_tiny_feature", "pqA"): (188, 177),
-    ("cases/huge_box_tiny_feature", "rpq25"): (308, 268),
-    ("cases/long_tiny_tip_30deg_1e-3", "pq"): (78, 74),
-    ("cases/long_tiny_tip_30deg_1e-3", "pqY"): (72, 58),
-    ("cases/long_tiny_tip_30deg_1e-3", "pqo2"): (78, 74),
-    ("cases/long_tiny_tip_30deg_1e-3", "pqe"): (78, 74),
-    ("cases/long_tiny_tip_30deg_1e-3", "pqn"): (78, 74),
-    ("cases/long_tiny_tip_30deg_1e-3", "pqv"): (78, 74),
-    ("cases/long_tiny_tip_30deg_1e-3", "pqA"): (78, 74),
+    ("cases/long_tiny_tip_30deg_1e-3", "pqY"): (68, 58),
     ("cases/long_tiny_tip_90deg_1e-3", "pq"): (96, 82),
-    ("cases/long_tiny_tip_90deg_1e-3", "pq30a0.03"): (507, 467),
+    ("cases/long_tiny_tip_90deg_1e-3", "pqA"): (96, 82),
     ("cases/long_tiny_tip_90deg_1e-3", "pqD"): (96, 87),
     ("cases/long_tiny_tip_90deg_1e-3", "pqY"): (86, 80),
-    ("cases/long_tiny_tip_90deg_1e-3", "pqo2"): (96, 82),
     ("cases/long_tiny_tip_90deg_1e-3", "pqe"): (96, 82),
     ("cases/long_tiny_tip_90deg_1e-3", "pqn"): (96, 82),
+    ("cases/long_tiny_tip_90deg_1e-3", "pqo2"): (96, 82),
     ("cases/long_tiny_tip_90deg_1e-3", "pqv"): (96, 82),
-    ("cases/long_tiny_tip_90deg_1e-3", "pqA"): (96, 82),
-    ("cases/long_tiny_tip_90deg_1e-3", "rpq25"): (140, 119),
-    ("cases/long_tiny_tip_90deg_1e-4", "pq30a0.03"): (539, 488),
+    ("cases/long_tiny_tip_90deg_1e-4", "pq30a0.03"): (551, 488),
     ("cases/long_tiny_tip_90deg_1e-4", "pqY"): (112, 102),
-    ("cases/long_tiny_tip_90deg_1e-6", "pq"): (174, 159),
-    ("cases/long_tiny_tip_90deg_1e-6", "pqD"): (176, 153),
-    ("cases/long_tiny_tip_90deg_1e-6", "pqY"): (168, 142),
-    ("cases/long_tiny_tip_90deg_1e-6", "pqo2"): (174, 159),
-    ("cases/long_tiny_tip_90deg_1e-6", "pqe"): (174, 159),
-    ("cases/long_tiny_tip_90deg_1e-6", "pqn"): (174, 159),
-    ("cases/long_tiny_tip_90deg_1e-6", "pqv"): (174, 159),
-    ("cases/long_tiny_tip_90deg_1e-6", "pqA"): (174, 159),
-    ("cases/nested_island", "pq30a0.045"): (273, 245),
-    ("cases/wedge_5", "pq30a0.000435779"): (169, 159),
+    ("cases/long_tiny_tip_90deg_1e-6", "pq"): (168, 159),
+    ("cases/long_tiny_tip_90deg_1e-6", "pqA"): (168, 159),
+    ("cases/long_tiny_tip_90deg_1e-6", "pqD"): (170, 153),
+    ("cases/long_tiny_tip_90deg_1e-6", "pqY"): (164, 142),
+    ("cases/long_tiny_tip_90deg_1e-6", "pqe"): (168, 159),
+    ("cases/long_tiny_tip_90deg_1e-6", "pqn"): (168, 159),
+    ("cases/long_tiny_tip_90deg_1e-6", "pqo2"): (168, 159),
+    ("cases/long_tiny_tip_90deg_1e-6", "pqv"): (168, 159),
     ("triangle/double_hex3", "pqY"): (26, 24),
 }
 
