@@ -303,10 +303,11 @@ impl Params {
     /// of Triangle's triangles at 20/25/30/33° (0.985/0.986/0.999/0.988 on the 48 without the
     /// small angles), and 2 of 240 runs with more triangles below the bound than Triangle's
     /// (4 with condition F), both near generated small input angles; without MPW's rule
-    /// (2026-12-16, 48 inputs) 0.989/0.990/1.002/0.992. Then coarsening ([`Params::coarsen`]):
-    /// on `../shared/real-inputs` at 20° and 30° (`bench/real.py`, 2026-12-25) the geometric
-    /// mean went from 0.986 (20°) and 0.969 (30°) of Triangle's triangles to 0.959 over both,
-    /// with no run at 1.05× or more (four before).
+    /// (2026-12-16, 48 inputs) 0.989/0.990/1.002/0.992. Then Triangle's acute test taken
+    /// before the deletions, the presplit at midpoints and coarsening ([`Params::coarsen`]):
+    /// on `../shared/real-inputs` (`bench/real.py`, `bench/results.md` of 2026-12-25) 0.981 →
+    /// 0.958 of Triangle's triangles at 20/25°, 0.969 → 0.958 at 30/33°, runs at 1.05× or
+    /// more 1 → 1 and 4 → 3.
     pub fn best() -> Params {
         Params {
             encroachment: Encroachment::BoundLens,
