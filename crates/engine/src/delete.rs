@@ -126,13 +126,14 @@ impl Mesh {
     /// What [`Mesh::delete_vertex`] would make of `v`'s star, without touching the mesh: the
     /// star polygon's new triangles (counterclockwise) and, for each polygon edge that is a
     /// subsegment, the edge and the new triangle's corner opposite it. `None` if `v` is not
-    /// an interior vertex, an edge of its star is a subsegment, or a planned triangle is not
+    /// an interior vertex, its star has more than `max_degree` triangles, an edge of its star
+    /// is a subsegment, or a planned triangle is not
     /// strictly counterclockwise (the deletion would need the ear-clipping fallback).
     /// [`PlannedDeletion::strictly_delaunay`] tells whether the plan is what the deletion
     /// will make.
-    pub(crate) fn plan_deletion(&self, v: VertexId) -> Option<PlannedDeletion> {
+    pub(crate) fn plan_deletion(&self, v: VertexId, max_degree: usize) -> Option<PlannedDeletion> {
         let star = self.closed_star(v)?;
-        if star.iter().any(|&e| self.is_subsegment(e)) {
+        if star.len() > max_degree || star.iter().any(|&e| self.is_subsegment(e)) {
             return None;
         }
         let poly: Vec<VertexId> = star.iter().map(|&e| self.org(next(e))).collect();

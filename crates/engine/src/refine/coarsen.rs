@@ -17,6 +17,12 @@
 
 use super::*;
 
+/// Stars of more triangles are not tried. Measured on a glyph sheet of 350,000 vertices at
+/// q25 (`dejavu_sansbold_glyphsheet`): of the stars of 4, 5 and 6 triangles, 31%, 18% and 9%
+/// could go; of 7, 5%; of 8, 1.4%; of more, under 0.5%. Those of 7 and more were half the
+/// tries and a quarter of the removals (12,308 with all, 8,790 without).
+const MAX_DEGREE: usize = 6;
+
 impl Refiner {
     /// Is the size of the triangles bounded (an area bound, global, regional or by an `.area`
     /// file, or a size field)? Then coarsening does not run: the bound, not the grading,
@@ -31,14 +37,18 @@ impl Refiner {
             || self.size_field.is_some()
     }
 
-    /// Begins coarsening: every free vertex is a candidate, the oldest first.
+    /// Begins coarsening: every free vertex is a candidate, in the order of their triangles in
+    /// memory (a star is a few triangles reached through their neighbours: in vertex order,
+    /// each star was a handful of cache misses, most of coarsening's time on a 350,000-vertex
+    /// glyph sheet).
     pub(super) fn begin_coarsening(&mut self) {
         self.phase = Phase::Coarsening;
         let mut todo: Vec<VertexId> = (0..self.info.len())
             .map(VertexId::from_index)
             .filter(|&v| self.info[v].kind == VertexKind::Free && self.info[v].deleted.is_none())
             .collect();
-        todo.reverse();
+        // Popped from the end: the highest slot last.
+        todo.sort_unstable_by_key(|&v| std::cmp::Reverse(self.mesh.vert_edge[v]));
         self.coarsen_todo = todo;
     }
 
@@ -57,7 +67,7 @@ impl Refiner {
         if self.info[v].kind != VertexKind::Free || self.info[v].deleted.is_some() {
             return None;
         }
-        let plan = self.mesh.plan_deletion(v)?;
+        let plan = self.mesh.plan_deletion(v, MAX_DEGREE)?;
         for t in &plan.triangles {
             if !self.good_planned(*t, plan.region) {
                 return None;
@@ -81,13 +91,14 @@ impl Refiner {
                 .map(|s| s.iter().map(|e| self.mesh.tri[e.tri()]).collect())
                 .unwrap_or_default()
         };
-        let neighbours: Vec<VertexId> = plan
-            .triangles
+        let mut neighbours: Vec<VertexId> = plan
+            .polygon
             .iter()
-            .flatten()
             .copied()
             .filter(|&w| self.info[w].kind == VertexKind::Free)
             .collect();
+        // Tried next in increasing id order (the last pushed is tried first).
+        neighbours.sort_unstable_by(|a, b| b.cmp(a));
         let mut changed = std::mem::take(&mut self.new_tris);
         let ok = self.mesh.delete_vertex(v, &mut changed);
         self.new_tris = changed;
@@ -107,7 +118,8 @@ impl Refiner {
 
     /// Does the planned triangle `t` (counterclockwise, in `region`) meet the angle bound, the
     /// area bounds and the size field, as [`Refiner::assess`] would find it, without any
-    /// exemption?
+    /// exemption (and, with §7.2's radius-guarded bound, within ratio 1, stricter than
+    /// `assess`)?
     fn good_planned(&self, t: [VertexId; 3], region: u32) -> bool {
         let [a, b, c] = t.map(|v| self.mesh.pt(v));
         let s = tri_shape(a, b, c);

@@ -107,7 +107,8 @@ impl Refiner {
     /// point is not the midpoint), in increasing id order.
     ///
     /// With the lens tied to the angle bound (Triangle's test, the mesher's default) the
-    /// deletions are Triangle 1.6's instead ([`Refiner::free_apexes_to_delete`]).
+    /// deletions are Triangle 1.6's instead ([`Refiner::free_apexes_to_delete`], here with the
+    /// acute test taken now; `split_subsegment` passes the one taken before the deletions).
     pub(crate) fn free_vertices_to_delete(&self, e: EdgeId, from: Point) -> Vec<VertexId> {
         if self.params.encroachment == Encroachment::BoundLens {
             return self.free_apexes_to_delete(e, self.side_spans(e));

@@ -88,7 +88,7 @@ pub struct VertexInfo {
     pub radius: f64,
     /// The step that inserted it (0 for input vertices).
     pub step: u64,
-    /// Deleted at this step (Chew, lenses), if so.
+    /// Deleted at this step (Line 40 with lenses and Chew's rule, or coarsening), if so.
     pub deleted: Option<u64>,
     /// For a segment vertex, the segment whose interior it lies in ([`NONE`] otherwise).
     #[serde(default = "none_u32")]

@@ -51,9 +51,10 @@ pub struct Params {
     /// from it (one concentric shell), is not split. Beyond the paper.
     pub mpw: bool,
     /// Triangle 1.6's rule for where shells apply: at an apex outside any subsegment cluster
-    /// (its angle is 60° or more), a subsegment is split on a shell only while one triangle
-    /// spans from it to the other segment at that apex (`splitencsegs`' "acute" test);
-    /// elsewhere at its midpoint. Apices in a cluster keep §6.2's shells, which the
+    /// (its angle is 60° or more), a subsegment is split on a shell only if one triangle
+    /// spanned from it to the other segment at that apex when it reached the head of the
+    /// queue, before the deletions in its diametral circle (`splitencsegs`' "acute" test,
+    /// [`SegEntry::sides`]); elsewhere at its midpoint. Apices in a cluster keep §6.2's shells, which the
     /// Terminator needs. Off: shells at every apex, as §6.2 states. Beyond the paper; the
     /// mesher's default (`bench/mesher.py`: about 3% fewer triangles).
     pub local_shells: bool,
@@ -62,7 +63,9 @@ pub struct Params {
     /// below θ leaves it an area of at least L² tan θ / 4), except at the apex of a
     /// subsegment cluster (§6.3), where skinny triangles may stay. Such a subsegment would be
     /// split later in any case, after the interior beside it had been refined, and the free
-    /// vertices in its diametral circle deleted with lenses. Beyond the paper.
+    /// vertices in its diametral circle deleted with lenses. The cuts are at midpoints (or
+    /// §7.3's legal lengths with range-restricted splitting), never on shells. Beyond the
+    /// paper.
     pub presplit: bool,
     /// Above the angle bound Table 1 proves at 60° (20.7° with circles, 25.7° with lenses),
     /// an apex whose input angle is at least the bound is no reason to leave a triangle

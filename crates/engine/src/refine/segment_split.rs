@@ -161,9 +161,9 @@ impl Refiner {
         })
     }
 
-    /// Where the subsegment of `entry` is split: at its midpoint when it is split only for
-    /// being longer than the area bound allows ([`Params::presplit`]), else at
-    /// [`Refiner::split_point_spanned`]. The presplit runs on the initial triangulation, whose
+    /// Where the subsegment of `entry` is split: at its midpoint (or §7.3's legal length with
+    /// range-restricted splitting) when it is split only for being longer than the area bound
+    /// allows ([`Params::presplit`]), else at [`Refiner::split_point_spanned`]. The presplit runs on the initial triangulation, whose
     /// large triangles often span the angle at a corner: there Triangle's rule for shells
     /// would cut the subsegment a third from the corner, and the longer piece, often still
     /// too long, is cut again (long_tiny_tip_90deg_1e-3 at `-pq30a0.03`: 507 triangles with
@@ -176,6 +176,10 @@ impl Refiner {
         spans: Option<[bool; 2]>,
     ) -> (Point, SplitKind) {
         if entry.by.is_none() {
+            if self.params.range_restricted {
+                // As though no triangle spanned an angle at either end: no shells.
+                return self.split_point_spanned(sub, Some([false, false]));
+            }
             let (x, y) = (self.mesh.pt(sub.ends[0]), self.mesh.pt(sub.ends[1]));
             return (x.midpoint(y), SplitKind::Midpoint);
         }

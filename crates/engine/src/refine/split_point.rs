@@ -22,7 +22,7 @@ impl Refiner {
     }
 
     /// [`Refiner::split_point`] with Triangle's acute test for each of `s.ends` already taken
-    /// (`spans`, in the order of `s.ends`; see [`SegEntry::spans`]) instead of taken now.
+    /// (`spans`, in the order of `s.ends`; see [`SegEntry::sides`]) instead of taken now.
     pub(crate) fn split_point_spanned(
         &self,
         s: &SubsegRef,
