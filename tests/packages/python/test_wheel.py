@@ -189,7 +189,7 @@ def boundary_markers(tri, mesh):
 # it), and double_hex3 with Y (26 against 24). Every switch that outputs more of the same mesh
 # (o2, e, n, v, A) is listed with pq. Not a pass: the test asserts each count exactly, so that
 # a change shows, and #33 stays open while the list is not empty. (44 entries on 2026-12-24;
-# on the real inputs, bench/real.py at 30/33: 0.958 of Triangle's triangles.)
+# on the real inputs, bench/real.py at 20-33: 0.961 of Triangle's triangles.)
 KNOWN_LARGER = {
     ("cases/long_tiny_tip_30deg_1e-3", "pqY"): (68, 58),
     ("cases/long_tiny_tip_90deg_1e-3", "pq"): (96, 82),

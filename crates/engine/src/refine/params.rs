@@ -308,9 +308,11 @@ impl Params {
     /// (4 with condition F), both near generated small input angles; without MPW's rule
     /// (2026-12-16, 48 inputs) 0.989/0.990/1.002/0.992. Then Triangle's acute test taken
     /// before the deletions, the presplit at midpoints and coarsening ([`Params::coarsen`]):
-    /// on `../shared/real-inputs` (`bench/real.py`, `bench/results.md` of 2026-12-25) 0.981 →
-    /// 0.958 of Triangle's triangles at 20/25°, 0.969 → 0.958 at 30/33°, runs at 1.05× or
-    /// more 1 → 1 and 4 → 3.
+    /// on `../shared/real-inputs` (`bench/real.py`, `bench/results.md` of 2026-12-25) 0.981 of
+    /// Triangle's triangles at 20/25° and 0.969 at 30/33° before, 0.961 at 20–33° after (with
+    /// coarsening's stars capped at 6 triangles; 0.958 without the cap), runs at 1.05× or more
+    /// 5 → 4 of 252; on `bench/mesher.py`'s 60 inputs 0.940/0.940/0.953/0.950 at 20/25/30/33°
+    /// (0.949/0.958/0.969/0.952 before), for about a sixth more process time there.
     pub fn best() -> Params {
         Params {
             encroachment: Encroachment::BoundLens,
