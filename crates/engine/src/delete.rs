@@ -27,8 +27,6 @@ struct Planned {
 
 /// The triangles a vertex's deletion would make ([`Mesh::plan_deletion`]).
 pub(crate) struct PlannedDeletion {
-    /// The region of the star (every triangle of a free vertex's star has it).
-    pub region: u32,
     /// The new triangles, counterclockwise.
     pub triangles: Vec<[VertexId; 3]>,
     /// Each subsegment on the star's boundary (its ends, as the polygon runs) and the corner
@@ -163,7 +161,6 @@ impl Mesh {
             tris.push(t);
         }
         Some(PlannedDeletion {
-            region: self.region[star[0].tri()],
             triangles: tris,
             walls,
             polygon: poly,

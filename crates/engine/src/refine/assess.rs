@@ -123,26 +123,17 @@ impl Refiner {
     /// The area bound of triangle `t`: the smallest of the global one, its region's and,
     /// when refining a previous mesh, that of the old triangle holding its centroid.
     pub(super) fn area_limit(&self, t: TriId) -> Option<f64> {
-        if self.area_field.is_none() {
-            // The centroid is read only by the area field.
-            return self.area_limit_at(self.mesh.region[t], Point::new(0.0, 0.0));
-        }
-        let [a, b, c] = self.mesh.tri_points(t);
-        let centroid = Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
-        self.area_limit_at(self.mesh.region[t], centroid)
-    }
-
-    /// [`Refiner::area_limit`] of a triangle in region `reg` with its centroid at `centroid`.
-    pub(super) fn area_limit_at(&self, reg: u32, centroid: Point) -> Option<f64> {
         let mut limit = self.params.max_area;
         let mut tighten = |r: f64| limit = Some(limit.map_or(r, |g: f64| g.min(r)));
+        let reg = self.mesh.region[t];
         if reg != 0 {
             if let Some(Some(r)) = self.region_area.get(reg as usize - 1) {
                 tighten(*r);
             }
         }
         if let Some(f) = &self.area_field {
-            if let Some(r) = f.at(centroid) {
+            let [a, b, c] = self.mesh.tri_points(t);
+            if let Some(r) = f.at(Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0)) {
                 tighten(r);
             }
         }

@@ -8,7 +8,7 @@
 //! earlier one unnecessary (a grading from a tiny feature out to a large box keeps a few
 //! rings more than it needs). A free vertex whose star polygon, re-triangulated Delaunay as
 //! Line 40's deletions do ([`crate::mesh::Mesh::plan_deletion`]), has only triangles within
-//! the angle bound, the area bounds and the size field, and leaves no subsegment on its
+//! the angle bound, and leaves no subsegment on its
 //! boundary encroached, is deleted. Nothing else changes: the mesh stays constrained Delaunay
 //! (deleting a vertex from a Delaunay triangulation leaves the Delaunay triangulation of the
 //! others), no triangle below the bound is made (the test is the plain angle, without the
@@ -68,10 +68,8 @@ impl Refiner {
             return None;
         }
         let plan = self.mesh.plan_deletion(v, MAX_DEGREE)?;
-        for t in &plan.triangles {
-            if !self.good_planned(*t, plan.region) {
-                return None;
-            }
+        if !plan.triangles.iter().all(|&t| self.good_planned(t)) {
+            return None;
         }
         for &([x, y], w) in &plan.walls {
             let (px, py) = (self.mesh.pt(x), self.mesh.pt(y));
@@ -83,13 +81,14 @@ impl Refiner {
             return None;
         }
         let at = self.mesh.pt(v);
+        // The star: the polygon's edges, each with v.
+        let n = plan.polygon.len();
         let cavity = if self.unrecorded {
             Vec::new()
         } else {
-            self.mesh
-                .closed_star(v)
-                .map(|s| s.iter().map(|e| self.mesh.tri[e.tri()]).collect())
-                .unwrap_or_default()
+            (0..n)
+                .map(|i| [plan.polygon[i], plan.polygon[(i + 1) % n], v])
+                .collect()
         };
         let mut neighbours: Vec<VertexId> = plan
             .polygon
@@ -116,11 +115,12 @@ impl Refiner {
         })
     }
 
-    /// Does the planned triangle `t` (counterclockwise, in `region`) meet the angle bound, the
-    /// area bounds and the size field, as [`Refiner::assess`] would find it, without any
-    /// exemption (and, with §7.2's radius-guarded bound, within ratio 1, stricter than
-    /// `assess`)?
-    fn good_planned(&self, t: [VertexId; 3], region: u32) -> bool {
+    /// Does the planned triangle `t` (counterclockwise) meet the angle bound as
+    /// [`Refiner::assess`] would find it, without any exemption (and, with §7.2's
+    /// radius-guarded bound, within ratio 1, stricter than `assess`)? Coarsening runs only
+    /// where no area bound or size field applies ([`Refiner::sizes_bounded`]), so the angle is
+    /// the only bound.
+    fn good_planned(&self, t: [VertexId; 3]) -> bool {
         let [a, b, c] = t.map(|v| self.mesh.pt(v));
         let s = tri_shape(a, b, c);
         let touches_segment = t.iter().any(|&v| self.info[v].kind == VertexKind::Segment);
@@ -130,26 +130,6 @@ impl Refiner {
             _ => self.ratio_bound,
         };
         // A NaN ratio (a degenerate triangle) is not good either.
-        if s.ratio.is_nan() || s.ratio > bound {
-            return false;
-        }
-        let centroid = Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
-        if self
-            .area_limit_at(region, centroid)
-            .is_some_and(|m| s.area > m)
-        {
-            return false;
-        }
-        if let Some(f) = &self.size_field {
-            let p = [a, b, c];
-            for k in 0..3 {
-                let (u, w) = (p[k], p[(k + 1) % 3]);
-                let h = f.at((u.x + w.x) / 2.0, (u.y + w.y) / 2.0);
-                if u.dist2(w) > h * h {
-                    return false;
-                }
-            }
-        }
-        true
+        !s.ratio.is_nan() && s.ratio <= bound
     }
 }

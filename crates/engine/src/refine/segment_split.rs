@@ -23,28 +23,18 @@ impl Refiner {
         // apices deleted while they are free and inside the circle, and the split uses shells
         // at an end where either triangle spanned the angle (after the deletions the new
         // triangles often reach the neighbouring segment: convex_random_hull_30 at q20 gave 17
-        // triangles, Triangle 16; long_tiny_tip_90deg_1e-3, 96 and 82). Taken once, at the
-        // head of the queue, and kept in the entry (in its ends' order).
+        // triangles, Triangle 16). Taken once, at the head of the queue, and kept in the
+        // entry (in its ends' order; `sides` here is in e's, sub.ends').
+        let reversed = sub.ends != entry.ends;
         let sides = match entry.sides {
-            Some(s) => s,
+            Some(s) => flip_sides(s, reversed),
             None => {
                 let s = self.side_spans(e);
-                let s = if sub.ends == entry.ends {
-                    s
-                } else {
-                    [[s[1][1], s[1][0]], [s[0][1], s[0][0]]]
-                };
                 if let Some(front) = self.seg_queue.front_mut() {
-                    front.sides = Some(s);
+                    front.sides = Some(flip_sides(s, reversed));
                 }
                 s
             }
-        };
-        // In e's order (sub.ends).
-        let sides = if sub.ends == entry.ends {
-            sides
-        } else {
-            [[sides[1][1], sides[1][0]], [sides[0][1], sides[0][0]]]
         };
         let spans = (self.params.local_shells && self.params.uses_shells())
             .then(|| [sides[0][0] || sides[1][0], sides[0][1] || sides[1][1]]);
@@ -163,12 +153,12 @@ impl Refiner {
 
     /// Where the subsegment of `entry` is split: at its midpoint (or §7.3's legal length with
     /// range-restricted splitting) when it is split only for being longer than the area bound
-    /// allows ([`Params::presplit`]), else at [`Refiner::split_point_spanned`]. The presplit runs on the initial triangulation, whose
-    /// large triangles often span the angle at a corner: there Triangle's rule for shells
-    /// would cut the subsegment a third from the corner, and the longer piece, often still
-    /// too long, is cut again (long_tiny_tip_90deg_1e-3 at `-pq30a0.03`: 507 triangles with
-    /// shells there, Triangle 467). Clusters (below 60°), where shells matter, are not
-    /// presplit.
+    /// allows ([`Params::presplit`]), else at [`Refiner::split_point_spanned`]. The presplit
+    /// runs on the initial triangulation, whose large triangles often span the angle at a
+    /// corner: there Triangle's rule for shells would cut the subsegment a third from the
+    /// corner, and the longer piece, often still too long, is cut again
+    /// (long_tiny_tip_90deg_1e-3 at `-pq30a0.03`: 507 triangles with shells there, Triangle
+    /// 467). Clusters (below 60°), where shells matter, are not presplit.
     fn split_point_for(
         &self,
         sub: &SubsegRef,
@@ -184,5 +174,15 @@ impl Refiner {
             return (x.midpoint(y), SplitKind::Midpoint);
         }
         self.split_point_spanned(sub, spans)
+    }
+}
+
+/// [`SegEntry::sides`] seen from the other direction (`reversed`): left and right swap, and
+/// so do the ends.
+fn flip_sides(s: [[bool; 2]; 2], reversed: bool) -> [[bool; 2]; 2] {
+    if reversed {
+        [[s[1][1], s[1][0]], [s[0][1], s[0][0]]]
+    } else {
+        s
     }
 }

@@ -116,31 +116,18 @@ impl Refiner {
 
     /// Triangle 1.6's "acute" test (`splitencsegs`): for each end of subsegment `s`, does a
     /// triangle beside `s` have another subsegment at that end (one triangle spans the angle
-    /// between the two segments there)?
+    /// between the two segments there)? [`Refiner::side_spans`] of either side, joined.
     pub(super) fn spanned_ends(&self, s: &SubsegRef) -> (bool, bool) {
-        let (mut at0, mut at1) = (false, false);
         let Some(e) = self.mesh.find_undirected(s.ends[0], s.ends[1]) else {
             return (false, false);
         };
-        for h in [e, self.mesh.twin[e]] {
-            if h == EdgeId::NONE {
-                continue;
-            }
-            // In h's triangle, prev(h) meets h at its origin, next(h) at its destination.
-            for (edge, end) in [
-                (crate::mesh::prev(h), self.mesh.org(h)),
-                (crate::mesh::next(h), self.mesh.dest(h)),
-            ] {
-                if self.mesh.is_subsegment(edge) {
-                    if end == s.ends[0] {
-                        at0 = true;
-                    } else if end == s.ends[1] {
-                        at1 = true;
-                    }
-                }
-            }
+        let [l, r] = self.side_spans(e);
+        let (at_org, at_dest) = (l[0] || r[0], l[1] || r[1]);
+        if self.mesh.org(e) == s.ends[0] {
+            (at_org, at_dest)
+        } else {
+            (at_dest, at_org)
         }
-        (at0, at1)
     }
 
     /// The point inserted to split a bad triangle: its circumcenter, or with
@@ -157,10 +144,7 @@ impl Refiner {
         // The shortest edge, ties broken as Triangle 1.6's `findcircumcenter` breaks them
         // (the triangle's corners in its order, a new vertex's fan triangles (a, b, v) as
         // Triangle tests them: org, dest, apex): org–dest if strictly the shortest, else
-        // apex–org if shorter than dest–apex, else dest–apex. With the first shortest
-        // (`tri_shape`'s) instead, a symmetric grading put its off-centers on the other
-        // side of isosceles triangles (long_tiny_tip_90deg_1e-3 at q20: 96 triangles,
-        // Triangle 82).
+        // apex–org if shorter than dest–apex, else dest–apex.
         let k = offcenter_edge(crate::geometry::edge_lengths2(pts[0], pts[1], pts[2]));
         let (p, q) = (pts[k], pts[(k + 1) % 3]);
         // Triangle 1.6: offconstant = 0.475·sqrt((1 + cos θ)/(1 − cos θ)) = 0.475·cot(θ/2),
