@@ -87,6 +87,33 @@ fn with_the_paper_s_lens_free_vertices_beyond_the_apexes_are_deleted_too() {
     assert!(beyond > 0, "no deletion beyond the apexes");
 }
 
+/// The apex beside half-edge `h` of the edge `a b` (the third corner of its triangle), and
+/// its side: 0 if it lies left of `a -> b`, else 1.
+fn apex_and_side(
+    m: &refinery_engine::mesh::Mesh,
+    h: refinery_engine::EdgeId,
+    a: VertexId,
+    b: VertexId,
+) -> (VertexId, usize) {
+    let t = refinery_engine::mesh::Mesh::tri_of(h);
+    let w = m
+        .triangle(t)
+        .into_iter()
+        .find(|&v| v != a && v != b)
+        .expect("a corner");
+    (w, side_of(m, a, b, w))
+}
+
+/// 0 if `w` lies left of `a -> b`, else 1.
+fn side_of(m: &refinery_engine::mesh::Mesh, a: VertexId, b: VertexId, w: VertexId) -> usize {
+    let (pa, pb, pw) = (m.pt(a), m.pt(b), m.pt(w));
+    if (pb.x - pa.x) * (pw.y - pa.y) - (pb.y - pa.y) * (pw.x - pa.x) > 0.0 {
+        0
+    } else {
+        1
+    }
+}
+
 /// For the triangle on each side of subsegment `a b` (left of `a → b`, then right): does it
 /// have another subsegment at `a`, and at `b`? (Triangle 1.6's "acute" test, computed here
 /// from the mesh's half-edges.)
@@ -96,15 +123,7 @@ fn sides(m: &refinery_engine::mesh::Mesh, a: VertexId, b: VertexId) -> [[bool; 2
     let mut out = [[false; 2]; 2];
     for h in [Some(e), m.twin(e)].into_iter().flatten() {
         let t = Mesh::tri_of(h);
-        // The side: is the triangle's third vertex left of a -> b?
-        let third = m
-            .triangle(t)
-            .into_iter()
-            .find(|&v| v != a && v != b)
-            .expect("a corner");
-        let (pa, pb, pc) = (m.pt(a), m.pt(b), m.pt(third));
-        let left = (pb.x - pa.x) * (pc.y - pa.y) - (pb.y - pa.y) * (pc.x - pa.x) > 0.0;
-        let side = if left { 0 } else { 1 };
+        let (_, side) = apex_and_side(m, h, a, b);
         for g in Mesh::half_edges(t) {
             if g == h || m.segment_of(g).is_none() {
                 continue;
@@ -177,9 +196,7 @@ fn the_acute_test_is_taken_before_the_deletions() {
                     let s0 = first(&mut current, subsegment.ends);
                     let [a, b] = key(subsegment.ends);
                     let m = before.mesh();
-                    let (pa, pb, pw) = (m.pt(a), m.pt(b), m.pt(*vertex));
-                    let left = (pb.x - pa.x) * (pw.y - pa.y) - (pb.y - pa.y) * (pw.x - pa.x) > 0.0;
-                    let side = s0[if left { 0 } else { 1 }];
+                    let side = s0[side_of(m, a, b, *vertex)];
                     assert!(
                         !side[0] && !side[1],
                         "{vertex} deleted for {a}-{b} on a side whose triangle spanned an angle"
@@ -199,16 +216,8 @@ fn the_acute_test_is_taken_before_the_deletions() {
                     let [a, b] = key(subsegment.ends);
                     let e = m.find_undirected(a, b).expect("the subsegment");
                     for h in [Some(e), m.twin(e)].into_iter().flatten() {
-                        let t = refinery_engine::mesh::Mesh::tri_of(h);
-                        let w = m
-                            .triangle(t)
-                            .into_iter()
-                            .find(|&v| v != a && v != b)
-                            .expect("apex");
-                        let (pa, pb, pw) = (m.pt(a), m.pt(b), m.pt(w));
-                        let left =
-                            (pb.x - pa.x) * (pw.y - pa.y) - (pb.y - pa.y) * (pw.x - pa.x) > 0.0;
-                        let side = s0[if left { 0 } else { 1 }];
+                        let (w, k) = apex_and_side(m, h, a, b);
+                        let side = s0[k];
                         if !side[0] && !side[1] && *reason != SplitReason::TooLongForArea {
                             assert!(
                                 !(before.vertex_info(w).kind == VertexKind::Free
