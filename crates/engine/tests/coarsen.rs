@@ -197,3 +197,60 @@ fn coarsening_makes_no_triangle_below_the_bound() {
         assert!(s.triangles <= without.mesh().num_triangles(), "{name}");
     }
 }
+
+/// Where the star of a vertex already holds triangles below the bound that no split may mend
+/// (here Triangle's `-Y`: the box's sides carry no new vertex), the vertex goes if its deletion
+/// leaves no more of them and none worse: some deletion's star held a triangle below the bound,
+/// and the mesh has fewer triangles, no more below the bound and no smaller angle than without
+/// coarsening.
+#[test]
+fn stars_already_below_the_bound_are_coarsened_when_no_worse() {
+    for (name, angle) in [
+        ("long_tiny_tip_90deg_1e-4", 20.0),
+        ("long_tiny_tip_30deg_1e-3", 20.0),
+    ] {
+        let params = |coarsen| Params {
+            no_steiner: refinery_engine::SteinerBan::Boundary,
+            ..best(angle, None, coarsen)
+        };
+        let (without, _) = run_checked(&case(name), params(false));
+        let (with, evs) = run_with_events(name, params(true));
+        let below = |r: &Refiner| shapes(r).iter().filter(|s| s.0 < angle).count();
+        let smallest = |r: &Refiner| shapes(r).iter().map(|s| s.0).fold(f64::INFINITY, f64::min);
+        let from_bad_stars = evs
+            .iter()
+            .filter(|ev| match ev {
+                Event::Coarsen { cavity, .. } => cavity.iter().any(|&[a, b, c]| {
+                    let m = with.mesh();
+                    let (pa, pb, pc) = (m.pt(a), m.pt(b), m.pt(c));
+                    // The deleted vertex's point is still stored: its star's angles.
+                    angle_at(pa, pb, pc)
+                        .min(angle_at(pb, pc, pa))
+                        .min(angle_at(pc, pa, pb))
+                        < angle
+                }),
+                _ => false,
+            })
+            .count();
+        assert!(
+            from_bad_stars > 0,
+            "{name}: no star below the bound was coarsened"
+        );
+        assert!(
+            with.mesh().num_triangles() < without.mesh().num_triangles(),
+            "{name}: {} triangles with coarsening, {} without",
+            with.mesh().num_triangles(),
+            without.mesh().num_triangles()
+        );
+        assert!(
+            below(&with) <= below(&without),
+            "{name}: {} below, {} without",
+            below(&with),
+            below(&without)
+        );
+        assert!(
+            smallest(&with) >= smallest(&without) - 1e-9,
+            "{name}: smallest angle"
+        );
+    }
+}

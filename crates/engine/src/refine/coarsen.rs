@@ -8,10 +8,11 @@
 //! earlier one unnecessary (a grading from a tiny feature out to a large box keeps a few
 //! rings more than it needs). A free vertex whose star polygon, re-triangulated Delaunay as
 //! Line 40's deletions do ([`crate::mesh::Mesh::plan_deletion`]), has only triangles within
-//! the angle bound, and leaves no subsegment on its
+//! the angle bound (or, where the star already has triangles outside it, no more of them and
+//! none worse: [`Refiner::no_worse`]), and leaves no subsegment on its
 //! boundary encroached, is deleted. Nothing else changes: the mesh stays constrained Delaunay
 //! (deleting a vertex from a Delaunay triangulation leaves the Delaunay triangulation of the
-//! others), no triangle below the bound is made (the test is the plain angle, without the
+//! others), no triangle below the bound is added (the test is the plain angle, without the
 //! Terminator's or Miller, Pav and Walkington's exemptions), and the run ends, since nothing
 //! is inserted: each vertex is tried once, and again only when a neighbour goes.
 
@@ -68,7 +69,7 @@ impl Refiner {
             return None;
         }
         let plan = self.mesh.plan_deletion(v, MAX_DEGREE)?;
-        if !plan.triangles.iter().all(|&t| self.good_planned(t)) {
+        if !plan.triangles.iter().all(|&t| self.good_planned(t)) && !self.no_worse(v, &plan) {
             return None;
         }
         for &([x, y], w) in &plan.walls {
@@ -113,6 +114,36 @@ impl Refiner {
             at,
             cavity,
         })
+    }
+
+    /// Would `v`'s deletion leave its star no worse where it is already outside the bound: no
+    /// more triangles outside the bound than the star has now (by [`Refiner::good_planned`]),
+    /// and none with a larger circumradius-to-shortest-edge ratio (a smaller angle) than its
+    /// worst? Triangles stay outside the bound where no split may mend them: a subsegment
+    /// that may carry no vertex (Triangle's `-Y`), a small input angle, a split the
+    /// Terminator declined. A vertex inserted for such a triangle that left it bad, or moved
+    /// the badness next door, does nothing for the mesh (`double_hex3.poly` with `-pqY`:
+    /// 26 triangles, 11 below 20°, where Triangle makes 24; without that vertex 24, the same 11).
+    fn no_worse(&self, v: VertexId, plan: &crate::delete::PlannedDeletion) -> bool {
+        let n = plan.polygon.len();
+        let old: Vec<[VertexId; 3]> = (0..n)
+            .map(|i| [plan.polygon[i], plan.polygon[(i + 1) % n], v])
+            .collect();
+        let worst = |ts: &[[VertexId; 3]]| {
+            ts.iter()
+                .map(|t| {
+                    let [a, b, c] = t.map(|w| self.mesh.pt(w));
+                    let r = tri_shape(a, b, c).ratio;
+                    if r.is_nan() {
+                        f64::INFINITY
+                    } else {
+                        r
+                    }
+                })
+                .fold(0.0f64, f64::max)
+        };
+        let bad = |ts: &[[VertexId; 3]]| ts.iter().filter(|&&t| !self.good_planned(t)).count();
+        bad(&plan.triangles) <= bad(&old) && worst(&plan.triangles) <= worst(&old)
     }
 
     /// Does the planned triangle `t` (counterclockwise) meet the angle bound as
