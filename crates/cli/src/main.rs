@@ -94,8 +94,9 @@ bounds need before the triangles are refined. The switches below change that;
   --presplit   with an area bound, split every subsegment longer than an edge of a triangle
                meeting both bounds can be before refining the triangles (the default;
                --no-presplit leaves it to be encroached, as Triangle does)
-  --no-coarsen once refinement is done, keep every free vertex (the default removes each
-               whose deletion leaves only triangles within the bounds and no subsegment
+  --no-coarsen once refinement is done, keep every vertex it added (the default removes each
+               free vertex, and each on a segment with its two subsegments joined, whose
+               deletion leaves only triangles within the bounds and no subsegment
                encroached; --coarsen turns it on with --ruppert)
   --no-wide-apices
                above the bound Table 1 proves (20.7 degrees with circles, 25.7 with lenses)

@@ -15,7 +15,7 @@
 //! everywhere else.
 
 use crate::geometry::{incircle, orient2d};
-use crate::mesh::{next, EdgeId, Mesh, TriId, VertexId};
+use crate::mesh::{next, prev, EdgeId, Mesh, TriId, VertexId, NONE};
 
 /// A planned triangle of the star polygon: corners as indices into the polygon, counter-
 /// clockwise, and the planned triangle (and its edge, 0 or 1) across its edge `hi → lo`.
@@ -165,6 +165,215 @@ impl Mesh {
             walls,
             polygon: poly,
         })
+    }
+
+    /// The star of a vertex inside a segment, as the sides of that segment: for each side
+    /// (one on the domain's boundary, two inside it), the star's half-edges leaving `v`
+    /// counterclockwise, from the subsegment `v → a` to the last before `v → b`, and the
+    /// segment's id. `None` unless exactly two of the star's edges are subsegments, of the
+    /// same segment, and the star has at most `max_degree` triangles.
+    fn segment_star(&self, v: VertexId, max_degree: usize) -> Option<(Vec<Vec<EdgeId>>, u32)> {
+        let start = self.vert_edge[v];
+        if start == EdgeId::NONE {
+            return None;
+        }
+        // Clockwise to the first edge of an open star (a boundary edge), or once around.
+        let mut first = start;
+        let mut closed = false;
+        for _ in 0..=max_degree {
+            let t = self.twin[first];
+            if t == EdgeId::NONE {
+                break;
+            }
+            let g = next(t);
+            if g == start {
+                closed = true;
+                break;
+            }
+            first = g;
+        }
+        if !closed && self.twin[first] != EdgeId::NONE {
+            return None; // more than max_degree triangles
+        }
+        let mut edges = Vec::with_capacity(max_degree);
+        let mut e = first;
+        loop {
+            edges.push(e);
+            if edges.len() > max_degree {
+                return None;
+            }
+            let t = self.twin[prev(e)];
+            if t == EdgeId::NONE {
+                if closed {
+                    return None;
+                }
+                break;
+            }
+            if t == first {
+                if !closed {
+                    return None;
+                }
+                break;
+            }
+            e = t;
+        }
+        let subs: Vec<usize> = (0..edges.len())
+            .filter(|&i| self.is_subsegment(edges[i]))
+            .collect();
+        if closed {
+            let [i, j] = subs[..] else { return None };
+            let seg = self.seg[edges[i]];
+            if seg == NONE || self.seg[edges[j]] != seg {
+                return None;
+            }
+            let mut a = edges[i..j].to_vec();
+            let mut b = edges[j..].to_vec();
+            b.extend_from_slice(&edges[..i]);
+            a.shrink_to_fit();
+            Some((vec![a, b], seg))
+        } else {
+            // The last boundary edge: from the last triangle's apex back to v.
+            let last = prev(*edges.last()?);
+            let seg = self.seg[first];
+            if subs != [0] || seg == NONE || self.seg[last] != seg {
+                return None;
+            }
+            Some((vec![edges], seg))
+        }
+    }
+
+    /// The polygon of one side of a segment vertex's star (counterclockwise, from `a` to `b`;
+    /// its closing edge `b → a` the subsegment that replaces the two).
+    fn side_polygon(&self, side: &[EdgeId]) -> Vec<VertexId> {
+        let mut poly: Vec<VertexId> = side.iter().map(|&e| self.dest(e)).collect();
+        poly.push(self.apex(side[side.len() - 1]));
+        poly
+    }
+
+    /// What [`Mesh::delete_segment_vertex`] would make of the star of `v`, a vertex inside a
+    /// segment whose two subsegments would become one: for each side of the segment, the
+    /// side's new triangles, its walls (the subsegment that replaces the two among them) and
+    /// polygon, as [`Mesh::plan_deletion`] gives them for a free vertex; and the triangles of
+    /// the star now, `[dest, apex, v]` of each edge. `None` where the deletion cannot be made
+    /// (see [`Mesh::delete_segment_vertex`]) or the star has more than `max_degree` triangles.
+    pub(crate) fn plan_segment_deletion(
+        &self,
+        v: VertexId,
+        max_degree: usize,
+    ) -> Option<(Vec<PlannedDeletion>, Vec<[VertexId; 3]>)> {
+        let (sides, _) = self.segment_star(v, max_degree)?;
+        let mut out = Vec::with_capacity(2);
+        let mut star = Vec::with_capacity(max_degree);
+        for side in &sides {
+            let poly = self.side_polygon(side);
+            if poly.len() < 3 {
+                return None;
+            }
+            let plan = self.plan_polygon(&poly)?;
+            let n = poly.len();
+            let mut tris = Vec::with_capacity(plan.len());
+            let mut walls = Vec::new();
+            for p in &plan {
+                let [lo, k, hi] = p.corners;
+                for (x, y, opp) in [(lo, k, hi), (k, hi, lo)] {
+                    if y == x + 1 && self.is_subsegment(next(side[x])) {
+                        walls.push(([poly[x], poly[y]], poly[opp]));
+                    }
+                }
+                if p.parent.is_none() {
+                    walls.push(([poly[n - 1], poly[0]], poly[k]));
+                }
+                tris.push([poly[lo], poly[k], poly[hi]]);
+            }
+            star.extend(side.iter().map(|&e| [self.dest(e), self.apex(e), v]));
+            out.push(PlannedDeletion {
+                triangles: tris,
+                walls,
+                polygon: poly,
+            });
+        }
+        Some((out, star))
+    }
+
+    /// Deletes `v`, a vertex inside a segment, joining its two subsegments `a v` and `v b`
+    /// into `a b`; each side of the segment is re-triangulated constrained Delaunay as
+    /// [`Mesh::delete_vertex`] does a free vertex's star, with `a b` as the side's base.
+    /// Returns the new triangles in `changed`, or `false` (and changes nothing) if exactly two
+    /// of `v`'s star edges are not subsegments of one segment, the star has more than
+    /// `max_degree` triangles, or a side's plan is not strictly counterclockwise.
+    pub(crate) fn delete_segment_vertex(
+        &mut self,
+        v: VertexId,
+        max_degree: usize,
+        changed: &mut Vec<TriId>,
+    ) -> bool {
+        changed.clear();
+        let Some((sides, seg)) = self.segment_star(v, max_degree) else {
+            return false;
+        };
+        let mut plans = Vec::with_capacity(2);
+        for side in &sides {
+            let poly = self.side_polygon(side);
+            if poly.len() < 3 {
+                return false;
+            }
+            let Some(plan) = self.plan_polygon(&poly) else {
+                return false;
+            };
+            // For each polygon edge poly[m] -> poly[m + 1]: the half-edge outside and its
+            // segment id.
+            let outer: Vec<(EdgeId, u32)> = side
+                .iter()
+                .map(|&e| (self.twin[next(e)], self.seg[next(e)]))
+                .collect();
+            plans.push((poly, plan, outer, self.region[side[0].tri()]));
+        }
+        for side in &sides {
+            for &e in side {
+                self.kill_tri(e.tri());
+            }
+        }
+        self.vert_edge[v] = EdgeId::NONE;
+        let mut diagonals = Vec::new();
+        let mut chords = Vec::with_capacity(2);
+        for (poly, plan, outer, region) in &plans {
+            let base = changed.len();
+            for p in plan {
+                let [lo, k, hi] = p.corners;
+                let t = self.alloc_tri([poly[lo], poly[k], poly[hi]], *region);
+                for (h, a, b) in [(t.edge(0), lo, k), (t.edge(1), k, hi)] {
+                    if b == a + 1 {
+                        let (tw, sg) = outer[a];
+                        self.link(h, tw);
+                        self.seg[h] = sg;
+                    }
+                }
+                match p.parent {
+                    None => {
+                        // The base poly[n-1] -> poly[0]: the new subsegment.
+                        self.seg[t.edge(2)] = seg;
+                        chords.push(t.edge(2));
+                    }
+                    Some((q, k)) => {
+                        let h = changed[base + q].edge(k);
+                        self.link(t.edge(2), h);
+                        diagonals.push(h);
+                    }
+                }
+                changed.push(t);
+            }
+        }
+        if let [x, y] = chords[..] {
+            self.link(x, y);
+        }
+        for &t in changed.iter() {
+            self.touch_tri(t);
+        }
+        self.legalize(&mut diagonals, changed);
+        changed.sort_unstable();
+        changed.dedup();
+        changed.retain(|&t| self.is_alive(t));
+        true
     }
 
     /// Triangle's `triangulatepolygon` on the polygon `poly` (ccw), as a plan: parents come

@@ -9,6 +9,27 @@ use common::{angle_at, case, run_checked};
 use refinery_engine::trace::Event;
 use refinery_engine::{Params, Point, Refiner, VertexKind};
 
+/// Was `v` (deleted by coarsening) on the domain's boundary: is its star, as its event gives
+/// it, open — an edge of the star in one of its triangles only?
+fn is_on_boundary(_r: &Refiner, v: refinery_engine::VertexId, evs: &[Event]) -> bool {
+    let cavity = evs
+        .iter()
+        .find_map(|e| match e {
+            Event::Coarsen { vertex, cavity, .. } if *vertex == v => Some(cavity),
+            _ => None,
+        })
+        .expect("its event");
+    // Each triangle [x, y, v] has the edges v-x and y-v; in a closed star each edge from v
+    // is in two triangles.
+    let mut count = std::collections::BTreeMap::new();
+    for t in cavity {
+        for &w in t.iter().filter(|&&w| w != v) {
+            *count.entry(w).or_insert(0) += 1;
+        }
+    }
+    count.values().any(|&c| c == 1)
+}
+
 /// Every event of a run and the refiner at its end (checked after every step).
 fn run_with_events(name: &str, params: Params) -> (Refiner, Vec<Event>) {
     let p = case(name);
@@ -94,11 +115,19 @@ fn coarsening_removes_vertices_and_keeps_every_bound() {
         assert_eq!(removed, s1.coarsened, "{name}: one event per removal");
         assert!(removed > 0, "{name}: nothing removed");
         // Refinement is the same up to the removals (coarsening starts when it ends), and
-        // each removal of an interior vertex takes it and two triangles away (Euler).
+        // each removal takes a vertex and two triangles away (Euler), or one where a vertex on
+        // the domain's boundary goes.
+        let on_boundary = evs
+            .iter()
+            .filter(|e| match e {
+                Event::Coarsen { vertex, .. } => is_on_boundary(&with, *vertex, &evs),
+                _ => false,
+            })
+            .count();
         assert_eq!(s0.vertices - s1.vertices, removed, "{name}: vertices");
         assert_eq!(
             s0.triangles - s1.triangles,
-            2 * removed,
+            2 * removed - on_boundary,
             "{name}: triangles"
         );
         assert_eq!(without.mesh().num_triangles(), s0.triangles);
@@ -114,11 +143,17 @@ fn removals_are_free_vertices_after_refinement() {
         .iter()
         .position(|e| matches!(e, Event::Coarsen { .. }))
         .expect("a removal");
+    let mut kinds = std::collections::BTreeSet::new();
     for (i, e) in evs.iter().enumerate() {
         match e {
             Event::Coarsen { vertex, at, cavity } => {
                 assert!(i >= first);
-                assert_eq!(r.vertex_info(*vertex).kind, VertexKind::Free);
+                let kind = r.vertex_info(*vertex).kind;
+                assert!(
+                    matches!(kind, VertexKind::Free | VertexKind::Segment),
+                    "{kind:?}"
+                );
+                kinds.insert(format!("{kind:?}"));
                 assert!(
                     r.vertex_info(*vertex).deleted.is_some(),
                     "{vertex:?} is gone"
@@ -145,6 +180,11 @@ fn removals_are_free_vertices_after_refinement() {
             );
         }
     }
+    assert_eq!(
+        kinds.into_iter().collect::<Vec<_>>(),
+        ["Free", "Segment"],
+        "free vertices and vertices on segments both go"
+    );
 }
 
 /// With an area bound (or a size field) the bound places the vertices: nothing is removed.
@@ -252,5 +292,87 @@ fn stars_already_below_the_bound_are_coarsened_when_no_worse() {
             smallest(&with) >= smallest(&without) - 1e-9,
             "{name}: smallest angle"
         );
+    }
+}
+
+/// Vertices refinement put on segments go too, their two subsegments joined, where the joined
+/// subsegment is not encroached: measured here from the points, each subsegment of the final
+/// mesh is seen from the triangles' corners beside it at less than 180° - 2θ with the
+/// default's lens (implied there by the angle bound) and at no more than 90° with Triangle's
+/// `-D` (the open diametral circle, where it is not); every triangle is within the bound, and
+/// the mesh has fewer triangles than removing free vertices alone leaves (the count without
+/// coarsening minus two per free vertex removed).
+#[test]
+fn segment_vertices_are_coarsened_and_no_subsegment_is_left_encroached() {
+    use refinery_engine::Encroachment;
+    for (name, angle, rule) in [
+        ("comb_segments_10_gap1e-2", 20.0, Encroachment::BoundLens),
+        ("long_tiny_tip_90deg_1e-3", 20.0, Encroachment::BoundLens),
+        ("long_tiny_tip_90deg_1e-6", 25.0, Encroachment::BoundLens),
+        ("comb_segments_10_gap1e-2", 20.0, Encroachment::OpenCircle),
+        ("long_tiny_tip_90deg_1e-6", 20.0, Encroachment::OpenCircle),
+    ] {
+        let params = |coarsen| Params {
+            encroachment: rule,
+            ..best(angle, None, coarsen)
+        };
+        let (without, _) = run_checked(&case(name), params(false));
+        let (with, evs) = run_with_events(name, params(true));
+        let kind_of = |e: &Event| match e {
+            Event::Coarsen { vertex, .. } => Some(with.vertex_info(*vertex).kind),
+            _ => None,
+        };
+        let on_segments = evs
+            .iter()
+            .filter(|e| kind_of(e) == Some(VertexKind::Segment))
+            .count();
+        let free = evs
+            .iter()
+            .filter(|e| kind_of(e) == Some(VertexKind::Free))
+            .count();
+        assert!(
+            on_segments > 0,
+            "{name} {rule:?}: no vertex on a segment removed"
+        );
+        assert!(
+            with.mesh().num_triangles() < without.mesh().num_triangles() - 2 * free,
+            "{name} {rule:?}: {} triangles, {} without coarsening, {free} free vertices removed",
+            with.mesh().num_triangles(),
+            without.mesh().num_triangles()
+        );
+        for (ang, _) in shapes(&with) {
+            assert!(
+                ang >= angle - 1e-9,
+                "{name} {rule:?}: a triangle of {ang:.4}°"
+            );
+        }
+        let m = with.mesh();
+        let mut subsegments = 0;
+        for t in m.triangles() {
+            let [a, b, c] = m.tri_points(t);
+            for k in 0..3u32 {
+                if !m.is_subsegment(t.edge(k)) {
+                    continue;
+                }
+                subsegments += 1;
+                let (x, y, w) = match k {
+                    0 => (a, b, c),
+                    1 => (b, c, a),
+                    _ => (c, a, b),
+                };
+                let seen = angle_at(x, w, y);
+                let ok = match rule {
+                    Encroachment::OpenCircle => {
+                        (x.x - w.x) * (y.x - w.x) + (x.y - w.y) * (y.y - w.y) >= 0.0
+                    }
+                    _ => seen < 180.0 - 2.0 * angle,
+                };
+                assert!(
+                    ok,
+                    "{name} {rule:?}: a subsegment seen at {seen:.3}° from beside it"
+                );
+            }
+        }
+        assert!(subsegments > 0);
     }
 }

@@ -8,9 +8,16 @@
 //! earlier one unnecessary (a grading from a tiny feature out to a large box keeps a few
 //! rings more than it needs). A free vertex whose star polygon, re-triangulated Delaunay as
 //! Line 40's deletions do ([`crate::mesh::Mesh::plan_deletion`]), has only triangles within
-//! the angle bound (or, where the star already has triangles outside it, no more of them and
-//! none worse: [`Refiner::no_worse`]), and leaves no subsegment on its
-//! boundary encroached, is deleted. Nothing else changes: the mesh stays constrained Delaunay
+//! the angle bound (or, with Triangle's `-Y`, where the star already has triangles outside it
+//! that no split may mend, no more of them and none worse: [`Refiner::no_worse`]), and leaves
+//! no subsegment on its boundary encroached, is deleted. A vertex refinement put inside a
+//! segment goes the same way, its two subsegments joined into one
+//! ([`crate::mesh::Mesh::plan_segment_deletion`]: each side of the segment re-triangulated on
+//! the joined subsegment), if the joined subsegment is not encroached either — the mesh is then
+//! one refinement would have been content with, as Fig. A.1's Lines 3–5 would not split that
+//! subsegment (a long segment graded toward a tiny feature keeps many more vertices than its
+//! final neighbourhood needs: `comb_segments_10_gap1e-2` at q20, 1,572 triangles without
+//! coarsening, 960 with it; Triangle 1,580). Nothing else changes: the mesh stays constrained Delaunay
 //! (deleting a vertex from a Delaunay triangulation leaves the Delaunay triangulation of the
 //! others), no triangle below the bound is added (the test is the plain angle, without the
 //! Terminator's or Miller, Pav and Walkington's exemptions), and the run ends, since nothing
@@ -23,6 +30,10 @@ use super::*;
 /// could go; of 7, 5%; of 8, 1.4%; of more, under 0.5%. Those of 7 and more were half the
 /// tries and a quarter of the removals (12,308 with all, 8,790 without).
 const MAX_DEGREE: usize = 6;
+
+/// The most triangles around a segment vertex that coarsening tries: its star has a side
+/// more than a free vertex's (a segment vertex inside the domain has about 6 to 8).
+const MAX_SEGMENT_DEGREE: usize = 8;
 
 impl Refiner {
     /// Is the size of the triangles bounded (an area bound, global, regional or by an `.area`
@@ -46,7 +57,7 @@ impl Refiner {
         self.phase = Phase::Coarsening;
         let mut todo: Vec<VertexId> = (0..self.info.len())
             .map(VertexId::from_index)
-            .filter(|&v| self.info[v].kind == VertexKind::Free && self.info[v].deleted.is_none())
+            .filter(|&v| self.coarsenable(v))
             .collect();
         // Popped from the end: the highest slot last.
         todo.sort_unstable_by_key(|&v| std::cmp::Reverse(self.mesh.vert_edge[v]));
@@ -63,14 +74,29 @@ impl Refiner {
         None
     }
 
+    /// A free vertex, or a vertex refinement put inside a segment, not deleted.
+    fn coarsenable(&self, v: VertexId) -> bool {
+        matches!(self.info[v].kind, VertexKind::Free | VertexKind::Segment)
+            && self.info[v].deleted.is_none()
+    }
+
     /// Deletes `v` if every triangle its deletion leaves meets the bounds.
     fn try_coarsen(&mut self, v: VertexId) -> Option<Event> {
-        if self.info[v].kind != VertexKind::Free || self.info[v].deleted.is_some() {
+        if !self.coarsenable(v) {
             return None;
         }
+        if self.info[v].kind == VertexKind::Segment {
+            return self.try_coarsen_segment_vertex(v);
+        }
         let plan = self.mesh.plan_deletion(v, MAX_DEGREE)?;
-        if !plan.triangles.iter().all(|&t| self.good_planned(t)) && !self.no_worse(v, &plan) {
-            return None;
+        if !plan.triangles.iter().all(|&t| self.good_planned(t)) {
+            let n = plan.polygon.len();
+            let old: Vec<[VertexId; 3]> = (0..n)
+                .map(|i| [plan.polygon[i], plan.polygon[(i + 1) % n], v])
+                .collect();
+            if self.params.no_steiner == SteinerBan::Off || !self.no_worse(&old, &plan.triangles) {
+                return None;
+            }
         }
         for &([x, y], w) in &plan.walls {
             let (px, py) = (self.mesh.pt(x), self.mesh.pt(y));
@@ -95,7 +121,7 @@ impl Refiner {
             .polygon
             .iter()
             .copied()
-            .filter(|&w| self.info[w].kind == VertexKind::Free)
+            .filter(|&w| self.coarsenable(w))
             .collect();
         // Tried next in increasing id order (the last pushed is tried first).
         neighbours.sort_unstable_by(|a, b| b.cmp(a));
@@ -116,19 +142,17 @@ impl Refiner {
         })
     }
 
-    /// Would `v`'s deletion leave its star no worse where it is already outside the bound: no
+    /// Would a deletion that turns the star triangles `old` into `new` leave them no worse
+    /// where they are already outside the bound (only with [`Params::no_steiner`]): no
     /// more triangles outside the bound than the star has now (by [`Refiner::good_planned`]),
     /// and none with a larger circumradius-to-shortest-edge ratio (a smaller angle) than its
-    /// worst? Triangles stay outside the bound where no split may mend them: a subsegment
-    /// that may carry no vertex (Triangle's `-Y`), a small input angle, a split the
-    /// Terminator declined. A vertex inserted for such a triangle that left it bad, or moved
-    /// the badness next door, does nothing for the mesh (`double_hex3.poly` with `-pqY`:
-    /// 26 triangles, 11 below 20°, where Triangle makes 24; without that vertex 24, the same 11).
-    fn no_worse(&self, v: VertexId, plan: &crate::delete::PlannedDeletion) -> bool {
-        let n = plan.polygon.len();
-        let old: Vec<[VertexId; 3]> = (0..n)
-            .map(|i| [plan.polygon[i], plan.polygon[(i + 1) % n], v])
-            .collect();
+    /// worst? With `-Y`, triangles stay outside the bound beside the subsegments that may carry
+    /// no vertex; a vertex inserted for such a triangle that left it bad, or moved the badness
+    /// next door, does nothing for the mesh (`double_hex3.poly` with `-pqY`: 26 triangles, 11
+    /// below 20°, where Triangle makes 24; without that vertex 24, the same 11). Not elsewhere:
+    /// a count does not see the triangles' size, and near a small input angle the rule would
+    /// trade bad triangles for fewer, larger ones.
+    fn no_worse(&self, old: &[[VertexId; 3]], new: &[[VertexId; 3]]) -> bool {
         let worst = |ts: &[[VertexId; 3]]| {
             ts.iter()
                 .map(|t| {
@@ -143,7 +167,59 @@ impl Refiner {
                 .fold(0.0f64, f64::max)
         };
         let bad = |ts: &[[VertexId; 3]]| ts.iter().filter(|&&t| !self.good_planned(t)).count();
-        bad(&plan.triangles) <= bad(&old) && worst(&plan.triangles) <= worst(&old)
+        bad(new) <= bad(old) && worst(new) <= worst(old)
+    }
+
+    /// Deletes `v`, a vertex inside a segment, joining its two subsegments into one, if every
+    /// triangle its deletion leaves meets the bounds (or is no worse, [`Refiner::no_worse`]),
+    /// the joined subsegment and every other on the star's boundary is not encroached by the
+    /// vertex that would then face it, and each side's new triangles are strictly Delaunay.
+    /// The mesh is then what refinement would have left had it never split there: the
+    /// subsegment is not encroached, so Fig. A.1's Lines 3–5 would not split it.
+    fn try_coarsen_segment_vertex(&mut self, v: VertexId) -> Option<Event> {
+        let (plans, old) = self.mesh.plan_segment_deletion(v, MAX_SEGMENT_DEGREE)?;
+        let new: Vec<[VertexId; 3]> = plans
+            .iter()
+            .flat_map(|p| p.triangles.iter().copied())
+            .collect();
+        if !new.iter().all(|&t| self.good_planned(t)) {
+            return None;
+        }
+        for plan in &plans {
+            for &([x, y], w) in &plan.walls {
+                let (px, py) = (self.mesh.pt(x), self.mesh.pt(y));
+                if self.encroaches(px, py, self.mesh.pt(w)) {
+                    return None;
+                }
+            }
+            if !plan.strictly_delaunay(&self.mesh) {
+                return None;
+            }
+        }
+        let at = self.mesh.pt(v);
+        let mut neighbours: Vec<VertexId> = plans
+            .iter()
+            .flat_map(|p| p.polygon.iter().copied())
+            .filter(|&w| w != v && self.coarsenable(w))
+            .collect();
+        neighbours.sort_unstable_by(|a, b| b.cmp(a));
+        neighbours.dedup();
+        let mut changed = std::mem::take(&mut self.new_tris);
+        let ok = self
+            .mesh
+            .delete_segment_vertex(v, MAX_SEGMENT_DEGREE, &mut changed);
+        self.new_tris = changed;
+        if !ok {
+            return None;
+        }
+        self.coarsened += 1;
+        self.info[v].deleted = Some(self.steps + 1);
+        self.coarsen_todo.extend(neighbours);
+        Some(Event::Coarsen {
+            vertex: v,
+            at,
+            cavity: if self.unrecorded { Vec::new() } else { old },
+        })
     }
 
     /// Does the planned triangle `t` (counterclockwise) meet the angle bound as

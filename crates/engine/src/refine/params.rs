@@ -78,8 +78,9 @@ pub struct Params {
     /// mesher's default (`bench/real.py` prints its effect on `../shared/real-inputs`).
     pub wide_apices: bool,
     /// Once both queues are empty, remove each free vertex whose deletion leaves only
-    /// triangles within the angle bound, the area bounds and the size field, and no
-    /// subsegment encroached (`coarsen` in the text form; [`Event::Coarsen`]). Refinement
+    /// triangles within the angle bound and no subsegment encroached, and each vertex
+    /// refinement put on a segment whose two subsegments can be joined the same way
+    /// (`coarsen` in the text form; [`Event::Coarsen`]). Refinement
     /// keeps vertices a later insertion made unnecessary, most of all in gradings from tiny
     /// features; the mesh stays constrained Delaunay and no triangle below the bound is made.
     /// Not where an area bound or a size field bounds the triangles' size: the bound places
@@ -312,7 +313,9 @@ impl Params {
     /// Triangle's triangles at 20/25° and 0.969 at 30/33° before, 0.961 at 20–33° after (with
     /// coarsening's stars capped at 6 triangles; 0.958 without the cap), runs at 1.05× or more
     /// 5 → 4 of 252; on `bench/mesher.py`'s 60 inputs 0.940/0.940/0.953/0.950 at 20/25/30/33°
-    /// (0.949/0.958/0.969/0.952 before), for about a sixth more process time there.
+    /// (0.949/0.958/0.969/0.952 before), for about a sixth more process time there. With
+    /// vertices on segments coarsened too: 0.942 on `../shared/real-inputs`, 3 runs of 252 at
+    /// 1.05× or more (`bench/results.md`, 2026-12-25T10:37Z).
     pub fn best() -> Params {
         Params {
             encroachment: Encroachment::BoundLens,
