@@ -14,7 +14,7 @@ pub enum Breakpoint {
     Rejected,
     /// A subsegment is split: any (`None`) or one of segment `Some(s)`.
     Split(Option<u32>),
-    /// A free vertex is deleted (Line 40 with lenses and Chew's rule, or by coarsening).
+    /// A free vertex is deleted (Line 40 with lenses and Chew's rule), or a vertex by coarsening.
     Deleted,
     /// The Terminator (or the interior bound) declines a split.
     Declined,

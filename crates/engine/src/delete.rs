@@ -84,13 +84,35 @@ impl Mesh {
         }
         self.vert_edge[v] = EdgeId::NONE;
         let mut diagonals = Vec::with_capacity(n);
-        for p in &plan {
+        let base = self.build_planned(&poly, &plan, &outer, region, changed, &mut diagonals);
+        let (tw, sg) = outer[n - 1];
+        self.link(base, tw);
+        self.seg[base] = sg;
+        self.finish_deletion(&mut diagonals, changed);
+        true
+    }
+
+    /// Makes the planned triangles of the polygon `poly` (appended to `changed`), each linked
+    /// to the half-edge outside its polygon edges (`outer[m]` for `poly[m] -> poly[m + 1]`, with
+    /// its segment id) and to its parent across their diagonal (queued in `diagonals`).
+    /// Returns the first triangle's base, `poly[n - 1] -> poly[0]`, for the caller to link.
+    fn build_planned(
+        &mut self,
+        poly: &[VertexId],
+        plan: &[Planned],
+        outer: &[(EdgeId, u32)],
+        region: u32,
+        changed: &mut Vec<TriId>,
+        diagonals: &mut Vec<EdgeId>,
+    ) -> EdgeId {
+        let first = changed.len();
+        let mut base = EdgeId::NONE;
+        for p in plan {
             let [lo, k, hi] = p.corners;
             let t = self.alloc_tri([poly[lo], poly[k], poly[hi]], region);
             // Edges lo -> k and k -> hi are polygon edges when adjacent; otherwise the
             // sub-polygon planned after this triangle links to them.
-            for (h, a) in [(t.edge(0), lo), (t.edge(1), k)] {
-                let b = if h == t.edge(0) { k } else { hi };
+            for (h, a, b) in [(t.edge(0), lo, k), (t.edge(1), k, hi)] {
                 if b == a + 1 {
                     let (tw, sg) = outer[a];
                     self.link(h, tw);
@@ -98,27 +120,28 @@ impl Mesh {
                 }
             }
             match p.parent {
-                None => {
-                    let (tw, sg) = outer[n - 1];
-                    self.link(t.edge(2), tw);
-                    self.seg[t.edge(2)] = sg;
-                }
+                None => base = t.edge(2),
                 Some((q, k)) => {
-                    let h = changed[q].edge(k);
+                    let h = changed[first + q].edge(k);
                     self.link(t.edge(2), h);
                     diagonals.push(h);
                 }
             }
             changed.push(t);
         }
+        base
+    }
+
+    /// After a deletion made the triangles in `changed`: their corners' `vert_edge`, Lawson's
+    /// flips on the new `diagonals`, and `changed` as the live new triangles, sorted.
+    fn finish_deletion(&mut self, diagonals: &mut Vec<EdgeId>, changed: &mut Vec<TriId>) {
         for &t in changed.iter() {
             self.touch_tri(t);
         }
-        self.legalize(&mut diagonals, changed);
+        self.legalize(diagonals, changed);
         changed.sort_unstable();
         changed.dedup();
         changed.retain(|&t| self.is_alive(t));
-        true
     }
 
     /// What [`Mesh::delete_vertex`] would make of `v`'s star, without touching the mesh: the
@@ -174,7 +197,8 @@ impl Mesh {
     /// same segment, and the star has at most `max_degree` triangles.
     fn segment_star(&self, v: VertexId, max_degree: usize) -> Option<(Vec<Vec<EdgeId>>, u32)> {
         let start = self.vert_edge[v];
-        if start == EdgeId::NONE {
+        // A vertex the domain touches in two fans (pinched) has no one star to rebuild.
+        if start == EdgeId::NONE || self.pinched.get(v.index()).copied().unwrap_or(false) {
             return None;
         }
         // Clockwise to the first edge of an open star (a boundary edge), or once around.
@@ -337,42 +361,15 @@ impl Mesh {
         let mut diagonals = Vec::new();
         let mut chords = Vec::with_capacity(2);
         for (poly, plan, outer, region) in &plans {
-            let base = changed.len();
-            for p in plan {
-                let [lo, k, hi] = p.corners;
-                let t = self.alloc_tri([poly[lo], poly[k], poly[hi]], *region);
-                for (h, a, b) in [(t.edge(0), lo, k), (t.edge(1), k, hi)] {
-                    if b == a + 1 {
-                        let (tw, sg) = outer[a];
-                        self.link(h, tw);
-                        self.seg[h] = sg;
-                    }
-                }
-                match p.parent {
-                    None => {
-                        // The base poly[n-1] -> poly[0]: the new subsegment.
-                        self.seg[t.edge(2)] = seg;
-                        chords.push(t.edge(2));
-                    }
-                    Some((q, k)) => {
-                        let h = changed[base + q].edge(k);
-                        self.link(t.edge(2), h);
-                        diagonals.push(h);
-                    }
-                }
-                changed.push(t);
-            }
+            // The base poly[n-1] -> poly[0]: the new subsegment.
+            let base = self.build_planned(poly, plan, outer, *region, changed, &mut diagonals);
+            self.seg[base] = seg;
+            chords.push(base);
         }
         if let [x, y] = chords[..] {
             self.link(x, y);
         }
-        for &t in changed.iter() {
-            self.touch_tri(t);
-        }
-        self.legalize(&mut diagonals, changed);
-        changed.sort_unstable();
-        changed.dedup();
-        changed.retain(|&t| self.is_alive(t));
+        self.finish_deletion(&mut diagonals, changed);
         true
     }
 
@@ -493,14 +490,7 @@ impl Mesh {
             attach(self, t.edge(2), side[2]);
             changed.push(t);
         }
-        for &t in changed.iter() {
-            self.touch_tri(t);
-        }
-        let mut stack = diagonals;
-        self.legalize(&mut stack, changed);
-        changed.sort_unstable();
-        changed.dedup();
-        changed.retain(|&t| self.is_alive(t));
+        self.finish_deletion(&mut diagonals, changed);
         true
     }
 }

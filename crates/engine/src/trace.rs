@@ -123,7 +123,7 @@ pub struct Summary {
     pub steiner: usize,
     pub rejected: usize,
     pub deleted: usize,
-    /// Free vertices removed by coarsening ([`crate::Params::coarsen`]).
+    /// Vertices removed by coarsening, free or on segments ([`crate::Params::coarsen`]).
     #[serde(default)]
     pub coarsened: usize,
     pub unsplittable: usize,
@@ -228,8 +228,9 @@ pub enum Event {
         subsegment: SubsegRef,
     },
     /// Coarsening ([`crate::Params::coarsen`], beyond the paper): with both queues empty, a free
-    /// vertex was removed because every triangle of its re-triangulated star meets the
-    /// bounds and no subsegment there becomes encroached. `cavity`: the triangles it had.
+    /// vertex, or a vertex refinement put inside a segment (its two subsegments joined), was
+    /// removed because every triangle of its re-triangulated star meets the bounds and no
+    /// subsegment there becomes encroached. `cavity`: the triangles it had.
     Coarsen {
         vertex: VertexId,
         at: Point,
@@ -384,12 +385,24 @@ impl Event {
                  which is about to be split.",
                 seg_name(subsegment)
             ),
-            Event::Coarsen { vertex, cavity, .. } => format!(
-                "Free vertex {vertex} removed (coarsening): its star of {} triangles, \
-                 re-triangulated without it, has {} that all meet the bounds.",
-                cavity.len(),
-                cavity.len().saturating_sub(2)
-            ),
+            Event::Coarsen { vertex, cavity, .. } => {
+                // A star open on the domain's boundary (a corner of the star in one of its
+                // triangles only, besides the vertex) loses one triangle, a closed one two.
+                let mut seen: Vec<(VertexId, u32)> = Vec::with_capacity(2 * cavity.len());
+                for &w in cavity.iter().flatten().filter(|&&w| w != *vertex) {
+                    match seen.iter_mut().find(|(x, _)| *x == w) {
+                        Some((_, c)) => *c += 1,
+                        None => seen.push((w, 1)),
+                    }
+                }
+                let open = seen.iter().any(|&(_, c)| c == 1);
+                format!(
+                    "Vertex {vertex} removed (coarsening): its star of {} triangles, \
+                     re-triangulated without it, has {} that all meet the bounds.",
+                    cavity.len(),
+                    cavity.len().saturating_sub(if open { 1 } else { 2 })
+                )
+            }
             Event::Unsplittable { what, why } => match what {
                 Unsplittable::Subsegment(s) => {
                     format!("Subsegment {} left unsplit: {why}.", seg_name(s))

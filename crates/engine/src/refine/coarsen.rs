@@ -49,7 +49,8 @@ impl Refiner {
             || self.size_field.is_some()
     }
 
-    /// Begins coarsening: every free vertex is a candidate, in the order of their triangles in
+    /// Begins coarsening: every free vertex and every vertex refinement put on a segment is a
+    /// candidate, in the order of their triangles in
     /// memory (a star is a few triangles reached through their neighbours: in vertex order,
     /// each star was a handful of cache misses, most of coarsening's time on a 350,000-vertex
     /// glyph sheet).
@@ -98,13 +99,7 @@ impl Refiner {
                 return None;
             }
         }
-        for &([x, y], w) in &plan.walls {
-            let (px, py) = (self.mesh.pt(x), self.mesh.pt(y));
-            if self.encroaches(px, py, self.mesh.pt(w)) {
-                return None;
-            }
-        }
-        if !plan.strictly_delaunay(&self.mesh) {
+        if !self.walls_kept_and_delaunay(&plan) {
             return None;
         }
         let at = self.mesh.pt(v);
@@ -142,6 +137,16 @@ impl Refiner {
         })
     }
 
+    /// Does the planned deletion leave no subsegment on its star's boundary encroached by the
+    /// vertex that would then face it, and is it the star's unique constrained Delaunay
+    /// triangulation ([`crate::delete::PlannedDeletion::strictly_delaunay`])?
+    fn walls_kept_and_delaunay(&self, plan: &crate::delete::PlannedDeletion) -> bool {
+        plan.walls
+            .iter()
+            .all(|&([x, y], w)| !self.encroaches(self.mesh.pt(x), self.mesh.pt(y), self.mesh.pt(w)))
+            && plan.strictly_delaunay(&self.mesh)
+    }
+
     /// Would a deletion that turns the star triangles `old` into `new` leave them no worse
     /// where they are already outside the bound (only with [`Params::no_steiner`]): no
     /// more triangles outside the bound than the star has now (by [`Refiner::good_planned`]),
@@ -171,7 +176,7 @@ impl Refiner {
     }
 
     /// Deletes `v`, a vertex inside a segment, joining its two subsegments into one, if every
-    /// triangle its deletion leaves meets the bounds (or is no worse, [`Refiner::no_worse`]),
+    /// triangle its deletion leaves meets the bounds (no exception: see [`Refiner::no_worse`]),
     /// the joined subsegment and every other on the star's boundary is not encroached by the
     /// vertex that would then face it, and each side's new triangles are strictly Delaunay.
     /// The mesh is then what refinement would have left had it never split there: the
@@ -185,16 +190,8 @@ impl Refiner {
         if !new.iter().all(|&t| self.good_planned(t)) {
             return None;
         }
-        for plan in &plans {
-            for &([x, y], w) in &plan.walls {
-                let (px, py) = (self.mesh.pt(x), self.mesh.pt(y));
-                if self.encroaches(px, py, self.mesh.pt(w)) {
-                    return None;
-                }
-            }
-            if !plan.strictly_delaunay(&self.mesh) {
-                return None;
-            }
+        if !plans.iter().all(|p| self.walls_kept_and_delaunay(p)) {
+            return None;
         }
         let at = self.mesh.pt(v);
         let mut neighbours: Vec<VertexId> = plans

@@ -187,9 +187,9 @@ pub struct Refiner {
     area_field: Option<std::sync::Arc<AreaField>>,
     /// The size field ([`Params::size`] or a function set by [`Refiner::set_size_field`]).
     size_field: Option<crate::field::SizeField>,
-    /// The free vertices still to be tried by coarsening (the next one last).
+    /// The vertices still to be tried by coarsening, free or on segments (the next one last).
     coarsen_todo: Vec<VertexId>,
-    /// Free vertices removed by coarsening.
+    /// Vertices removed by coarsening.
     coarsened: usize,
     /// Inside [`Refiner::run`], which drops the events: they are built without their
     /// cavities (a copy and an allocation a step that no one reads).
