@@ -120,15 +120,30 @@ impl Refiner {
             .collect();
         // Tried next in increasing id order (the last pushed is tried first).
         neighbours.sort_unstable_by(|a, b| b.cmp(a));
+        self.remove(v, at, cavity, neighbours, |m, changed| {
+            m.delete_vertex(v, changed)
+        })
+    }
+
+    /// Removes `v` by `delete` (which changes nothing and says `false` if it cannot): counts
+    /// it, marks it deleted, queues its `neighbours` to be tried again next (they may go now),
+    /// and returns its event.
+    fn remove(
+        &mut self,
+        v: VertexId,
+        at: Point,
+        cavity: Vec<[VertexId; 3]>,
+        neighbours: Vec<VertexId>,
+        delete: impl FnOnce(&mut Mesh, &mut Vec<TriId>) -> bool,
+    ) -> Option<Event> {
         let mut changed = std::mem::take(&mut self.new_tris);
-        let ok = self.mesh.delete_vertex(v, &mut changed);
+        let ok = delete(&mut self.mesh, &mut changed);
         self.new_tris = changed;
         if !ok {
             return None;
         }
         self.coarsened += 1;
         self.info[v].deleted = Some(self.steps + 1);
-        // Its neighbours may go now: each is tried again, next.
         self.coarsen_todo.extend(neighbours);
         Some(Event::Coarsen {
             vertex: v,
@@ -201,21 +216,9 @@ impl Refiner {
             .collect();
         neighbours.sort_unstable_by(|a, b| b.cmp(a));
         neighbours.dedup();
-        let mut changed = std::mem::take(&mut self.new_tris);
-        let ok = self
-            .mesh
-            .delete_segment_vertex(v, MAX_SEGMENT_DEGREE, &mut changed);
-        self.new_tris = changed;
-        if !ok {
-            return None;
-        }
-        self.coarsened += 1;
-        self.info[v].deleted = Some(self.steps + 1);
-        self.coarsen_todo.extend(neighbours);
-        Some(Event::Coarsen {
-            vertex: v,
-            at,
-            cavity: if self.unrecorded { Vec::new() } else { old },
+        let cavity = if self.unrecorded { Vec::new() } else { old };
+        self.remove(v, at, cavity, neighbours, |m, changed| {
+            m.delete_segment_vertex(v, MAX_SEGMENT_DEGREE, changed)
         })
     }
 
