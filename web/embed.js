@@ -19,7 +19,7 @@
     "shells", "queue", "interior", "range-restricted", "offcenter", "corner-lop", "mpw",
     "local-shells", "presplit", "wide-apices", "coarsen", "no-steiner", "convex-hull", "budget", "size", "size-floor", "holes",
     "step", "autoplay", "speed", "mode", "exercise", "questions", "panels", "editable", "height",
-    "gpu", "lesson-json", "lesson-src"];
+    "gpu", "shading", "overlays", "lesson-json", "lesson-src"];
   // A lesson of one's own (data-lesson-json, or data-lesson-src: a .json on this site): steps
   // with captions, played under the canvas (below). At most this many steps and characters.
   const MAX_LESSON_STEPS = 500;
@@ -552,6 +552,7 @@
   function lost(s, canvas) {
     if (s.releasing || s.canvas !== canvas) return;
     s.losses++;
+    s.lossesTotal++;
     if (s.phase === "live" || s.phase === "parking") remember(s);
     stop(s);
     s.phase = "lost";
@@ -747,7 +748,8 @@
       get startedMs() { return s.startedMs; },
       /** The app's state (see README); `live`, `lifecycle` (`waiting`, `starting`, `live`,
        *  `parking`, `parked`, `lost`, `error`), `context` (`ok`, `lost`, `released`) and the
-       *  counts `parks`, `starts`, `context_losses` say where the widget is. */
+       *  counts `parks`, `starts`, `context_losses` (since it last drew) and `contexts_lost`
+       *  (all since the page loaded) say where the widget is. */
       state: () => {
         let o;
         if (s.phase === "live") {
@@ -763,6 +765,7 @@
         o.parks = s.parks;
         o.starts = s.starts;
         o.context_losses = s.losses;
+        o.contexts_lost = s.lossesTotal;
         if (s.lesson) {
           const st = s.lesson.steps[s.lessonIndex];
           o.lesson_step = { index: s.lessonIndex, of: s.lesson.steps.length, step: st.step,
@@ -777,7 +780,9 @@
       cancel: () => send({ cancel: true }),
       reset: () => send({ reset: true }),
       play: (on = true) => send({ play: !!on }),
-      setPslg: (polyText) => send({ poly: String(polyText) }),
+      /** Replaces the drawing by a `.poly` text or a drawing; `format` (`poly`, `node`, `svg`,
+       *  `dxf`, `geojson`) names it, else its first characters do. */
+      setPslg: (text, format) => send(format === undefined ? { poly: String(text) } : { poly: String(text), format: String(format) }),
       setParams: (o) => send({ options: o }),
       /** What the canvas shows besides the mesh: `{overlays: "radii,parents", shading:
        *  "quality"}` (a lesson step's highlight). */
@@ -890,7 +895,7 @@
       lesson, lessonIndex: 0,
       el, opts, height, scanned, phase: "waiting", handle: null, canvas: null, stage: null,
       picture: null, pictureUrl: null, note: null, resume: null, last: null, near: false,
-      kept: false, want: false, used: 0, frameBase: 0, pinned: false, seen: false, pending: [], listeners: new Set(), timer: null, losses: 0,
+      kept: false, want: false, used: 0, frameBase: 0, pinned: false, seen: false, pending: [], listeners: new Set(), timer: null, losses: 0, lossesTotal: 0,
       parks: 0, starts: 0, error: null, startedMs: null, wakers: [], releasing: false,
     };
     engagement(s);
@@ -980,16 +985,18 @@
     return w && w.memory ? w.memory.buffer.byteLength : 0;
   };
   /** The page's widgets and where each is: `{live, parked, waiting, lost, cap, widgets:
-   *  [{id, lifecycle, parks, starts, context_losses}]}`. */
+   *  [{id, lifecycle, parks, starts, context_losses, contexts_lost}]}`; `contexts_lost` counts
+   *  every context lost on the page since it loaded. */
   const census = () => {
-    const c = { live: 0, parked: 0, waiting: 0, lost: 0, cap: LIVE_CAP, widgets: [] };
+    const c = { live: 0, parked: 0, waiting: 0, lost: 0, contexts_lost: 0, cap: LIVE_CAP, widgets: [] };
     for (const s of slots) {
       if (s.phase === "live") c.live++;
       else if (s.phase === "parked") c.parked++;
       else if (s.phase === "waiting") c.waiting++;
       else if (s.phase === "lost") c.lost++;
+      c.contexts_lost += s.lossesTotal;
       c.widgets.push({ id: s.el.id || null, lifecycle: s.phase, parks: s.parks, starts: s.starts,
-        context_losses: s.losses });
+        context_losses: s.losses, contexts_lost: s.lossesTotal });
     }
     return c;
   };

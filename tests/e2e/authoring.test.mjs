@@ -56,9 +56,34 @@ test("a lesson written in the app, shared as a snippet, plays on a fresh page", 
   await clickWidget(page, "lesson share");
   const s2 = await settled(page, (t) => t.share && t.share.frame_url.includes("Three%20steps%20on"),
     (t) => t.share, "Share again, with the lesson kept");
+  // The widget's look chosen in Share: exercise mode, then lesson with the log panel, and a
+  // height from the slider (clicked near its right end); each is in the frame's link.
+  await clickWidget(page, "share mode exercise");
+  await settled(page, (t) => t.share && t.share.frame_url.includes("mode=exercise"), (t) => t.share, "mode=exercise");
+  await clickWidget(page, "share mode lesson");
+  await clickWidget(page, "share panel log");
+  const s3 = await settled(page, (t) => t.share && t.share.frame_url.includes("mode=lesson") &&
+    /panels=[^&]*log/.test(t.share.frame_url), (t) => t.share, "lesson with the log panel");
+  const [hx, hy, hw, hh] = s3.widgets["share height"];
+  await page.mouse.click(hx + hw * 0.6, hy + hh / 2);
+  const s4 = await settled(page, (t) => t.share && t.share.frame_height !== s3.share.frame_height,
+    (t) => t.share, "a new height");
+  const h = Number(new URL(s4.share.frame_url).hash.match(/height=(\d+)/)[1]);
+  assert.ok(h > 480 && h <= 1200, `the height chosen is in the link: ${s4.share.frame_url}`);
+  assert.ok(s4.share.iframe.includes(`height="${s4.share.frame_height}"`), s4.share.iframe);
+  // Preview: the frame as it will look, its widget live with that look.
   await clickWidget(page, "share preview");
   await page.waitForFunction((u) => document.getElementById("preview_frame").src === u,
-    s2.share.frame_url, { timeout: 30000 });
+    s4.share.frame_url, { timeout: 30000 });
+  const preview = page.frames().find((f) => f.url() === s4.share.frame_url);
+  assert.ok(preview, "the preview's frame");
+  const ps = await preview.waitForFunction(() => {
+    const w = document.getElementById("widget");
+    const s = w && w.refinery && w.refinery.state();
+    return s && s.live && s.frames > 2 && s.triangles > 0 && s.lesson_step && s;
+  }, null, { timeout: 90000 }).then((x) => x.jsonValue());
+  assert.equal(ps.lesson_step.caption, CAPTION_0, "the preview plays the lesson");
+  assert.ok(ps.widgets && Object.keys(ps.widgets).some((k) => /log/i.test(k)), `the log panel: ${Object.keys(ps.widgets)}`);
 
   // A fresh page: the snippet pasted in (its script element made anew, as a parser would).
   const fresh = await env.browser.newPage({ viewport: { width: 900, height: 900 } });

@@ -31,6 +31,23 @@ before(async () => {
 });
 after(() => site && site.stop());
 
+test("dist/refinery-web.zip holds exactly the folder's files", () => {
+  const listing = (dir, pre = "") => fs.readdirSync(dir, { withFileTypes: true }).flatMap((d) =>
+    d.isDirectory() ? listing(path.join(dir, d.name), `${pre}${d.name}/`) : [`${pre}${d.name}`]);
+  const files = listing(path.join(ROOT, "dist", "web")).sort();
+  const zipped = execFileSync("python3", ["-c", `
+import sys, zipfile
+for n in sorted(zipfile.ZipFile(sys.argv[1]).namelist()):
+    if not n.endswith("/"): print(n)
+`, path.join(ROOT, "dist", "refinery-web.zip")], { encoding: "utf8" }).trim().split("\n");
+  const inner = zipped.map((n) => n.replace(/^web\//, "").replace(/^refinery-web\//, ""));
+  assert.deepEqual(inner.sort(), files);
+  for (const f of ["index.html", "embed.js", "embed.html", "frame.js", "course.html", "paper.html", "README.md"]) {
+    assert.ok(files.includes(f), `${f} in the folder`);
+  }
+  assert.ok(files.some((f) => /^pkg\/.*\.wasm$/.test(f)) && files.some((f) => /^pkg-engine\/.*\.wasm$/.test(f)), "both wasm modules");
+});
+
 async function open(url) {
   const page = await env.browser.newPage({ viewport: { width: 1000, height: 850 } });
   const errors = [];
@@ -65,6 +82,38 @@ async function everyWidgetLive(page) {
       return e ? e.textContent : null;
     }, id);
     assert.equal(err, null, `${id}: ${err}`);
+    // Where the page says it starts: its step (the end, for a step past it), its shading
+    // and overlays, the side panel's tab.
+    const [st, attrs] = await page.evaluate((id) => {
+      const el = document.getElementById(id);
+      return [el.refinery.state(), { step: el.dataset.step, shading: el.dataset.shading,
+        overlays: el.dataset.overlays, panels: el.dataset.panels }];
+    }, id);
+    if (attrs.step !== undefined) {
+      const want = Number(attrs.step);
+      assert.ok(want >= 100000 ? st.done && st.step > 0 : st.step === want, `${id} starts at step ${attrs.step}: ${st.step}`);
+    }
+    if (attrs.shading) assert.equal(st.shading, attrs.shading, `${id}'s shading`);
+    for (const o of (attrs.overlays || "").split(",").filter(Boolean)) assert.ok(st.overlays.includes(o), `${id} shows ${o}: ${st.overlays}`);
+    const tab = (attrs.panels || "").split(",").find((p) => ["log", "stats", "legend", "debugger"].includes(p));
+    if (tab) assert.equal(st.side_tab, tab, `${id}'s side panel opens on ${tab}`);
+    // And it steps when asked (back from the end), stopped first if it plays; an exercise
+    // asks before a step instead (its questions are tests/e2e/exercise.test.mjs's).
+    if (st.exercise || (st.done && st.step === 0)) continue;
+    let still = st;
+    if (st.playing) {
+      await page.evaluate((id) => document.getElementById(id).refinery.play(false), id);
+      still = await page.waitForFunction((id) => { const t = document.getElementById(id).refinery.state(); return !t.playing && t; },
+        id, { timeout: 60000 }).then((h) => h.jsonValue());
+    }
+    const moved = still.done && still.step > 0 ? still.step - 1 : still.step + 1;
+    await page.evaluate(([id, back]) => back ? document.getElementById(id).refinery.back(1) : document.getElementById(id).refinery.step(1),
+      [id, moved < still.step]);
+    await page.waitForFunction(([id, k]) => document.getElementById(id).refinery.state().step === k, [id, moved], { timeout: 60000 })
+      .catch((e) => { throw new Error(`${id} did not step from ${still.step} to ${moved}: ${e.message}`); });
+    // And back where the page put it.
+    await page.evaluate(([id, k]) => document.getElementById(id).refinery.seek(k), [id, still.step]);
+    await page.waitForFunction(([id, k]) => document.getElementById(id).refinery.state().step === k, [id, still.step], { timeout: 60000 });
   }
   return ids;
 }

@@ -13,6 +13,8 @@ import { useBrowser, startServer } from "./harness.mjs";
 const env = useBrowser();
 let host = null;
 let page;
+// Every request the host page and its frames made (from the start).
+const requests = [];
 
 
 
@@ -44,6 +46,7 @@ before(async () => {
 </script></body></html>`);
   host = await startServer(dir);
   page = await env.browser.newPage({ viewport: { width: 900, height: 1000 } });
+  page.on("request", (r) => requests.push({ url: r.url(), method: r.method(), frame: r.frame() === page.mainFrame() ? "host" : "frame" }));
   await page.goto(`${host.url}/host.html`);
 });
 after(() => host && host.stop());
@@ -97,6 +100,20 @@ test("an exercise answered by a real click in the frame reaches the host", async
   // Nothing stored, no cookie, in the frame's origin.
   const stored = await f.evaluate(() => ({ cookie: document.cookie, local: localStorage.length, session: sessionStorage.length }));
   assert.deepEqual(stored, { cookie: "", local: 0, session: 0 });
+  const dbs = await f.evaluate(async () => (await indexedDB.databases()).map((d) => d.name));
+  assert.deepEqual(dbs, [], "no IndexedDB database");
+  // No network but the frame's own static files: every request of a frame is a GET from
+  // the frame's origin for a file of the copy of Refinery it comes from.
+  const origin = new URL(env.server.url).origin;
+  const ofFrames = requests.filter((r) => r.frame === "frame");
+  assert.ok(ofFrames.length >= 4, JSON.stringify(ofFrames));
+  for (const r of ofFrames) {
+    const u = new URL(r.url);
+    assert.ok(r.method === "GET" && u.origin === origin && /^\/web\/(embed\.html|embed\.js|frame\.js|pkg\/[\w.-]+)$/.test(u.pathname),
+      `a frame's request for its own static files only: ${JSON.stringify(r)}`);
+  }
+  const ofHost = requests.filter((r) => r.frame === "host" && !r.url.includes("embed.html"));
+  assert.ok(ofHost.every((r) => new URL(r.url).origin === new URL(host.url).origin), JSON.stringify(ofHost));
 });
 
 test("the host drives a step by postMessage; malformed messages change nothing", async () => {
@@ -128,4 +145,19 @@ test("the host drives a step by postMessage; malformed messages change nothing",
   assert.ok(errs.every((e) => e.message.startsWith("ignored:")), JSON.stringify(errs));
   assert.equal(st.state.step, 3, "nothing moved");
   assert.equal(await f.evaluate(() => document.getElementById("widget").refinery.state().step), 3);
+  // The other commands in the widget API's words: seek, back, options, reset.
+  const step = () => f.evaluate(() => document.getElementById("widget").refinery.state());
+  const until = (pred, what) => f.waitForFunction(`(${pred})(document.getElementById("widget").refinery.state())`,
+    null, { timeout: 90000 }).catch((e) => { throw new Error(`${what}: ${e.message}`); });
+  await page.evaluate(() => window.send("le", { source: "refinery", type: "command", seek: 7 }));
+  await until((s) => s.step === 7, "seek 7");
+  await page.evaluate(() => window.send("le", { source: "refinery", type: "command", back: 2 }));
+  await until((s) => s.step === 5, "back 2");
+  await page.evaluate(() => window.send("le", { source: "refinery", type: "command", options: { angle: "30" } }));
+  await until((s) => s.min_angle_param === 30, "options angle=30");
+  await page.evaluate(() => window.send("le", { source: "refinery", type: "command", step: 2 }));
+  await until((s) => s.step === 2, "a step after the options");
+  await page.evaluate(() => window.send("le", { source: "refinery", type: "command", reset: true }));
+  await until((s) => s.step === 0, "reset");
+  assert.equal((await step()).min_angle_param, 30, "reset keeps the options");
 });

@@ -67,11 +67,22 @@ async function visit(i) {
   return wstate(i);
 }
 
-/** The widget's canvas has a drawn mesh: many pixels of the mesh's edges (dark) and fill. */
-async function drawn(i) {
+// The canvas's colours for the mesh (crates/app/src/colors.rs): triangle edges and subsegments.
+const EDGE = [90, 110, 140];
+const SUBSEGMENT = [20, 20, 30];
+
+/** The widget's canvas has its mesh drawn: inside the box the drawing's vertices cover on
+ *  screen (from the state's view; the step controls are outside it), many pixels have the
+ *  colour of the mesh's edges or subsegments, and outside it almost none of the edges'. */
+async function drawn(i, s) {
   const png = await page.locator(`#w${i} canvas.refinery-canvas`).screenshot();
   const b64 = png.toString("base64");
-  return page.evaluate(async (b64) => {
+  const [cx, cy, cw, ch] = s.canvas;
+  const xs = s.drawing.vertices.map((v) => cx + cw / 2 + (v.x - s.view.center_x) * s.view.scale);
+  const ys = s.drawing.vertices.map((v) => cy + ch / 2 - (v.y - s.view.center_y) * s.view.scale);
+  const box = [Math.max(cx, Math.min(...xs)), Math.max(cy, Math.min(...ys)),
+    Math.min(cx + cw, Math.max(...xs)), Math.min(cy + ch, Math.max(...ys))];
+  return page.evaluate(async ([b64, box, EDGE, SUBSEGMENT]) => {
     const img = new Image();
     img.src = "data:image/png;base64," + b64;
     await img.decode();
@@ -80,14 +91,18 @@ async function drawn(i) {
     const g = c.getContext("2d");
     g.drawImage(img, 0, 0);
     const d = g.getImageData(0, 0, c.width, c.height).data;
-    const colours = new Set();
-    let dark = 0;
-    for (let p = 0; p < d.length; p += 4 * 7) {
-      colours.add((d[p] >> 4) << 8 | (d[p + 1] >> 4) << 4 | (d[p + 2] >> 4));
-      if (d[p] + d[p + 1] + d[p + 2] < 300) dark++;
+    const near = (p, q) => Math.hypot(d[p] - q[0], d[p + 1] - q[1], d[p + 2] - q[2]) < 40;
+    let inside = 0, edges = 0, outsideEdges = 0, outside = 0;
+    for (let y = 0; y < c.height; y += 2) {
+      for (let x = 0; x < c.width; x += 2) {
+        const p = 4 * (y * c.width + x);
+        const inBox = x >= box[0] && x <= box[2] && y >= box[1] && y <= box[3];
+        const e = near(p, EDGE) || near(p, SUBSEGMENT);
+        if (inBox) { inside++; if (e) edges++; } else { outside++; if (near(p, EDGE)) outsideEdges++; }
+      }
     }
-    return { colours: colours.size, dark };
-  }, b64);
+    return { box, inside, edges, outside, outsideEdges };
+  }, [b64, box, EDGE, SUBSEGMENT]);
 }
 
 test("40 widgets: every one drawn and stepping in view, never more live than the cap, none lost", async () => {
@@ -101,8 +116,9 @@ test("40 widgets: every one drawn and stepping in view, never more live than the
   for (const i of [...order, ...order.slice().reverse()]) {
     const s = await visit(i);
     assert.equal(s.error, null, `w${i}: ${s.error}`);
-    const px = await drawn(i);
-    assert.ok(px.colours >= 3 && px.dark > 20, `w${i} drawn with its mesh: ${JSON.stringify(px)}`);
+    const px = await drawn(i, s);
+    assert.ok(px.inside > 400 && px.edges >= 40 && px.edges >= px.inside / 200,
+      `w${i} drawn with its mesh: ${JSON.stringify(px)}`);
     if (i === 1) continue; // the exercise: below
     // A step when asked (and once more on the way back).
     const before = s.step;
@@ -117,7 +133,8 @@ test("40 widgets: every one drawn and stepping in view, never more live than the
   }
   const end = await census();
   assert.ok(end.widgets.some((w) => w.parks > 0 && w.starts > 1), "widgets were parked and revived");
-  assert.equal(end.widgets.reduce((a, w) => a + w.context_losses, 0), 0, "no context was lost");
+  assert.equal(end.contexts_lost, 0, "no context was lost on the page, recovered or not");
+  assert.equal(end.widgets.reduce((a, w) => a + w.contexts_lost, 0), 0, "no widget lost its context");
   const lostLines = consoleLines.filter((l) => /WebGL|context lost|CONTEXT_LOST/i.test(l));
   assert.deepEqual(lostLines, [], "the browser never warned of too many contexts");
   const mem = await page.evaluate(() => window.Refinery.memoryBytes());
@@ -183,9 +200,11 @@ test("a lost WebGL context is said in state() and the widget draws again", async
   const again = await page.waitForFunction(() => {
     const st = document.getElementById("w5").refinery.state();
     const c = document.querySelector("#w5 canvas.refinery-canvas");
-    return st.context_losses === 1 && st.live && st.frames > 2 && c && !c.dataset.old && st;
+    return st.contexts_lost === 1 && st.live && st.frames > 2 && c && !c.dataset.old &&
+      !document.querySelector("#w5 .refinery-picture") && st;
   }, null, { timeout: 60000 }).then((h) => h.jsonValue());
   assert.equal(again.step, s.step);
-  const px = await drawn(5);
-  assert.ok(px.colours >= 3 && px.dark > 20, `drawn again: ${JSON.stringify(px)}`);
+  const px = await drawn(5, again);
+  assert.ok(px.inside > 400 && px.edges >= 40, `drawn again: ${JSON.stringify(px)}`);
+  assert.equal((await census()).contexts_lost, 1, "the page's count of lost contexts");
 });

@@ -75,6 +75,11 @@ pub struct EmbedConfig {
     pub height: Option<String>,
     /// Draw the mesh on the GPU: `auto` (from 100,000 triangles), `on`, `off`.
     pub gpu: Option<String>,
+    /// What the canvas shows besides the mesh from the start (as a lesson step's highlight):
+    /// the shading (`plain`, `quality`, `lfs`, `density`, `size`) and the overlays
+    /// (`radii`, `parents`, `kinds`, `rejected`, comma-separated).
+    pub shading: Option<String>,
+    pub overlays: Option<String>,
 }
 
 /// What the app does with validated options.
@@ -97,6 +102,11 @@ pub struct Settings {
     pub exercise: Option<(Vec<crate::exercise::Kind>, Option<u32>)>,
     /// Where the mesh is drawn (see [`crate::canvas::GpuMode`]).
     pub gpu: crate::canvas::GpuMode,
+    /// The side panel's tab to open on (the first of `log`, `stats`, `legend`, `debugger`
+    /// in `panels`).
+    pub side_tab: Option<&'static str>,
+    /// The canvas's shading and overlays from the start (`shading`, `overlays`).
+    pub view: Option<crate::export::Command>,
 }
 
 impl Default for Settings {
@@ -115,6 +125,8 @@ impl Default for Settings {
             persist: true,
             exercise: None,
             gpu: crate::canvas::GpuMode::Auto,
+            side_tab: None,
+            view: None,
         }
     }
 }
@@ -304,12 +316,20 @@ impl EmbedConfig {
             for part in p.split(',').map(str::trim).filter(|x| !x.is_empty()) {
                 match part {
                     "params" => params_on = true,
-                    "log" | "stats" | "legend" => side = true,
+                    tab @ ("log" | "stats" | "legend" | "debugger") => {
+                        side = true;
+                        s.side_tab = s.side_tab.or(Some(match tab {
+                            "log" => "log",
+                            "stats" => "stats",
+                            "legend" => "legend",
+                            _ => "debugger",
+                        }));
+                    }
                     "tools" => tools = true,
                     "none" => {}
                     x => {
                         return Err(format!(
-                            "panels: \"{x}\" (params, log, stats, legend, tools)"
+                            "panels: \"{x}\" (params, log, stats, legend, debugger, tools)"
                         ))
                     }
                 }
@@ -325,6 +345,19 @@ impl EmbedConfig {
         s.persist = flag("persist", &self.persist, false)?;
         if let Some(h) = &self.height {
             number("height", h.trim_end_matches("px"), 100.0, 4000.0)?;
+        }
+        if self.shading.is_some() || self.overlays.is_some() {
+            let mut v = serde_json::Map::new();
+            if let Some(x) = &self.shading {
+                v.insert("shading".into(), x.clone().into());
+            }
+            if let Some(x) = &self.overlays {
+                v.insert("overlays".into(), x.clone().into());
+            }
+            s.view = Some(
+                crate::export::view_command(&serde_json::Value::Object(v))
+                    .map_err(|e| e.replacen("view.", "", 1))?,
+            );
         }
         s.pslg = pslg;
         s.params = params;

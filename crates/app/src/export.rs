@@ -114,6 +114,17 @@ pub struct StateSnapshot {
     pub overlays: Vec<String>,
     /// Exercise mode: `{kind, awaiting, asked, correct, max, prompt, step, last}`.
     pub exercise: Option<crate::exercise::ExerciseSnapshot>,
+    /// The side panel's tab: `log`, `stats`, `debugger`, `lessons` or `legend`.
+    pub side_tab: String,
+    /// With a size field: the floor below which it is not followed.
+    pub size_floor: Option<f64>,
+    /// With holes by nesting (`holes=auto`): a point in each face nesting decided is a hole
+    /// (drawn as hole marks; the Hole tool turns them into hole points and flips the face).
+    pub nesting_holes: Vec<refinery_engine::Point>,
+    /// The flattening tolerance for drawings opened next (a fraction of their diagonal), and
+    /// whether the drawing shown was imported with it and can be imported again.
+    pub import_tolerance: f64,
+    pub reimportable: bool,
 }
 
 #[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
@@ -219,8 +230,12 @@ impl Shared {
 /// What the JavaScript API can ask of a widget.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
-    /// Replace the PSLG by this `.poly` text.
-    SetPoly(String),
+    /// Replace the PSLG by this text: a `.poly`, or a drawing (`format`: `poly`, `node`,
+    /// `svg`, `dxf`, `geojson`; `None`: recognised by its first characters, else `.poly`).
+    SetPoly {
+        text: String,
+        format: Option<String>,
+    },
     /// Set parameters from embed options (JSON object of [`crate::embed::EmbedConfig`] fields).
     SetOptions(String),
     Step(u64),

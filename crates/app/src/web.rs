@@ -36,7 +36,23 @@ fn parse_command(json: &str) -> Result<Command, JsValue> {
         if p.len() > crate::embed::MAX_POLY_BYTES {
             return Err(JsValue::from_str("poly: too large"));
         }
-        Command::SetPoly(p.to_string())
+        let format = match v.get("format") {
+            None | Some(serde_json::Value::Null) => None,
+            Some(f) => match f.as_str().map(str::to_ascii_lowercase).as_deref() {
+                Some(f @ ("poly" | "node" | "svg" | "dxf" | "geojson" | "json")) => {
+                    Some(f.to_string())
+                }
+                _ => {
+                    return Err(JsValue::from_str(&format!(
+                        "format {f}: one of poly, node, svg, dxf, geojson"
+                    )))
+                }
+            },
+        };
+        Command::SetPoly {
+            text: p.to_string(),
+            format,
+        }
     } else if let Some(a) = v.get("answer") {
         Command::Answer(crate::exercise::Answer::from_json(a).map_err(|e| JsValue::from_str(&e))?)
     } else if let Some(view) = v.get("view") {

@@ -107,6 +107,27 @@ bounds need before the triangles are refined. The switches below change that;
                fifo
   --trace=FILE write every refinement event to FILE as JSON lines
   --svg[=FILE] draw the mesh as SVG (default FILE: the output name with .svg)
+
+Geometry in and meshes out. FILE may also be a drawing: .svg, .dxf or .geojson (outputs
+named as for a .poly: part.svg gives part.1.node, part.1.ele, part.1.poly).
+  --tolerance=T
+               flatten the curves of an SVG or DXF drawing to T times the drawing's
+               diagonal (default 0.001); every vertex lies on its curve
+  --holes=auto|given
+               auto: find the holes from the segments by nesting (a face inside an even
+               number of outlines is a hole), besides the hole points given; the default for
+               drawings (with their fill rule); given: only the file's hole points (the
+               default for .poly)
+  --size=EXPR  a size field: the longest edge wanted at (x, y), e.g.
+               \"0.02 + 0.1*hypot(x-1, y)\" (x, y, numbers, + - * / ^, pi, e, abs sqrt exp
+               ln log log10 sin cos tan atan floor ceil hypot atan2 pow min max)
+  --size-floor=L
+               the size field is not followed below L (default a thousandth of the domain's
+               diagonal), so refinement ends; the floor in effect is printed
+  --msh[=4.1|2.2]
+               also write gmsh's .msh (default 4.1): segment markers and region attributes
+               as physical groups, 6-node triangles with -o2
+  --vtu        also write VTK's .vtu: markers and attributes as cell data
 ";
 
 #[derive(Debug, Default)]
@@ -402,6 +423,7 @@ fn run(o: &Options) -> Result<(), String> {
         }
         names.markers = imp.marker_names.clone();
         names.attributes = imp.region_names.clone();
+        names.values = imp.region_values.clone();
         PolyFile::of_pslg(imp.pslg)
     } else if is_poly {
         let f = parse_poly(&text, None).map_err(|e| format!("{name}: {e}"))?;
@@ -613,7 +635,7 @@ fn run(o: &Options) -> Result<(), String> {
         write("msh", refinery_formats::msh::write(&out, &names, v))?;
     }
     if o.vtu {
-        write("vtu", refinery_formats::vtu::write(&out))?;
+        write("vtu", refinery_formats::vtu::write(&out, &names))?;
     }
     if let Some(svg) = &o.svg {
         match svg {

@@ -216,6 +216,52 @@ print("ok", stem)
 }
 
 #[test]
+fn geojson_numeric_properties_are_cell_data_of_the_vtu_where_the_features_are() {
+    // The Brazilian states, each with its population: every triangle of the .vtu carries the
+    // population of the state its centroid lies in, found here from the GeoJSON by shapely
+    // (not refinery's importer), and every line NaN.
+    let dir = tmpdir("values");
+    let name = copy_in(
+        &dir,
+        &formats_dir().join("geojson/turf_brazil_states.geojson"),
+    );
+    ok(&refinery(&["-Q", "-q25", "--vtu", &name], &dir));
+    let script = r##"
+import sys, json, math, numpy as np, meshio, shapely
+from shapely.geometry import shape
+src, vtu = sys.argv[1], sys.argv[2]
+feats = json.load(open(src))["features"]
+shapes = [shape(f["geometry"]) for f in feats]
+m = meshio.read(vtu)
+assert "population" in m.cell_data, sorted(m.cell_data)
+checked = 0
+for i, c in enumerate(m.cells):
+    vals = m.cell_data["population"][i]
+    if c.type != "triangle":
+        assert all(math.isnan(v) for v in vals), "lines carry no value"
+        continue
+    cent = m.points[c.data][:, :, :2].mean(axis=1)
+    for (x, y), v in zip(cent, vals):
+        inside = [k for k, g in enumerate(shapes) if g.contains(shapely.Point(x, y))]
+        if len(inside) != 1:
+            continue  # on a shared border, within rounding
+        assert v == feats[inside[0]]["properties"]["population"], (x, y, v, inside)
+        checked += 1
+assert checked > 1000, checked
+print("ok", checked)
+"##;
+    let vtu = dir.join(format!("{}.1.vtu", name.rsplit_once('.').expect("ext").0));
+    let src = dir.join(&name);
+    let (good, said) = python(&[
+        "-c",
+        script,
+        src.to_str().expect("path"),
+        vtu.to_str().expect("path"),
+    ]);
+    assert!(good, "{said}");
+}
+
+#[test]
 fn size_field_bounds_every_edge_at_its_midpoint_without_overrefining() {
     let dir = tmpdir("size");
     std::fs::write(dir.join("s.poly"), SQUARE).expect("input");
@@ -286,10 +332,15 @@ fn holes_by_nesting_give_the_mesh_the_hole_points_give() {
     entries.sort();
     for p in entries {
         let text = std::fs::read_to_string(&p).expect("case");
-        let Ok(f) = refinery_engine::poly::parse_poly(&text, None) else {
-            continue;
-        };
-        if f.pslg.holes.is_empty() || f.needs_node_file {
+        // Every case is read (none is skipped unread); those with hole points are compared.
+        let f = refinery_engine::poly::parse_poly(&text, None)
+            .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        assert!(
+            !f.needs_node_file,
+            "{}: a case with its own vertices",
+            p.display()
+        );
+        if f.pslg.holes.is_empty() {
             continue;
         }
         let mut bare = f.pslg.clone();
@@ -312,7 +363,8 @@ fn holes_by_nesting_give_the_mesh_the_hole_points_give() {
         }
         compared += 1;
     }
-    assert!(compared >= 5, "cases with hole points compared: {compared}");
+    // ../shared/cases has 7 inputs with hole points.
+    assert!(compared >= 7, "cases with hole points compared: {compared}");
 }
 
 #[test]

@@ -198,7 +198,10 @@ pub fn result(
         )?;
     }
     if p.extras.vtu {
-        set("vtu", JsValue::from_str(&refinery_formats::vtu::write(m)))?;
+        set(
+            "vtu",
+            JsValue::from_str(&refinery_formats::vtu::write(m, &p.names)),
+        )?;
     }
     Ok(obj.into())
 }

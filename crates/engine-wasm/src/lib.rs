@@ -80,6 +80,7 @@ pub fn api_input(
             let names = refinery_formats::msh::Names {
                 markers: imp.marker_names,
                 attributes: imp.region_names,
+                values: imp.region_values,
             };
             Ok((imp.pslg, names))
         }

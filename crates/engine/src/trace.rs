@@ -133,6 +133,10 @@ pub struct Summary {
     pub bad_remaining: usize,
     pub min_angle: f64,
     pub max_angle: f64,
+    /// With a size field ([`crate::Params::size`] or a caller's function): the floor below
+    /// which it was not followed (so that refinement ends; beyond the paper).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub size_floor: Option<f64>,
 }
 
 impl Summary {
@@ -156,6 +160,13 @@ impl Summary {
                     if self.declined == 1 { "" } else { "s" }
                 ));
             }
+        }
+        if let Some(f) = self.size_floor {
+            // Four significant digits.
+            let digits = (3 - f.abs().log10().floor() as i32).clamp(0, 17) as usize;
+            s.push_str(&format!(
+                "; the size field is followed down to {f:.digits$} (its floor)"
+            ));
         }
         s
     }

@@ -4,7 +4,8 @@
 //! `MultiLineString` become constraint segments; `Point` and `MultiPoint` become vertices;
 //! a `GeometryCollection` is read through. Coordinates are kept as given (longitude, latitude
 //! in degrees for RFC 7946 files). Each feature's polygons form a region whose attribute is
-//! the feature's number (1, 2, ...), named by its `name` property (or its `id`).
+//! the feature's number (1, 2, ...), named by its `name` property (or its `id`); its numeric
+//! properties are kept by name ([`Imported::region_values`], cell data in `.vtu`).
 //!
 //! A point is material if some polygon covers it: inside its outline and in none of its holes
 //! (the even–odd count over its rings, so holes that touch or repeat do not matter). A
@@ -87,6 +88,10 @@ pub fn import(text: &str, opts: &ImportOptions) -> Result<Imported, ImportError>
     }
     out.region_names
         .retain(|(a, _)| pslg.regions.iter().any(|r| r.attribute == *a));
+    for (_, values) in &mut out.region_values {
+        values.retain(|(a, _)| pslg.regions.iter().any(|r| r.attribute == *a));
+    }
+    out.region_values.retain(|(_, values)| !values.is_empty());
     out.pslg = pslg;
     Ok(out)
 }
@@ -110,6 +115,20 @@ impl Reader {
             })
             .unwrap_or_else(|| format!("feature {number}"));
         out.region_names.push((number as f64, name));
+        // Its numeric properties, kept with the region (a solver's coefficients, a census).
+        if let Some(Value::Object(props)) = f.get("properties") {
+            for (k, v) in props {
+                let Some(x) = v.as_f64().filter(|x| x.is_finite()) else {
+                    continue;
+                };
+                match out.region_values.iter_mut().find(|(name, _)| name == k) {
+                    Some((_, list)) => list.push((number as f64, x)),
+                    None => out
+                        .region_values
+                        .push((k.clone(), vec![(number as f64, x)])),
+                }
+            }
+        }
         match f.get("geometry") {
             Some(Value::Null) | None => Ok(()),
             Some(g) => self.geometry(g, number, &format!("{at}.geometry")),

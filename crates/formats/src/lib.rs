@@ -107,6 +107,9 @@ pub struct Imported {
     pub marker_names: Vec<(i32, String)>,
     /// Names of region attributes (attribute, name): GeoJSON features, SVG elements.
     pub region_names: Vec<(f64, String)>,
+    /// Numbers the regions carry besides their attribute, by name (GeoJSON features' numeric
+    /// properties): `(property, [(attribute, value)])`; `.vtu` writes each as cell data.
+    pub region_values: Vec<(String, Vec<(f64, f64)>)>,
     /// The unit of the coordinates, where the file says (`mm`, `in`, `px`, degrees...).
     pub units: Option<String>,
 }

@@ -36,6 +36,9 @@ impl Version {
 pub struct Names {
     pub markers: Vec<(i32, String)>,
     pub attributes: Vec<(f64, String)>,
+    /// Numeric properties of the regions, by name: `(property, [(attribute, value)])`
+    /// (written by `.vtu` as cell data).
+    pub values: Vec<(String, Vec<(f64, f64)>)>,
 }
 
 /// The physical groups: `(dim, tag, name)` and the element lists they hold.

@@ -2,13 +2,25 @@
 //! or 22 for `-o2`'s 6-node triangles) and the subsegments as line cells (3, or 21 for 3-node
 //! lines), with cell data `marker` (the segment marker of a line, 0 on a triangle) and
 //! `attribute` (the region attribute of a triangle, 0 on a line), and point data
-//! `vertex_marker`. ParaView and meshio read it as it is.
+//! `vertex_marker`, and each numeric property of the regions (GeoJSON features') as cell data
+//! of its name. ParaView and meshio read it as it is.
 
 use crate::msh::{line_nodes, midside_of_edges, nodes_of};
 use refinery_engine::poly::OutputMesh;
 use std::fmt::Write as _;
 
-pub fn write(m: &OutputMesh) -> String {
+/// XML-escapes a name for an attribute value.
+fn escaped(name: &str) -> String {
+    name.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// `names.values` (the regions' numeric properties) become cell data arrays of those names:
+/// each triangle the value of its region's attribute (NaN where the region has none), each
+/// line NaN.
+pub fn write(m: &OutputMesh, names: &crate::msh::Names) -> String {
     let mid = midside_of_edges(m);
     let second = !m.midside.is_empty();
     let (tri_type, line_type) = if second { (22, 21) } else { (5, 3) };
@@ -81,6 +93,32 @@ pub fn write(m: &OutputMesh) -> String {
     for _ in 0..nl {
         s.push_str("0 ");
     }
-    s.push_str("\n</DataArray>\n</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
+    s.push_str("\n</DataArray>\n");
+    for (name, values) in &names.values {
+        if name == "marker" || name == "attribute" {
+            continue; // the arrays above keep their names
+        }
+        let _ = writeln!(
+            s,
+            "<DataArray type=\"Float64\" Name=\"{}\" format=\"ascii\">",
+            escaped(name)
+        );
+        let of: std::collections::HashMap<u64, f64> =
+            values.iter().map(|&(a, v)| (a.to_bits(), v)).collect();
+        for t in 0..nt {
+            let a = m.attributes.get(t).copied().unwrap_or(0.0);
+            match of.get(&a.to_bits()) {
+                Some(v) => {
+                    let _ = write!(s, "{v:?} ");
+                }
+                None => s.push_str("NaN "),
+            }
+        }
+        for _ in 0..nl {
+            s.push_str("NaN ");
+        }
+        s.push_str("\n</DataArray>\n");
+    }
+    s.push_str("</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
     s
 }

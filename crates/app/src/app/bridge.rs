@@ -18,7 +18,12 @@ impl RefineryApp {
         self.commands_seen += cmds.len() as u64;
         for c in cmds {
             match c {
-                Command::SetPoly(text) => self.import("api.poly", &text),
+                // A format named by the page, else the text's first characters decide
+                // (a drawing), else it is read as a .poly.
+                Command::SetPoly { text, format } => {
+                    let name = format.map_or("api".to_string(), |f| format!("api.{f}"));
+                    self.import(&name, &text)
+                }
                 Command::SetOptions(json) => {
                     match EmbedConfig::from_json(&json).and_then(|c| {
                         let s = c.settings(&self.doc.params)?;
@@ -164,6 +169,16 @@ impl RefineryApp {
             selection: self.selection,
             inspected: self.inspection(),
             exercise: self.player.exercise.as_ref().map(|x| x.snapshot()),
+            size_floor: self
+                .player
+                .timeline
+                .as_ref()
+                .ok()
+                .and_then(|t| t.current().size_field().map(|f| f.floor)),
+            nesting_holes: self.nesting_holes.clone(),
+            side_tab: format!("{:?}", self.side).to_lowercase(),
+            import_tolerance: self.import_tolerance,
+            reimportable: self.imported.as_ref().is_some_and(|i| i.current),
             save_error: self.save_error.clone(),
             share: self.share_snapshot(),
             lesson_draft_steps: self.lessons.draft.steps.len(),

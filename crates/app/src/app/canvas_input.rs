@@ -343,6 +343,15 @@ impl RefineryApp {
                 Stroke::new(2.0, colors::DRAWING),
             );
         }
+        // The faces holes by nesting decided are holes: a ringed mark in each (the Hole
+        // tool turns them into hole points and flips the face clicked).
+        for h in &self.nesting_holes {
+            let p = self.view.to_screen(rect, *h);
+            let s = Stroke::new(1.5, colors::DRAWING);
+            painter.circle_stroke(p, 7.0, s);
+            painter.line_segment([p - egui::vec2(4.0, 4.0), p + egui::vec2(4.0, 4.0)], s);
+            painter.line_segment([p - egui::vec2(4.0, -4.0), p + egui::vec2(4.0, -4.0)], s);
+        }
         match self.selection {
             Some(Selection::Vertex(v)) => {
                 if let Some(p) = self.doc.pslg.vertices.get(v) {
@@ -438,10 +447,27 @@ impl RefineryApp {
             }
             Tool::Hole if primary_click => {
                 // The face around the click flips: its hole points go, or one is placed.
-                self.edit(|d| match refinery_engine::faces::flip(&d.pslg, w) {
-                    Ok(holes) => d.pslg.holes = holes,
-                    Err(_) => d.pslg.holes.push(w),
+                // With holes by nesting, the holes it found become hole points first (so a
+                // face it decided is a hole can be meshed), and holes=auto goes off.
+                let nesting = std::mem::take(&mut self.nesting_holes);
+                let was_auto = self.doc.params.holes_auto;
+                self.edit(|d| {
+                    if d.params.holes_auto {
+                        d.pslg.holes.extend(nesting);
+                        d.params.holes_auto = false;
+                    }
+                    match refinery_engine::faces::flip(&d.pslg, w) {
+                        Ok(holes) => d.pslg.holes = holes,
+                        Err(_) => d.pslg.holes.push(w),
+                    }
                 });
+                if was_auto {
+                    self.message = Some(
+                        "The holes found by nesting are hole points now (holes by nesting is \
+                         off), and the face clicked flipped."
+                            .into(),
+                    );
+                }
             }
             Tool::Inspect if primary_click => {
                 if let Ok(t) = &self.player.timeline {

@@ -211,7 +211,7 @@ impl RefineryApp {
 
     /// What the compact toolbar has no room for.
     fn overflow_menu(&mut self, ui: &mut egui::Ui) {
-        ui.menu_button("File", |ui| self.file_menu(ui));
+        self.file_menu_button(ui);
         ui.menu_button("Examples", |ui| self.examples_menu(ui));
         ui.separator();
         if ui

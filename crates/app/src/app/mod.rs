@@ -199,6 +199,18 @@ pub struct RefineryApp {
     announced: String,
     #[cfg(target_arch = "wasm32")]
     pub(crate) live_element: Option<web_sys::Element>,
+    /// Holes by nesting (`holes=auto`): a point in each face nesting decides is a hole, for
+    /// the canvas's marks (computed in `rebuild`).
+    nesting_holes: Vec<Point>,
+    /// The flattening tolerance for drawings (a fraction of their diagonal; File menu).
+    import_tolerance: f64,
+    /// The text being typed into the tolerance's field.
+    tolerance_text: Option<String>,
+    /// The last drawing imported, kept in memory: imported again when the tolerance changes
+    /// (while the drawing is unedited), its names of markers and attributes for `.msh`.
+    imported: Option<open::ImportedDrawing>,
+    /// File menu: the exports are second-order (Triangle's `-o2`).
+    export_o2: bool,
 }
 
 impl RefineryApp {
@@ -304,6 +316,25 @@ impl RefineryApp {
         if !s.editable {
             self.tool = Tool::Select;
         }
+        if let Some(tab) = s.side_tab {
+            self.side = match tab {
+                "stats" => SideTab::Stats,
+                "legend" => SideTab::Legend,
+                "debugger" => SideTab::Debugger,
+                _ => SideTab::Log,
+            };
+        }
+        if let Some(Command::View { overlays, shading }) = s.view.clone() {
+            if let Some(o) = overlays {
+                self.overlays = crate::canvas::Overlays {
+                    grid: self.overlays.grid,
+                    ..o
+                };
+            }
+            if let Some(sh) = shading {
+                self.shading = sh;
+            }
+        }
         self.settings = s;
     }
 
@@ -388,6 +419,11 @@ impl RefineryApp {
             announced: String::new(),
             #[cfg(target_arch = "wasm32")]
             live_element: None,
+            nesting_holes: Vec::new(),
+            import_tolerance: refinery_formats::ImportOptions::default().tolerance,
+            tolerance_text: None,
+            imported: None,
+            export_o2: false,
         };
         app.rebuild();
         app
@@ -397,6 +433,11 @@ impl RefineryApp {
     /// view is kept.
     pub fn rebuild(&mut self) {
         self.version += 1;
+        self.nesting_holes = if self.doc.params.holes_auto {
+            refinery_engine::faces::holes_by_nesting(&self.doc.pslg).unwrap_or_default()
+        } else {
+            Vec::new()
+        };
         let timeline = Refiner::new(&self.doc.pslg, self.doc.params.clone())
             .map(Timeline::new)
             .map_err(|e| {
@@ -415,6 +456,9 @@ impl RefineryApp {
         if self.doc != before {
             if self.doc.pslg != pslg_before {
                 self.example = None;
+                if let Some(i) = &mut self.imported {
+                    i.current = self.doc.pslg == i.pslg;
+                }
             }
             self.history.record(before);
             self.dirty = true;

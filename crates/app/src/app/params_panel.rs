@@ -179,6 +179,23 @@ impl ParamsPanel {
                 self.size_text = None;
             }
         });
+        // The floor below which the field is not followed (so refinement ends), shown
+        // whenever a field is in use.
+        if let Some(floor) = cx
+            .player
+            .timeline
+            .as_ref()
+            .ok()
+            .and_then(|t| t.current().size_field().map(|f| f.floor))
+        {
+            let how = if p.size_floor.is_some() {
+                "size-floor"
+            } else {
+                "a thousandth of the domain's diagonal"
+            };
+            let l = ui.small(format!("floor {floor:.4e} ({how})"));
+            put_rect(cx.widgets, "size floor", &l);
+        }
         let holes = ui
             .checkbox(&mut p.holes_auto, "holes by nesting (holes=auto)")
             .on_hover_text("Find the holes from the segments: a face inside an odd number of outlines is meshed, inside an even number it is a hole");

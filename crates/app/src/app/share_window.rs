@@ -146,14 +146,20 @@ impl RefineryApp {
                 if w.look.mode == "lesson" {
                     ui.horizontal_wrapped(|ui| {
                         ui.label("Panels beside the canvas:");
-                        ui.checkbox(&mut w.look.params, "parameters");
-                        ui.checkbox(&mut w.look.log, "log");
-                        ui.checkbox(&mut w.look.stats, "statistics");
+                        for (on, name) in [
+                            (&mut w.look.params, "parameters"),
+                            (&mut w.look.log, "log"),
+                            (&mut w.look.stats, "statistics"),
+                        ] {
+                            let r = ui.checkbox(on, name);
+                            put_rect(widgets, &format!("share panel {name}"), &r);
+                        }
                     });
                 }
                 ui.horizontal(|ui| {
                     ui.label("Height:");
-                    ui.add(egui::Slider::new(&mut w.look.height, 200..=1200).suffix(" px"));
+                    let r = ui.add(egui::Slider::new(&mut w.look.height, 200..=1200).suffix(" px"));
+                    put_rect(widgets, "share height", &r);
                 });
                 if steps > 0 {
                     let r = ui.checkbox(

@@ -36,6 +36,25 @@ impl RefineryApp {
         }
     }
 
+    /// The File menu's button: the menu stays open for clicks inside it (its fields and
+    /// checkboxes; each of its actions closes it), and closes on a click elsewhere.
+    pub(super) fn file_menu_button(&mut self, ui: &mut egui::Ui) -> egui::Response {
+        use egui::containers::menu::{MenuButton, MenuConfig, SubMenuButton};
+        let config =
+            MenuConfig::new().close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside);
+        if egui::containers::menu::is_in_menu(ui) {
+            SubMenuButton::new("File")
+                .config(config)
+                .ui(ui, |ui| self.file_menu(ui))
+                .0
+        } else {
+            MenuButton::new("File")
+                .config(config)
+                .ui(ui, |ui| self.file_menu(ui))
+                .0
+        }
+    }
+
     pub(super) fn file_menu(&mut self, ui: &mut egui::Ui) {
         let open = ui.button("Open .poly…");
         self.remember("Open .poly…", &open);
@@ -47,6 +66,43 @@ impl RefineryApp {
             RichText::new("or drop a .poly, .node, .svg, .dxf or .geojson file on the page")
                 .small(),
         );
+        // How finely SVG and DXF curves are flattened (a fraction of the drawing's diagonal);
+        // a drawing shown unedited is imported again when it changes.
+        ui.horizontal(|ui| {
+            let label = ui.label("curve tolerance").on_hover_text(
+                "SVG and DXF curves are flattened to this fraction of the drawing's diagonal \
+                 (every vertex lies on its curve); the drawing shown, if unedited, is imported \
+                 again",
+            );
+            let current = self.import_tolerance;
+            let text = self
+                .tolerance_text
+                .get_or_insert_with(|| current.to_string());
+            let r = ui
+                .add(egui::TextEdit::singleline(text).desired_width(70.0))
+                .labelled_by(label.id);
+            put_rect(&mut self.widgets, "curve tolerance", &r);
+            if r.lost_focus() || (r.changed() && ui.input(|i| i.key_pressed(Key::Enter))) {
+                let t = text.trim().to_string();
+                self.tolerance_text = None;
+                match t.parse::<f64>() {
+                    Ok(v) if v == current => {}
+                    Ok(v) => {
+                        if let Err(e) = self.set_import_tolerance(v) {
+                            self.message = Some(e);
+                        }
+                    }
+                    Err(_) => {
+                        self.message = Some(format!(
+                            "curve tolerance '{t}': a number (a fraction of the drawing's diagonal)"
+                        ))
+                    }
+                }
+            } else if !r.has_focus() && text.trim() != current.to_string() {
+                self.tolerance_text = None;
+            }
+            ui.label(RichText::new("of the diagonal").small());
+        });
         let save = ui.button("Save drawing as .poly");
         self.remember("Save drawing as .poly", &save);
         if save.clicked() {
@@ -74,19 +130,35 @@ impl RefineryApp {
                 self.message = Some(format!("{a} {b}"));
                 ui.close();
             }
-            for (label, file) in [("Export .msh", "mesh.msh"), ("Export .vtu", "mesh.vtu")] {
+            // For solvers: gmsh's .msh (4.1, or 2.2 for old readers) and VTK's .vtu, with the
+            // segment markers and region attributes as physical groups / cell data, named as
+            // the imported drawing named them (DXF layers, GeoJSON features).
+            let o2 = ui
+                .checkbox(&mut self.export_o2, "second order (-o2)")
+                .on_hover_text("6-node triangles: a node at the midpoint of every edge");
+            put_rect(&mut self.widgets, "second order (-o2)", &o2);
+            use refinery_formats::msh::Version;
+            for (label, file, version) in [
+                ("Export .msh", "mesh.msh", Some(Version::V41)),
+                ("Export .msh (2.2)", "mesh.msh", Some(Version::V22)),
+                ("Export .vtu", "mesh.vtu", None),
+            ] {
                 let b = ui.button(label);
                 put_rect(&mut self.widgets, label, &b);
                 if b.clicked() {
-                    let m = out();
-                    let text = if file.ends_with(".msh") {
-                        refinery_formats::msh::write(
-                            &m,
-                            &Default::default(),
-                            refinery_formats::msh::Version::V41,
-                        )
-                    } else {
-                        refinery_formats::vtu::write(&m)
+                    let mut m = out();
+                    if self.export_o2 {
+                        refinery_engine::poly::add_midside_nodes(&mut m);
+                    }
+                    let names = self
+                        .imported
+                        .as_ref()
+                        .filter(|i| i.current)
+                        .map(|i| i.names.clone())
+                        .unwrap_or_default();
+                    let text = match version {
+                        Some(v) => refinery_formats::msh::write(&m, &names, v),
+                        None => refinery_formats::vtu::write(&m, &names),
                     };
                     self.message = Some(crate::files::save(file, &text, "text/plain"));
                     ui.close();
@@ -175,8 +247,8 @@ impl RefineryApp {
         ui.horizontal_wrapped(|ui| {
             ui.heading("Refinery");
             ui.separator();
-            let f = ui.menu_button("File", |ui| self.file_menu(ui));
-            self.remember("File", &f.response);
+            let f = self.file_menu_button(ui);
+            self.remember("File", &f);
             let e = ui.menu_button("Examples", |ui| self.examples_menu(ui));
             self.remember("Examples", &e.response);
             ui.separator();

@@ -74,6 +74,7 @@ impl Refiner {
             bad_remaining: bad,
             min_angle,
             max_angle,
+            size_floor: self.size_field.as_ref().map(|f| f.floor),
         }
     }
 }
