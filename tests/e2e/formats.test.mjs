@@ -176,7 +176,7 @@ test("setPslg takes a drawing with its format name, or recognises it; a bad form
   // A square with a square hole drawn as one evenodd path: the hole by the fill rule.
   const svg = `<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10"><path fill-rule="evenodd" d="M0 0H10V10H0Z M3 3H7V7H3Z"/></svg>`;
   await page.evaluate((svg) => document.getElementById("w").refinery.setPslg(svg, "svg"), svg);
-  let s = await page.waitForFunction(() => { const t = document.getElementById("w").refinery.state(); return t.input_vertices === 8 && t; },
+  let s = await page.waitForFunction(() => { const t = document.getElementById("w").refinery.state(); return t.input_vertices === 8 && t.drawing.vertices.some((v) => v.x === 10) && t; },
     null, { timeout: 60000 }).then((h) => h.jsonValue());
   assert.equal(s.input_holes, 1);
   const h = s.drawing.holes[0];
@@ -279,6 +279,6 @@ test("the app's size field: the floor in effect shown, and said at the end of th
   assert.ok(Math.abs(s.size_floor - diagonal / 1000) <= 1e-12 * diagonal, `a thousandth of the diagonal: ${s.size_floor} vs ${diagonal}`);
   await clickWidget(page, "Run to end");
   s = await waitState(page, (t) => t.done && !t.running, "the end", 120000);
-  assert.match(s.last_event, /the size field is followed down to [0-9.]+ \(its floor\)/, s.last_event);
+  assert.match(s.outcome, /the size field is followed down to [0-9.]+ \(its floor\)/, s.outcome);
   await context.close();
 });

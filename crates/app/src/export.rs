@@ -116,6 +116,8 @@ pub struct StateSnapshot {
     pub exercise: Option<crate::exercise::ExerciseSnapshot>,
     /// The side panel's tab: `log`, `stats`, `debugger`, `lessons` or `legend`.
     pub side_tab: String,
+    /// Once refinement has finished: how it ended (the Finished event's outcome).
+    pub outcome: Option<String>,
     /// With a size field: the floor below which it is not followed.
     pub size_floor: Option<f64>,
     /// With holes by nesting (`holes=auto`): a point in each face nesting decided is a hole

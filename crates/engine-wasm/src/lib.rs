@@ -27,6 +27,9 @@ pub struct ApiExtras {
     /// `check`: run the mesh's invariant check and report it as the result's `check` (default
     /// `true`; the npm package passes `false` unless asked: it is a pass over the whole mesh).
     pub check: bool,
+    /// `holes: "given"`: a drawing's holes are not decided by its fill rule (every segment
+    /// kept, only hole points given), as the CLI's `--holes=given`.
+    pub holes_given: bool,
 }
 
 impl Default for ApiExtras {
@@ -39,6 +42,7 @@ impl Default for ApiExtras {
             switches: None,
             ruppert: false,
             check: true,
+            holes_given: false,
         }
     }
 }
@@ -74,7 +78,7 @@ pub fn api_input(
         Some(fmt) => {
             let opts = refinery_formats::ImportOptions {
                 tolerance: extras.tolerance.unwrap_or(1e-3),
-                holes: true,
+                holes: !extras.holes_given,
             };
             let imp = refinery_formats::import(text, fmt, &opts).map_err(|e| e.to_string())?;
             let names = refinery_formats::msh::Names {
@@ -193,6 +197,9 @@ pub fn api_keys(json: &str) -> Result<(Vec<(String, String)>, ApiExtras), String
                 )
             }
             _ => {
+                if name == "holes" {
+                    extras.holes_given = text == "given";
+                }
                 // Checked now (the name and the value), applied once the input is known.
                 Params::default().set(name, &text)?;
                 pairs.push((name.to_string(), text));
@@ -339,6 +346,12 @@ mod input_test {
         assert!(api_input(svg, &x)
             .expect_err("unknown")
             .contains("svg, dxf, geojson"));
+        // holes: "given", as the CLI's --holes=given: the fill rule decides nothing, every
+        // segment is kept and no hole point is placed.
+        let (_, x) = api_params_and_extras(r#"{"holes": "given"}"#).expect("valid");
+        let (p, _) = api_input(svg, &x).expect("svg");
+        assert!(p.holes.is_empty(), "no hole decided: {:?}", p.holes);
+        assert_eq!(p.segments.len(), 8);
     }
 }
 

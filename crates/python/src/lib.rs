@@ -340,6 +340,8 @@ fn triangulate_arrays<'py>(
     summary.set_item("max_angle", s.max_angle)?;
     summary.set_item("bad_remaining", s.bad_remaining)?;
     summary.set_item("outcome", s.outcome())?;
+    // With a size field: the floor it was not followed below (None without one).
+    summary.set_item("size_floor", s.size_floor)?;
     d.set_item("summary", summary)?;
     d.set_item("notes", out.notes.clone())?;
     Ok(d)

@@ -177,6 +177,12 @@ impl RefineryApp {
                 .and_then(|t| t.current().size_field().map(|f| f.floor)),
             nesting_holes: self.nesting_holes.clone(),
             side_tab: format!("{:?}", self.side).to_lowercase(),
+            outcome: self
+                .player
+                .timeline
+                .as_ref()
+                .ok()
+                .and_then(|t| t.current().summary().map(|s| s.outcome())),
             import_tolerance: self.import_tolerance,
             reimportable: self.imported.as_ref().is_some_and(|i| i.current),
             save_error: self.save_error.clone(),
