@@ -4,7 +4,7 @@
 //! the GIL is released while the engine meshes, so threads mesh at once. Every error is a
 //! Python exception (`ValueError` for the input and the switches), never a process exit.
 
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyDict};
 use refinery_engine::api::{triangulate, Input, Switches};
@@ -94,7 +94,7 @@ fn bytes_i32(
 #[pyfunction]
 #[pyo3(signature = (opts, vertices, segments, holes, regions, vertex_markers, segment_markers,
                     vertex_attributes, n_attributes, triangles, triangle_attributes,
-                    triangle_max_area, ruppert = false))]
+                    triangle_max_area, ruppert = false, size = None, size_floor = None))]
 #[allow(clippy::too_many_arguments)]
 fn triangulate_arrays<'py>(
     py: Python<'py>,
@@ -111,6 +111,8 @@ fn triangulate_arrays<'py>(
     triangle_attributes: &[u8],
     triangle_max_area: &[u8],
     ruppert: bool,
+    size: Option<Bound<'py, PyAny>>,
+    size_floor: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sw = Switches::parse(opts).map_err(PyValueError::new_err)?;
     let xy = f64s(vertices, "vertices")?;
@@ -158,20 +160,51 @@ fn triangulate_arrays<'py>(
     } else {
         Params::best()
     };
-    let params = sw.params(base, no_segments);
-    // The engine needs no Python: other threads run meanwhile.
+    let mut params = sw.params(base, no_segments);
+    if let Some(f) = size_floor {
+        if !(f.is_finite() && f > 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "size_floor={f}: must be a positive length"
+            )));
+        }
+        params.size_floor = Some(f);
+    }
+    // A size field: an expression (the CLI's --size), or a callable size(x, y) -> float.
+    let failed: std::sync::Arc<std::sync::Mutex<Option<PyErr>>> = Default::default();
+    let mut size_fn = None;
+    match size {
+        None => {}
+        Some(s) if s.is_instance_of::<pyo3::types::PyString>() => {
+            let e: String = s.extract()?;
+            refinery_engine::field::SizeExpr::parse(&e)
+                .map_err(|why| PyValueError::new_err(format!("size: {why}")))?;
+            params.size = Some(e);
+        }
+        Some(s) if s.is_callable() => size_fn = Some(size_callback(s.unbind(), failed.clone())),
+        Some(s) => {
+            return Err(PyTypeError::new_err(format!(
+                "size: an expression in x and y (a str) or a callable size(x, y) -> float, not {}",
+                s.get_type().name()?
+            )))
+        }
+    }
+    // The engine needs no Python: other threads run meanwhile (a size callable takes the GIL
+    // for each call).
     let out = py
         .detach(|| {
             std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                triangulate(&input, &sw, params, None)
+                triangulate(&input, &sw, params, size_fn)
             }))
         })
         .map_err(|_| {
             PyRuntimeError::new_err(
                 "refinery_mesh: the engine stopped on an internal error; please report the input",
             )
-        })?
-        .map_err(PyValueError::new_err)?;
+        })?;
+    if let Some(e) = failed.lock().map_or(None, |mut f| f.take()) {
+        return Err(e);
+    }
+    let out = out.map_err(PyValueError::new_err)?;
     let m = &out.mesh;
     let d = PyDict::new(py);
     let put = |k: &str, b: Bound<'py, PyByteArray>, dtype: &str, cols: usize| {
@@ -345,6 +378,44 @@ fn triangulate_arrays<'py>(
     d.set_item("summary", summary)?;
     d.set_item("notes", out.notes.clone())?;
     Ok(d)
+}
+
+/// A callable `size(x, y) -> float` of the caller's as the engine's size field. The first
+/// exception it raises, or a value that is not a number, ends the field (it asks for nothing
+/// more) and is raised when the engine returns, naming the point: nothing is lost, nothing
+/// exits.
+fn size_callback(
+    f: Py<PyAny>,
+    failed: std::sync::Arc<std::sync::Mutex<Option<PyErr>>>,
+) -> std::sync::Arc<refinery_engine::field::SizeFn> {
+    std::sync::Arc::new(move |x: f64, y: f64| {
+        let Ok(mut slot) = failed.lock() else {
+            return f64::INFINITY;
+        };
+        if slot.is_some() {
+            return f64::INFINITY;
+        }
+        Python::attach(|py| {
+            let err = match f.call1(py, (x, y)) {
+                Ok(v) => match v.extract::<f64>(py) {
+                    Ok(h) if !h.is_nan() => return h,
+                    _ => PyValueError::new_err(format!(
+                        "size({x}, {y}) returned {}, not a number",
+                        v.bind(py)
+                            .repr()
+                            .map_or_else(|_| "?".to_string(), |r| r.to_string())
+                    )),
+                },
+                Err(e) => {
+                    let err = PyValueError::new_err(format!("size({x}, {y}) raised: {e}"));
+                    err.set_cause(py, Some(e));
+                    err
+                }
+            };
+            *slot = Some(err);
+            f64::INFINITY
+        })
+    })
 }
 
 #[pymodule]

@@ -482,6 +482,73 @@ def test_an_unmeetable_bound_warns():
         refinery_mesh.triangulate(sq, "pq30a0.01")
 
 
+def _edges_against(m, size):
+    """Each edge's length over the field at its midpoint: (worst, mean)."""
+    t, p = m["triangles"], m["vertices"]
+    e = np.unique(np.sort(np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]), axis=1), axis=0)
+    a, b = p[e[:, 0]], p[e[:, 1]]
+    mid = (a + b) / 2
+    r = np.hypot(*(a - b).T) / np.array([size(x, y) for x, y in mid])
+    return r.max(), r.mean()
+
+
+def test_a_size_field_as_an_expression_or_a_callable_bounds_every_edge():
+    # Triangle's -u needs a recompiled Triangle and the triangle package has none: the oracle
+    # is the field itself, evaluated here at every edge's midpoint.
+    sq = {"vertices": np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float),
+          "segments": np.array([[0, 1], [1, 2], [2, 3], [3, 0]])}
+    import math
+    field = lambda x, y: 0.01 + 0.08 * math.hypot(x - 1, y)  # noqa: E731
+    calls = [0]
+
+    def counted(x, y):
+        calls[0] += 1
+        return field(x, y)
+
+    by_expr = refinery_mesh.triangulate(sq, "pq25", size="0.01 + 0.08*hypot(x - 1, y)")
+    by_call = refinery_mesh.triangulate(sq, "pq25", size=counted)
+    assert calls[0] > 0
+    for m in (by_expr, by_call):
+        worst, mean = _edges_against(m, field)
+        assert worst <= 1 + 1e-9, "an edge exceeds the field: %g" % worst
+        assert mean >= 0.5, "on average more than 2x finer than the field: %g" % mean
+        c = m["vertices"][m["triangles"]].mean(axis=1)
+        near = lambda x, y: int((np.hypot(c[:, 0] - x, c[:, 1] - y) < 0.2).sum())  # noqa: E731
+        assert near(0.9, 0.1) > 4 * near(0.1, 0.9), (near(0.9, 0.1), near(0.1, 0.9))
+    plain = refinery_mesh.triangulate(sq, "pq25")
+    assert len(by_call["triangles"]) > 20 * len(plain["triangles"])
+    # The floor: a field asking for nothing is followed down to it, and no further.
+    _, s, _ = refinery_mesh.summary(sq, "pq25", size=lambda x, y: 0.0, size_floor=0.05)
+    assert s["size_floor"] == 0.05
+    m = refinery_mesh.triangulate(sq, "pq25", size=lambda x, y: 0.0, size_floor=0.05)
+    worst, _ = _edges_against(m, lambda x, y: 0.05)
+    assert worst <= 1 + 1e-9 and len(m["triangles"]) < 4 * 1.0 / (0.05 ** 2 * 3 ** 0.5 / 4)
+
+
+def test_a_size_field_that_fails_is_an_error_naming_the_point():
+    sq = {"vertices": np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float),
+          "segments": np.array([[0, 1], [1, 2], [2, 3], [3, 0]])}
+
+    def boom(x, y):
+        raise KeyError("no data here")
+
+    with pytest.raises(ValueError, match=r"size\([-0-9.e]+, [-0-9.e]+\) raised: .*no data here") as e:
+        refinery_mesh.triangulate(sq, "pq25", size=boom)
+    assert isinstance(e.value.__cause__, KeyError)
+    with pytest.raises(ValueError, match=r"returned 'small', not a number"):
+        refinery_mesh.triangulate(sq, "pq25", size=lambda x, y: "small")
+    with pytest.raises(ValueError, match=r"size: .*'\)' expected"):
+        refinery_mesh.triangulate(sq, "pq25", size="0.1 + hypot(x")
+    with pytest.raises(ValueError, match=r"unknown name 'eval'"):
+        refinery_mesh.triangulate(sq, "pq25", size="eval(x)")
+    with pytest.raises(TypeError, match=r"size: an expression .* not int"):
+        refinery_mesh.triangulate(sq, "pq25", size=3)
+    with pytest.raises(ValueError, match=r"size_floor=-1"):
+        refinery_mesh.triangulate(sq, "pq25", size="0.1", size_floor=-1)
+    # Still alive, and meshing.
+    assert len(refinery_mesh.triangulate(sq, "pq25")["triangles"]) > 0
+
+
 def test_a_million_triangles():
     sq = {"vertices": np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float),
           "segments": np.array([[0, 1], [1, 2], [2, 3], [3, 0]])}

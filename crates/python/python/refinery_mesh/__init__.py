@@ -48,7 +48,7 @@ def _bytes(a, dtype):
     return _np.ascontiguousarray(a, dtype=_np.dtype(dtype).newbyteorder("<")).tobytes()
 
 
-def _run(tri, opts, ruppert=False):
+def _run(tri, opts, ruppert=False, size=None, size_floor=None):
     if not isinstance(tri, dict):
         raise TypeError("triangulate: tri must be a dict with at least 'vertices'")
     unknown = [k for k in tri if k not in _INPUT_KEYS]
@@ -89,6 +89,8 @@ def _run(tri, opts, ruppert=False):
         _bytes(_rows(tri, "triangle_attributes", 1, "f8"), "f8"),
         _bytes(_finite(_rows(tri, "triangle_max_area", 1, "f8"), "triangle_max_area"), "f8"),
         ruppert,
+        size,
+        None if size_floor is None else float(size_floor),
     )
     arrays = {}
     for k, val in out.items():
@@ -118,14 +120,21 @@ def _warn_unmet(summary):
         warnings.warn("refinery_mesh: %s" % summary["outcome"], RuntimeWarning, stacklevel=3)
 
 
-def triangulate(tri, opts="", ruppert=False):
+def triangulate(tri, opts="", ruppert=False, *, size=None, size_floor=None):
     """Meshes ``tri`` with Triangle's switches ``opts`` (``"pq30a0.01"``), as the ``triangle``
     package does: returns a dict with ``vertices`` (n, 2) float64, ``vertex_markers`` (n, 1)
     int32, ``triangles`` (t, 3) int32 (``o2``: (t, 6)), and as the switches ask
     ``segments``/``segment_markers`` (``p``, ``c``), ``triangle_attributes`` (``A``),
     ``neighbors`` (``n``), ``edges``/``edge_markers`` (``e``), ``vertex_attributes``, and the
-    input's ``holes`` and ``regions`` (``p``). Numbering is from zero (the package's ``z``)."""
-    arrays, s, _ = _run(tri, opts, ruppert)
+    input's ``holes`` and ``regions`` (``p``). Numbering is from zero (the package's ``z``).
+
+    ``size``: the longest edge wanted at each point, what Triangle's ``-u`` needs a recompiled
+    Triangle for: an expression in ``x`` and ``y`` (``"0.02 + 0.1*hypot(x-1, y)"``, the CLI's
+    ``--size``) or a callable ``size(x, y) -> float``. A triangle whose edges exceed it at its
+    circumcenter is split; it is never followed below ``size_floor`` (default a thousandth of
+    the domain's diagonal), so refinement ends. What the callable raises, or a value that is
+    not a number, is raised as a ``ValueError`` naming the point."""
+    arrays, s, _ = _run(tri, opts, ruppert, size, size_floor)
     _warn_unmet(s)
     out = {k: arrays[k] for k in ("vertices", "vertex_markers", "triangles") if k in arrays}
     for k in ("triangle_attributes", "neighbors", "segments", "segment_markers", "edges",
@@ -139,11 +148,12 @@ def triangulate(tri, opts="", ruppert=False):
     return out
 
 
-def summary(tri, opts="", ruppert=False):
+def summary(tri, opts="", ruppert=False, *, size=None, size_floor=None):
     """``triangulate``'s mesh with the engine's account of it: ``(mesh, summary, notes)``
     (Steiner vertices, smallest and largest angle, triangles still below the bound, why the
-    refinement stopped; the input's repairs as sentences)."""
-    arrays, s, notes = _run(tri, opts, ruppert)
+    refinement stopped, the size field's floor; the input's repairs as sentences); ``size`` and
+    ``size_floor`` as for ``triangulate``."""
+    arrays, s, notes = _run(tri, opts, ruppert, size, size_floor)
     return arrays, s, notes
 
 
