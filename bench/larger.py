@@ -13,7 +13,6 @@ usage: bench/larger.py [--refinery PATH] [--triangle PATH] [NAME:ANGLE ...]
 also appended, dated, to bench/results.md.
 """
 import argparse
-import datetime
 import os
 import shutil
 import subprocess
@@ -21,7 +20,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from real import ROOT, SHARED, run  # noqa: E402
+from real import ROOT, SHARED, record, run  # noqa: E402
 
 IMAGES = [lambda x, y: (x, y), lambda x, y: (-x, y), lambda x, y: (x, -y), lambda x, y: (-x, -y),
           lambda x, y: (y, x), lambda x, y: (-y, x), lambda x, y: (y, -x), lambda x, y: (-y, -x)]
@@ -98,12 +97,7 @@ def main():
                        f"  (min {min(x for x in c if x)}, max {max(x for x in c if x)})")
     shutil.rmtree(work, ignore_errors=True)
     print("\n".join(out))
-    rev = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"],
-                         capture_output=True, text=True).stdout.strip()
-    when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ")
-    with open(os.path.join(ROOT, "bench", "results.md"), "a") as f:
-        f.write(f"\n## bench/larger.py {' '.join(sys.argv[1:])}, {when} (commit {rev}, plus the working tree)\n\n```\n"
-                + "\n".join(out) + "\n```\n")
+    record("bench/larger.py", out)
 
 
 if __name__ == "__main__":

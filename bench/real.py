@@ -55,6 +55,17 @@ def run(tool, args, poly, angle, work):
             "min": q["min_angle_deg"]}
 
 
+def record(script, lines):
+    """Appends what `script` printed (`lines`), dated, with the commit, to bench/results.md."""
+    import datetime
+    rev = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"],
+                         capture_output=True, text=True).stdout.strip()
+    when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ")
+    with open(os.path.join(ROOT, "bench", "results.md"), "a") as f:
+        f.write(f"\n## {script} {' '.join(sys.argv[1:])}, {when} (commit {rev}, plus the working tree)\n\n```\n"
+                + "\n".join(lines) + "\n```\n")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--angles", default="30,33")
@@ -103,13 +114,7 @@ def main():
     out += [f"  {x[0]} at {x[1]:g}: {x[2]:.3f}" for x in larger]
     print("\n" + "\n".join(out))
     if not a.only and not a.no_record:
-        import datetime
-        rev = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"],
-                             capture_output=True, text=True).stdout.strip()
-        when = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ")
-        with open(os.path.join(ROOT, "bench", "results.md"), "a") as f:
-            f.write(f"\n## bench/real.py {' '.join(sys.argv[1:])}, {when} (commit {rev}, plus the working tree)\n\n```\n"
-                    + "\n".join(out) + "\n```\n")
+        record("bench/real.py", out)
 
 
 if __name__ == "__main__":

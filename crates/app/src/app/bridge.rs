@@ -7,6 +7,25 @@ use super::*;
 const EVENT_BUFFER: usize = 50_000;
 
 impl RefineryApp {
+    /// What the canvas shows besides the mesh ([`Command::View`]: a lesson step's highlight, an
+    /// embed's `data-overlays`/`data-shading`): the overlays named (the grid kept as it was)
+    /// and the shading, each when given.
+    pub(super) fn apply_view(
+        &mut self,
+        overlays: Option<crate::canvas::Overlays>,
+        shading: Option<crate::canvas::Shading>,
+    ) {
+        if let Some(o) = overlays {
+            self.overlays = crate::canvas::Overlays {
+                grid: self.overlays.grid,
+                ..o
+            };
+        }
+        if let Some(s) = shading {
+            self.shading = s;
+        }
+    }
+
     /// Applies the commands of the JavaScript API.
     pub(super) fn apply_commands(&mut self) {
         let cmds: Vec<Command> = self
@@ -49,17 +68,7 @@ impl RefineryApp {
                     }
                 }
                 Command::Answer(a) => self.answer(a),
-                Command::View { overlays, shading } => {
-                    if let Some(o) = overlays {
-                        self.overlays = crate::canvas::Overlays {
-                            grid: self.overlays.grid,
-                            ..o
-                        };
-                    }
-                    if let Some(s) = shading {
-                        self.shading = s;
-                    }
-                }
+                Command::View { overlays, shading } => self.apply_view(overlays, shading),
                 Command::Step(n) => self.player.step(n),
                 Command::Back(n) => self.player.back(n),
                 Command::Seek(n) => self.player.seek(n),

@@ -325,15 +325,7 @@ impl RefineryApp {
             };
         }
         if let Some(Command::View { overlays, shading }) = s.view.clone() {
-            if let Some(o) = overlays {
-                self.overlays = crate::canvas::Overlays {
-                    grid: self.overlays.grid,
-                    ..o
-                };
-            }
-            if let Some(sh) = shading {
-                self.shading = sh;
-            }
+            self.apply_view(overlays, shading);
         }
         self.settings = s;
     }
