@@ -6,7 +6,10 @@ check_mesh.py:
   - refinery's default, refinery with --terminator=off (no Terminator, no shells) and
     Triangle 1.6: triangles, triangles below the bound, the smallest angle;
   - both meshers' triangle counts on the input's 8 exact images under the square's symmetries
-    (x -> -x, y -> -y, x <-> y: exact in floating point; holes and regions moved with it).
+    (x -> -x, y -> -y, x <-> y: exact in floating point; holes and regions moved with it);
+  - and on 8 copies with every coordinate moved by a relative 1e-12 at random (the same 8
+    copies for both): a count that moves there hangs on the input's exact ties (cocircular
+    vertices, equal edges), not on its orientation.
 
 usage: bench/larger.py [--refinery PATH] [--triangle PATH] [NAME:ANGLE ...]
 (default: cgal_butterfly:33 tnet_ne10m_3335_1:33 oscad_ex009_fan_top:33). What it prints is
@@ -53,10 +56,17 @@ def image(lines, g):
     return out
 
 
-def counts(tool, poly, angle, work):
+def jitter(k):
+    """The k-th copy's move: each coordinate times 1 + a uniform relative 1e-12 (seeded)."""
+    import random
+    rnd = random.Random(k)
+    return lambda x, y: (x * (1 + rnd.uniform(-1e-12, 1e-12)), y * (1 + rnd.uniform(-1e-12, 1e-12)))
+
+
+def counts(tool, poly, angle, work, moves=None):
     lines = open(poly).read().split("\n")
     out = []
-    for k, g in enumerate(IMAGES):
+    for k, g in enumerate(moves() if moves else IMAGES):
         d = tempfile.mkdtemp(dir=work)
         p = os.path.join(d, os.path.basename(poly))
         open(p, "w").write("\n".join(image(lines, g)))
@@ -94,6 +104,11 @@ def main():
         for label, tool in [("refinery", a.refinery), ("triangle", tri)]:
             c = counts(tool, poly, angle, work)
             out.append(f"  {label:9} on the 8 images: {' '.join(str(x) for x in c)}"
+                       f"  (min {min(x for x in c if x)}, max {max(x for x in c if x)})")
+        for label, tool in [("refinery", a.refinery), ("triangle", tri)]:
+            # A fresh generator per tool: both mesh the same 8 copies.
+            c = counts(tool, poly, angle, work, lambda: [jitter(k) for k in range(8)])
+            out.append(f"  {label:9} on 8 jittered:  {' '.join(str(x) for x in c)}"
                        f"  (min {min(x for x in c if x)}, max {max(x for x in c if x)})")
     shutil.rmtree(work, ignore_errors=True)
     print("\n".join(out))
