@@ -767,6 +767,9 @@
         o.context_losses = s.losses;
         o.contexts_lost = s.lossesTotal;
         if (s.lesson) {
+          // The caption of the step the widget is at now (the bar's timer may not have run
+          // since the last command).
+          if (s.lessonTick) s.lessonTick();
           const st = s.lesson.steps[s.lessonIndex];
           o.lesson_step = { index: s.lessonIndex, of: s.lesson.steps.length, step: st.step,
             caption: st.caption };

@@ -127,6 +127,19 @@ test("a lesson written in the app, shared as a snippet, plays on a fresh page", 
     return s.step === 2 && s.lesson_step.index === 0;
   }, null, { timeout: 60000 });
   assert.equal(await fresh.locator(".refinery-caption").textContent(), CAPTION_0);
+  // state() is never behind its step: read in the same moment the step arrives, the lesson's
+  // index and the caption on the page are already the step's.
+  const at3 = await fresh.evaluate(() => new Promise((done) => {
+    const el = document.querySelector("[data-refinery]");
+    el.refinery.seek(3);
+    const poll = () => {
+      const s = el.refinery.state();
+      if (s.step !== 3) return requestAnimationFrame(poll);
+      done({ index: s.lesson_step.index, caption: el.querySelector(".refinery-caption").textContent });
+    };
+    poll();
+  }));
+  assert.deepEqual(at3, { index: 1, caption: CAPTION_3 });
   assert.deepEqual(errors, []);
 
   // The iframe form: the same lesson in embed.html.

@@ -106,7 +106,7 @@ pub struct Settings {
     /// in `panels`).
     pub side_tab: Option<&'static str>,
     /// The canvas's shading and overlays from the start (`shading`, `overlays`).
-    pub view: Option<crate::export::Command>,
+    pub view: Option<crate::canvas::ViewSpec>,
 }
 
 impl Default for Settings {
@@ -355,7 +355,7 @@ impl EmbedConfig {
                 v.insert("overlays".into(), x.clone().into());
             }
             s.view = Some(
-                crate::export::view_command(&serde_json::Value::Object(v))
+                crate::canvas::parse_view(&serde_json::Value::Object(v))
                     .map_err(|e| e.replacen("view.", "", 1))?,
             );
         }

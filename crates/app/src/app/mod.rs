@@ -324,8 +324,8 @@ impl RefineryApp {
                 _ => SideTab::Log,
             };
         }
-        if let Some(Command::View { overlays, shading }) = s.view.clone() {
-            self.apply_view(overlays, shading);
+        if let Some(v) = s.view {
+            self.apply_view(v.overlays, v.shading);
         }
         self.settings = s;
     }

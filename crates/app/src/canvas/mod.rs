@@ -15,11 +15,13 @@ mod gpu;
 mod highlight;
 mod mesh_cache;
 mod still;
+mod view_spec;
 
 pub use gpu::{GpuMesh, GpuMode, GPU_TRIANGLES};
 pub use highlight::{event_shapes, lens_outline, Highlight};
 pub use mesh_cache::MeshCache;
 pub use still::{frame_picture, PanelStill, Picture};
+pub use view_spec::{parse_view, ViewSpec};
 
 use egui::epaint::{Mesh as EMesh, Vertex};
 use egui::{Color32, Pos2, Rect, Shape, Stroke, Vec2};
