@@ -94,7 +94,8 @@ fn bytes_i32(
 #[pyfunction]
 #[pyo3(signature = (opts, vertices, segments, holes, regions, vertex_markers, segment_markers,
                     vertex_attributes, n_attributes, triangles, triangle_attributes,
-                    triangle_max_area, ruppert = false, size = None, size_floor = None))]
+                    triangle_max_area, ruppert = false, size = None, size_floor = None,
+                    holes_auto = false))]
 #[allow(clippy::too_many_arguments)]
 fn triangulate_arrays<'py>(
     py: Python<'py>,
@@ -113,6 +114,7 @@ fn triangulate_arrays<'py>(
     ruppert: bool,
     size: Option<Bound<'py, PyAny>>,
     size_floor: Option<f64>,
+    holes_auto: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sw = Switches::parse(opts).map_err(PyValueError::new_err)?;
     let xy = f64s(vertices, "vertices")?;
@@ -161,6 +163,8 @@ fn triangulate_arrays<'py>(
         Params::best()
     };
     let mut params = sw.params(base, no_segments);
+    // holes="auto": the faces the segments enclose decide the holes (added to those given).
+    params.holes_auto = holes_auto;
     if let Some(f) = size_floor {
         if !(f.is_finite() && f > 0.0) {
             return Err(PyValueError::new_err(format!(

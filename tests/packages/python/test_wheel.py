@@ -549,6 +549,31 @@ def test_a_size_field_that_fails_is_an_error_naming_the_point():
     assert len(refinery_mesh.triangulate(sq, "pq25")["triangles"]) > 0
 
 
+def test_holes_auto_finds_the_holes_the_hole_points_make():
+    # A square with a square hole and, inside the hole, an island: nesting makes the ring
+    # between hole and island a hole and the island domain again.
+    sq = lambda c, r: [[c - r, c - r], [c + r, c - r], [c + r, c + r], [c - r, c + r]]  # noqa: E731
+    v = np.array(sq(0.5, 0.5) + sq(0.5, 0.25) + sq(0.5, 0.1), float)
+    s = np.array([[k + i, k + (i + 1) % 4] for k in (0, 4, 8) for i in range(4)])
+    given = refinery_mesh.triangulate({"vertices": v, "segments": s, "holes": [[0.5, 0.7]]}, "pq30a0.002")
+    auto = refinery_mesh.triangulate({"vertices": v, "segments": s}, "pq30a0.002", holes="auto")
+    plain = refinery_mesh.triangulate({"vertices": v, "segments": s}, "pq30a0.002")
+    def area_and_ring(m):
+        p, t = m["vertices"], m["triangles"]
+        a, b, c = p[t[:, 0]], p[t[:, 1]], p[t[:, 2]]
+        area = 0.5 * ((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0])
+        g = (a + b + c) / 3
+        d = np.max(np.abs(g - 0.5), axis=1)  # the square "radius" of each centroid
+        return area.sum(), int(((d > 0.1) & (d < 0.25)).sum()), int((d < 0.1).sum())
+    total, ring, island = area_and_ring(auto)
+    assert abs(total - (1 - 0.25 + 0.04)) < 1e-12, total
+    assert ring == 0 and island > 0, (ring, island)
+    assert area_and_ring(given) == area_and_ring(auto)
+    assert abs(area_and_ring(plain)[0] - 1) < 1e-12, "without it, no hole"
+    with pytest.raises(ValueError, match=r"holes='nesting': 'auto'"):
+        refinery_mesh.triangulate({"vertices": v, "segments": s}, "p", holes="nesting")
+
+
 def test_a_million_triangles():
     sq = {"vertices": np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float),
           "segments": np.array([[0, 1], [1, 2], [2, 3], [3, 0]])}

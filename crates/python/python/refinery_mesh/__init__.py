@@ -48,7 +48,7 @@ def _bytes(a, dtype):
     return _np.ascontiguousarray(a, dtype=_np.dtype(dtype).newbyteorder("<")).tobytes()
 
 
-def _run(tri, opts, ruppert=False, size=None, size_floor=None):
+def _run(tri, opts, ruppert=False, size=None, size_floor=None, holes="given"):
     if not isinstance(tri, dict):
         raise TypeError("triangulate: tri must be a dict with at least 'vertices'")
     unknown = [k for k in tri if k not in _INPUT_KEYS]
@@ -59,6 +59,9 @@ def _run(tri, opts, ruppert=False, size=None, size_floor=None):
         raise ValueError("'vertices' is missing")
     if not isinstance(opts, str):
         raise TypeError("opts must be a string of Triangle's switches")
+    if holes not in ("given", "auto"):
+        raise ValueError("holes=%r: 'auto' (found from the segments by nesting) or 'given' "
+                         "(tri's hole points only)" % (holes,))
     try:
         v = _rows(tri, "vertices", 2, "f8")
     except (TypeError, ValueError) as e:
@@ -91,6 +94,7 @@ def _run(tri, opts, ruppert=False, size=None, size_floor=None):
         ruppert,
         size,
         None if size_floor is None else float(size_floor),
+        holes == "auto",
     )
     arrays = {}
     for k, val in out.items():
@@ -120,7 +124,7 @@ def _warn_unmet(summary):
         warnings.warn("refinery_mesh: %s" % summary["outcome"], RuntimeWarning, stacklevel=3)
 
 
-def triangulate(tri, opts="", ruppert=False, *, size=None, size_floor=None):
+def triangulate(tri, opts="", ruppert=False, *, size=None, size_floor=None, holes="given"):
     """Meshes ``tri`` with Triangle's switches ``opts`` (``"pq30a0.01"``), as the ``triangle``
     package does: returns a dict with ``vertices`` (n, 2) float64, ``vertex_markers`` (n, 1)
     int32, ``triangles`` (t, 3) int32 (``o2``: (t, 6)), and as the switches ask
@@ -133,8 +137,11 @@ def triangulate(tri, opts="", ruppert=False, *, size=None, size_floor=None):
     ``--size``) or a callable ``size(x, y) -> float``. A triangle whose edges exceed it at its
     circumcenter is split; it is never followed below ``size_floor`` (default a thousandth of
     the domain's diagonal), so refinement ends. What the callable raises, or a value that is
-    not a number, is raised as a ``ValueError`` naming the point."""
-    arrays, s, _ = _run(tri, opts, ruppert, size, size_floor)
+    not a number, is raised as a ``ValueError`` naming the point.
+
+    ``holes="auto"``: the holes are found from the segments (the faces they enclose at even
+    depth of nesting, the CLI's ``--holes=auto``), added to any hole points ``tri`` gives."""
+    arrays, s, _ = _run(tri, opts, ruppert, size, size_floor, holes)
     _warn_unmet(s)
     out = {k: arrays[k] for k in ("vertices", "vertex_markers", "triangles") if k in arrays}
     for k in ("triangle_attributes", "neighbors", "segments", "segment_markers", "edges",
@@ -148,12 +155,12 @@ def triangulate(tri, opts="", ruppert=False, *, size=None, size_floor=None):
     return out
 
 
-def summary(tri, opts="", ruppert=False, *, size=None, size_floor=None):
+def summary(tri, opts="", ruppert=False, *, size=None, size_floor=None, holes="given"):
     """``triangulate``'s mesh with the engine's account of it: ``(mesh, summary, notes)``
     (Steiner vertices, smallest and largest angle, triangles still below the bound, why the
-    refinement stopped, the size field's floor; the input's repairs as sentences); ``size`` and
-    ``size_floor`` as for ``triangulate``."""
-    arrays, s, notes = _run(tri, opts, ruppert, size, size_floor)
+    refinement stopped, the size field's floor; the input's repairs as sentences); ``size``,
+    ``size_floor`` and ``holes`` as for ``triangulate``."""
+    arrays, s, notes = _run(tri, opts, ruppert, size, size_floor, holes)
     return arrays, s, notes
 
 
